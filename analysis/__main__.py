@@ -1,0 +1,227 @@
+"""Command line of the analysis package.
+
+    python -m analysis dem RUN_DIR... [--scene SCENE.yaml [--case C] [--variant small|paper]] -o OUT
+    python -m analysis compare --model DIR --dem DIR -o OUT [--name NAME]
+    python -m analysis summary COMPARE_DIR... -o OUT
+    python -m analysis figures --dem DIR [--model DIR] [--model-dashed DIR] [--run RUN_DIR] -o OUT
+    python -m analysis alpha-map --scene SCENE.yaml [--case C] [--phi PHI] [--species NAME] -o OUT
+
+Errors in inputs (scene, dump, run directory, tables) print one line naming the file and
+exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Sequence
+
+import pandas as pd
+
+
+def _scene(args):
+    if not getattr(args, "scene", None):
+        return None
+    from scene import load_scene
+
+    sc = load_scene(args.scene, case=args.case)
+    variant = getattr(args, "variant", None)
+    return sc.at_variant(variant) if variant and sc.has_dem else sc
+
+
+def cmd_dem(args) -> int:
+    from . import dem
+    from .spanwise import SpanwiseSpec
+
+    spanwise = None if args.no_spanwise else SpanwiseSpec(n_slices=args.slices)
+    sc = _scene(args)
+    settings = dem.Settings.from_scene(sc, spanwise) if sc is not None else dem.Settings(spanwise=spanwise)
+    changes = {}
+    if args.bin_width:
+        changes["bin_width"] = args.bin_width
+    if args.window:
+        changes["window"] = args.window
+    if args.profile_times:
+        changes["profile_times"] = tuple(args.profile_times)
+    if changes:
+        import dataclasses
+
+        settings = dataclasses.replace(settings, **changes)
+    meta = dem.analyse_runs(args.runs, settings, args.output)
+    print(f"{len(args.runs)} run(s), {meta['frames']} frames -> {args.output}")
+    return 0
+
+
+def cmd_compare(args) -> int:
+    from .compare import compare
+
+    summary = compare(args.model, args.dem, args.output, args.name)
+    print(json.dumps(summary, indent=1))
+    return 0
+
+
+def cmd_summary(args) -> int:
+    from .compare import write_summary
+
+    table = write_summary(args.dirs, args.output)
+    print(table.to_string(index=False))
+    return 0
+
+
+def _species(dem_dir: Path | None, sc) -> tuple[list[str], list[float]]:
+    if sc is not None:
+        return list(sc.species_names), list(sc.diameters)
+    meta = dem_dir / "dem_analysis.json" if dem_dir else None
+    if meta and meta.is_file():
+        m = json.loads(meta.read_text())
+        return m["species"], m["diameters"]
+    raise SystemExit("figures: give --scene or a DEM directory with dem_analysis.json (species and diameters)")
+
+
+def _read(directory, name):
+    if directory is None:
+        return None
+    path = Path(directory) / name
+    return pd.read_csv(path) if path.is_file() else None
+
+
+def cmd_figures(args) -> int:
+    from . import figures as fg
+
+    sc = _scene(args)
+    dem_dir = Path(args.dem) if args.dem else None
+    species, diameters = _species(dem_dir, sc)
+    out = Path(args.output)
+    dem_ts, dem_prof = _read(dem_dir, "timeseries.csv"), _read(dem_dir, "profiles.csv")
+    mod_ts, mod_prof = _read(args.model, "timeseries.csv"), _read(args.model, "profiles.csv")
+    dashed = _read(args.model_dashed, "timeseries.csv")
+    times = args.times or None
+    written = []
+    if dem_prof is not None or mod_prof is not None:
+        written += fg.save(fg.profiles_figure(species, diameters, dem_prof, mod_prof, times), out / "profiles")
+        written += fg.save(fg.phi_profiles_figure(dem_prof, mod_prof, times), out / "phi_profiles")
+    if dem_ts is not None or mod_ts is not None:
+        written += fg.save(fg.ycom_figure(species, diameters, dem_ts, mod_ts, dashed), out / "ycom")
+        written += fg.save(fg.vavg_figure(dem_ts, mod_ts), out / "vavg")
+    slices, grid = _read(dem_dir, "spanwise_profiles.csv"), _read(dem_dir, "spanwise_map.csv")
+    span_times = times or (sorted(slices["t"].unique()) if slices is not None and not slices.empty else [])
+    for t in span_times:
+        if slices is not None and not slices.empty:
+            written += fg.save(fg.spanwise_profiles_figure(species, diameters, slices, t), out / f"spanwise_profiles_t{t:g}")
+        if grid is not None and not grid.empty:
+            written += fg.save(fg.spanwise_map_figure(species, diameters, grid, t), out / f"spanwise_map_t{t:g}")
+    if args.run:
+        from .dem import RunInfo, frames_near
+
+        info = RunInfo.read(args.run)
+        colours = fg.species_colours(list(info.species), list(info.diameters))
+        type_colours = {t: colours[n] for n, t in zip(info.species, info.types)}
+        type_colours[info.base_type] = fg.BASE
+        snap_t = args.snapshot_times or [0.0, None, None]
+        if snap_t == [0.0, None, None]:
+            last = dem_ts["t"].max() if dem_ts is not None else (sc.t_end if sc is not None else 0.0)
+            snap_t = [0.0, 0.5 * last, last]
+        frames = frames_near(args.run, snap_t)
+        titles = [f"t = {info.time(f.timestep):g}" for f in frames]
+        written += fg.save(fg.snapshots_figure(frames, titles, type_colours, info.base_surface_y), out / "snapshots_side")
+        lz = frames[0].lengths[2]
+        width = args.slice_width or lz / 5
+        centres = [frames[0].box[2, 0] + lz * q for q in (0.3, 0.6, 0.9)]
+        written += fg.save(fg.snapshots_figure([frames[len(frames) // 2]], [titles[len(frames) // 2]], type_colours,
+                                               info.base_surface_y, view="slice", z_centres=centres, z_width=width),
+                           out / "snapshots_slices")
+    for p in written:
+        print(p)
+    return 0
+
+
+def cmd_alpha_map(args) -> int:
+    from . import figures as fg
+
+    sc = _scene(args)
+    if sc is None:
+        raise SystemExit("alpha-map: --scene is required (sizes and model parameters)")
+    names, diameters = list(sc.species_names), list(sc.diameters)
+    if len(names) != 3:
+        raise SystemExit(f"alpha-map: scene {sc.name} has {len(names)} species; the map is for ternaries")
+    target = args.species or names[sorted(range(3), key=lambda i: diameters[i])[1]]
+    phi = args.phi if args.phi is not None else sc.params["phi_max"]
+    fig = fg.alpha_map_figure(diameters, phi, sc.params, names.index(target), name=target)
+    for p in fg.save(fig, Path(args.output) / f"alpha_{target}_map"):
+        print(p)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m analysis", description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+
+    def scene_args(q, variant=True):
+        q.add_argument("--scene", help="scene file (sizes, species, sampling, profile times)")
+        q.add_argument("--case", help="case of a multi-case scene file")
+        if variant:
+            q.add_argument("--variant", choices=["small", "paper"], help="DEM variant that ran")
+
+    q = sub.add_parser("dem", help="DEM run directories (seeds of one case) -> timeseries.csv, profiles.csv")
+    q.add_argument("runs", nargs="+", help="run directories (one per seed)")
+    scene_args(q)
+    q.add_argument("--bin-width", type=float, help="override dem.sampling.bin_width (d_s)")
+    q.add_argument("--window", type=float, help="override dem.sampling.average_window")
+    q.add_argument("--profile-times", type=float, nargs="+", help="override the scene's profile times")
+    q.add_argument("--slices", type=int, default=5, help="spanwise slices for slice profiles (default 5)")
+    q.add_argument("--no-spanwise", action="store_true", help="skip spanwise fields")
+    q.add_argument("-o", "--output", required=True)
+    q.set_defaults(func=cmd_dem)
+
+    q = sub.add_parser("compare", help="model vs DEM tables -> errors")
+    q.add_argument("--model", required=True)
+    q.add_argument("--dem", required=True)
+    q.add_argument("--name", help="scene name in the summary (default: the DEM directory's name)")
+    q.add_argument("-o", "--output", required=True)
+    q.set_defaults(func=cmd_compare)
+
+    q = sub.add_parser("summary", help="summary table over scenes from compare outputs")
+    q.add_argument("dirs", nargs="+")
+    q.add_argument("-o", "--output", required=True)
+    q.set_defaults(func=cmd_summary)
+
+    q = sub.add_parser("figures", help="the paper's figures from DEM and/or model tables")
+    q.add_argument("--dem")
+    q.add_argument("--model")
+    q.add_argument("--model-dashed", help="a second model run drawn dashed (e.g. restarted from DEM)")
+    q.add_argument("--run", help="a DEM run directory for snapshots")
+    q.add_argument("--times", type=float, nargs="+", help="profile times to draw (default: all)")
+    q.add_argument("--snapshot-times", type=float, nargs="+", help="default: 0, half, end")
+    q.add_argument("--slice-width", type=float, help="spanwise slice width of slice snapshots (default Lz/5)")
+    scene_args(q)
+    q.add_argument("-o", "--output", required=True)
+    q.set_defaults(func=cmd_figures)
+
+    q = sub.add_parser("alpha-map", help="map of alpha_M(f_L, f_S) with its zero contour (model only)")
+    scene_args(q, variant=False)
+    q.add_argument("--phi", type=float, help="solids fraction (default: the parameter set's phi_max)")
+    q.add_argument("--species", help="species whose alpha is mapped (default: the medium one)")
+    q.add_argument("-o", "--output", required=True)
+    q.set_defaults(func=cmd_alpha_map)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from scene import SceneError
+
+    from .compare import CompareError
+    from .dem import RunError
+    from .dump import DumpError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (SceneError, DumpError, RunError, CompareError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

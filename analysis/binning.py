@@ -1,0 +1,109 @@
+"""Exact sphere volumes in horizontal slabs (bins normal to the base).
+
+The volume of a sphere of radius ``r`` below a plane at height ``u`` above its centre is the
+spherical cap
+
+    V(u) = pi (r + s)^2 (2 r - s) / 3,   s = clip(u, -r, r),
+
+so the part between two planes ``a < b`` is ``V(b - y) - V(a - y)`` exactly. A sphere of
+radius ``r`` touches at most ``ceil(2 r / w) + 1`` bins of width ``w``; the binning loops over
+that handful of offsets (per species, since each species has its own radius) and adds the
+pieces with ``np.bincount``. Volumes below the first edge and above the last are kept in two
+overflow entries, so nothing is lost silently.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+
+def cap_volume(u: np.ndarray, r: np.ndarray | float) -> np.ndarray:
+    """Volume of a sphere of radius ``r`` lying below a plane ``u`` above its centre."""
+    s = np.clip(u, -r, r)
+    return (np.pi / 3.0) * (r + s) ** 2 * (2.0 * r - s)
+
+
+def slab_volume(y: np.ndarray, r: np.ndarray | float, a: np.ndarray | float, b: np.ndarray | float) -> np.ndarray:
+    """Volume of spheres (centre height ``y``, radius ``r``) between the planes ``a < b``."""
+    return cap_volume(np.asarray(b) - y, r) - cap_volume(np.asarray(a) - y, r)
+
+
+@dataclasses.dataclass(frozen=True)
+class Bins:
+    """Uniform bins ``[y0 + k w, y0 + (k + 1) w)``, ``k = 0 .. n - 1`` (lengths in d_s)."""
+
+    y0: float
+    width: float
+    n: int
+
+    @classmethod
+    def covering(cls, top: float, width: float, y0: float = 0.0) -> "Bins":
+        """Bins of ``width`` from ``y0`` up to at least ``top``."""
+        if not width > 0:
+            raise ValueError(f"bin width must be positive, got {width}")
+        return cls(float(y0), float(width), max(1, int(math.ceil((top - y0) / width - 1e-9))))
+
+    @property
+    def edges(self) -> np.ndarray:
+        return self.y0 + self.width * np.arange(self.n + 1)
+
+    @property
+    def centres(self) -> np.ndarray:
+        return self.y0 + self.width * (np.arange(self.n) + 0.5)
+
+
+def slab_volumes(y: np.ndarray, radius: np.ndarray, channel: np.ndarray, n_channels: int, bins: Bins,
+                 weights: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
+    """Solid volume of each channel (e.g. species) in each bin, exactly; optionally a weighted sum.
+
+    Parameters
+    ----------
+    y, radius : ndarray, shape (n,)
+        Sphere centre heights and radii (d_s).
+    channel : ndarray of int, shape (n,)
+        Output row of each sphere in ``0 .. n_channels - 1`` (species, or species x spanwise
+        slice); negative: the sphere is left out (e.g. the frozen base).
+    bins : Bins
+    weights : ndarray, shape (n,), optional
+        A per-sphere quantity (e.g. streamwise velocity); its volume-weighted sum per bin and
+        channel is returned as the second result.
+
+    Returns
+    -------
+    volume : ndarray, shape (n_channels, bins.n + 2)
+        ``volume[c, 1 + k]`` is the volume of channel ``c`` in bin ``k``; column 0 holds what
+        lies below the first edge, column ``-1`` what lies above the last.
+    weighted : ndarray, same shape, or None
+        Sum over spheres of (volume in bin) x weight.
+    """
+    nb = bins.n + 2
+    size = n_channels * nb
+    volume = np.zeros(size)
+    weighted = np.zeros(size) if weights is not None else None
+    keep = channel >= 0
+    y, radius, channel = y[keep], radius[keep], channel[keep].astype(np.int64)
+    weights = None if weights is None else weights[keep]
+    # number of bins a sphere can touch; spheres are handled in classes of equal count
+    n_touch = np.ceil(2.0 * radius / bins.width).astype(np.int64) + 1
+    counts = np.bincount(n_touch) if n_touch.size else np.zeros(0, np.int64)
+    for n_off in np.flatnonzero(counts):
+        sel = np.flatnonzero(n_touch == n_off) if counts[n_off] < n_touch.size else slice(None)
+        yc, rc, base = y[sel], radius[sel], channel[sel] * nb
+        wc = None if weights is None else weights[sel]
+        lo = np.floor((yc - rc - bins.y0) / bins.width).astype(np.int64)
+        cum_prev = 0.0
+        for k in range(int(n_off)):
+            # volume below the top edge of the k-th bin touched; the last edge lies above
+            # the sphere, so the pieces add up to the whole sphere
+            cum = cap_volume(bins.y0 + (lo + k + 1) * bins.width - yc, rc)
+            piece = cum - cum_prev
+            cum_prev = cum
+            idx = base + np.clip(lo + k, -1, bins.n) + 1
+            volume += np.bincount(idx, weights=piece, minlength=size)
+            if wc is not None:
+                weighted += np.bincount(idx, weights=piece * wc, minlength=size)
+    shape = (n_channels, nb)
+    return volume.reshape(shape), None if weighted is None else weighted.reshape(shape)

@@ -1,0 +1,199 @@
+"""Model vs DEM: the model evaluated at the DEM's bins and times, and the errors.
+
+Both sides are read as the shared tables (``timeseries.csv``, ``profiles.csv``; INTERFACES.md).
+The model is interpolated onto the DEM:
+
+- profiles: linearly in ``y`` at the DEM bin centres, and linearly in time between the two
+  model profile times around each DEM profile time (exact when the times coincide, as
+  when both follow the scene's ``profile_times``). Only bins inside both layers count:
+  ``y <= min(h_DEM(t), h_model(t))``, with ``h`` from each side's timeseries.
+- timeseries: linearly in time at the DEM's times within the model's time range.
+
+Errors (``errors.json`` / one ``summary.csv`` row per scene):
+
+- ``rms_f_<sp>`` per profile time (``profile_errors.csv``): RMS over bins of
+  ``f_model - f_DEM``; ``rms_f_<sp>`` in the summary is the mean over profile times after
+  ``t = 0`` (the start, where both hold the initial state, would flatter the model);
+- ``ycom_max_<sp>``, ``ycom_rms_<sp>``: max and RMS over DEM times of
+  ``|y_com,model - y_com,DEM|`` (d_s), with the DEM seed spread ``ycom_sd_<sp>`` (mean over
+  times of the seed sd, when several seeds ran) to read them against;
+- ``v_avg_rel``, ``phi_avg_rel``: relative RMS error, ``RMS(model - DEM) / RMS(DEM)`` over
+  DEM times (dividing by the RMS keeps the start, where ``v_avg = 0``, harmless), and the
+  seed spread relative the same way (``v_avg_sd_rel``, ``phi_avg_sd_rel``).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pandas as pd
+
+
+class CompareError(ValueError):
+    """Tables that cannot be compared; the message says which and why."""
+
+
+def species_of(table: pd.DataFrame, prefix: str) -> list[str]:
+    """Species names from columns ``<prefix><name>`` (``_sd`` columns left out)."""
+    return [c[len(prefix):] for c in table.columns if c.startswith(prefix) and not c.endswith("_sd")]
+
+
+def read_tables(directory: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """``timeseries.csv`` and ``profiles.csv`` of an output directory."""
+    directory = Path(directory)
+    out = []
+    for name in ("timeseries.csv", "profiles.csv"):
+        path = directory / name
+        if not path.is_file():
+            raise CompareError(f"{path}: missing (expected the tables of INTERFACES.md)")
+        out.append(pd.read_csv(path))
+    return out[0], out[1]
+
+
+def _profile_at(model: pd.DataFrame, t: float, y: np.ndarray, columns: Sequence[str]) -> dict[str, np.ndarray]:
+    """Model columns at ``(t, y)``: linear in y within each model time, linear between times."""
+    times = np.sort(model["t"].unique())
+    if t < times[0] - 1e-9 or t > times[-1] + 1e-9:
+        return {}
+    k = int(np.clip(np.searchsorted(times, t), 1, len(times) - 1)) if len(times) > 1 else 0
+    t0, t1 = (times[k - 1], times[k]) if len(times) > 1 else (times[0], times[0])
+    if abs(t - t0) < 1e-9 * max(1, abs(t)):
+        t1 = t0
+    elif abs(t - t1) < 1e-9 * max(1, abs(t)):
+        t0 = t1
+    out = {}
+    w = 0.0 if t1 == t0 else (t - t0) / (t1 - t0)
+    for col in columns:
+        vals = []
+        for tk in (t0, t1):
+            rows = model[np.isclose(model["t"], tk)].sort_values("y")
+            ok = rows[col].notna()
+            vals.append(np.interp(y, rows["y"][ok], rows[col][ok], left=np.nan, right=np.nan)
+                        if ok.any() else np.full(len(y), np.nan))
+        out[col] = (1 - w) * vals[0] + w * vals[1]
+    return out
+
+
+def model_at_dem(model_ts: pd.DataFrame, model_prof: pd.DataFrame, dem_ts: pd.DataFrame,
+                 dem_prof: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The model evaluated at the DEM's times (timeseries) and bins and profile times (profiles).
+
+    Returns tables with the DEM's ``t`` (and ``y``) and the model's values; rows outside the
+    model's time range are left out, profile bins outside the model's layer are NaN.
+    """
+    ts_cols = [c for c in model_ts.columns if c != "t" and c in dem_ts.columns]
+    tm = model_ts["t"].to_numpy()
+    t = dem_ts["t"].to_numpy()
+    t = t[(t >= tm.min() - 1e-9) & (t <= tm.max() + 1e-9)]
+    ts = pd.DataFrame({"t": t, **{c: np.interp(t, tm, model_ts[c].to_numpy()) for c in ts_cols}})
+    prof_cols = [c for c in ("phi", "v", *[f"f_{s}" for s in species_of(model_prof, "f_")]) if c in dem_prof]
+    parts = []
+    for t_p, rows in dem_prof.groupby("t", sort=True):
+        y = rows["y"].to_numpy()
+        vals = _profile_at(model_prof, float(t_p), y, prof_cols)
+        if vals:
+            parts.append(pd.DataFrame({"t": float(t_p), "y": y, **vals}))
+    prof = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=["t", "y", *prof_cols])
+    return ts, prof
+
+
+def _rms(x: np.ndarray) -> float:
+    x = x[np.isfinite(x)]
+    return float(np.sqrt(np.mean(x ** 2))) if x.size else float("nan")
+
+
+def profile_errors(model_prof_at: pd.DataFrame, dem_prof: pd.DataFrame, dem_ts: pd.DataFrame,
+                   model_ts: pd.DataFrame, species: Sequence[str]) -> pd.DataFrame:
+    """RMS over bins of ``f_model - f_DEM`` (and of ``phi``) at each DEM profile time."""
+    rows = []
+    for t_p, dem_rows in dem_prof.groupby("t", sort=True):
+        mod_rows = model_prof_at[np.isclose(model_prof_at["t"], t_p)]
+        if mod_rows.empty:
+            continue
+        h = min(np.interp(t_p, dem_ts["t"], dem_ts["h"]), np.interp(t_p, model_ts["t"], model_ts["h"]))
+        inside = (dem_rows["y"].to_numpy() <= h) & (dem_rows["y"].to_numpy() >= 0)
+        row = {"t": float(t_p), "n_bins": int(inside.sum()), "h_used": float(h)}
+        for s in species:
+            d = mod_rows[f"f_{s}"].to_numpy() - dem_rows[f"f_{s}"].to_numpy()
+            row[f"rms_f_{s}"] = _rms(d[inside])
+        if "phi" in mod_rows:
+            row["rms_phi"] = _rms((mod_rows["phi"].to_numpy() - dem_rows["phi"].to_numpy())[inside])
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def timeseries_errors(model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame, species: Sequence[str]) -> dict:
+    """Max and RMS ``y_com`` errors, relative RMS ``v_avg`` and ``phi_avg`` errors (module doc)."""
+    dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[model_ts_at["t"].round(9)]
+    out = {"n_times": int(len(model_ts_at))}
+    for s in species:
+        d = np.abs(model_ts_at[f"y_com_{s}"].to_numpy() - dem[f"y_com_{s}"].to_numpy())
+        out[f"ycom_max_{s}"] = float(np.nanmax(d)) if d.size else float("nan")
+        out[f"ycom_rms_{s}"] = _rms(d)
+        if f"y_com_{s}_sd" in dem:
+            out[f"ycom_sd_{s}"] = float(np.nanmean(dem[f"y_com_{s}_sd"]))
+    for col in ("v_avg", "phi_avg", "h"):
+        if col in model_ts_at and col in dem:
+            ref = _rms(dem[col].to_numpy())
+            out[f"{col}_rel"] = _rms(model_ts_at[col].to_numpy() - dem[col].to_numpy()) / ref if ref else float("nan")
+            if f"{col}_sd" in dem:
+                out[f"{col}_sd_rel"] = _rms(dem[f"{col}_sd"].to_numpy()) / ref if ref else float("nan")
+    return out
+
+
+def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, name: str | None = None) -> dict:
+    """Compare one scene; write ``model_at_dem_timeseries.csv``, ``model_at_dem_profiles.csv``,
+    ``profile_errors.csv``, ``errors.json`` and a one-row ``summary.csv``. Returns the summary."""
+    model_ts, model_prof = read_tables(model_dir)
+    dem_ts, dem_prof = read_tables(dem_dir)
+    species = species_of(dem_ts, "y_com_")
+    missing = [s for s in species if f"y_com_{s}" not in model_ts or f"f_{s}" not in model_prof]
+    if missing:
+        raise CompareError(f"{model_dir}: model tables lack species {missing} that the DEM ({dem_dir}) has")
+    ts_at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+    perr = profile_errors(prof_at, dem_prof, dem_ts, model_ts, species)
+    summary = {"scene": name or Path(dem_dir).name}
+    if "n_seeds" in dem_ts:
+        summary["n_seeds"] = int(dem_ts["n_seeds"].max())
+    later = perr[perr["t"] > 0] if (perr["t"] > 0).any() else perr
+    for s in species:
+        summary[f"rms_f_{s}"] = float(later[f"rms_f_{s}"].mean()) if len(later) else float("nan")
+    summary.update(timeseries_errors(ts_at, dem_ts, species))
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ts_at.to_csv(out_dir / "model_at_dem_timeseries.csv", index=False)
+    prof_at.to_csv(out_dir / "model_at_dem_profiles.csv", index=False)
+    perr.to_csv(out_dir / "profile_errors.csv", index=False)
+    pd.DataFrame([summary]).to_csv(out_dir / "summary.csv", index=False)
+    with open(out_dir / "errors.json", "w") as fh:
+        json.dump({"summary": summary, "profiles": perr.to_dict(orient="records"),
+                   "model": str(model_dir), "dem": str(dem_dir)}, fh, indent=2)
+    return summary
+
+
+def summary_table(compare_dirs: Sequence[str | Path]) -> pd.DataFrame:
+    """One row per scene from the ``summary.csv`` of several comparisons."""
+    rows = []
+    for d in compare_dirs:
+        path = Path(d) / "summary.csv"
+        if not path.is_file():
+            raise CompareError(f"{path}: missing (run the comparison first)")
+        rows.append(pd.read_csv(path))
+    return pd.concat(rows, ignore_index=True)
+
+
+def write_summary(compare_dirs: Sequence[str | Path], out: str | Path) -> pd.DataFrame:
+    """``summary.csv`` and a Markdown ``summary.md`` over scenes in ``out``."""
+    table = summary_table(compare_dirs)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    table.to_csv(out / "summary.csv", index=False)
+    cols = list(table.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, r in table.iterrows():
+        lines.append("| " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in r) + " |")
+    (out / "summary.md").write_text("\n".join(lines) + "\n")
+    return table

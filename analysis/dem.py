@@ -1,0 +1,445 @@
+"""A DEM run directory -> ``timeseries.csv`` and ``profiles.csv`` (the continuum's columns).
+
+A run directory (INTERFACES.md) holds ``dem.json`` and ``dump/flow.<timestep>[.gz]``. Every
+frame after the tilt is binned once (:func:`bin_run`): exact solid volume per species and
+bin (frozen base left out, ``y`` from the base surface), the volume-weighted streamwise
+velocity, and exact particle sums for the centres of mass. From these:
+
+- ``timeseries.csv``, one row per frame: ``t, h, v_avg, phi_avg, y_com_<species>`` and the
+  extras ``solid_depth`` (flowing solid volume per base area, d_s) and ``n_flowing``
+  (and ``zvar``, ``zvar_<species>`` with spanwise analysis, see :mod:`analysis.spanwise`).
+  ``y_com`` and ``v_avg`` are exact particle sums (a sphere's centroid is its centre);
+  ``h`` and ``phi_avg`` come from the frame's profile (:mod:`analysis.observables`).
+- ``profiles.csv``, at the scene's profile times: frames within the averaging window
+  centred on the requested time are averaged (solid volumes, and momentum for ``v``).
+  The window is ``dem.sampling.average_window`` wide, shrunk symmetrically near the ends
+  of the run so that its centre, the ``t`` column, stays the requested time (at ``t = 0``
+  this is the frame at the tilt alone). Columns ``t, y, phi, v, f_<species>, phi_<species>,
+  n_frames``; bins from the base up to the highest bin holding material; ``f`` and ``v``
+  are empty where a bin holds none.
+
+Several seeds: each seed's tables, then mean columns under the plain names and the sample
+standard deviation over seeds as ``<column>_sd`` (with ``n_seeds``), rows matched on time
+(and ``y``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from . import observables as obs
+from .binning import Bins, slab_volumes
+from .dump import DumpError, dump_files, iter_run_frames
+
+#: Columns read from the dumps for depth profiles (z for spanwise fields, x for snapshots).
+PROFILE_COLUMNS = ("type", "y", "vx")
+
+
+class RunError(ValueError):
+    """A run directory that cannot be analysed; the message names the run and the reason."""
+
+    def __init__(self, run: str | Path, reason: str):
+        self.run, self.reason = str(run), reason
+        super().__init__(f"{run}: {reason}")
+
+
+@dataclasses.dataclass(frozen=True)
+class RunInfo:
+    """What ``dem.json`` says about a run (lengths in d_s, time in sqrt(d_s/g))."""
+
+    path: Path
+    species: tuple[str, ...]
+    diameters: tuple[float, ...]
+    types: tuple[int, ...]
+    base_type: int
+    base_surface_y: float
+    dt: float
+    tilt_step: int
+    theta: float
+    box: tuple[float, ...]
+    seed: int
+    complete: bool
+    raw: Mapping
+
+    @classmethod
+    def read(cls, run_dir: str | Path) -> "RunInfo":
+        run_dir = Path(run_dir)
+        path = run_dir / "dem.json"
+        try:
+            with open(path) as fh:
+                raw = json.load(fh)
+        except OSError as exc:
+            raise RunError(run_dir, f"cannot read dem.json: {exc.strerror}") from None
+        except json.JSONDecodeError as exc:
+            raise RunError(run_dir, f"dem.json is not valid JSON: {exc}") from None
+        try:
+            species = raw["species"]
+            return cls(
+                path=run_dir,
+                species=tuple(str(s["name"]) for s in species),
+                diameters=tuple(float(s["d"]) for s in species),
+                types=tuple(int(s["type"]) for s in species),
+                base_type=int(raw["base_type"]),
+                base_surface_y=float(raw["base_surface_y"]),
+                dt=float(raw["dt"]),
+                tilt_step=int(raw["tilt_step"]),
+                theta=float(raw.get("theta", float("nan"))),
+                box=tuple(float(v) for v in raw.get("box", ())),
+                seed=int(raw.get("seed", 0)),
+                complete=bool(raw.get("complete", True)),
+                raw=raw,
+            )
+        except (KeyError, TypeError, ValueError) as exc:
+            raise RunError(run_dir, f"dem.json lacks or garbles {exc}") from None
+
+    def time(self, timestep: int | np.ndarray) -> float | np.ndarray:
+        """Time since the tilt of a frame."""
+        return (np.asarray(timestep) - self.tilt_step) * self.dt
+
+
+@dataclasses.dataclass
+class RunBins:
+    """Per-frame binned data of one run.
+
+    ``volume[k, s, b]``: solid volume of species ``s`` in bin ``b`` at frame ``k``;
+    ``momentum[k, b]``: sum of volume x vx in the bin; ``ycom[k, s]`` and ``vavg[k]``: exact
+    particle sums; ``area``: base area ``Lx Lz``. ``span`` holds spanwise data, if asked.
+    """
+
+    info: RunInfo
+    species: tuple[str, ...]
+    diameters: tuple[float, ...]
+    bins: Bins
+    area: float
+    times: np.ndarray
+    volume: np.ndarray
+    momentum: np.ndarray
+    ycom: np.ndarray
+    vavg: np.ndarray
+    n_flowing: np.ndarray
+    lz: float = 0.0
+    span: object | None = None
+
+    def phi(self) -> np.ndarray:
+        """Solid fraction per frame, species and bin, shape (frames, species, bins)."""
+        return self.volume / (self.area * self.bins.width)
+
+
+def _type_map(info: RunInfo, order: Sequence[str]) -> np.ndarray:
+    """type -> species index (in ``order``); base -> -1; unknown types -> -2."""
+    lut = np.full(max(*info.types, info.base_type) + 1, -2, np.int64)
+    lut[info.base_type] = -1
+    for name, t in zip(info.species, info.types):
+        lut[t] = list(order).index(name)
+    return lut
+
+
+def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None = None,
+            spanwise=None, files: Sequence[Path] | None = None) -> RunBins:
+    """Bin every frame after the tilt of one run.
+
+    Parameters
+    ----------
+    run_dir : path
+        Run directory with ``dem.json`` and ``dump/``.
+    bin_width : float
+        Depth bin width (d_s); bins start at the base surface (``y = 0``).
+    species : sequence of str, optional
+        Species order of the output (default: dem.json's).
+    spanwise : analysis.spanwise.SpanwiseSpec, optional
+        Also accumulate (y, z) fields.
+    """
+    info = RunInfo.read(run_dir)
+    order = tuple(species or info.species)
+    if sorted(order) != sorted(info.species):
+        raise RunError(run_dir, f"species {list(order)} do not match dem.json's {list(info.species)}")
+    diameters = tuple(info.diameters[info.species.index(n)] for n in order)
+    lut = _type_map(info, order)
+    files = list(files) if files is not None else dump_files(Path(run_dir) / "dump")
+    if not files:
+        raise RunError(run_dir, "no dump files (dump/flow.*)")
+    times, volumes, moms, ycoms, vavgs, nflow = [], [], [], [], [], []
+    bins = area = lz = None
+    acc = None
+    n_s = len(order)
+    # Radii: the first file is read with its radius column and checked against dem.json's
+    # diameters; if every flowing sphere has its species' d/2 the other files are read
+    # without it (a third less parsing), else radii are read from every frame.
+    r_lut = np.zeros(lut.size)
+    for name, t in zip(info.species, info.types):
+        r_lut[t] = 0.5 * info.diameters[info.species.index(name)]
+    extra = ("z",) if spanwise is not None else ()
+    with_radius = (*PROFILE_COLUMNS, "radius", *extra)
+    read_radius = None
+
+    def frames():
+        nonlocal read_radius
+        yield from iter_run_frames(files[:1], with_radius)
+        rest = files[1:]
+        if rest:
+            yield from iter_run_frames(rest, with_radius if read_radius else (*PROFILE_COLUMNS, *extra))
+
+    for frame in frames():
+        t = float(info.time(frame.timestep))
+        typ = frame["type"].astype(np.int64)
+        known = (typ >= 0) & (typ < lut.size)
+        group = np.full(typ.size, -2, np.int64)
+        group[known] = lut[typ[known]]
+        if (group == -2).any():
+            bad = sorted(set(typ[group == -2].tolist()))
+            raise DumpError(frame.source, frame.index, f"atom types {bad} are neither a species nor the base "
+                            f"in {info.path / 'dem.json'}", frame.timestep)
+        if "radius" in frame.columns:
+            r = frame["radius"]
+            if read_radius is None:
+                flowing = group >= 0
+                read_radius = not np.allclose(r[flowing], r_lut[typ[flowing]], rtol=1e-5, atol=0)
+        else:
+            r = r_lut[typ]
+        if t < -0.5 * info.dt:
+            continue  # settling, before the tilt
+        y = frame["y"] - info.base_surface_y
+        vx = frame["vx"]
+        if bins is None:
+            top = frame.box[1, 1] - info.base_surface_y
+            bins = Bins.covering(top, bin_width)
+            lengths = frame.lengths
+            area, lz = float(lengths[0] * lengths[2]), float(lengths[2])
+            if spanwise is not None:
+                from .spanwise import SpanAccumulator
+
+                acc = SpanAccumulator(spanwise, n_s, bins, frame.box, diameters)
+        vol, mom = slab_volumes(y, r, group, n_s, bins, vx)
+        pv = (4.0 * np.pi / 3.0) * r ** 3
+        flowing = group >= 0
+        g, pv, yf, vf = group[flowing], pv[flowing], y[flowing], vx[flowing]
+        sv = np.bincount(g, weights=pv, minlength=n_s)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ycoms.append(np.bincount(g, weights=pv * yf, minlength=n_s) / sv)
+        vavgs.append(float((pv * vf).sum() / pv.sum()) if pv.size else float("nan"))
+        nflow.append(int(flowing.sum()))
+        times.append(t)
+        volumes.append(vol[:, 1:-1])
+        moms.append(mom[:, 1:-1].sum(axis=0))
+        if acc is not None:
+            acc.add(y, r, frame["z"], group)
+    if not times:
+        raise RunError(run_dir, "no frame at or after the tilt")
+    run = RunBins(info, order, diameters, bins, area, np.array(times), np.array(volumes), np.array(moms),
+                  np.array(ycoms), np.array(vavgs), np.array(nflow), lz)
+    if acc is not None:
+        run.span = acc.result(run.times)
+    return run
+
+
+# ----------------------------------------------------------------------------------------
+# tables
+# ----------------------------------------------------------------------------------------
+def timeseries_table(run: RunBins) -> pd.DataFrame:
+    """One row per frame: ``t, h, v_avg, phi_avg, y_com_<species>, solid_depth, n_flowing``."""
+    phi = run.phi().sum(axis=1)
+    y, w = run.bins.centres, run.bins.width
+    rows = []
+    for k, t in enumerate(run.times):
+        h = obs.layer_height(y, phi[k], run.diameters, dy=w)
+        row = {"t": t, "h": h, "v_avg": run.vavg[k],
+               "phi_avg": obs.phi_bulk(y, phi[k], h, obs.bulk_band(run.diameters, h), dy=w)}
+        row.update({f"y_com_{s}": run.ycom[k, i] for i, s in enumerate(run.species)})
+        row["solid_depth"] = phi[k].sum() * w
+        row["n_flowing"] = run.n_flowing[k]
+        rows.append(row)
+    table = pd.DataFrame(rows)
+    if run.span is not None:
+        for col, values in run.span.zvar_columns(run.species).items():
+            table[col] = values
+    return table
+
+
+def window_frames(times: np.ndarray, t: float, window: float) -> np.ndarray:
+    """Indices of the frames averaged for a profile at ``t`` (see module doc); empty if none."""
+    tol = 1e-9 * max(1.0, abs(t))
+    if len(times) == 0 or t < times[0] - tol or t > times[-1] + tol:
+        return np.array([], int)
+    half = min(0.5 * window, t - times[0], times[-1] - t)
+    sel = np.flatnonzero(np.abs(times - t) <= max(half, 0.0) + tol)
+    if sel.size == 0:  # frames sparser than the window: the nearest one, if within the window
+        k = int(np.argmin(np.abs(times - t)))
+        sel = np.array([k]) if abs(times[k] - t) <= 0.5 * window + tol else sel
+    return sel
+
+
+def profiles_table(run: RunBins, times: Sequence[float], window: float) -> pd.DataFrame:
+    """Window-averaged profiles at ``times``: ``t, y, phi, v, f_<sp>, phi_<sp>, n_frames``."""
+    out = []
+    y = run.bins.centres
+    for t in times:
+        sel = window_frames(run.times, t, window)
+        if sel.size == 0:
+            continue
+        vol = run.volume[sel].mean(axis=0)           # (species, bins)
+        mom = run.momentum[sel].mean(axis=0)
+        total = vol.sum(axis=0)
+        filled = np.flatnonzero(total > 0)
+        if filled.size == 0:
+            continue
+        nb = filled[-1] + 1
+        with np.errstate(invalid="ignore", divide="ignore"):
+            f = np.where(total > 0, vol / total, np.nan)
+            v = np.where(total > 0, mom / total, np.nan)
+        # the window is centred on t; only a lone nearest frame (sparse dumps) has its own time
+        t_centre = float(t) if sel.size > 1 else float(run.times[sel[0]])
+        table = {"t": np.full(nb, t_centre), "y": y[:nb], "phi": total[:nb] / (run.area * run.bins.width),
+                 "v": v[:nb]}
+        for i, s in enumerate(run.species):
+            table[f"f_{s}"] = f[i, :nb]
+        for i, s in enumerate(run.species):
+            table[f"phi_{s}"] = vol[i, :nb] / (run.area * run.bins.width)
+        table["n_frames"] = np.full(nb, sel.size)
+        out.append(pd.DataFrame(table))
+    if not out:
+        return pd.DataFrame(columns=["t", "y", "phi", "v", *[f"f_{s}" for s in run.species]])
+    return pd.concat(out, ignore_index=True)
+
+
+def combine_seeds(tables: Sequence[pd.DataFrame], keys: Sequence[str]) -> pd.DataFrame:
+    """Mean over seeds under the plain column names, sample sd as ``<col>_sd``, and ``n_seeds``.
+
+    Rows are matched on ``keys`` (rounded to 1e-6); a row missing from some seed averages
+    the seeds that have it.
+    """
+    if len(tables) == 1:
+        out = tables[0].copy()
+        out["n_seeds"] = 1
+        return out
+    stacked = pd.concat([t.assign(_seed=k) for k, t in enumerate(tables)], ignore_index=True)
+    stacked = stacked.drop(columns=[c for c in ("seed",) if c in stacked])
+    for key in keys:
+        stacked[key] = stacked[key].round(6)
+    values = [c for c in stacked.columns if c not in (*keys, "_seed")]
+    grouped = stacked.groupby(list(keys), sort=True)
+    mean = grouped[values].mean()
+    sd = grouped[values].std(ddof=1).add_suffix("_sd")
+    count = grouped["_seed"].nunique().rename("n_seeds")
+    return pd.concat([mean, sd, count], axis=1).reset_index()
+
+
+@dataclasses.dataclass(frozen=True)
+class Settings:
+    """How a run is analysed (from the scene, or given directly)."""
+
+    bin_width: float = 0.5
+    window: float = 20.0
+    profile_times: tuple[float, ...] = ()
+    species: tuple[str, ...] | None = None
+    diameters: tuple[float, ...] | None = None
+    spanwise: object | None = None
+    label: str = ""
+
+    @classmethod
+    def from_scene(cls, scene, spanwise=None) -> "Settings":
+        sampling = scene.dem["sampling"] if scene.has_dem else {}
+        return cls(bin_width=float(sampling.get("bin_width", 0.5)), window=float(sampling.get("average_window", 20.0)),
+                   profile_times=tuple(scene.profile_times()), species=tuple(scene.species_names),
+                   diameters=tuple(scene.diameters), spanwise=spanwise,
+                   label=f"{scene.name} ({scene.variant or 'scene'} variant)")
+
+
+def analyse_run(run_dir: str | Path, settings: Settings) -> tuple[RunBins, pd.DataFrame, pd.DataFrame]:
+    """One run: its binned frames, timeseries and profiles tables."""
+    run = bin_run(run_dir, settings.bin_width, settings.species, settings.spanwise)
+    if settings.diameters is not None:
+        for name, d_scene in zip(run.species, settings.diameters):
+            d_run = run.diameters[run.species.index(name)]
+            if not math.isclose(d_scene, d_run, rel_tol=1e-6):
+                raise RunError(run_dir, f"species {name}: d = {d_run} in dem.json but {d_scene} in the scene")
+    times = settings.profile_times or tuple(np.linspace(0, run.times[-1], 6))
+    return run, timeseries_table(run), profiles_table(run, times, settings.window)
+
+
+def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: str | Path) -> dict:
+    """Analyse the seeds of one case and write the tables to ``out_dir``.
+
+    Writes ``timeseries.csv`` and ``profiles.csv`` (means, and ``_sd`` columns when there
+    are several seeds), per seed ``seeds/<seed>/{timeseries,profiles}.csv`` (several seeds
+    only), spanwise tables per seed (see :mod:`analysis.spanwise`) and ``dem_analysis.json``
+    describing what was done. Returns that description.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    series, profiles, seeds, incomplete = [], [], [], []
+    for run_dir in run_dirs:
+        run, ts, prof = analyse_run(run_dir, settings)
+        seed = run.info.seed
+        if seed in seeds:
+            seed = f"{seed}-{len(seeds)}"
+        seeds.append(seed)
+        if not run.info.complete:
+            incomplete.append(str(run_dir))
+        target = out_dir if len(run_dirs) == 1 else out_dir / "seeds" / str(seed)
+        target.mkdir(parents=True, exist_ok=True)
+        if len(run_dirs) > 1:
+            ts.to_csv(target / "timeseries.csv", index=False)
+            prof.to_csv(target / "profiles.csv", index=False)
+        if run.span is not None:
+            run.span.write(target, settings.profile_times or tuple(prof["t"].unique()), settings.window, run.species)
+        series.append(ts)
+        profiles.append(prof)
+    combine_seeds(series, ["t"]).to_csv(out_dir / "timeseries.csv", index=False)
+    combine_seeds(profiles, ["t", "y"]).to_csv(out_dir / "profiles.csv", index=False)
+    meta = {
+        "label": settings.label,
+        "runs": [str(r) for r in run_dirs],
+        "seeds": seeds,
+        "incomplete_runs": incomplete,
+        "species": list(run.species),
+        "diameters": list(run.diameters),
+        "bin_width": settings.bin_width,
+        "average_window": settings.window,
+        "profile_times": list(settings.profile_times),
+        "box": list(run.info.box),
+        "base_area": run.area,
+        "free_surface": f"phi falls to {obs.SURFACE_FRACTION} of its bulk value (analysis.observables.layer_height)",
+        "bulk_band": f"min({obs.BAND_DIAMETERS} d_max, h/4) from base and surface",
+        "y_com, v_avg": "exact particle sums over flowing spheres",
+        "frames": int(len(run.times)),
+    }
+    with open(out_dir / "dem_analysis.json", "w") as fh:
+        json.dump(meta, fh, indent=2)
+    return meta
+
+
+def frames_near(run_dir: str | Path, times: Sequence[float],
+                columns: Sequence[str] = ("type", "radius", "x", "y", "z")) -> list:
+    """The frame nearest each of ``times`` (for snapshots); reads only the files it needs
+    when the file names carry the time step (``flow.<timestep>[.gz]``)."""
+    info = RunInfo.read(run_dir)
+    files = dump_files(Path(run_dir) / "dump")
+    if not files:
+        raise RunError(run_dir, "no dump files (dump/flow.*)")
+    steps = [_step_of(p) for p in files]
+    if all(s is not None for s in steps):
+        file_times = info.time(np.array(steps))
+        picks = [files[int(np.argmin(np.abs(file_times - t)))] for t in times]
+        cache = {p: next(iter_run_frames([p], columns)) for p in set(picks)}
+        return [cache[p] for p in picks]
+    best: list = [None] * len(times)
+    for frame in iter_run_frames(files, columns):
+        tf = info.time(frame.timestep)
+        for k, t in enumerate(times):
+            if best[k] is None or abs(tf - t) < abs(info.time(best[k].timestep) - t):
+                best[k] = frame
+    return best
+
+
+def _step_of(path: Path) -> int | None:
+    import re
+
+    m = re.search(r"\.(\d+)(?:\.gz)?$", path.name)
+    return int(m.group(1)) if m else None

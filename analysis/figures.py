@@ -1,0 +1,310 @@
+"""Figures in the paper's style: DEM as symbols, model as lines of the same colour per species.
+
+One colour per species in every figure, by size rank as in the paper: the largest blue,
+the smallest (olive) green, the medium red (further middle sizes purple, orange, brown);
+the frozen base black. Axes in the paper's units: ``y/d_s``, ``t (d_s/g)^{1/2}``,
+``v (g d_s)^{1/2}``. Where several DEM seeds ran, symbols carry error bars of one seed
+standard deviation (``<col>_sd``). Every figure is saved as PNG (report) and PDF (papers)
+by :func:`save`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+from matplotlib.colors import LinearSegmentedColormap  # noqa: E402
+
+LARGE, SMALL = "#1f4fbf", "#4d8c00"
+MIDDLE = ("#d62728", "#8e44ad", "#ff7f0e", "#8c564b", "#17becf")
+BASE = "black"
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "<", ">", "*")
+LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)))
+LABEL_Y = r"$y/d_s$"
+LABEL_T = r"$t\,/\,(d_s/g)^{1/2}$"
+LABEL_V = r"$v_{avg}\,/\,(g d_s)^{1/2}$"
+
+
+def species_colours(species: Sequence[str], diameters: Sequence[float]) -> dict[str, str]:
+    """Colour of each species by size rank (largest blue, smallest green, middle red, ...)."""
+    order = sorted(range(len(species)), key=lambda i: -diameters[i])
+    out = {}
+    for rank, i in enumerate(order):
+        if len(species) == 1 or rank == 0:
+            out[species[i]] = LARGE
+        elif rank == len(species) - 1:
+            out[species[i]] = SMALL
+        else:
+            out[species[i]] = MIDDLE[(rank - 1) % len(MIDDLE)]
+    return out
+
+
+def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: int = 200) -> list[Path]:
+    """Save ``fig`` as ``stem.png`` and ``stem.pdf``; close it; return the paths."""
+    stem = Path(stem)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for fmt in formats:
+        path = stem.with_suffix(f".{fmt}")
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+        paths.append(path)
+    plt.close(fig)
+    return paths
+
+
+def _times(table: pd.DataFrame | None) -> list[float]:
+    return [] if table is None or table.empty else sorted(table["t"].unique())
+
+
+def _pick(table: pd.DataFrame, t: float, exact: bool = False) -> pd.DataFrame:
+    """Rows of the time nearest ``t`` (``exact``: only if that time is ``t``; else empty)."""
+    times = table["t"].unique()
+    tk = times[np.argmin(np.abs(times - t))]
+    if exact and not np.isclose(tk, t, rtol=1e-6, atol=1e-9):
+        return table.iloc[:0]
+    return table[np.isclose(table["t"], tk)].sort_values("y")
+
+
+def _thin(n: int, target: int = 40) -> slice:
+    return slice(None, None, max(1, n // target))
+
+
+def profiles_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
+                    model: pd.DataFrame | None = None, times: Sequence[float] | None = None):
+    """``f_i(y)`` at several times, one panel per species (paper figs. 3 and 5)."""
+    colours = species_colours(species, diameters)
+    times = list(times) if times is not None else (_times(dem) or _times(model))
+    fig, axes = plt.subplots(1, len(species), figsize=(3.2 * len(species), 3.4), sharey=True, squeeze=False)
+    for ax, s in zip(axes[0], species):
+        c = colours[s]
+        for k, t in enumerate(times):
+            if dem is not None and not dem.empty:
+                rows = _pick(dem, t)
+                xerr = rows.get(f"f_{s}_sd")
+                ax.errorbar(rows[f"f_{s}"], rows["y"], xerr=xerr, fmt=MARKERS[k % len(MARKERS)], color=c,
+                            mfc="none", ms=4, lw=0.8, elinewidth=0.6, label=f"DEM t = {t:g}")
+            if model is not None and not model.empty:
+                rows = _pick(model, t, exact=True)
+                ax.plot(rows[f"f_{s}"], rows["y"], ls=LINESTYLES[k % len(LINESTYLES)], color=c, lw=1.3,
+                        label=f"model t = {t:g}")
+        ax.set_xlabel(rf"$f_{{{s}}}$")
+        ax.set_xlim(-0.02, 1.02)
+        ax.set_title(s, color=c)
+    axes[0][0].set_ylabel(LABEL_Y)
+    axes[0][-1].legend(fontsize=6, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def ycom_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
+                model: pd.DataFrame | None = None, model_dashed: pd.DataFrame | None = None):
+    """``y_com,i(t)`` (paper figs. 4a, 6, 8, 9-11); ``model_dashed``: e.g. a restarted model."""
+    colours = species_colours(species, diameters)
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    for s in species:
+        c = colours[s]
+        if dem is not None and not dem.empty:
+            sl = _thin(len(dem))
+            ax.errorbar(dem["t"][sl], dem[f"y_com_{s}"][sl], yerr=dem.get(f"y_com_{s}_sd", pd.Series())[sl]
+                        if f"y_com_{s}_sd" in dem else None, fmt="o", mfc="none", ms=4, color=c, lw=0.8,
+                        elinewidth=0.6, label=f"{s} DEM")
+        if model is not None and not model.empty:
+            ax.plot(model["t"], model[f"y_com_{s}"], "-", color=c, lw=1.4, label=f"{s} model")
+        if model_dashed is not None and not model_dashed.empty:
+            ax.plot(model_dashed["t"], model_dashed[f"y_com_{s}"], "--", color=c, lw=1.2)
+    ax.set_xlabel(LABEL_T)
+    ax.set_ylabel(r"$y_{com}/d_s$")
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    return fig
+
+
+def vavg_figure(dem: pd.DataFrame | None = None, model: pd.DataFrame | None = None):
+    """``v_avg(t)`` with ``phi_avg(t)`` in an inset (paper figs. 4b, 9e-f, 10c-d)."""
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    inset = ax.inset_axes([0.5, 0.12, 0.45, 0.38])
+    for table, is_dem in ((dem, True), (model, False)):
+        if table is None or table.empty:
+            continue
+        for a, col in ((ax, "v_avg"), (inset, "phi_avg")):
+            if is_dem:
+                sl = _thin(len(table))
+                a.errorbar(table["t"][sl], table[col][sl], yerr=table[f"{col}_sd"][sl] if f"{col}_sd" in table else None,
+                           fmt="o", mfc="none", ms=3.5 if a is ax else 2.5, color="k", lw=0.8, elinewidth=0.6,
+                           label="DEM")
+            else:
+                a.plot(table["t"], table[col], "-", color="k", lw=1.3, label="model")
+    ax.set_xlabel(LABEL_T)
+    ax.set_ylabel(LABEL_V)
+    inset.set_ylabel(r"$\phi_{avg}$", fontsize=7)
+    inset.tick_params(labelsize=6)
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    return fig
+
+
+def phi_profiles_figure(dem: pd.DataFrame | None = None, model: pd.DataFrame | None = None,
+                        times: Sequence[float] | None = None):
+    """Solid fraction ``phi(y)`` at several times (paper fig. 12)."""
+    times = list(times) if times is not None else (_times(dem) or _times(model))
+    cmap = plt.get_cmap("viridis")
+    fig, ax = plt.subplots(figsize=(3.6, 3.6))
+    for k, t in enumerate(times):
+        c = cmap(k / max(1, len(times) - 1))
+        if dem is not None and not dem.empty:
+            rows = _pick(dem, t)
+            ax.errorbar(rows["phi"], rows["y"], xerr=rows.get("phi_sd"), fmt=MARKERS[k % len(MARKERS)], mfc="none",
+                        ms=3.5, color=c, lw=0.8, elinewidth=0.6, label=f"DEM t = {t:g}")
+        if model is not None and not model.empty:
+            rows = _pick(model, t, exact=True)
+            ax.plot(rows["phi"], rows["y"], "-", color=c, lw=1.2, label=f"model t = {t:g}")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(LABEL_Y)
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    return fig
+
+
+def alpha_map(diameters: Sequence[float], phi: float, params: Mapping[str, float], species_index: int,
+              n: int = 201) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``alpha_i(f_L, f_S)`` of a ternary on an ``n x n`` grid (NaN where ``f_L + f_S > 1``).
+
+    ``f_L`` is the fraction of the largest species, ``f_S`` of the smallest, the third is
+    ``1 - f_L - f_S``. Uses ``continuum.closures.net_upward_force``.
+    """
+    from continuum.closures import net_upward_force  # the model's closure, not a copy of it
+
+    if len(diameters) != 3:
+        raise ValueError(f"the alpha map is for ternary mixtures, got {len(diameters)} species")
+    large, small = int(np.argmax(diameters)), int(np.argmin(diameters))
+    middle = 3 - large - small
+    fl, fs = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n), indexing="xy")
+    f = np.zeros((3, n, n))
+    f[large], f[small] = fl, fs
+    f[middle] = np.clip(1.0 - fl - fs, 0.0, 1.0)
+    alpha = np.asarray(net_upward_force(f, list(diameters), phi, params))[species_index]
+    alpha = np.where(fl + fs <= 1.0 + 1e-12, alpha, np.nan)
+    return fl, fs, alpha
+
+
+def alpha_map_figure(diameters: Sequence[float], phi: float, params: Mapping[str, float], species_index: int,
+                     name: str = "M", n: int = 201, points: Sequence[tuple[float, float]] = ()):
+    """Map of ``alpha_M(f_L, f_S)`` with its zero contour and ``f_L + f_S = 1`` (paper fig. 7)."""
+    fl, fs, alpha = alpha_map(diameters, phi, params, species_index, n)
+    fig, ax = plt.subplots(figsize=(4.4, 3.8))
+    ax.fill_between([0, 1], [1, 0], [1, 1], color="0.85", zorder=0)
+    lim = np.nanmax(np.abs(alpha))
+    mesh = ax.pcolormesh(fl, fs, alpha, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
+    ax.contour(fl, fs, alpha, levels=[0.0], colors="k", linewidths=1.4)
+    ax.plot([0, 1], [1, 0], "k--", lw=1)
+    for pl, ps in points:
+        ax.plot(pl, ps, "ko", ms=3)
+    ax.text(0.62, 0.82, r"$f_L + f_S > 1$", fontsize=8)
+    fig.colorbar(mesh, ax=ax, label=rf"$\alpha_{{{name}}}$")
+    ax.set_xlabel(r"$f_L$")
+    ax.set_ylabel(r"$f_S$")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_aspect("equal")
+    fig.tight_layout()
+    return fig
+
+
+def spanwise_profiles_figure(species: Sequence[str], diameters: Sequence[float], slices: pd.DataFrame,
+                             t: float, z_values: Sequence[float] | None = None):
+    """``f_i(y)`` in several spanwise slices at one time, a panel per species (paper fig. 14d-f)."""
+    colours = species_colours(species, diameters)
+    rows_t = slices[np.isclose(slices["t"], _pick(slices, t)["t"].iloc[0])]
+    zs = sorted(rows_t["z"].unique()) if z_values is None else list(z_values)
+    fig, axes = plt.subplots(1, len(species), figsize=(3.2 * len(species), 3.4), sharey=True, squeeze=False)
+    for ax, s in zip(axes[0], species):
+        for k, z in enumerate(zs):
+            zz = rows_t["z"].unique()[np.argmin(np.abs(rows_t["z"].unique() - z))]
+            r = rows_t[np.isclose(rows_t["z"], zz)].sort_values("y")
+            ax.plot(r[f"f_{s}"], r["y"], ls=LINESTYLES[k % len(LINESTYLES)], marker=MARKERS[k % len(MARKERS)],
+                    mfc="none", ms=3, lw=1, color=colours[s], label=rf"$z = {zz:.3g}\,d_s$")
+        ax.set_xlabel(rf"$f_{{{s}}}$")
+        ax.set_xlim(-0.02, 1.02)
+        ax.set_title(f"{s}, t = {t:g}", color=colours[s])
+    axes[0][0].set_ylabel(LABEL_Y)
+    axes[0][-1].legend(fontsize=6)
+    fig.tight_layout()
+    return fig
+
+
+def spanwise_map_figure(species: Sequence[str], diameters: Sequence[float], grid: pd.DataFrame, t: float):
+    """Maps ``f_i(z, y)`` at one time, a panel per species (white to the species colour)."""
+    colours = species_colours(species, diameters)
+    rows = grid[np.isclose(grid["t"], _pick(grid, t)["t"].iloc[0])]
+    zs, ys = np.sort(rows["z"].unique()), np.sort(rows["y"].unique())
+    fig, axes = plt.subplots(1, len(species), figsize=(3.4 * len(species), 3.0), sharey=True, squeeze=False)
+    for ax, s in zip(axes[0], species):
+        table = rows.pivot_table(index="y", columns="z", values=f"f_{s}", dropna=False).reindex(index=ys, columns=zs)
+        cmap = LinearSegmentedColormap.from_list(s, ["white", colours[s]])
+        mesh = ax.pcolormesh(zs, ys, table.to_numpy(), cmap=cmap, vmin=0, vmax=1, shading="nearest")
+        fig.colorbar(mesh, ax=ax, label=rf"$f_{{{s}}}$")
+        ax.set_xlabel(r"$z/d_s$")
+        ax.set_title(f"t = {t:g}")
+    axes[0][0].set_ylabel(LABEL_Y)
+    fig.tight_layout()
+    return fig
+
+
+def draw_particles(ax, h: np.ndarray, v: np.ndarray, depth: np.ndarray, d: np.ndarray, colours: Sequence[str]):
+    """Circles of diameter ``d`` at ``(h, v)`` in data units, nearest (largest ``depth``) on top."""
+    order = np.argsort(depth)
+    coll = EllipseCollection(d[order], d[order], np.zeros(order.size), units="xy",
+                             offsets=np.column_stack([h[order], v[order]]), offset_transform=ax.transData,
+                             facecolors=np.asarray(colours, dtype=object)[order], edgecolors="k", linewidths=0.15)
+    ax.add_collection(coll)
+    ax.set_aspect("equal")
+
+
+def snapshot_panel(ax, frame, type_colours: Mapping[int, str], base_surface_y: float = 0.0, view: str = "side",
+                   z_centre: float | None = None, z_width: float | None = None, title: str = ""):
+    """One DEM snapshot: ``view="side"`` looks along the flow (z horizontal, all particles);
+    ``view="slice"`` shows the x-y plane of the particles whose centres lie in a spanwise
+    slice ``|z - z_centre| <= z_width / 2``."""
+    typ = frame["type"].astype(int)
+    x, y, z, d = frame["x"], frame["y"] - base_surface_y, frame["z"], 2.0 * frame["radius"]
+    colours = np.array([type_colours.get(t, "0.6") for t in typ], dtype=object)
+    if view == "side":
+        draw_particles(ax, z, y, x, d, colours)
+        ax.set_xlim(frame.box[2])
+        ax.set_xlabel(r"$z/d_s$")
+    elif view == "slice":
+        lz = frame.lengths[2]
+        dz = (z - z_centre + 0.5 * lz) % lz - 0.5 * lz
+        sel = np.abs(dz) <= 0.5 * z_width
+        draw_particles(ax, x[sel], y[sel], -np.abs(dz[sel]), d[sel], colours[sel])
+        ax.set_xlim(frame.box[0])
+        ax.set_xlabel(r"$x/d_s$")
+    else:
+        raise ValueError(f"unknown view '{view}' (side or slice)")
+    top = float(np.max(y + 0.5 * d)) if y.size else 1.0
+    ax.set_ylim(float(np.min(y - 0.5 * d)) if y.size else 0.0, top + 0.5)
+    ax.set_ylabel(LABEL_Y)
+    ax.set_title(title, fontsize=8)
+
+
+def snapshots_figure(frames: Sequence, titles: Sequence[str], type_colours: Mapping[int, str],
+                     base_surface_y: float = 0.0, view: str = "side", z_centres: Sequence[float] | None = None,
+                     z_width: float | None = None):
+    """A row of snapshots (e.g. initial state, during segregation, end); with ``view="slice"``
+    and one frame, one panel per slice centre in ``z_centres`` (paper fig. 14a-c)."""
+    if view == "slice" and z_centres is not None:
+        panels = [(frames[0], f"{titles[0]}, z = {zc:g}", zc) for zc in z_centres]
+    else:
+        panels = [(f, ti, None) for f, ti in zip(frames, titles)]
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.3 * len(panels), 3.4), squeeze=False)
+    for ax, (frame, title, zc) in zip(axes[0], panels):
+        snapshot_panel(ax, frame, type_colours, base_surface_y, view=view, z_centre=zc, z_width=z_width, title=title)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,17 @@
+# Paper fig. 4a,b: the tern-1.5 mixture at 30 deg (v_avg more than 4x that at 25 deg).
+# With the uncalibrated default parameters tan(30) > mu_m: no steady state exists, so the
+# model runs the accelerating flow to t_end on purpose (model.allow_accelerating).
+name: tern-1.5-30
+figure: tern-1.5-30
+description: ternary 1.5:1.25:1, 1/3 each, 30 deg, well mixed
+species:
+  - {name: L, d: 1.5, fraction: 0.3333333333333333}
+  - {name: M, d: 1.25, fraction: 0.3333333333333333}
+  - {name: S, d: 1.0, fraction: 0.3333333333333334}
+theta: 30
+init: mixed
+depth: 28
+t_end: 5000
+model: {allow_accelerating: true}
+output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
+dem: {base: [20, 20], seeds: [1]}

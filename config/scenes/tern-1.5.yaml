@@ -1,0 +1,14 @@
+# Paper fig. 3 (profiles at several t) and fig. 4a (y_com(t)): ternary 1.5:1.25:1, equal parts.
+name: tern-1.5
+figure: tern-1.5
+description: ternary 1.5:1.25:1, 1/3 each, 25 deg, well mixed
+species:
+  - {name: L, d: 1.5, fraction: 0.3333333333333333}
+  - {name: M, d: 1.25, fraction: 0.3333333333333333}
+  - {name: S, d: 1.0, fraction: 0.3333333333333334}
+theta: 25
+init: mixed
+depth: 28
+t_end: 5000
+output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
+dem: {base: [20, 20], seeds: [1]}

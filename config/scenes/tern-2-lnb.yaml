@@ -1,0 +1,15 @@
+# Paper fig. 10: ternary 2:1.5:1 started large-near-base. The 1D model misses t < 1000; the
+# paper restarts it from the DEM state at t = 1000 (dashed lines).
+name: tern-2-lnb
+figure: tern-2-lnb
+description: ternary 2:1.5:1, 1/3 each, 25 deg, large near base
+species:
+  - {name: L, d: 2.0, fraction: 0.3333333333333333}
+  - {name: M, d: 1.5, fraction: 0.3333333333333333}
+  - {name: S, d: 1.0, fraction: 0.3333333333333334}
+theta: 25
+init: lnb
+depth: 28
+t_end: 5000
+output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
+dem: {base: [20, 20], seeds: [1], restart_model_at: 1000, small: {t_end: 1000, restart_model_at: 500}}

@@ -1,0 +1,16 @@
+# Paper figs. 13-14: ternary 3:2:1 started large-near-base: Rayleigh-Taylor-like spanwise bands
+# (slices 20 d wide at z = 30, 60, 90 on the 100 d base). The small variant is too narrow for
+# several bands; it shows whether z-variation appears at all.
+name: tern-3-lnb
+figure: tern-3-lnb
+description: ternary 3:2:1, 1/3 each, 25 deg, large near base
+species:
+  - {name: L, d: 3.0, fraction: 0.3333333333333333}
+  - {name: M, d: 2.0, fraction: 0.3333333333333333}
+  - {name: S, d: 1.0, fraction: 0.3333333333333334}
+theta: 25
+init: lnb
+depth: 50
+t_end: 1000
+output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
+dem: {base: [100, 100], seeds: [1], small: {base: [12, 24], depth: 15, t_end: 800}}

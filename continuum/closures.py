@@ -1,0 +1,243 @@
+"""Model closures of Kumawat & Tripathi (MODEL.md), as pure functions of numpy arrays.
+
+Units: lengths in d_s, time in sqrt(d_s/g), stress in rho_p g d_s, so g = rho_p = 1.
+Concentration arrays carry the species on their first axis: ``f`` has shape ``(N, ...)``;
+all other arguments broadcast against ``f[0]``. Nothing here knows about grids or time.
+
+Segregation (paper eq. generalised_segflux_multi, with MODEL.md open points 1-5)
+------------------------------------------------------------------------------
+For a pair with ``d_i > d_j``::
+
+    alpha0_ij = phi [1 - l1 exp(-r/R1)] [1 + l2 exp(-r/R2)] - 1        r = d_i/d_j
+    k_ij = r,                alpha_ij = alpha0_ij (1 + k_ij F_i)
+
+and for the smaller member ``j``::
+
+    k_ji = -k_ij/(1+k_ij),   alpha0_ji = -alpha0_ij (c_j/c_i) r^2 (1+k_ij)
+    alpha_ji = alpha0_ji [1 + k_ji (1 - F_i)]
+
+``F_i`` is the concentration of all species with species i's diameter (open point 2); equal
+diameters have ``alpha0 = 0``. The flux of species i is
+``J_i = A_i f_i sum_j alpha_ij f_j`` with ``A_i = cos(theta) d_i^2 / (6 c eta)``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping, Sequence
+
+import numpy as np
+
+#: Yennemadi et al. constants (given by the paper).
+YENNEMADI = {"lambda1": 20.3, "lambda2": 2.11, "R1": 0.25, "R2": 4.17}
+
+
+# --------------------------------------------------------------------------------------
+# segregation
+# --------------------------------------------------------------------------------------
+def alpha0_yennemadi(r, phi, lambda1=20.3, lambda2=2.11, R1=0.25, R2=4.17):
+    """Dimensionless net upward force on a dilute large intruder, ``r = d_L/d_S >= 1``.
+
+    ``F(r) - 1`` with one subtraction (MODEL.md open point 1): about 0 at r = 1 for
+    phi ~ 0.6, +0.36 at r = 1.5 for phi = 0.58.
+    """
+    r = np.asarray(r, dtype=float)
+    return phi * (1.0 - lambda1 * np.exp(-r / R1)) * (1.0 + lambda2 * np.exp(-r / R2)) - 1.0
+
+
+def lift_factor(r, theta, A, B):
+    """Lift correction ``1 + (A - B r) tan(theta)`` of Yennemadi et al. (off by default)."""
+    return 1.0 + (A - B * np.asarray(r, dtype=float)) * math.tan(theta)
+
+
+def size_groups(diameters: Sequence[float], tol: float = 1e-12) -> np.ndarray:
+    """``G[i, j] = 1`` where species i and j have the same diameter (one material)."""
+    d = np.asarray(diameters, dtype=float)
+    return (np.abs(d[:, None] - d[None, :]) <= tol * d.max()).astype(float)
+
+
+def asymmetry_k(diameters: Sequence[float]) -> np.ndarray:
+    """Asymmetry parameters ``k_ij``: ``d_i/d_j`` for i larger, ``-k_ji/(1+k_ji)`` for i smaller, 0 equal."""
+    d = np.asarray(diameters, dtype=float)
+    ratio = d[:, None] / d[None, :]
+    larger = ratio > 1.0 + 1e-12
+    smaller = ratio < 1.0 - 1e-12
+    k = np.zeros_like(ratio)
+    k[larger] = ratio[larger]
+    k[smaller] = -(1.0 / ratio[smaller]) / (1.0 + 1.0 / ratio[smaller])
+    return k
+
+
+def alpha0_matrix(diameters, phi, params: Mapping[str, float], theta: float = 0.0,
+                  lift: Mapping[str, float] | None = None) -> np.ndarray:
+    """Dilute-limit forces ``alpha0_ij`` for every ordered pair, shape ``(N, N) + shape(phi)``.
+
+    Larger member from :func:`alpha0_yennemadi` (times the lift factor when ``lift`` gives
+    ``A`` and ``B``), smaller member from the flux balance, zero for equal diameters.
+    """
+    d = np.asarray(diameters, dtype=float)
+    n = d.size
+    phi = np.asarray(phi, dtype=float)
+    out = np.zeros((n, n) + phi.shape)
+    for i in range(n):
+        for j in range(n):
+            if d[i] > d[j] * (1 + 1e-12):
+                r = d[i] / d[j]
+                a0 = alpha0_yennemadi(r, phi, params["lambda1"], params["lambda2"], params["R1"], params["R2"])
+                if lift is not None:
+                    a0 = a0 * lift_factor(r, theta, lift["A"], lift["B"])
+                out[i, j] = a0
+                # smaller member: alpha0_ji = -alpha0_ij (c_j/c_i) r^2 (1 + k_ij); one drag
+                # coefficient for all species (MODEL.md open point 5), so c_j/c_i = 1
+                out[j, i] = -a0 * r**2 * (1.0 + r)
+    return out
+
+
+def alpha_matrix(f, diameters, phi, params: Mapping[str, float], theta: float = 0.0,
+                 lift: Mapping[str, float] | None = None, groups: np.ndarray | None = None) -> np.ndarray:
+    """Concentration-dependent ``alpha_ij``, shape ``(N, N, ...)``.
+
+    Parameters
+    ----------
+    f : array (N, ...)
+        Local volume fractions among the solids.
+    diameters : sequence of N floats
+        Diameters in d_s.
+    phi : float or array broadcasting with ``f[0]``
+        Local solids fraction (enters ``alpha0``).
+    groups : array (N, N), optional
+        Same-diameter matrix (:func:`size_groups`); identity treats every species alone
+        (the literal own-species reading of the paper).
+    """
+    f = np.asarray(f, dtype=float)
+    d = np.asarray(diameters, dtype=float)
+    if groups is None:
+        groups = size_groups(d)
+    F = np.tensordot(groups, f, axes=1)  # concentration of each species' size group
+    a0 = alpha0_matrix(d, np.broadcast_to(phi, f.shape[1:]), params, theta, lift)
+    k = asymmetry_k(d)
+    ratio = d[:, None] / d[None, :]
+    extra = (slice(None), slice(None)) + (None,) * (f.ndim - 1)
+    larger = (ratio > 1 + 1e-12)[extra]
+    kk = k[extra]
+    factor_large = 1.0 + kk * F[:, None]          # (1 + k_ij F_i), i larger
+    factor_small = 1.0 + kk * (1.0 - F[None, :])  # [1 + k_ij (1 - F_j)], i smaller
+    return a0 * np.where(larger, factor_large, factor_small)
+
+
+def net_upward_force(f, diameters, phi, params: Mapping[str, float], theta: float = 0.0,
+                     lift: Mapping[str, float] | None = None) -> np.ndarray:
+    """``alpha_i = sum_j alpha_ij f_j`` for every species (the paper's alpha_L, alpha_M, alpha_S).
+
+    Its sign is the direction species i moves (up where positive); shape ``(N, ...)``.
+    """
+    f = np.asarray(f, dtype=float)
+    alpha = alpha_matrix(f, diameters, phi, params, theta, lift)
+    return np.einsum("ij...,j...->i...", alpha, f)
+
+
+def segregation_prefactor(diameters, theta: float, c: float, shear_rate, mu, pressure) -> np.ndarray:
+    """``A_i = rho_p g cos(theta) d_i^2 / (6 c eta)`` with ``eta = mu P / |gammadot|``.
+
+    Written with ``|gammadot| / (mu P)`` so that it is finite (zero) at rest. Shape
+    ``(N,) + broadcast shape``; units of velocity.
+    """
+    d = np.asarray(diameters, dtype=float)
+    rate = np.abs(shear_rate) / (mu * pressure)
+    return math.cos(theta) * d.reshape((-1,) + (1,) * np.ndim(rate)) ** 2 * rate / (6.0 * c)
+
+
+def segregation_flux(f, diameters, phi, theta: float, params: Mapping[str, float], shear_rate, mu, pressure,
+                     lift: Mapping[str, float] | None = None) -> np.ndarray:
+    """Literal per-species segregation flux ``J_i = A_i f_i sum_j alpha_ij f_j`` (volume fraction x velocity).
+
+    ``sum_i J_i = 0`` holds pairwise (MODEL.md open point 4).
+    """
+    f = np.asarray(f, dtype=float)
+    shape = f.shape[1:]
+    A = segregation_prefactor(diameters, theta, params["c"], np.broadcast_to(shear_rate, shape),
+                              np.broadcast_to(mu, shape), np.broadcast_to(pressure, shape))
+    return A * f * net_upward_force(f, diameters, phi, params, theta, lift)
+
+
+def diffusivity(shear_rate, d_mix, b: float):
+    """``D = b |gammadot| d_mix^2`` (d_s^2 / time)."""
+    return b * np.abs(shear_rate) * d_mix**2
+
+
+def mixture_diameter(f, diameters) -> np.ndarray:
+    """Volume-fraction weighted diameter ``d_mix = sum_i f_i d_i``."""
+    d = np.asarray(diameters, dtype=float)
+    return np.tensordot(d, np.asarray(f, dtype=float), axes=1)
+
+
+# --------------------------------------------------------------------------------------
+# rheology
+# --------------------------------------------------------------------------------------
+def mu_of_I(I, mu_s: float, mu_m: float, I0: float):
+    """Jop-Forterre-Pouliquen friction ``mu_s + (mu_m - mu_s)/(1 + I0/I)``, written to be finite at I = 0 and inf."""
+    I = np.asarray(I, dtype=float)
+    with np.errstate(invalid="ignore"):
+        frac = np.where(np.isinf(I), 1.0, I / (I + I0))
+    return mu_s + (mu_m - mu_s) * frac
+
+
+def inertial_number_of_mu(mu, mu_s: float, mu_m: float, I0: float):
+    """Inverse of :func:`mu_of_I`: ``I = I0 (mu - mu_s)/(mu_m - mu)`` for ``mu_s < mu < mu_m``."""
+    mu = np.asarray(mu, dtype=float)
+    if np.any((mu <= mu_s) | (mu >= mu_m)):
+        raise ValueError(f"mu = {mu} outside (mu_s, mu_m) = ({mu_s}, {mu_m}): no steady inertial number")
+    return I0 * (mu - mu_s) / (mu_m - mu)
+
+
+def inertial_number(shear_rate, d_mix, pressure):
+    """``I = |gammadot| d_mix / sqrt(P/rho_p)``; infinite where P = 0 and the material shears."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.abs(shear_rate) * d_mix / np.sqrt(pressure)
+
+
+def phi_of_I(I, phi_max: float, beta: float, phi_min: float):
+    """Dilatancy law ``phi = phi_max - beta I``, bounded below by ``phi_min`` (reached only at large I, the top cells)."""
+    return np.maximum(phi_min, phi_max - beta * np.asarray(I, dtype=float))
+
+
+def pressure_factor(theta: float, a: float) -> float:
+    """``g cos(theta) (1 - a tan(theta))``: P = this times the overburden solid volume."""
+    return math.cos(theta) * (1.0 - a * math.tan(theta))
+
+
+def stress_ratio(theta: float, a: float) -> float:
+    """Steady friction the chute demands: ``tan(theta) / (1 - a tan(theta))``."""
+    t = math.tan(theta)
+    return t / (1.0 - a * t)
+
+
+def steady_flow_window(theta: float, params: Mapping[str, float]) -> tuple[str, float]:
+    """Where ``theta`` lies relative to ``mu_s < tan/(1 - a tan) < mu_m``.
+
+    Returns ``(state, ratio)`` with state ``"steady"``, ``"static"`` (never starts) or
+    ``"accelerating"`` (no steady state).
+    """
+    ratio = stress_ratio(theta, params["a"])
+    if ratio <= params["mu_s"]:
+        return "static", ratio
+    if ratio >= params["mu_m"]:
+        return "accelerating", ratio
+    return "steady", ratio
+
+
+def steady_inertial_number(theta: float, params: Mapping[str, float]) -> float:
+    """Uniform inertial number of steady chute flow, from ``mu(I) = tan/(1 - a tan)``."""
+    return float(inertial_number_of_mu(stress_ratio(theta, params["a"]), params["mu_s"], params["mu_m"], params["I0"]))
+
+
+def bagnold_velocity(y, h: float, theta: float, params: Mapping[str, float], phi: float, d: float = 1.0):
+    """Steady velocity of a monodisperse layer of constant ``phi`` (inverted mu(I) law, no slip).
+
+    ``gammadot = I_ss sqrt(P)/d`` with ``P = G phi (h - y)``, so
+    ``v(y) = (2/3) I_ss sqrt(G phi)/d [h^1.5 - (h - y)^1.5]``.
+    """
+    G = pressure_factor(theta, params["a"])
+    I_ss = steady_inertial_number(theta, params)
+    y = np.asarray(y, dtype=float)
+    return (2.0 / 3.0) * I_ss * math.sqrt(G * phi) / d * (h**1.5 - (h - y) ** 1.5)

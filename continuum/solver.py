@@ -1,0 +1,215 @@
+"""Time integration of the 1D model and its output tables.
+
+The semi-discrete system (:mod:`continuum.system`) is integrated by scipy's variable-order
+BDF with a banded Jacobian that one batched right-hand side evaluation provides. Outputs:
+``timeseries.csv`` (t, h, v_avg, phi_avg, y_com_<species>) and ``profiles.csv``
+(t, y, phi, v, f_<species>), the layout the DEM analysis writes too, and ``run.json``
+(wall time, steps, conservation error, bounds).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+
+from . import closures
+from .grid import Grid
+from .initial import initial_fractions
+from .system import System, build_system
+
+
+class ModelError(RuntimeError):
+    """The model cannot be run as asked (e.g. outside the steady-flow window)."""
+
+
+class IntegrationError(RuntimeError):
+    """The time integration failed; the message gives the time reached and the reason."""
+
+    def __init__(self, t_reached: float, reason: str):
+        self.t_reached, self.reason = t_reached, reason
+        super().__init__(f"integration failed at t = {t_reached:.6g}: {reason}")
+
+
+@dataclasses.dataclass
+class Result:
+    """Model solution at output times; arrays indexed [time, (species,) cell]."""
+
+    names: list[str]
+    diameters: np.ndarray
+    t: np.ndarray
+    xi: np.ndarray             # cell centres in xi
+    widths: np.ndarray         # cell widths in xi
+    f: np.ndarray              # (T, N, nc)
+    v: np.ndarray              # (T, nc)
+    phi: np.ndarray            # (T, nc)
+    h: np.ndarray              # (T,)
+    stats: dict
+    bulk_band: float = 0.2
+
+    @property
+    def y(self) -> np.ndarray:
+        return self.h[:, None] * self.xi[None, :]
+
+    def y_com(self) -> np.ndarray:
+        """``int y phi f_i dy / int phi f_i dy`` per time and species, (T, N)."""
+        wphi = self.phi * self.widths                      # h cancels in the ratio
+        num = np.einsum("tk,tik->ti", wphi * self.y, self.f)
+        den = np.einsum("tk,tik->ti", wphi, self.f)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(den > 0, num / np.where(den > 0, den, 1), np.nan)
+
+    def v_avg(self) -> np.ndarray:
+        """Mass-weighted depth average of v."""
+        wphi = self.phi * self.widths
+        return (wphi * self.v).sum(axis=1) / wphi.sum(axis=1)
+
+    def phi_avg(self) -> np.ndarray:
+        """Mean phi in the bulk: cells within ``bulk_band`` (fraction of h) of base or surface left out."""
+        keep = (self.xi > self.bulk_band) & (self.xi < 1.0 - self.bulk_band)
+        w = self.widths * keep
+        return (self.phi * w).sum(axis=1) / w.sum()
+
+    def timeseries(self) -> pd.DataFrame:
+        data = {"t": self.t, "h": self.h, "v_avg": self.v_avg(), "phi_avg": self.phi_avg()}
+        ycom = self.y_com()
+        for i, n in enumerate(self.names):
+            data[f"y_com_{n}"] = ycom[:, i]
+        return pd.DataFrame(data)
+
+    def profiles(self, times) -> pd.DataFrame:
+        """Long table of profiles at the output times nearest to ``times``."""
+        rows = []
+        for t in times:
+            k = int(np.argmin(np.abs(self.t - t)))
+            block = {"t": np.full(self.xi.size, self.t[k]), "y": self.y[k], "phi": self.phi[k], "v": self.v[k]}
+            for i, n in enumerate(self.names):
+                block[f"f_{n}"] = self.f[k, i]
+            rows.append(pd.DataFrame(block))
+        return pd.concat(rows, ignore_index=True)
+
+
+def check_flow_window(scene) -> str:
+    """Refuse, before integrating, a chute that never flows or (unless asked) accelerates for ever."""
+    state, ratio = closures.steady_flow_window(scene.theta, scene.params)
+    p = scene.params
+    window = f"mu_s = {p['mu_s']:.4g} < tan(theta)/(1 - a tan(theta)) = {ratio:.4g} < mu_m = {p['mu_m']:.4g}"
+    if state == "static":
+        raise ModelError(f"{scene.name}: theta = {scene.theta_deg} deg is below the steady-flow window "
+                         f"({window} fails): the layer never starts to flow")
+    if state == "accelerating" and not scene.model["allow_accelerating"]:
+        raise ModelError(f"{scene.name}: theta = {scene.theta_deg} deg is above the steady-flow window "
+                         f"({window} fails): the flow accelerates without bound. Set "
+                         f"model.allow_accelerating: true to run it to t_end anyway")
+    if state == "accelerating" and scene.model["velocity"] == "steady":
+        raise ModelError(f"{scene.name}: a prescribed steady velocity needs a steady state ({window} fails)")
+    return state
+
+
+def output_times(scene, t0: float = 0.0) -> np.ndarray:
+    dt = scene.timeseries_dt()
+    grid = np.arange(t0, scene.t_end + 0.5 * dt, dt)
+    times = np.union1d(np.clip(grid, t0, scene.t_end), [t for t in scene.profile_times() if t >= t0])
+    return np.union1d(times, [scene.t_end])
+
+
+def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None) -> Result:
+    """Integrate a scene's model from its initial state to ``t_end``.
+
+    Parameters
+    ----------
+    scene : scene.Scene
+        Resolved scene; ``scene.model`` holds the numerics and model switches.
+    grid : Grid, optional
+        Overrides the scene's grid (for convergence studies).
+    h_min : float, optional
+        Depth at rest; default ``scene.depth`` (a DEM-matched case passes the DEM's
+        flowing solid volume per base area over phi_max).
+    t_eval : array, optional
+        Output times; default from ``scene.output``.
+    """
+    check_flow_window(scene)
+    system = build_system(scene, grid=grid, h_min=h_min)
+    init = scene.init
+    t0 = float(init.get("time", 0.0)) if isinstance(init, dict) else 0.0
+    f0, v0 = initial_fractions(init, system.grid, system.diameters, scene.fractions, scene.species_names)
+    if v0 is None:
+        v0 = np.zeros(system.grid.cells)
+    y0 = system.pack(f0, v0)
+    times = output_times(scene, t0) if t_eval is None else np.asarray(t_eval, dtype=float)
+    num = scene.model["numerics"]
+    counter = {"rhs": 0, "jac": 0, "t": t0}
+
+    def fun(t, y):
+        counter["rhs"] += 1
+        counter["t"] = max(counter["t"], t)
+        return system.rhs(y)
+
+    def jac(t, y):
+        counter["jac"] += 1
+        return system.jacobian(y)
+
+    start = time.perf_counter()
+    try:
+        sol = solve_ivp(fun, (t0, scene.t_end), y0, method="BDF", t_eval=times, jac=jac,
+                        rtol=num["rtol"], atol=num["atol"],
+                        max_step=num["max_step"] if num["max_step"] > 0 else np.inf)
+    except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
+        raise IntegrationError(counter["t"], f"{type(exc).__name__}: {exc}") from exc
+    wall = time.perf_counter() - start
+    if sol.status != 0:
+        t_reached = float(sol.t[-1]) if sol.t.size else t0
+        raise IntegrationError(t_reached, sol.message)
+    if not np.all(np.isfinite(sol.y)):
+        bad = int(np.argmax(~np.all(np.isfinite(sol.y), axis=0)))
+        raise IntegrationError(float(sol.t[bad]), "the solution became non-finite")
+    return _assemble(scene, system, sol, wall, counter)
+
+
+def _assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
+    Y = sol.y.T                                   # (T, n)
+    f, v = system.unpack(Y)
+    fl = system.fields(f, v)
+    if v is None:
+        # prescribed velocity: integrate the face shear rates from the no-slip base
+        y_f = fl["h"][:, None] * system.grid.faces[None, :]
+        gd = fl["gd"]
+        v_faces = np.concatenate([np.zeros((Y.shape[0], 1)),
+                                  np.cumsum(0.5 * (gd[:, 1:] + gd[:, :-1]) * np.diff(y_f, axis=1), axis=1)], axis=1)
+        v = 0.5 * (v_faces[:, 1:] + v_faces[:, :-1])
+    w = system.grid.widths
+    inventory = f @ w                              # (T, N)
+    stats = {
+        "wall_time_s": wall,
+        "steps": int(sol.t.size and getattr(sol, "nfev", 0)),
+        "rhs_evaluations": int(sol.nfev),
+        "jacobian_evaluations": int(sol.njev),
+        "lu_decompositions": int(sol.nlu),
+        "cells": int(system.grid.cells),
+        "sum_f_error": float(np.max(np.abs(f.sum(axis=1) - 1.0))),
+        "inventory_error": float(np.max(np.abs(inventory - inventory[0]))),
+        "f_min": [float(x) for x in f.min(axis=(0, 2))],
+        "f_max": [float(x) for x in f.max(axis=(0, 2))],
+        "t_end": float(sol.t[-1]),
+    }
+    return Result(names=list(scene.species_names), diameters=system.diameters, t=sol.t, xi=system.grid.centres,
+                  widths=w, f=f, v=v, phi=fl["phi_c"], h=np.broadcast_to(fl["h"], sol.t.shape).copy(),
+                  stats=stats, bulk_band=float(scene.output.get("bulk_band", 0.2)))
+
+
+def write_outputs(result: Result, scene, outdir) -> dict[str, Path]:
+    """Write timeseries.csv, profiles.csv and run.json to ``outdir``."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = {"timeseries": outdir / "timeseries.csv", "profiles": outdir / "profiles.csv", "run": outdir / "run.json"}
+    result.timeseries().to_csv(paths["timeseries"], index=False, float_format="%.8g")
+    result.profiles(scene.profile_times()).to_csv(paths["profiles"], index=False, float_format="%.8g")
+    info = dict(result.stats, scene=scene.name, parameters=scene.parameters.describe(),
+                calibrated=scene.parameters.calibrated)
+    paths["run"].write_text(json.dumps(info, indent=2))
+    return paths

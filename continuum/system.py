@@ -1,0 +1,365 @@
+"""The semi-discrete 1D system: species transport, momentum, dilatancy (MODEL.md).
+
+Discretisation (finite volumes on ``xi = y/h``, see :mod:`continuum.grid`)
+--------------------------------------------------------------------------
+State per cell: the evolved species fractions ``f_i`` and, unless the velocity is
+prescribed, the streamwise velocity ``v``; variables are interleaved cell by cell so that
+the Jacobian is block-tridiagonal (banded).
+
+Species (``df_i/dt = -(1/h) d/dxi (J_i^seg + J_i^diff)``, zero flux at base and surface).
+With ``sum_j f_j = 1`` the flux of species i is a sum of pair exchanges,
+
+    J_i = sum_j q_ij,   q_ij = u_ij f_i f_j - D (f_j df_i/dy - f_i df_j/dy),
+
+``u_ij = A_i alpha_ij`` the pair's relative segregation velocity. Each face uses the
+Scharfetter-Gummel (exponentially fitted) form of the exchange,
+
+    q_ij = (D/dy) [B(-Pe) f_i,k f_j,k+1 - B(Pe) f_i,k+1 f_j,k],   Pe = u_ij dy / D,
+    B(x) = x/(exp(x) - 1),
+
+which is second order where the cell Peclet number is small, reduces to upwinding where it
+is large (the top cells, where u/D ~ 1/P), takes from a cell only what the cell holds
+(so f_i >= 0), and is antisymmetric in (i, j): ``sum_i J_i = 0`` exactly, so ``sum_i f_i``
+and every inventory are kept to round-off.
+
+Momentum (``phi dv/dt = phi sin(theta) + (1/h) dtau/dxi``): ``tau = mu(I) P gd/|gd|_eps`` at
+faces, ``v = 0`` at the base, ``tau = 0`` at the surface. ``|gd|_eps = sqrt(gd^2 + eps^2)``
+regularises the yield jump at rest (eps from the scene, default 1e-9).
+
+Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
+cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
+``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by a few fixed-point
+sweeps (contraction ~ beta I / 2 phi, a few per cent).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from typing import Mapping
+
+import numpy as np
+from scipy import sparse
+
+from . import closures
+from .grid import Grid
+
+
+def bernoulli(x):
+    """``B(x) = x / (exp(x) - 1)``, smooth through 0, finite for any real x (0 for large x, -x for very negative x)."""
+    small = np.abs(x) < 1e-5
+    xs = np.where(small, 1.0, x)
+    with np.errstate(over="ignore"):
+        return np.where(small, 1.0 - 0.5 * x + x * x / 12.0, xs / np.expm1(xs))
+
+
+@dataclasses.dataclass(frozen=True)
+class Pairs:
+    """Ordered species pairs (a, b) whose exchange ``q_ab`` is assembled.
+
+    ``alpha_ab = sign (phi C - 1) L (1 + kappa X)`` with ``X = F_a`` when a is the larger
+    and ``X = 1 - F_b`` when a is the smaller; see :mod:`continuum.closures`.
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    c_shape: np.ndarray      # (1 - l1 e^{-r/R1})(1 + l2 e^{-r/R2}) with r = d_large/d_small
+    lift: np.ndarray         # lift factor (1 where lift is off)
+    sign: np.ndarray         # 1 (a larger), -r^2 (1 + r) (a smaller), 0 (equal sizes)
+    kappa: np.ndarray        # k_ab
+    a_larger: np.ndarray     # bool
+    antisymmetric: bool      # True: also J_b -= q_ab
+
+
+def make_pairs(diameters, params, theta, lift, evolved: np.ndarray | None) -> Pairs:
+    """Pairs for all-N antisymmetric assembly (``evolved`` None) or each evolved species' own row."""
+    d = np.asarray(diameters, dtype=float)
+    n = d.size
+    if evolved is None:
+        order = np.argsort(-d, kind="stable")
+        rank = np.empty(n, int)
+        rank[order] = np.arange(n)
+        pairs = [(i, j) for i in range(n) for j in range(n) if rank[i] < rank[j]]
+    else:
+        pairs = [(i, j) for i in evolved for j in range(n) if j != i]
+    a = np.array([p[0] for p in pairs], dtype=int)
+    b = np.array([p[1] for p in pairs], dtype=int)
+    big = np.maximum(d[a], d[b])
+    small = np.minimum(d[a], d[b])
+    r = big / small
+    equal = np.abs(r - 1.0) <= 1e-12
+    c_shape = (1.0 - params["lambda1"] * np.exp(-r / params["R1"])) * (1.0 + params["lambda2"] * np.exp(-r / params["R2"]))
+    lift_f = closures.lift_factor(r, theta, lift["A"], lift["B"]) if lift else np.ones_like(r)
+    a_larger = d[a] > d[b] * (1 + 1e-12)
+    sign = np.where(equal, 0.0, np.where(a_larger, 1.0, -(r**2) * (1.0 + r)))
+    kappa = np.where(equal, 0.0, np.where(a_larger, r, -r / (1.0 + r)))
+    return Pairs(a, b, c_shape, lift_f, sign, kappa, a_larger, evolved is None)
+
+
+@dataclasses.dataclass(frozen=True)
+class System:
+    """Everything the right-hand side needs; built once per run by :func:`build_system`."""
+
+    grid: Grid
+    diameters: np.ndarray
+    theta: float
+    params: Mapping[str, float]
+    G: float                      # g cos(theta)(1 - a tan(theta))
+    h_min: float
+    dilatancy: bool
+    phi_fixed: float
+    phi_min: float
+    solve_momentum: bool
+    eps: float
+    pairs: Pairs
+    groups: np.ndarray
+    evolved: np.ndarray           # indices of the species in the state
+    left_out: int | None          # species reconstructed as 1 - sum (N-1 mode)
+    fixed_point_sweeps: int = 4
+
+    @property
+    def n_species(self) -> int:
+        return self.diameters.size
+
+    @property
+    def n_vars(self) -> int:
+        return self.evolved.size + (1 if self.solve_momentum else 0)
+
+    @property
+    def size(self) -> int:
+        return self.n_vars * self.grid.cells
+
+    # -- state layout -------------------------------------------------------------
+    def pack(self, f: np.ndarray, v: np.ndarray | None) -> np.ndarray:
+        """(N, nc) fractions and (nc,) velocity -> interleaved state vector."""
+        parts = [f[self.evolved]]
+        if self.solve_momentum:
+            parts.append(v[None, :])
+        return np.concatenate(parts, axis=0).T.reshape(-1).copy()
+
+    def unpack(self, y: np.ndarray):
+        """State (..., n) -> full fractions (..., N, nc) and velocity (..., nc) or None."""
+        nc = self.grid.cells
+        Y = np.swapaxes(y.reshape(y.shape[:-1] + (nc, self.n_vars)), -1, -2)
+        ne = self.evolved.size
+        if self.left_out is None:
+            f = Y[..., :ne, :]
+        else:
+            f = np.empty(y.shape[:-1] + (self.n_species, nc))
+            f[..., self.evolved, :] = Y[..., :ne, :]
+            f[..., self.left_out, :] = 1.0 - Y[..., :ne, :].sum(axis=-2)
+        v = Y[..., ne, :] if self.solve_momentum else None
+        return f, v
+
+    # -- algebraic fields -----------------------------------------------------------
+    def fields(self, f, v, frozen=None):
+        """Solids fraction, pressure, layer height and face shear rates for a state.
+
+        Returns a dict with ``phi_c`` (cells), ``phi_f``, ``P_f``, ``gd`` (all nc+1 faces,
+        base first, surface last), ``h``, ``dmix_c``, ``dmix_f`` (faces; ends copy the end
+        cells). ``frozen`` (``h``, ``P_f`` of another state) skips the nonlocal coupling,
+        as used for the banded Jacobian.
+        """
+        g = self.grid
+        p = self.params
+        nc = g.cells
+        batch = f.shape[:-2]
+        dmix_c = np.tensordot(self.diameters, f, axes=([0], [-2])) if f.ndim == 2 else np.einsum("i,...ik->...k", self.diameters, f)
+        dmix_f = np.empty(batch + (nc + 1,))
+        dmix_f[..., 1:-1] = 0.5 * (dmix_c[..., 1:] + dmix_c[..., :-1])
+        dmix_f[..., 0] = dmix_c[..., 0]
+        dmix_f[..., -1] = dmix_c[..., -1]
+        w = g.widths
+
+        def pressure(phi_c, h):
+            P = np.zeros(batch + (nc + 1,))
+            P[..., :-1] = self.G * h[..., None] * np.cumsum((phi_c * w)[..., ::-1], axis=-1)[..., ::-1]
+            return P
+
+        def shear(v, h):
+            gd = np.zeros(batch + (nc + 1,))
+            gd[..., 0] = v[..., 0] / (h * g.spacing[0])
+            gd[..., 1:-1] = np.diff(v, axis=-1) / (h[..., None] * g.spacing[1:])
+            gd[..., -1] = gd[..., -2]
+            return gd
+
+        if self.solve_momentum:
+            if frozen is not None:
+                h, P_f = frozen["h"], frozen["P_f"]
+                gd = shear(v, h)
+                phi_f, phi_c = self._phi_from(gd, dmix_f, P_f)
+            elif not self.dilatancy:
+                phi_c = np.full(batch + (nc,), self.phi_fixed)
+                h = np.full(batch, self.h_min * p["phi_max"] / self.phi_fixed)
+                P_f = pressure(phi_c, h)
+                gd = shear(v, h)
+                phi_f = np.full(batch + (nc + 1,), self.phi_fixed)
+            else:
+                phi_c = np.full(batch + (nc,), p["phi_max"])
+                for _ in range(self.fixed_point_sweeps):
+                    h = self.h_min * p["phi_max"] / (phi_c @ w)
+                    P_f = pressure(phi_c, h)
+                    gd = shear(v, h)
+                    phi_f, phi_c = self._phi_from(gd, dmix_f, P_f)
+                h = self.h_min * p["phi_max"] / (phi_c @ w)
+        else:
+            # prescribed quasi-steady mu(I) velocity: I = I_ss everywhere, no momentum solve
+            I_ss = closures.steady_inertial_number(self.theta, p)
+            phi_val = float(closures.phi_of_I(I_ss, p["phi_max"], p["beta"], self.phi_min)) if self.dilatancy else self.phi_fixed
+            phi_c = np.full(batch + (nc,), phi_val)
+            phi_f = np.full(batch + (nc + 1,), phi_val)
+            h = np.full(batch, self.h_min * p["phi_max"] / phi_val)
+            P_f = pressure(phi_c, h) if frozen is None else frozen["P_f"]
+            gd = I_ss * np.sqrt(P_f) / dmix_f
+        return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f}
+
+    def _phi_from(self, gd, dmix_f, P_f):
+        p = self.params
+        if not self.dilatancy:
+            phi_f = np.full(gd.shape, self.phi_fixed)
+            return phi_f, np.full(gd.shape[:-1] + (gd.shape[-1] - 1,), self.phi_fixed)
+        rate = np.sqrt(gd * gd + self.eps * self.eps)
+        with np.errstate(divide="ignore"):
+            I = rate * dmix_f / np.sqrt(P_f)
+        phi_f = np.maximum(self.phi_min, p["phi_max"] - p["beta"] * I)
+        return phi_f, 0.5 * (phi_f[..., 1:] + phi_f[..., :-1])
+
+    # -- right-hand side --------------------------------------------------------------
+    def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False):
+        """Time derivative of the state (any leading batch shape)."""
+        g = self.grid
+        p = self.params
+        f, v = self.unpack(y)
+        fl = self.fields(f, v, frozen)
+        h, P_f, gd, phi_f, phi_c = fl["h"], fl["P_f"], fl["gd"], fl["phi_f"], fl["phi_c"]
+        hh = h[..., None]
+        rate = np.sqrt(gd * gd + self.eps * self.eps)
+
+        # --- species: pair exchanges at the interior faces
+        P_in = P_f[..., 1:-1]
+        rate_in = rate[..., 1:-1]
+        dmix_in = fl["dmix_f"][..., 1:-1]
+        with np.errstate(divide="ignore"):
+            I_in = rate_in * dmix_in / np.sqrt(P_in)
+        mu_in = closures.mu_of_I(I_in, p["mu_s"], p["mu_m"], p["I0"])
+        dy = hh * g.spacing[1:]
+        D_over_dy = p["b"] * rate_in * dmix_in**2 / dy
+        pr = self.pairs
+        f_face = 0.5 * (f[..., 1:] + f[..., :-1])
+        F = np.einsum("ij,...jk->...ik", self.groups, f_face)
+        X = np.where(pr.a_larger[:, None], F[..., pr.a, :], 1.0 - F[..., pr.b, :])
+        phi_in = phi_f[..., None, 1:-1]
+        alpha = pr.sign[:, None] * (phi_in * pr.c_shape[:, None] - 1.0) * pr.lift[:, None] * (1.0 + pr.kappa[:, None] * X)
+        # Pe = u dy / D with u = cos(theta) d_a^2 |gd| alpha / (6 c mu P): |gd| cancels
+        d_a = self.diameters[pr.a][:, None]
+        pe = math.cos(self.theta) * d_a**2 * alpha / (6.0 * p["c"] * (mu_in * P_in)[..., None, :]) \
+            * (dy / (p["b"] * dmix_in**2))[..., None, :]
+        fa, fb = f[..., pr.a, :], f[..., pr.b, :]
+        q = D_over_dy[..., None, :] * (bernoulli(-pe) * fa[..., :-1] * fb[..., 1:] - bernoulli(pe) * fa[..., 1:] * fb[..., :-1])
+        J = np.zeros(f.shape[:-1] + (g.cells + 1,))
+        J[..., 1:-1] = np.einsum("ip,...pk->...ik", self._scatter, q)
+        dfdt = -np.diff(J, axis=-1) / (hh[..., None, :] * g.widths)
+
+        parts = [dfdt[..., self.evolved, :]]
+        if self.solve_momentum:
+            mu_f = closures.mu_of_I(np.where(P_f > 0, rate * fl["dmix_f"] / np.sqrt(np.where(P_f > 0, P_f, 1.0)), np.inf),
+                                    p["mu_s"], p["mu_m"], p["I0"])
+            tau = mu_f * P_f * gd / rate
+            tau[..., -1] = 0.0                      # stress-free surface
+            dvdt = math.sin(self.theta) + np.diff(tau, axis=-1) / (hh * g.widths * phi_c)
+            parts.append(dvdt[..., None, :])
+        out = np.concatenate(parts, axis=-2)
+        out = np.swapaxes(out, -1, -2).reshape(y.shape)
+        return (out, fl) if return_fields else out
+
+    # -- banded Jacobian -----------------------------------------------------------------
+    def jacobian(self, y: np.ndarray) -> sparse.csc_matrix:
+        """Block-tridiagonal finite-difference Jacobian from one batched RHS evaluation.
+
+        Columns are coloured by (cell mod 3, variable), so ``3 n_vars`` perturbed states
+        give every entry. Pressure and layer height are frozen at ``y``'s values: the weak
+        nonlocal coupling through dilatancy is left out, which changes Newton's
+        convergence rate, not the solution.
+        """
+        f, v = self.unpack(y)
+        fl = self.fields(f, v)
+        base = self.rhs(y, frozen={"h": fl["h"], "P_f": fl["P_f"]})
+        rows, cols, color, ncolor = self._pattern
+        n = self.size
+        step = 1e-7 * np.maximum(1.0, np.abs(y))
+        Y = np.repeat(y[None, :], ncolor, axis=0)
+        allc = np.arange(n)
+        Y[self._column_color, allc] += step
+        Fp = self.rhs(Y, frozen={"h": np.full(ncolor, float(fl["h"])), "P_f": np.repeat(fl["P_f"][None], ncolor, 0)})
+        vals = (Fp[color, rows] - base[rows]) / step[cols]
+        return sparse.csc_matrix((vals, (rows, cols)), shape=(n, n))
+
+    @functools.cached_property
+    def _column_color(self) -> np.ndarray:
+        cols = np.arange(self.size)
+        return (cols // self.n_vars % 3) * self.n_vars + cols % self.n_vars
+
+    @functools.cached_property
+    def _pattern(self):
+        nv, nc = self.n_vars, self.grid.cells
+        rows, cols = [], []
+        for j in range(nv * nc):
+            cell = j // nv
+            lo, hi = max(cell - 1, 0), min(cell + 1, nc - 1)
+            r = np.arange(lo * nv, (hi + 1) * nv)
+            rows.append(r)
+            cols.append(np.full(r.size, j))
+        rows = np.concatenate(rows)
+        cols = np.concatenate(cols)
+        return rows, cols, self._column_color[cols], 3 * nv
+
+    @functools.cached_property
+    def _scatter(self) -> np.ndarray:
+        """(N, P) matrix adding each pair exchange to species a (and subtracting from b)."""
+        pr = self.pairs
+        S = np.zeros((self.n_species, pr.a.size))
+        S[pr.a, np.arange(pr.a.size)] = 1.0
+        if pr.antisymmetric:
+            S[pr.b, np.arange(pr.a.size)] = -1.0
+        return S
+
+
+def build_system(scene, grid: Grid | None = None, h_min: float | None = None) -> System:
+    """Turn a resolved :class:`scene.Scene` into a :class:`System`."""
+    from .grid import stretched_grid
+
+    model = scene.model
+    num = model["numerics"]
+    grid = grid or stretched_grid(num["cells"], num["surface_refinement"])
+    d = np.asarray(scene.diameters, dtype=float)
+    params = dict(scene.params)
+    lift = model["lift"] if model["lift"]["enabled"] else None
+    names = scene.species_names
+    if model["evolve"] is None:
+        evolved = np.arange(d.size)
+        left_out = None
+        pair_rows = None
+    else:
+        evolved = np.array([names.index(n) for n in model["evolve"]], dtype=int)
+        left_out = int(next(i for i in range(d.size) if i not in evolved))
+        pair_rows = evolved
+    groups = closures.size_groups(d) if model["same_size_is_one_material"] else np.eye(d.size)
+    phi_fixed = model["phi_fixed"] if model["phi_fixed"] is not None else params["phi_max"]
+    return System(
+        grid=grid,
+        diameters=d,
+        theta=scene.theta,
+        params=params,
+        G=closures.pressure_factor(scene.theta, params["a"]),
+        h_min=float(h_min if h_min is not None else scene.depth),
+        dilatancy=bool(model["dilatancy"]),
+        phi_fixed=float(phi_fixed),
+        phi_min=float(model["phi_min"]),
+        solve_momentum=model["velocity"] == "solve",
+        eps=float(model["shear_rate_regularisation"]),
+        pairs=make_pairs(d, params, scene.theta, lift, pair_rows),
+        groups=groups,
+        evolved=evolved,
+        left_out=left_out,
+    )

@@ -1,0 +1,446 @@
+"""Write the LAMMPS deck of a scene's DEM chute (``in.chute`` and its include files).
+
+Files of a run directory (see INTERFACES.md, "DEM run directory"):
+
+``in.chute``    the deck, read top to bottom: styles, atoms, contact law, base, settling,
+                tilt, flow. Run by hand with ``lmp -in in.chute``.
+``in.contact``  pair coefficients of every type pair, neighbour settings and time step
+                (included by ``in.chute`` and ``in.resume``).
+``in.flow``     the tilted flow stage: gravity, integration, output, ``run ... upto``.
+``in.resume``   continue a killed run: ``lmp -in in.resume -var restart restart/chute.N.restart``.
+``data.init``   initial atoms (base particles above the wall, flowing spheres on a lattice).
+``dem.json``    run metadata for the analysis; ``complete`` is true only after a clean run.
+``setup.txt``   written by LAMMPS at the tilt: base surface, atom counts, settling result.
+``dump/``       particle frames ``flow.<step>.gz``; ``restart/`` restart files.
+
+The step counter is reset to 0 at the tilt, so ``tilt_step`` is 0 and a frame's time since
+the tilt is ``step * dt``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+import json
+import math
+import os
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from scene import Scene, SceneError
+
+from . import contact as ct
+from .layout import Layout, build_layout, check_scene
+
+DECK_FILES = ("in.chute", "in.contact", "in.flow", "in.resume", "data.init")
+DUMP_DIR, RESTART_DIR = "dump", "restart"
+#: deck-side marker that LAMMPS writes after the last step (read by ``run_deck``)
+FINISHED_FILE = "finished.txt"
+SETUP_FILE = "setup.txt"
+#: time (sqrt(d_s/g)) the base drop may take at most; it needs about 3
+BASE_SETTLE_TIME = 20.0
+#: the base counts as settled below this mean kinetic energy (m_s g d_s); spheres rolling on
+#: the flat wall never come to rest completely, and a little motion frozen in is harmless
+BASE_KE = 1e-4
+
+
+@dataclasses.dataclass(frozen=True)
+class DeckInfo:
+    """What :func:`build_deck` wrote and the numbers it derived."""
+
+    workdir: Path
+    dt: float                       # time step, sqrt(d_s/g)
+    collision_time: float           # shortest pair collision time
+    pairs: tuple[ct.PairCoeff, ...]
+    counts: dict[str, int]          # flowing particles per species
+    n_flowing: int
+    n_base_dropped: int             # base particles before trimming (LAMMPS counts the rest)
+    end_step: int                   # last step (steps since the tilt)
+    dump_steps: int
+    restart_steps: int
+    dump_format: str                # "custom/gz" or "custom"
+    meta: dict[str, Any]            # the content of dem.json as written
+
+
+@functools.lru_cache(maxsize=None)
+def lammps_styles(lmp: str = "lmp") -> frozenset[str]:
+    """Dump styles this LAMMPS offers (from ``lmp -h``); empty if lmp cannot be run."""
+    try:
+        out = subprocess.run([lmp, "-h"], capture_output=True, text=True, timeout=60).stdout
+    except (OSError, subprocess.SubprocessError):
+        return frozenset()
+    section = out.split("* Dump styles:", 1)[-1].split("* Command styles", 1)[0]
+    return frozenset(section.split())
+
+
+def neighbor_skin(dt: float) -> float:
+    """Neighbour skin (d_s): 0.1 at dt = 1e-4 (best at k_n = 2e5, LAMMPS_NOTES.md), growing
+    like sqrt(dt) for softer contacts (about 0.18 at k_n = 2e4), at most 0.3."""
+    return float(min(0.3, max(0.1, 0.1 * math.sqrt(dt / 1e-4))))
+
+
+def auto_ranks(n_atoms: int) -> int:
+    """MPI ranks for ``dem.mpi_ranks = 0``: one below 5000 atoms (communication eats the gain,
+    LAMMPS_NOTES.md), else up to two (the cores of the developers' machine)."""
+    return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
+
+
+def steps(time: float, dt: float) -> int:
+    """Whole number of steps (at least 1) covering ``time``."""
+    return max(1, int(round(time / dt)))
+
+
+# ----------------------------------------------------------------------------------------
+# pieces shared by in.chute, in.resume and the collision check
+# ----------------------------------------------------------------------------------------
+STYLES = """\
+# -- units and styles: lengths in d_s, masses in m_s (density 6/pi), time in sqrt(d_s/g) ----
+# x streamwise, y normal to the base, z spanwise; periodic in x and z, the floor fixed at
+# y = 0 and the top shrink-wrapped; ghost atoms carry velocities (needed by pair granular);
+# newton on computes each pair with a ghost once (~1.4x faster than off in a 10 x 10 box)
+units           lj
+atom_style      sphere
+dimension       3
+boundary        p fm p
+newton          on
+comm_modify     vel yes
+# ranks split the base (x, z) only: splitting along y was slower (LAMMPS_NOTES.md)
+processors      * 1 *
+"""
+
+
+def contact_text(pairs, dt: float, contact: dict, restitution_note: str = "") -> str:
+    """``in.contact``: one ``pair_coeff`` per type pair with its damping, neighbour lists, dt."""
+    zeta = ct.damping_ratio(contact["restitution"])
+    t_c = min(p.collision_time for p in pairs)
+    lines = [
+        "# Contact law: linear spring-dashpot with tangential history (pair_style granular).",
+        f"#   k_n = {contact['kn']:g} m_s g/d_s, k_t = {contact['kt_over_kn']:.6g} k_n, friction "
+        f"{contact['friction']:g}, no tangential damping",
+        f"#   restitution e = {contact['restitution']:g} for EVERY pair: damping = 2 zeta sqrt(k_n/m_eff),",
+        f"#   zeta = -ln e / sqrt(pi^2 + ln^2 e) = {zeta:.6f}, m_eff = m_i m_j/(m_i + m_j)"
+        " (frozen base: m of the mover)",
+        "#   (this LAMMPS has no 'damping coeff_restitution', so each pair gets its own value)",
+    ]
+    if restitution_note:
+        lines.append(f"#   {restitution_note}")
+    for p in pairs:
+        lines.append(f"# pair {p.i}-{p.j}: m_eff = {p.m_eff:.6g}, collision time {p.collision_time:.6g}")
+        lines.append(p.lammps())
+    skin = neighbor_skin(dt)
+    lines += [
+        "",
+        "# Neighbour lists: skin {:.3g} d_s, rebuilt when needed, checked every step".format(skin),
+        f"neighbor        {skin:.3g} bin",
+        "neigh_modify    delay 0 every 1 check yes",
+        "",
+        f"# Time step = shortest collision time / {contact['collision_steps']:g}, rounded down to 1/n:",
+        f"#   t_c = {t_c:.6g}, dt = {dt:.8g} ({round(1 / dt)} steps per unit time)",
+        f"timestep        {dt:.12g}",
+        f'print           "contact: shortest collision time {t_c:.6g}, time step {dt:.8g}"',
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_data(path: Path, layout: Layout, n_types: int, density: float = ct.DENSITY, title: str = "") -> None:
+    """LAMMPS data file (atom_style sphere: id type diameter density x y z) with velocities."""
+    lx, ly, lz = layout.box
+    n = len(layout.types)
+    ids = np.arange(1, n + 1)
+    with open(path, "w") as fh:
+        fh.write(f"LAMMPS data file: {title}\n\n{n} atoms\n{n_types} atom types\n\n")
+        fh.write(f"0 {lx:.10g} xlo xhi\n0 {ly:.10g} ylo yhi\n0 {lz:.10g} zlo zhi\n\nAtoms # sphere\n\n")
+        atoms = np.column_stack([ids, layout.types, layout.diameters, np.full(n, density), layout.positions])
+        np.savetxt(fh, atoms, fmt=["%d", "%d", "%.10g", "%.12g", "%.10g", "%.10g", "%.10g"])
+        fh.write("\nVelocities\n\n")
+        np.savetxt(fh, np.column_stack([ids, layout.velocities, np.zeros((n, 3))]),
+                   fmt=["%d"] + ["%.8g"] * 6)
+
+
+# ----------------------------------------------------------------------------------------
+# the deck
+# ----------------------------------------------------------------------------------------
+def _flow_text(n_types: int, theta_deg: float, info: dict) -> str:
+    """``in.flow``: the tilted stage, shared by ``in.chute`` and ``in.resume``."""
+    base = n_types
+    flow_types = " ".join(str(t) for t in range(1, n_types))
+    th = math.radians(theta_deg)
+    return f"""\
+# Flow stage at theta = {theta_deg:g} degrees (t = 0 at the tilt = step 0).
+# Included by in.chute after settling and by in.resume after read_restart.
+
+# the base: frozen, its self-pairs never enter the neighbour lists
+group           flow type {flow_types}
+group           base type {base}
+fix             freeze base freeze
+neigh_modify    exclude none
+neigh_modify    exclude type {base} {base}
+
+# the tilt: gravity g = 1 turned by theta (x downhill, y into the base), applied to the flow
+fix             grav flow gravity 1.0 vector {math.sin(th):.15g} {-math.cos(th):.15g} 0
+fix             move flow nve/sphere
+
+# progress: time since the tilt, mean downhill velocity and kinetic energy of the flowing
+# spheres; a blow-up (any speed above {info['v_limit']:g} sqrt(g d_s)) stops the job with an error
+variable        t equal step*dt
+variable        vx_mean equal vcm(flow,x)
+variable        ke_flow equal ke(flow)/count(flow)
+variable        speed atom sqrt(vx*vx+vy*vy+vz*vz)
+compute         vmax all reduce max v_speed
+variable        vmax equal c_vmax
+thermo_style    custom step v_t atoms v_vx_mean v_ke_flow v_vmax cpuremain
+thermo_modify   lost error norm no flush yes
+thermo          {info['thermo_steps']}
+fix             blowup all halt {info['thermo_steps']} v_vmax > {info['v_limit']:g} error hard
+
+# output: particle frames every {info['dump_interval']:g} time units ({info['dump_steps']} steps),
+# flowing and base atoms; restart files every {info['restart_interval']:g} ({info['restart_steps']} steps)
+dump            frames all {info['dump_format']} {info['dump_steps']} {info['dump_pattern']} id type radius x y z vx vy vz
+dump_modify     frames sort id
+restart         {info['restart_steps']} {RESTART_DIR}/chute.*.restart
+
+# run to t_end = {info['t_end']:g} (step {info['end_step']}); 'upto' makes a resumed run stop there too
+run             {info['end_step']} upto
+print           "finished step $(step) time $(step*dt)" file {FINISHED_FILE}
+"""
+
+
+def _chute_text(scene: Scene, seed: int, layout: Layout, n_types: int, info: dict) -> str:
+    dem = scene.dem
+    base = n_types
+    flow_types = " ".join(str(t) for t in range(1, n_types))
+    d_b = float(dem["base_roughness"]["d"])
+    ke_thr = float(dem["settle"]["ke_per_particle"])
+    species = ", ".join(f"type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {layout.counts[k]} spheres)"
+                        for k, s in enumerate(scene.species))
+    return f"""\
+# LAMMPS deck for scene '{scene.name}' (variant {scene.variant or 'as given'}), seed {seed}.
+# Written by lammps_inputs; periodic chute of the paper's DEM (MODEL.md, DEM section).
+# Species: {species}; frozen base type {base} (d = {d_b:g}).
+# Run by hand:   lmp -in in.chute               (from the start)
+#                lmp -in in.resume -var restart restart/chute.<step>.restart   (resume)
+# Files: in.contact (pair coefficients, time step), in.flow (tilted stage), data.init (atoms).
+
+log             log.lammps append
+{STYLES}
+# -- atoms: base particles on a loose lattice just above y = 0, flowing spheres on a cubic
+#    lattice above them without contacts (arrangement: {scene.init}); box {layout.box[0]:g} x {layout.box[2]:g}
+read_data       data.init
+group           flow type {flow_types}
+group           base type {base}
+
+# -- contact law, neighbour lists, time step
+pair_style      granular
+include         in.contact
+thermo          {info['thermo_steps']}
+
+# -- 1. the rough base: drop the base particles onto a flat frictional wall at y = 0, let
+#    them settle (mean kinetic energy below {BASE_KE:g}: spheres on a flat wall keep rolling), delete those stacked above {dem['base_roughness']['layers']:g} base diameter(s), then freeze them.
+#    (Particles frozen before settling leave gaps that flowing spheres wedge into.)
+velocity        base create 0.5 {seed + 1} dist uniform mom yes
+fix             floor base wall/gran granular {info['wall_args']} yplane 0 NULL
+fix             grav base gravity 1.0 vector 0 -1 0
+fix             move base nve/sphere
+variable        ke_base equal ke(base)/count(base)
+variable        s0 equal $(step)
+variable        base_settled equal (v_ke_base<{BASE_KE:g})&&(step>v_s0+{info['base_min_steps']})
+thermo_style    custom step atoms v_ke_base cpuremain
+thermo_modify   lost error norm no flush yes
+fix             settled all halt {info['check_steps']} v_base_settled > 0.5 error continue
+run             {info['base_max_steps']}
+unfix           settled
+unfix           move
+unfix           grav
+unfix           floor
+region          above_base block INF INF {layout.base_cut:.6g} INF INF INF
+group           base_high region above_base
+group           base_extra intersect base base_high
+delete_atoms    group base_extra compress no
+group           base_high delete
+group           base_extra delete
+fix             freeze base freeze
+neigh_modify    exclude type {base} {base}
+velocity        base set 0 0 0
+# the model's y = 0: mean top of the base spheres
+variable        base_surface_y equal $(xcm(base,y)+{0.5 * d_b:.10g})
+print           "base: $(count(base)) frozen particles, surface at y = ${{base_surface_y}}"
+
+# -- 2. settle the flowing spheres at theta = 0 until their mean kinetic energy is below
+#    {ke_thr:g} m_s g d_s (not before {info['settle_min_time']:.3g}, the time to fall; at most {dem['settle']['max_time']:g})
+fix             grav flow gravity 1.0 vector 0 -1 0
+fix             move flow nve/sphere
+variable        ke_flow equal ke(flow)/count(flow)
+variable        s1 equal $(step)
+variable        flow_settled equal (v_ke_flow<{ke_thr:g})&&(step>v_s1+{info['settle_min_steps']})
+fix             settled all halt {info['check_steps']} v_flow_settled > 0.5 error continue
+thermo_style    custom step atoms v_ke_flow cpuremain
+thermo_modify   lost error norm no flush yes
+run             {info['settle_max_steps']}
+unfix           settled
+print           "base_surface_y ${{base_surface_y}}" file {SETUP_FILE}
+print           "n_base $(count(base))" append {SETUP_FILE}
+print           "n_flowing $(count(flow))" append {SETUP_FILE}
+print           "settle_steps $(step-v_s1)" append {SETUP_FILE}
+print           "settle_ke_per_particle $(v_ke_flow)" append {SETUP_FILE}
+print           "lowest_flowing_y $(bound(flow,ymin))" append {SETUP_FILE}
+print           "settled $(v_ke_flow<{ke_thr:g})" append {SETUP_FILE}
+
+# -- 3. the tilt: t = 0 here; the step counter restarts at 0 and the state is saved
+reset_timestep  0
+write_restart   {RESTART_DIR}/chute.0.restart
+include         in.flow
+"""
+
+
+def _resume_text() -> str:
+    return f"""\
+# Resume a killed run of in.chute from one of its restart files:
+#   lmp -in in.resume -var restart {RESTART_DIR}/chute.<step>.restart
+# Restart files keep atoms, groups, box and contact history, not fixes, outputs or pair
+# coefficients: those are given again (in.contact, in.flow). The pair style is given again
+# too: restored from a restart (LAMMPS 20220106) it has a zero cutoff and finds no contacts.
+log             log.lammps append
+processors      * 1 *
+newton          on
+read_restart    ${{restart}}
+pair_style      granular
+comm_modify     vel yes
+include         in.contact
+include         in.flow
+"""
+
+
+def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -> DeckInfo:
+    """Validate ``scene`` and write its DEM deck and initial data into ``workdir``.
+
+    Parameters
+    ----------
+    scene : scene.Scene
+        A DEM scene (``dem`` section present), usually ``scene.at_variant("small")``.
+    seed : int
+        Random seed of the initial arrangement and the base drop.
+    workdir : path
+        Run directory; created if missing. Old outputs of a previous deck are removed.
+    lmp : str
+        LAMMPS executable, asked only whether it has ``dump custom/gz``.
+
+    Returns
+    -------
+    DeckInfo
+
+    Raises
+    ------
+    scene.SceneError
+        On bad input (the message names the field), before anything is written.
+    """
+    check_scene(scene)
+    dem = scene.dem
+    layout = build_layout(scene, seed)
+    n_types = len(scene.species) + 1
+    d_b = float(dem["base_roughness"]["d"])
+    pairs = ct.pair_table(scene.diameters, d_b, dem["contact"])
+    dt = ct.time_step(pairs, dem["contact"]["collision_steps"])
+    t_c = min(p.collision_time for p in pairs)
+
+    sampling, settle = dem["sampling"], dem["settle"]
+    # the free fall of the top of the lattice, plus time to bounce and pack
+    settle_min_time = math.sqrt(2.0 * layout.lattice_top) + 2.0
+    if settle_min_time >= settle["max_time"]:
+        raise SceneError(scene.origin, "dem.settle.max_time",
+                         f"{settle['max_time']:g} is too short: the lattice needs about {settle_min_time:.3g} to fall")
+    base_min_time = math.sqrt(2.0 * float(layout.positions[layout.types == n_types, 1].max())) + 1.0
+    dump_format = "custom/gz" if ("custom/gz" in lammps_styles(lmp) or not lammps_styles(lmp)) else "custom"
+    dump_pattern = f"{DUMP_DIR}/flow.*.gz" if dump_format == "custom/gz" else f"{DUMP_DIR}/flow.*"
+    info = dict(
+        thermo_steps=steps(sampling["thermo_interval"], dt),
+        check_steps=steps(0.1, dt),
+        dump_steps=steps(sampling["dump_interval"], dt),
+        restart_steps=steps(sampling["restart_interval"], dt),
+        dump_interval=sampling["dump_interval"], restart_interval=sampling["restart_interval"],
+        end_step=steps(scene.t_end, dt), t_end=scene.t_end,
+        base_min_steps=steps(base_min_time, dt), base_max_steps=steps(max(BASE_SETTLE_TIME, 2 * base_min_time), dt),
+        settle_min_time=settle_min_time, settle_min_steps=steps(settle_min_time, dt),
+        settle_max_steps=steps(settle["max_time"], dt),
+        # no particle outruns free sliding down the slope (or the initial fall) by 2x
+        v_limit=max(100.0, 2.0 * scene.t_end * math.sin(scene.theta), 4.0 * math.sqrt(2 * layout.lattice_top)),
+        dump_format=dump_format, dump_pattern=dump_pattern,
+        wall_args=ct.PairCoeff(0, 0, ct.sphere_mass(d_b), dem["contact"]["kn"],
+                               dem["contact"]["kn"] * dem["contact"]["kt_over_kn"],
+                               ct.pair_damping(dem["contact"]["kn"], ct.sphere_mass(d_b), dem["contact"]["restitution"]),
+                               dem["contact"]["friction"], 0.0).granular_args(),
+    )
+
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    for name in (DUMP_DIR, RESTART_DIR):
+        shutil.rmtree(workdir / name, ignore_errors=True)
+        (workdir / name).mkdir()
+    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE):
+        (workdir / name).unlink(missing_ok=True)
+
+    write_data(workdir / "data.init", layout, n_types, title=f"{scene.name} seed {seed}")
+    (workdir / "in.contact").write_text(contact_text(pairs, dt, dem["contact"]))
+    (workdir / "in.flow").write_text(_flow_text(n_types, scene.theta_deg, info))
+    (workdir / "in.resume").write_text(_resume_text())
+    (workdir / "in.chute").write_text(_chute_text(scene, seed, layout, n_types, info))
+
+    v = ct.sphere_mass(np.asarray(scene.diameters)) / ct.DENSITY
+    placed = np.asarray(layout.counts) * v
+    meta = {
+        "scene": scene.name,
+        "deck_key": deck_key(scene, seed),
+        "variant": scene.variant,
+        "species": [{"name": s.name, "d": s.d, "type": k + 1, "fraction": s.fraction, "count": int(n),
+                     "fraction_placed": float(placed[k] / placed.sum())}
+                    for k, (s, n) in enumerate(zip(scene.species, layout.counts))],
+        "base_type": n_types,
+        "base_d": d_b,
+        "base_surface_y": None,
+        "dt": dt,
+        "tilt_step": 0,
+        "end_step": info["end_step"],
+        "t_end": scene.t_end,
+        "theta": scene.theta_deg,
+        "init": scene.init,
+        "box": list(layout.box),
+        "seed": int(seed),
+        "n_atoms": {"flowing": int(sum(layout.counts)), "base": None},
+        "solid_volume_per_area": float(placed.sum() / (layout.box[0] * layout.box[2])),
+        "density": ct.DENSITY,
+        "contact": {**dict(dem["contact"]), "collision_time_min": t_c,
+                    "damping": {f"{p.i}-{p.j}": p.damping for p in pairs}},
+        "dump": {"pattern": info["dump_pattern"], "interval_steps": info["dump_steps"],
+                 "columns": ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"]},
+        "restart_interval_steps": info["restart_steps"],
+        "mpi_ranks": dem["mpi_ranks"] or auto_ranks(len(layout.types)),
+        "complete": False,
+    }
+    write_meta(workdir, meta)
+    return DeckInfo(workdir=workdir, dt=dt, collision_time=t_c, pairs=tuple(pairs),
+                    counts={s.name: int(n) for s, n in zip(scene.species, layout.counts)},
+                    n_flowing=int(sum(layout.counts)), n_base_dropped=layout.n_base_dropped,
+                    end_step=info["end_step"], dump_steps=info["dump_steps"],
+                    restart_steps=info["restart_steps"], dump_format=dump_format, meta=meta)
+
+
+def deck_key(scene: Scene, seed: int) -> str:
+    """Fingerprint of a resolved scene and seed: a deck with the same key is the same run."""
+    blob = json.dumps({"scene": scene.to_dict(), "seed": int(seed)}, sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def write_meta(workdir: Path, meta: dict) -> None:
+    """Write ``dem.json`` atomically (a reader never sees half a file)."""
+    tmp = Path(workdir) / "dem.json.tmp"
+    tmp.write_text(json.dumps(meta, indent=2) + "\n")
+    tmp.replace(Path(workdir) / "dem.json")
+
+
+def read_meta(workdir: str | Path) -> dict:
+    return json.loads((Path(workdir) / "dem.json").read_text())

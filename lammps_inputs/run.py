@@ -1,0 +1,210 @@
+"""Run a deck written by :func:`lammps_inputs.build_deck` with Debian's LAMMPS.
+
+A fresh run executes ``in.chute``; if restart files of the flow stage exist, the run resumes
+from the newest one through ``in.resume``. LAMMPS's screen output is streamed (thermo lines
+carry the step and the time since the tilt) and its own ``ERROR`` line becomes a
+:class:`LammpsError`. ``dem.json`` is marked complete only when LAMMPS reached the last step
+and exited cleanly; a failed run leaves ``complete: false`` with the error in ``dem.json``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import TextIO
+
+from .deck import FINISHED_FILE, RESTART_DIR, SETUP_FILE, read_meta, write_meta
+
+RESTART_RE = re.compile(r"chute\.(\d+)\.restart$")
+LOOP_RE = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+#: restart files kept besides the one at the tilt (older ones are deleted while running)
+KEEP_RESTARTS = 2
+
+
+class LammpsError(RuntimeError):
+    """LAMMPS failed; ``lammps_message`` is LAMMPS's own ERROR line."""
+
+    def __init__(self, lammps_message: str, workdir: Path, returncode: int | None = None):
+        self.lammps_message, self.workdir, self.returncode = lammps_message, workdir, returncode
+        super().__init__(f"LAMMPS failed in {workdir}: {lammps_message}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Loop:
+    """One ``run`` of LAMMPS as it reported it."""
+
+    seconds: float
+    procs: int
+    steps: int
+    atoms: int
+
+    @property
+    def ns_per_atom_step(self) -> float:
+        """Wall time per atom and step, nanoseconds."""
+        return 1e9 * self.seconds / max(1, self.steps * self.atoms)
+
+
+@dataclasses.dataclass(frozen=True)
+class RunResult:
+    workdir: Path
+    complete: bool
+    resumed_from: int | None        # restart step the run started from (None: from scratch)
+    end_step: int
+    wall_seconds: float
+    loops: tuple[Loop, ...]         # every LAMMPS run of this invocation, in order
+
+
+def restart_files(workdir: str | Path) -> dict[int, Path]:
+    """Restart files of a run directory by step."""
+    out = {}
+    for p in (Path(workdir) / RESTART_DIR).glob("chute.*.restart"):
+        m = RESTART_RE.search(p.name)
+        if m:
+            out[int(m.group(1))] = p
+    return dict(sorted(out.items()))
+
+
+def prune_restarts(workdir: str | Path, keep: int = KEEP_RESTARTS) -> None:
+    """Delete all but the newest ``keep`` restart files (the one at the tilt is kept)."""
+    files = restart_files(workdir)
+    for step in [s for s in files if s != 0][:-keep]:
+        files[step].unlink(missing_ok=True)
+
+
+def read_setup(workdir: str | Path) -> dict[str, float]:
+    """``setup.txt`` written by LAMMPS at the tilt: ``key value`` lines."""
+    out = {}
+    for line in (Path(workdir) / SETUP_FILE).read_text().splitlines():
+        key, _, value = line.partition(" ")
+        if key:
+            out[key] = float(value)
+    return out
+
+
+def lammps_command(deck: str, ranks: int, lmp: str, variables: dict[str, str] | None = None) -> list[str]:
+    cmd = [lmp, "-in", deck, "-log", "none", "-nocite"]
+    for k, v in (variables or {}).items():
+        cmd += ["-var", k, str(v)]
+    if ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + cmd
+    return cmd
+
+
+def stream_lammps(cmd: list[str], cwd: Path, out: TextIO | None = None,
+                  on_line=None) -> tuple[int, str | None, list[Loop]]:
+    """Run ``cmd``, echo its output to ``out`` and return (exit code, first ERROR line, loops)."""
+    out = sys.stdout if out is None else out
+    error, loops = None, []
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            bufsize=1, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    try:
+        for line in proc.stdout:
+            out.write(line)
+            out.flush()      # a rule log shows progress (the thermo lines carry the time) at once
+            stripped = line.strip()
+            if error is None and stripped.startswith("ERROR"):
+                error = stripped
+            m = LOOP_RE.search(line)
+            if m:
+                loops.append(Loop(float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))))
+            if on_line is not None:
+                on_line(line)
+    finally:
+        rc = proc.wait()
+    return rc, error, loops
+
+
+def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
+             out: TextIO | None = None) -> RunResult:
+    """Run (or resume) the deck in ``workdir``.
+
+    Parameters
+    ----------
+    workdir : path
+        A directory written by :func:`lammps_inputs.build_deck`.
+    ranks : int, optional
+        MPI ranks; 1 runs ``lmp`` directly, more go through ``mpirun``. None: the deck's
+        choice (``mpi_ranks`` in dem.json: the scene's ``dem.mpi_ranks``, or for 0 one rank
+        below 5000 atoms and up to two above, LAMMPS_NOTES.md).
+    lmp : str
+        LAMMPS executable.
+    out : text stream, optional
+        Where LAMMPS's screen output is echoed (default: stdout).
+
+    Returns
+    -------
+    RunResult
+
+    Raises
+    ------
+    LammpsError
+        LAMMPS exited with an error (lost atoms, a blow-up, a bad restart ...); carries
+        LAMMPS's ERROR line. ``dem.json`` then says ``complete: false`` and holds the error.
+    """
+    workdir = Path(workdir).resolve()
+    meta = read_meta(workdir)
+    end_step = int(meta["end_step"])
+    ranks = int(meta.get("mpi_ranks", 1)) if ranks is None else int(ranks)
+    start = time.time()
+    if meta.get("complete"):
+        return RunResult(workdir, True, None, end_step, 0.0, ())
+    (workdir / FINISHED_FILE).unlink(missing_ok=True)
+    meta.pop("error", None)
+    restarts = restart_files(workdir)
+    # the restart at the tilt exists only once settling ended (setup.txt is written before it)
+    resumable = list(restarts) if (workdir / SETUP_FILE).is_file() else []
+    resumed_from = None
+    counter = {"lines": 0}
+
+    def prune(_line):
+        counter["lines"] += 1
+        if counter["lines"] % 20 == 0:
+            prune_restarts(workdir)
+
+    rc, error, loops = 1, None, []
+    # the newest restart first; if it cannot be read (killed while writing), the one before
+    for step in reversed(resumable[-2:]):
+        print(f"lammps_inputs: resuming {workdir.name} from {restarts[step].name} (step {step} of {end_step})",
+              file=out or sys.stdout, flush=True)
+        rc, error, loops = stream_lammps(
+            lammps_command("in.resume", ranks, lmp, {"restart": f"{RESTART_DIR}/{restarts[step].name}"}),
+            workdir, out, prune)
+        resumed_from = step
+        if rc == 0 or not (error and "restart" in error.lower() and not loops):
+            break
+    if resumed_from is None:
+        (workdir / "log.lammps").unlink(missing_ok=True)
+        (workdir / SETUP_FILE).unlink(missing_ok=True)
+        rc, error, loops = stream_lammps(lammps_command("in.chute", ranks, lmp), workdir, out, prune)
+    prune_restarts(workdir)
+
+    finished = workdir / FINISHED_FILE
+    done_step = None
+    if finished.is_file():
+        done_step = int(finished.read_text().split()[2])
+    if rc != 0 or done_step != end_step:
+        message = error or (f"LAMMPS exited with code {rc}" if rc != 0 else
+                            f"LAMMPS stopped at step {done_step}, not at the last step {end_step}")
+        meta.update(complete=False, error=message)
+        write_meta(workdir, meta)
+        raise LammpsError(message, workdir, rc)
+
+    setup = read_setup(workdir)
+    meta["base_surface_y"] = setup["base_surface_y"]
+    meta["n_atoms"]["base"] = int(setup["n_base"])
+    if int(setup["n_flowing"]) != meta["n_atoms"]["flowing"]:
+        message = f"LAMMPS holds {int(setup['n_flowing'])} flowing atoms, the deck placed {meta['n_atoms']['flowing']}"
+        meta.update(complete=False, error=message)
+        write_meta(workdir, meta)
+        raise LammpsError(message, workdir, rc)
+    meta["settle"] = {k: setup[k] for k in ("settle_steps", "settle_ke_per_particle", "lowest_flowing_y")}
+    meta["settle"]["settled"] = bool(setup["settled"])
+    meta["settle"]["lowest_flowing_y"] -= setup["base_surface_y"]
+    meta["complete"] = True
+    write_meta(workdir, meta)
+    return RunResult(workdir, True, resumed_from, end_step, time.time() - start, tuple(loops))

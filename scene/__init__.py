@@ -1,0 +1,27 @@
+"""Scenes: the one place where a case of the workbench is defined and validated.
+
+Every other package (``continuum``, ``lammps_inputs``, ``analysis``, the workflow) reads
+scenes through this package and nothing else; it imports none of them.
+"""
+
+from .core import (
+    PARAMETER_NAMES,
+    VARIANTS,
+    ParameterSet,
+    Scene,
+    SceneError,
+    Species,
+    deep_merge,
+    load_parameter_set,
+    load_scene,
+    parse_overrides,
+    read_scene_file,
+    resolve_mapping,
+    write_scene,
+)
+
+__all__ = [
+    "PARAMETER_NAMES", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
+    "deep_merge", "load_parameter_set", "load_scene", "parse_overrides", "read_scene_file",
+    "resolve_mapping", "write_scene",
+]

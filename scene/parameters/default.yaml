@@ -1,0 +1,22 @@
+# Model parameter set used when a scene names no other (model.parameter_set: default).
+# UNCALIBRATED: mu_s, mu_m, I0, c are the placeholder rheology of the peer-solver anchors
+# (shared/anchors/continuum-peers.md); phi_max, beta are guesses in the range MODEL.md gives
+# (bulk phi 0.55-0.60); a = 0. The calibration target replaces this with a fitted set.
+name: default
+calibrated: false
+provenance: >
+  placeholder: peer-anchor rheology (mu_s 0.342, mu_m 0.557, I0 0.069, c 3), phi_max 0.6 and
+  beta 0.2 guessed, a = 0; b and the Yennemadi constants as given by the paper
+values:
+  mu_s: 0.342
+  mu_m: 0.557
+  I0: 0.069
+  phi_max: 0.6
+  beta: 0.2
+  a: 0.0
+  c: 3.0
+  b: 0.041
+  lambda1: 20.3
+  lambda2: 2.11
+  R1: 0.25
+  R2: 4.17

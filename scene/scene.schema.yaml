@@ -1,0 +1,231 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+title: scene
+description: >
+  One case of the workbench: a size mixture on a periodic inclined chute. Units: lengths in
+  smallest diameters d_s, time in sqrt(d_s/g), stress in rho_p g d_s. This file is the single
+  definition of a scene; the workflow, the continuum solver and the deck generator all read
+  scenes through the `scene` package, which fills these defaults.
+type: object
+additionalProperties: false
+required: [name, species, theta]
+if:
+  properties: {kind: {const: alpha_map}}
+  required: [kind]
+then: {}
+else:
+  required: [depth, t_end]
+properties:
+  kind:
+    type: string
+    enum: [chute, alpha_map]
+    default: chute
+    description: "chute: a transient periodic-chute case; alpha_map: only the alpha(f) map of the mixture (no solve)"
+
+  name:
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9._+-]*$"
+    description: case id; used as the results folder name
+  figure:
+    type: string
+    default: ""
+    description: paper scene (SCENES.md id) this case belongs to
+  description:
+    type: string
+    default: ""
+  species:
+    type: array
+    minItems: 1
+    description: any number of species, any order
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, d, fraction]
+      properties:
+        name: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
+        d: {type: number, description: "diameter in d_s"}
+        fraction: {type: number, description: "overall volume fraction f_i^T"}
+  theta:
+    type: number
+    description: inclination in degrees
+  init:
+    description: "mixed | snb | lnb | {table: CSV with columns y (or xi) and f_<species>}"
+    default: mixed
+    oneOf:
+      - {type: string, enum: [mixed, snb, lnb]}
+      - type: object
+        additionalProperties: false
+        required: [table]
+        properties:
+          table: {type: string}
+          time: {type: number, default: 0.0, description: "time of the table state; the run starts there"}
+          velocity: {type: boolean, default: true, description: "take v from the table when it has a v column"}
+  depth:
+    type: number
+    description: "h_min, depth of the layer at rest (phi = phi_max), in d_s"
+  t_end:
+    type: number
+  output:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      profile_times:
+        type: array
+        items: {type: number}
+        default: []
+        description: "times of profiles.csv rows; empty: 0, and t_end/5 steps"
+      timeseries_dt:
+        type: number
+        default: 0
+        description: "interval of timeseries.csv rows; 0: t_end/500"
+  model:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: model settings and overrides of any model parameter
+    properties:
+      parameter_set:
+        type: string
+        default: default
+        description: "name of a set in scene/parameters/ or a path to a YAML parameter set"
+      mu_s: {type: number}
+      mu_m: {type: number}
+      I0: {type: number}
+      phi_max: {type: number}
+      beta: {type: number}
+      a: {type: number}
+      c: {type: number}
+      b: {type: number}
+      lambda1: {type: number}
+      lambda2: {type: number}
+      R1: {type: number}
+      R2: {type: number}
+      phi_min:
+        type: number
+        default: 0.45
+        description: "lower bound of phi = phi_max - beta I, reached only in the top cells where I is large"
+      dilatancy:
+        type: boolean
+        default: true
+        description: "false: phi = phi_fixed everywhere and h = depth"
+      phi_fixed:
+        type: [number, "null"]
+        default: null
+        description: "solids fraction when dilatancy is off (null: phi_max)"
+      velocity:
+        type: string
+        enum: [solve, steady]
+        default: solve
+        description: "solve: momentum balance from rest; steady: prescribed quasi-steady mu(I) profile, no momentum solve"
+      lift:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          enabled: {type: boolean, default: false}
+          A: {type: [number, "null"], default: null}
+          B: {type: [number, "null"], default: null}
+      evolve:
+        type: [array, "null"]
+        items: {type: string}
+        default: null
+        description: "species whose equations are solved (N-1 of them); the one left out is 1 - sum. null: all N with pairwise fluxes"
+      same_size_is_one_material:
+        type: boolean
+        default: true
+        description: "MODEL.md open point 2: species of equal diameter share alpha0 = 0 and the group concentration"
+      shear_rate_regularisation:
+        type: number
+        default: 1.0e-5
+        description: "tau = mu P gdot / sqrt(gdot^2 + eps^2); eps in 1/time"
+      allow_accelerating:
+        type: boolean
+        default: false
+        description: "run outside the steady-flow window (accelerating flow) to t_end"
+      numerics:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          cells: {type: integer, default: 80, description: "finite volumes across the layer"}
+          surface_refinement: {type: number, default: 4.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base)"}
+          rtol: {type: number, default: 1.0e-5}
+          atol: {type: number, default: 1.0e-8}
+          max_step: {type: number, default: 0, description: "0: no limit"}
+  dem:
+    description: "DEM set-up; absent (null) for a model-only scene"
+    default: null
+    oneOf:
+      - {type: "null"}
+      - type: object
+        additionalProperties: false
+        properties:
+          base:
+            type: array
+            items: {type: number}
+            minItems: 2
+            maxItems: 2
+            default: [20, 20]
+            description: "paper-size base [Lx, Lz] in d_s"
+          seeds:
+            type: array
+            items: {type: integer}
+            minItems: 1
+            default: [1]
+          restart_model_at:
+            type: [number, "null"]
+            default: null
+            description: "also run the model restarted from the binned DEM state at this time (paper fig. 10)"
+          small:
+            type: object
+            default: {}
+            additionalProperties: false
+            description: "small-scale variant: keeps sizes, fractions, angle, arrangement"
+            properties:
+              base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [10, 10]}
+              depth: {type: number, default: 15}
+              t_end: {type: number, default: 1000}
+              seeds: {type: array, items: {type: integer}, minItems: 1, default: [1]}
+              restart_model_at: {type: [number, "null"], default: null}
+          contact:
+            type: object
+            default: {}
+            additionalProperties: false
+            properties:
+              kn: {type: number, default: 2.0e+5, description: "normal stiffness in m_s g / d_s"}
+              kt_over_kn: {type: number, default: 0.2857142857142857}
+              friction: {type: number, default: 0.5}
+              restitution: {type: number, default: 0.88}
+              collision_steps: {type: number, default: 50, description: "time step = shortest pair collision time / this"}
+          base_roughness:
+            type: object
+            default: {}
+            additionalProperties: false
+            properties:
+              d: {type: number, default: 1.0, description: "diameter of the frozen base particles, d_s"}
+              layers: {type: number, default: 1.0, description: "thickness of the kept base layer in base diameters"}
+          sampling:
+            type: object
+            default: {}
+            additionalProperties: false
+            properties:
+              dump_interval: {type: number, default: 10.0, description: "time between particle dumps"}
+              restart_interval: {type: number, default: 50.0}
+              thermo_interval: {type: number, default: 1.0}
+              bin_width: {type: number, default: 0.5, description: "profile bin width in d_s"}
+              average_window: {type: number, default: 20.0, description: "time window of averaged profiles"}
+          settle:
+            type: object
+            default: {}
+            additionalProperties: false
+            properties:
+              max_time: {type: number, default: 60.0, description: "cap on settling at theta = 0"}
+              ke_per_particle: {type: number, default: 1.0e-6, description: "settled when mean kinetic energy per particle is below this (m_s g d_s)"}
+          mpi_ranks:
+            type: integer
+            default: 0
+            description: "0: one rank for small boxes, more from about 5000 atoms"
+  cases:
+    type: object
+    description: "several cases in one file: key -> overrides of the fields above; case name = name-key"
+    additionalProperties: {type: object}

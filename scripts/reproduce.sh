@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The main job: install what is missing, then run the whole workflow on the default
+# (small-scale) scene set.  Extra arguments go to snakemake, e.g. `continuum` or `--dry-run`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+exec snakemake --cores "${CORES:-all}" "$@"

@@ -1,0 +1,94 @@
+"""Model vs DEM comparison on tables with known differences."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis.__main__ import main
+from analysis.compare import compare, model_at_dem, write_summary
+
+SPECIES = ("L", "S")
+
+
+def model_tables(h=10.0):
+    # non-uniform cells as a finite-volume model writes them, profiles at t = 0 and 100
+    edges = h * (1 - np.cos(np.linspace(0, np.pi / 2, 31)))
+    y = 0.5 * (edges[1:] + edges[:-1])
+    prof = []
+    for t in (0.0, 100.0):
+        fl = 0.5 + (t / 100.0) * 0.04 * (y - 5.0)
+        prof.append(pd.DataFrame({"t": t, "y": y, "phi": 0.58, "v": 0.1 * y, "f_L": fl, "f_S": 1 - fl}))
+    t = np.linspace(0, 100, 101)
+    ts = pd.DataFrame({"t": t, "h": h, "v_avg": 2.2, "phi_avg": 0.58, "y_com_L": 5 + 0.01 * t,
+                       "y_com_S": 5 - 0.01 * t})
+    return ts, pd.concat(prof, ignore_index=True)
+
+
+def dem_tables(h=10.0, df=0.1, dy=0.2, sd=False):
+    y = (np.arange(24) + 0.5) * 0.5
+    prof = []
+    for t in (0.0, 50.0, 100.0):
+        fl = 0.5 + (t / 100.0) * 0.04 * (y - 5.0) + df
+        inside = y < h
+        prof.append(pd.DataFrame({"t": t, "y": y, "phi": np.where(inside, 0.58, 0.0), "v": 0.1 * y,
+                                  "f_L": np.where(inside, fl, np.nan), "f_S": np.where(inside, 1 - fl, np.nan)}))
+    t = np.arange(0, 101, 10.0)
+    ts = pd.DataFrame({"t": t, "h": h, "v_avg": 2.0, "phi_avg": 0.58, "y_com_L": 5 + 0.01 * t + dy,
+                       "y_com_S": 5 - 0.01 * t - dy})
+    if sd:
+        ts["y_com_L_sd"] = 0.05
+        ts["y_com_S_sd"] = 0.05
+        ts["v_avg_sd"] = 0.1
+        ts["n_seeds"] = 3
+    return ts, pd.concat(prof, ignore_index=True)
+
+
+def write(d, ts, prof):
+    d.mkdir(parents=True, exist_ok=True)
+    ts.to_csv(d / "timeseries.csv", index=False)
+    prof.to_csv(d / "profiles.csv", index=False)
+    return d
+
+
+def test_model_at_dem_interpolates_in_y_and_time():
+    mts, mprof = model_tables()
+    dts, dprof = dem_tables(df=0.0)
+    ts_at, prof_at = model_at_dem(mts, mprof, dts, dprof)
+    np.testing.assert_allclose(ts_at["y_com_L"], 5 + 0.01 * dts["t"])
+    at50 = prof_at[prof_at["t"] == 50.0]
+    y = at50["y"].to_numpy()
+    ok = (y > mprof["y"].min()) & (y < mprof["y"].max())
+    # linear in y and in time: exactly the DEM's profile (which is the same linear field)
+    np.testing.assert_allclose(at50["f_L"].to_numpy()[ok], 0.5 + 0.5 * 0.04 * (y[ok] - 5.0), rtol=1e-12)
+
+
+def test_errors_of_known_offsets(tmp_path):
+    model = write(tmp_path / "model", *model_tables())
+    dem = write(tmp_path / "dem", *dem_tables(sd=True))
+    s = compare(model, dem, tmp_path / "cmp", name="case-a")
+    assert s["scene"] == "case-a" and s["n_seeds"] == 3
+    # f_L offset 0.1 everywhere inside the layer (bins at the very top/bottom edge are NaN)
+    assert s["rms_f_L"] == pytest.approx(0.1, rel=1e-9)
+    assert s["ycom_max_L"] == pytest.approx(0.2) and s["ycom_rms_S"] == pytest.approx(0.2)
+    assert s["ycom_sd_L"] == pytest.approx(0.05)
+    assert s["v_avg_rel"] == pytest.approx(0.1) and s["phi_avg_rel"] == pytest.approx(0.0, abs=1e-12)
+    assert s["v_avg_sd_rel"] == pytest.approx(0.05)
+    perr = pd.read_csv(tmp_path / "cmp" / "profile_errors.csv")
+    assert list(perr["t"]) == [0.0, 50.0, 100.0]
+    assert (perr["n_bins"] == 20).all()
+    # the summary over scenes
+    dem2 = write(tmp_path / "dem2", *dem_tables(df=0.0, dy=0.0))
+    compare(model, dem2, tmp_path / "cmp2", name="case-b")
+    table = write_summary([tmp_path / "cmp", tmp_path / "cmp2"], tmp_path / "summary")
+    assert list(table["scene"]) == ["case-a", "case-b"]
+    assert table.loc[1, "rms_f_L"] == pytest.approx(0.0, abs=1e-12)
+    assert (tmp_path / "summary" / "summary.md").read_text().startswith("| scene")
+
+
+def test_cli_compare_and_missing_tables(tmp_path, capsys):
+    model = write(tmp_path / "model", *model_tables())
+    dem = write(tmp_path / "dem", *dem_tables())
+    assert main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(tmp_path / "out")]) == 0
+    assert (tmp_path / "out" / "errors.json").is_file()
+    assert main(["compare", "--model", str(tmp_path / "nope"), "--dem", str(dem), "-o", str(tmp_path / "o2")]) == 2
+    assert "timeseries.csv: missing" in capsys.readouterr().err

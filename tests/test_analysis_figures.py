@@ -1,0 +1,73 @@
+"""Figures: the alpha_M map's values and sign pattern, and every figure written as PNG and PDF."""
+
+import numpy as np
+import pytest
+
+from analysis import figures as fg
+from analysis.__main__ import main
+from scene import load_parameter_set
+
+from test_analysis_compare import dem_tables, model_tables, write
+from test_analysis_dem import SCENE, make_run
+
+
+def test_species_colours_follow_the_paper():
+    c = fg.species_colours(["M", "S", "L"], [1.5, 1.0, 2.0])
+    assert c == {"L": fg.LARGE, "M": fg.MIDDLE[0], "S": fg.SMALL}
+    assert len(set(fg.species_colours(list("ABCD"), [2, 1.5, 1.25, 1]).values())) == 4
+
+
+def test_alpha_map_sign_pattern_of_the_paper():
+    params = load_parameter_set("default", "test").values
+    fl, fs, alpha = fg.alpha_map([2.0, 1.5, 1.0], 0.58, params, 1, n=21)
+
+    def at(f_l, f_s):
+        return alpha[int(round(20 * f_s)), int(round(20 * f_l))]
+
+    assert at(0.0, 0.0) == pytest.approx(0.0, abs=1e-12)          # pure medium: alpha_MM = 0
+    assert np.isnan(at(0.8, 0.8))                                 # f_L + f_S > 1 is not a mixture
+    assert at(0.25, 0.50) > 0 and at(0.20, 0.70) > 0              # medium rises (fig. 6d, g)
+    assert at(0.50, 0.25) < 0 and at(0.70, 0.20) < 0              # medium sinks (fig. 6f, i)
+    assert abs(at(0.25, 0.25)) < 0.1 and abs(at(0.20, 0.10)) < 0.1  # near the zero contour (6e, h)
+
+
+def test_all_figures_png_and_pdf(tmp_path):
+    model = write(tmp_path / "model", *model_tables())
+    dem = write(tmp_path / "dem", *dem_tables(sd=True))
+    assert main(["figures", "--dem", str(dem), "--model", str(model), "--model-dashed", str(model),
+                 "--scene", str(_scene(tmp_path)), "-o", str(tmp_path / "fig")]) == 0
+    for stem in ("profiles", "phi_profiles", "ycom", "vavg"):
+        for ext in ("png", "pdf"):
+            assert (tmp_path / "fig" / f"{stem}.{ext}").stat().st_size > 1000
+
+
+def _scene(tmp_path):
+    path = tmp_path / "scene.yaml"
+    path.write_text(SCENE)
+    return path
+
+
+def test_spanwise_and_snapshot_figures(tmp_path):
+    run = make_run(tmp_path / "run", split="z")
+    assert main(["dem", str(run), "--profile-times", "0", "100", "--slices", "2", "-o", str(tmp_path / "dem")]) == 0
+    assert main(["figures", "--dem", str(tmp_path / "dem"), "--run", str(run), "--times", "100",
+                 "-o", str(tmp_path / "fig")]) == 0
+    names = {p.name for p in (tmp_path / "fig").iterdir()}
+    for stem in ("spanwise_profiles_t100", "spanwise_map_t100", "snapshots_side", "snapshots_slices", "ycom"):
+        assert f"{stem}.png" in names and f"{stem}.pdf" in names
+
+
+def test_alpha_map_cli(tmp_path):
+    scene = tmp_path / "tern.yaml"
+    scene.write_text("""
+name: tern-2-map
+species:
+  - {name: L, d: 2.0, fraction: 0.3333333333}
+  - {name: M, d: 1.5, fraction: 0.3333333333}
+  - {name: S, d: 1.0, fraction: 0.3333333334}
+theta: 25
+depth: 20
+t_end: 100
+""")
+    assert main(["alpha-map", "--scene", str(scene), "--phi", "0.58", "-o", str(tmp_path / "a")]) == 0
+    assert (tmp_path / "a" / "alpha_M_map.pdf").is_file()

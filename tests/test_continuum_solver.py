@@ -1,0 +1,243 @@
+"""The coupled solver: conservation, paper consistency checks, analytic limits, convergence."""
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from continuum import IntegrationError, ModelError, closures, run
+from continuum.grid import stretched_grid
+from continuum.system import build_system
+from scene import SceneError, load_scene, read_scene_file
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def species(*pairs):
+    return [{"name": n, "d": d, "fraction": f} for n, d, f in pairs]
+
+
+TERN15 = species(("L", 1.5, 1 / 3), ("M", 1.25, 1 / 3), ("S", 1.0, 1 / 3))
+TERN2 = species(("L", 2.0, 1 / 3), ("M", 1.5, 1 / 3), ("S", 1.0, 1 / 3))
+
+
+def scene(sp=TERN15, theta=25, depth=20, t_end=400, cells=32, **model):
+    numerics = model.pop("numerics", {})
+    return load_scene({"name": "t", "species": sp, "theta": theta, "depth": depth, "t_end": t_end,
+                       "model": {"numerics": {"cells": cells, **numerics}, **model}})
+
+
+def ycom(result):
+    return result.y_com()
+
+
+TIGHT = {"rtol": 1e-10, "atol": 1e-13}   # consistency checks compare to solver tolerance
+
+
+# --- conservation and bounds ------------------------------------------------------------
+@pytest.mark.parametrize("init", ["mixed", "snb", "lnb"])
+def test_exact_conservation_and_bounds(init):
+    sc = load_scene({"name": "t", "species": TERN2, "theta": 25, "depth": 20, "t_end": 600, "init": init,
+                     "model": {"numerics": {"cells": 40}}})
+    r = run(sc)
+    inventory = r.f @ r.widths
+    assert np.max(np.abs(r.f.sum(axis=1) - 1)) < 1e-13
+    assert np.max(np.abs(inventory - np.array(sc.fractions))) < 1e-13
+    assert r.f.min() > -1e-12 and r.f.max() < 1 + 1e-12
+
+
+def test_no_diffusion_sharp_fronts_stay_bounded():
+    # b -> 0: pure segregation, fronts steepen to the grid scale; f must stay in [0, 1]
+    r = run(scene(sp=TERN2, b=1e-6, cells=40, t_end=800))
+    # the scheme takes from a cell only what it holds; the implicit integrator adds at most
+    # a few times its absolute tolerance (1e-8)
+    assert r.f.min() > -1e-7 and r.f.max() < 1 + 1e-7
+    with_diffusion = run(scene(sp=TERN2, cells=40, t_end=800))
+    assert ycom(r)[-1, 0] > ycom(with_diffusion)[-1, 0] + 0.2   # sharper, further segregated
+
+
+# --- paper consistency checks --------------------------------------------------------------
+def test_discrete_operator_independent_of_left_out_species():
+    # at one state the right-hand sides of the all-N, LS and LM formulations agree to round-off
+    rng = np.random.default_rng(3)
+    f = rng.dirichlet(np.ones(3), size=32).T
+    v = np.cumsum(rng.random(32)) * 0.1
+    rates = {}
+    for evolve in (None, ["L", "S"], ["L", "M"]):
+        system = build_system(scene(sp=TERN2, evolve=evolve))
+        dfdt, _ = system.unpack(system.rhs(system.pack(f, v)))
+        rates[str(evolve)] = dfdt
+    for key in ("['L', 'S']", "['L', 'M']"):
+        evolved = [0, 2] if "S" in key else [0, 1]
+        np.testing.assert_allclose(rates[key][evolved], rates["None"][evolved], rtol=1e-12, atol=1e-15)
+    assert np.max(np.abs(rates["None"].sum(axis=0))) < 1e-16 * 100
+
+
+def test_binary_solved_for_large_or_small_is_identical():
+    sp = species(("L", 2.0, 0.25), ("S", 1.0, 0.75))
+    a, b = run(scene(sp=sp, evolve=["L"], numerics=TIGHT)), run(scene(sp=sp, evolve=["S"], numerics=TIGHT))
+    assert np.max(np.abs(ycom(a) - ycom(b))) < 1e-7
+    assert ycom(a)[-1, 0] > ycom(a)[0, 0] + 0.5   # and it does segregate
+
+
+def test_ternary_ls_or_lm_pair_is_identical_and_equals_all_species():
+    ls, lm, all_n = (run(scene(sp=TERN2, evolve=e, numerics=TIGHT)) for e in (["L", "S"], ["L", "M"], None))
+    assert np.max(np.abs(ycom(ls) - ycom(lm))) < 1e-7
+    assert np.max(np.abs(ycom(ls) - ycom(all_n))) < 1e-7
+
+
+def test_quaternary_with_two_equal_sizes_equals_ternary():
+    tern = species(("L", 2.0, 0.1), ("M", 1.5, 0.2), ("S", 1.0, 0.7))
+    quat = species(("L", 2.0, 0.1), ("Ma", 1.5, 0.05), ("Mb", 1.5, 0.15), ("S", 1.0, 0.7))
+    t, q = run(scene(sp=tern, numerics=TIGHT)), run(scene(sp=quat, numerics=TIGHT))
+    f_q = q.f[:, [0, 1, 3]].copy()
+    f_q[:, 1] += q.f[:, 2]
+    assert np.max(np.abs(f_q - t.f)) < 1e-7
+    # the two halves are one material: each keeps the medium profile shape
+    np.testing.assert_allclose(q.f[:, 1] / 0.05, q.f[:, 2] / 0.15, rtol=1e-6)
+
+
+def test_ternary_with_one_species_absent_equals_binary():
+    tern = species(("L", 2.0, 0.4), ("M", 1.5, 0.0), ("S", 1.0, 0.6))
+    binary = species(("L", 2.0, 0.4), ("S", 1.0, 0.6))
+    t, b = run(scene(sp=tern, numerics=TIGHT)), run(scene(sp=binary, numerics=TIGHT))
+    assert np.max(np.abs(t.f[:, [0, 2]] - b.f)) < 1e-7
+    assert np.max(np.abs(t.f[:, 1])) == 0.0
+
+
+# --- analytic limits -----------------------------------------------------------------------
+@pytest.mark.parametrize("cells", [40])
+def test_monodisperse_layer_reaches_bagnold_profile(cells):
+    sp = species(("S", 1.0, 1.0))
+    errors = []
+    for n in (20, 40):
+        sc = scene(sp=sp, depth=20, t_end=3000, cells=n, dilatancy=False, phi_fixed=0.6)
+        r = run(sc, t_eval=[3000.0])
+        exact = closures.bagnold_velocity(r.y[-1], r.h[-1], sc.theta, sc.params, phi=0.6)
+        errors.append(np.max(np.abs(r.v[-1] - exact)) / exact.max())
+    assert errors[1] < 2e-3
+    assert errors[0] / errors[1] > 2.5       # converges (second order: 4)
+
+
+def test_prescribed_steady_velocity_is_bagnold_and_solves_no_momentum():
+    sp = species(("S", 1.0, 1.0))
+    sc = scene(sp=sp, depth=20, t_end=10, cells=40, velocity="steady", dilatancy=False, phi_fixed=0.6)
+    system = build_system(sc)
+    assert system.n_vars == 1                # species only
+    r = run(sc)
+    exact = closures.bagnold_velocity(r.y[-1], r.h[-1], sc.theta, sc.params, phi=0.6)
+    assert np.max(np.abs(r.v[-1] - exact)) / exact.max() < 2e-3
+
+
+def test_peer_anchor_converged_centres_of_mass():
+    # shared/anchors/continuum-peers.md: h = 25, phi = 0.6 fixed, t = 3000 -> L 17.189, M 11.974, S 8.337
+    sc = scene(depth=25, t_end=3000, cells=120, dilatancy=False, phi_fixed=0.6)
+    y = ycom(run(sc, t_eval=[0.0, 3000.0]))[-1]
+    np.testing.assert_allclose(y, [17.189, 11.974, 8.337], atol=3e-3)
+
+
+def test_grid_refinement_shows_second_order():
+    sc = scene(depth=25, t_end=1500, dilatancy=False, phi_fixed=0.6, numerics={"rtol": 1e-7, "atol": 1e-10})
+    y = [ycom(run(sc, grid=stretched_grid(n, 4.0), t_eval=[0.0, 1500.0]))[-1, 0] for n in (20, 40, 80)]
+    order = math.log2(abs(y[0] - y[1]) / abs(y[1] - y[2]))
+    assert 1.6 < order < 2.6
+
+
+def test_regularisation_and_phi_bound_do_not_move_bulk_results():
+    base = run(scene(t_end=1000))
+    tighter = run(scene(t_end=1000, shear_rate_regularisation=1e-6))
+    lower_bound = run(scene(t_end=1000, phi_min=0.40))
+    assert np.max(np.abs(ycom(base) - ycom(tighter))) < 1e-3
+    assert np.max(np.abs(ycom(base) - ycom(lower_bound))) < 0.02
+    bulk = (base.xi > 0.2) & (base.xi < 0.8)
+    assert np.max(np.abs(base.phi[-1, bulk] - lower_bound.phi[-1, bulk])) < 1e-3
+
+
+def test_dilatancy_conserves_solid_volume():
+    r = run(scene(depth=20, t_end=500))
+    solid = r.h * (r.phi * r.widths).sum(axis=1)
+    np.testing.assert_allclose(solid, 20 * 0.6, rtol=1e-12)
+    assert r.h[-1] > 20.3                    # the sheared layer dilates
+
+
+# --- paper's qualitative claims ----------------------------------------------------------------
+def test_tern_2_comp_medium_species_direction_follows_alpha_m():
+    path = ROOT / "config" / "scenes" / "tern-2-comp.yaml"
+    moves = {}
+    for sc in read_scene_file(path, overrides={"t_end": 1500, "model": {"numerics": {"cells": 32}}}):
+        y = ycom(run(sc, t_eval=[0.0, 1500.0]))
+        moves[sc.name[-1]] = y[-1, 1] - y[0, 1]
+    rise, flat, sink = (moves["a"], moves["d"]), (moves["b"], moves["e"]), (moves["c"], moves["f"])
+    assert min(rise) > 0 and max(sink) < 0
+    assert max(map(abs, flat)) < 0.5 * min(map(abs, rise + sink))
+
+
+def test_tern_1_5_medium_profile_has_maximum_below_surface():
+    r = run(scene(depth=28, t_end=3000, cells=40), t_eval=[0.0, 3000.0])
+    fM = r.f[-1, 1]
+    k = int(np.argmax(fM))
+    assert 0.3 < r.xi[k] < 0.95 and fM[k] > fM[-1] + 0.05
+
+
+# --- refusals and failures ----------------------------------------------------------------------
+def test_outside_steady_window_stops_before_integrating():
+    with pytest.raises(ModelError, match="never starts"):
+        run(scene(theta=15))
+    with pytest.raises(ModelError, match="accelerates without bound"):
+        run(scene(theta=31))
+    r = run(scene(theta=31, t_end=50, allow_accelerating=True))
+    assert r.v_avg()[-1] > r.v_avg()[len(r.t) // 2] > 0
+
+
+@pytest.mark.parametrize("field, mapping, message", [
+    ("species", {"species": species(("L", 2.0, 0.5), ("S", 1.0, 0.6))}, "sum to 1"),
+    ("species[0].d", {"species": species(("L", -2.0, 0.5), ("S", 1.0, 0.5))}, "positive"),
+    ("theta", {"theta": 95}, "inclination"),
+    ("model.lift.A", {"model": {"lift": {"enabled": True, "B": 0.1}}}, "lift is enabled"),
+    ("model.evolve", {"model": {"evolve": ["L"]}}, "N-1"),
+])
+def test_bad_input_names_the_field(field, mapping, message):
+    data = {"name": "t", "species": TERN15, "theta": 25, "depth": 20, "t_end": 10, **mapping}
+    with pytest.raises(SceneError, match=message) as err:
+        load_scene(data)
+    assert err.value.field == field
+
+
+def test_failed_integration_reports_time_reached(monkeypatch):
+    from continuum import system as system_module
+
+    original = system_module.System.rhs
+
+    def poisoned(self, y, frozen=None, return_fields=False):
+        out = original(self, y, frozen, return_fields)
+        if np.any(np.abs(y) > 0.5) and self.solve_momentum:  # velocity grows past 0.5: poison
+            return out * np.nan if not return_fields else (out * np.nan, out[1])
+        return out
+
+    monkeypatch.setattr(system_module.System, "rhs", poisoned)
+    with pytest.raises(IntegrationError) as err:
+        run(scene(t_end=100))
+    assert 0 < err.value.t_reached < 100
+    assert "integration failed at t =" in str(err.value)
+
+
+# --- the command ------------------------------------------------------------------------------
+def test_command_line_writes_tables_with_overrides(tmp_path):
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "continuum", str(ROOT / "config/scenes/tern-1.5.yaml"), "-o", str(out),
+           "--set", "t_end=200", "--set", "model.numerics.cells=24", "--set", "model.mu_s=0.36"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert proc.returncode == 0, proc.stderr
+    ts = pd.read_csv(out / "timeseries.csv")
+    prof = pd.read_csv(out / "profiles.csv")
+    assert list(ts.columns) == ["t", "h", "v_avg", "phi_avg", "y_com_L", "y_com_M", "y_com_S"]
+    assert list(prof.columns) == ["t", "y", "phi", "v", "f_L", "f_M", "f_S"]
+    assert ts["t"].iloc[-1] == 200 and sorted(prof["t"].unique()) == [0, 100, 200]
+    resolved = (out / "scene.yaml").read_text()
+    assert "mu_s: 0.36" in resolved and "overridden:\n  - mu_s" in resolved
+    bad = subprocess.run(cmd[:-1] + ["model.mu_s=-1"], capture_output=True, text=True, cwd=ROOT)
+    assert bad.returncode == 2 and "mu_s" in bad.stderr

@@ -1,0 +1,181 @@
+"""lammps_inputs without running LAMMPS: contact formulas, particle counts, deck text, bad input."""
+
+import dataclasses
+import copy
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import scene
+import lammps_inputs as li
+from lammps_inputs.layout import build_layout, fraction_error_in_particles
+
+
+def dem_scene(**changes):
+    data = {
+        "name": "tern", "theta": 25, "depth": 15, "t_end": 1000,
+        "species": [{"name": "L", "d": 1.5, "fraction": 1 / 3}, {"name": "M", "d": 1.25, "fraction": 1 / 3},
+                    {"name": "S", "d": 1.0, "fraction": 1 / 3}],
+        "dem": {},
+    }
+    data.update(changes)
+    return scene.load_scene(data)
+
+
+def test_damping_gives_restitution_analytically():
+    # integrate m x'' + eta m x' + k x = 0 from contact to separation; the exit speed over the
+    # entry speed is e (the dashpot force is kept even when it pulls, as LAMMPS's hooke does)
+    kn, m, e = 2e5, 0.5, 0.88
+    eta = li.pair_damping(kn, m, e)
+    zeta = li.damping_ratio(e)
+    assert zeta == pytest.approx(0.0407, abs=1e-4)
+    omega = math.sqrt(kn / m)
+    w_d = omega * math.sqrt(1 - zeta ** 2)
+    t_c = li.collision_time(kn, m, e)
+    assert t_c == pytest.approx(math.pi / w_d)
+    assert t_c == pytest.approx(4.97e-3, rel=1e-3)   # LAMMPS_NOTES.md, small-small
+    # analytic solution x(t) = exp(-zeta w t) sin(w_d t) / w_d (unit entry speed)
+    v_exit = -math.exp(-zeta * omega * t_c)
+    assert -v_exit == pytest.approx(e, rel=1e-12)
+    assert eta == pytest.approx(2 * zeta * omega)
+
+
+def test_pair_table_covers_every_pair_with_its_own_mass():
+    pairs = li.pair_table([3.0, 2.0, 1.0], 1.0, {"kn": 2e5, "kt_over_kn": 2 / 7, "friction": 0.5, "restitution": 0.88})
+    keys = {(p.i, p.j) for p in pairs}
+    assert keys == {(1, 1), (1, 2), (1, 3), (2, 2), (2, 3), (3, 3), (1, 4), (2, 4), (3, 4), (4, 4)}
+    by = {(p.i, p.j): p for p in pairs}
+    assert by[(3, 3)].m_eff == pytest.approx(0.5)          # two small spheres, m_s = 1
+    assert by[(1, 4)].m_eff == pytest.approx(27.0)         # large on the frozen base: its own mass
+    assert by[(1, 1)].damping < by[(3, 3)].damping
+    assert all(p.kt == pytest.approx(2e5 * 2 / 7) for p in pairs)
+    dt = li.time_step(pairs, 50)
+    assert dt <= by[(3, 3)].collision_time / 50 and (1 / dt) == pytest.approx(round(1 / dt))
+
+
+@pytest.mark.parametrize("fractions,sizes", [
+    ((1 / 3, 1 / 3, 1 / 3), (1.5, 1.25, 1.0)),
+    ((0.2, 0.7, 0.1), (2.0, 1.5, 1.0)),
+    ((1 / 3, 1 / 3, 1 / 3), (3.0, 2.0, 1.0)),
+    ((0.25, 0.25, 0.25, 0.25), (2.0, 1.5, 1.25, 1.0)),
+])
+def test_particle_counts_match_fractions_within_one_particle(fractions, sizes):
+    for volume in (300.0, 900.0, 5000.0):
+        counts = li.particle_counts(fractions, sizes, volume)
+        assert np.all(fraction_error_in_particles(counts, fractions, sizes) <= 1.0)
+        placed = sum(n * math.pi * d ** 3 / 6 for n, d in zip(counts, sizes))
+        assert placed == pytest.approx(volume, rel=0.05)
+
+
+def test_small_variant_layout_is_contact_free_and_arranged():
+    sc = dem_scene().at_variant("small")
+    for init in ("mixed", "snb", "lnb"):
+        s = sc.with_changes(init=init)
+        lay = build_layout(s, seed=3)
+        flow = lay.types <= 3
+        pos, d = lay.positions[flow], lay.diameters[flow]
+        # no two flowing spheres touch, also across the periodic x and z boundaries
+        delta = pos[:, None, :] - pos[None, :, :]
+        for k, L in ((0, lay.box[0]), (2, lay.box[2])):
+            delta[..., k] -= L * np.round(delta[..., k] / L)
+        dist = np.sqrt((delta ** 2).sum(-1)) + np.eye(len(pos)) * 1e9
+        assert np.all(dist > 0.5 * (d[:, None] + d[None, :]))
+        assert lay.positions[flow, 1].min() > lay.positions[~flow, 1].max() + 1.0
+        y_large = pos[d == 1.5, 1].mean()
+        y_small = pos[d == 1.0, 1].mean()
+        if init == "snb":
+            assert y_small < y_large
+        elif init == "lnb":
+            assert y_large < y_small
+        else:
+            assert abs(y_large - y_small) < 0.15 * np.ptp(pos[:, 1])
+    # the default DEM variant: 10 x 10 base, ~15 deep
+    assert lay.box[0] == 10 and lay.box[2] == 10
+    assert 900 < sum(lay.counts) < 1200
+
+
+def test_deck_is_commented_and_complete(tmp_path):
+    sc = dem_scene(theta=24).at_variant("small")
+    info = li.build_deck(sc, 7, tmp_path)
+    chute = (tmp_path / "in.chute").read_text()
+    for needed in ("pair_style      granular", "include         in.contact", "fix             freeze base freeze",
+                   "neigh_modify    exclude type 4 4", "reset_timestep  0", "include         in.flow",
+                   "comm_modify     vel yes", "boundary        p fm p"):
+        assert needed in chute
+    assert sum(1 for l in chute.splitlines() if l.startswith("#")) > 15
+    flow = (tmp_path / "in.flow").read_text()
+    assert "vector 0.406736643075800 -0.913545457642601 0" in flow.replace("0.4067366430758 ", "0.406736643075800 ")
+    assert f"run             {info.end_step} upto" in flow
+    assert "id type radius x y z vx vy vz" in flow
+    contact = (tmp_path / "in.contact").read_text()
+    assert contact.count("pair_coeff") == 10 and "damping mass_velocity" in contact
+    assert f"timestep        {info.dt:.12g}" in contact
+    meta = li.read_meta(tmp_path)
+    assert meta["complete"] is False and meta["base_type"] == 4 and meta["tilt_step"] == 0
+    assert [s["type"] for s in meta["species"]] == [1, 2, 3]
+    assert meta["box"][0] == 10 and meta["box"][2] == 10 and meta["theta"] == 24
+    assert info.end_step * info.dt == pytest.approx(1000, rel=1e-6)
+    data = (tmp_path / "data.init").read_text()
+    assert f"{info.n_flowing + info.n_base_dropped} atoms" in data and "4 atom types" in data
+
+
+def _with_dem(sc, **dem):
+    data = copy.deepcopy(dict(sc.data))
+    data["dem"].update(dem)
+    return dataclasses.replace(sc, data=data)
+
+
+@pytest.mark.parametrize("make,field", [
+    (lambda: dem_scene(species=[{"name": "L", "d": 2, "fraction": 0.5}, {"name": "S", "d": 1, "fraction": 0.4}]),
+     "species"),
+    (lambda: dem_scene(dem={"base": [5, 5]}), "dem.base"),
+    (lambda: dem_scene(dem={"small": {"base": [5, 10]}}), "dem.small.base"),
+    (lambda: dem_scene(theta=50), "theta"),
+    (lambda: dem_scene(theta=0), "theta"),
+    (lambda: dem_scene(theta=-5), "theta"),
+])
+def test_bad_scenes_fail_when_loaded(make, field):
+    with pytest.raises(scene.SceneError) as err:
+        make()
+    assert err.value.field == field and field in str(err.value)
+
+
+@pytest.mark.parametrize("alter,field", [
+    (lambda s: dataclasses.replace(s, data={**s.data, "species": [dict(x, fraction=0.3) for x in s.data["species"]]}),
+     "species"),
+    (lambda s: _with_dem(s, base=[4.0, 10.0]), "dem.base"),
+    (lambda s: dataclasses.replace(s, data={**s.data, "theta": 46.0}), "theta"),
+    (lambda s: dataclasses.replace(s, data={**s.data, "depth": 2.5}), "depth"),
+    (lambda s: _with_dem(s, settle={"max_time": 3.0, "ke_per_particle": 1e-6}), "dem.settle.max_time"),
+    (lambda s: dataclasses.replace(s, data={**s.data, "init": {"table": "x.csv"}}), "init"),
+])
+def test_bad_input_fails_before_anything_is_written(tmp_path, alter, field):
+    # scenes altered after loading are checked again by build_deck itself
+    sc = alter(dem_scene().at_variant("small"))
+    with pytest.raises(scene.SceneError) as err:
+        li.build_deck(sc, 1, tmp_path / "run")
+    assert err.value.field == field
+    assert not (tmp_path / "run").exists()
+
+
+def test_too_few_particles_names_depth(tmp_path):
+    # 3 x 3 largest diameters wide and 2 deep: too few large spheres to represent 1/3
+    sc = scene.load_scene({"name": "thin", "theta": 25, "depth": 6, "t_end": 100,
+                           "species": [{"name": "L", "d": 3, "fraction": 0.1}, {"name": "S", "d": 1, "fraction": 0.9}],
+                           "dem": {"base": [12, 12], "small": {"base": [12, 12], "depth": 6}}})
+    with pytest.raises(scene.SceneError, match="too few particles") as err:
+        li.build_deck(sc.at_variant("small"), 1, tmp_path)
+    assert err.value.field == "depth"
+
+
+def test_cli_bad_scene_exits_with_field(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\ntheta: 60\ndepth: 15\nt_end: 100\n"
+                   "species: [{name: S, d: 1, fraction: 1}]\ndem: {}\n")
+    proc = subprocess.run([sys.executable, "-m", "lammps_inputs", str(bad), "-o", str(tmp_path / "o")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "theta" in proc.stderr
+    assert not (tmp_path / "o").exists()

@@ -1,0 +1,172 @@
+"""lammps_inputs with Debian's LAMMPS for real: restitution, a tiny chute, kill and resume."""
+
+import io
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+import scene
+import lammps_inputs as li
+
+pytestmark = pytest.mark.lammps
+
+TERNARY = [{"name": "L", "d": 1.5, "fraction": 1 / 3}, {"name": "M", "d": 1.25, "fraction": 1 / 3},
+           {"name": "S", "d": 1.0, "fraction": 1 / 3}]
+
+
+def tiny_chute(t_end, restart_interval, **extra):
+    """A 6 x 6 base, 5 deep ternary chute (~120 flowing spheres + ~35 base) at 26 degrees."""
+    data = {"name": "tiny", "theta": 26, "depth": 5, "t_end": t_end, "species": TERNARY,
+            "dem": {"small": {"base": [6, 6], "depth": 5, "t_end": t_end},
+                    "sampling": {"dump_interval": 0.5, "restart_interval": restart_interval, "thermo_interval": 0.1},
+                    "settle": {"max_time": 25}}}
+    data.update(extra)
+    return scene.load_scene(data).at_variant("small")
+
+
+def max_overlap(fr, box):
+    """Largest overlap r_i + r_j - |x_i - x_j| of any pair in a frame (periodic in x and z)."""
+    pos = np.column_stack([fr["x"], fr["y"], fr["z"]])
+    delta = pos[:, None, :] - pos[None, :, :]
+    for k, length in ((0, box[0]), (2, box[2])):
+        delta[..., k] -= length * np.round(delta[..., k] / length)
+    gap = np.sqrt((delta ** 2).sum(-1)) - (fr["radius"][:, None] + fr["radius"][None, :])
+    np.fill_diagonal(gap, np.inf)
+    return float(-gap.min())
+
+
+def test_head_on_restitution_every_pair_of_a_321_mixture(tmp_path):
+    sc = scene.load_scene({"name": "t321", "theta": 25, "depth": 10, "t_end": 10,
+                           "species": [{"name": "L", "d": 3, "fraction": 1 / 3}, {"name": "M", "d": 2, "fraction": 1 / 3},
+                                       {"name": "S", "d": 1, "fraction": 1 / 3}],
+                           "dem": {"small": {"base": [12, 12]}}})
+    e = li.measure_restitution(sc, tmp_path)
+    print("restitution per pair:", json.dumps(e))
+    # 6 flowing pairs and the 3 pairs with the frozen base
+    assert set(e) == {"1-1", "1-2", "1-3", "2-2", "2-3", "3-3", "1-4", "2-4", "3-4"}
+    for pair, value in e.items():
+        assert value == pytest.approx(0.88, abs=0.005), pair
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    work = tmp_path_factory.mktemp("tiny")
+    sc = tiny_chute(t_end=2.0, restart_interval=0.5)
+    info = li.build_deck(sc, 1, work)
+    res = li.run_deck(work, ranks=1, out=io.StringIO())
+    return sc, info, res, work
+
+
+def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
+    sc, info, res, work = tiny_run
+    meta = li.read_meta(work)
+    assert res.complete and meta["complete"] is True
+    frames = li.dump_files(work)
+    steps = [s for s, _ in frames]
+    assert steps[0] == 0 and steps[-1] == info.end_step          # the frame at the tilt and the last
+    assert np.all(np.diff(steps) == info.dump_steps)
+    n_total = meta["n_atoms"]["flowing"] + meta["n_atoms"]["base"]
+    vx = []
+    for _, path in frames:
+        fr = li.read_dump(path)
+        assert len(fr["id"]) == n_total                          # no atom lost
+        flow = fr["type"] != meta["base_type"]
+        assert flow.sum() == meta["n_atoms"]["flowing"]
+        vx.append(fr["vx"][flow].mean())
+        # nobody sinks into the base (a sphere may nestle in a hole of the monolayer, not
+        # wedge in: LAMMPS_NOTES saw overlaps of 0.05-0.07 d with a badly built base)
+        assert fr["y"][flow].min() > meta["base_surface_y"] - 0.5 * meta["base_d"]
+        assert max_overlap(fr, meta["box"]) < 0.01
+    vx = np.array(vx)
+    print("mean downhill velocity per frame:", np.round(vx, 4))
+    assert abs(vx[0]) < 0.02 and vx[-1] > 0.1 and np.all(np.diff(vx) > 0)
+    # frozen base: base atoms at rest, surface where a monolayer of unit spheres puts it
+    fr = li.read_dump(frames[-1][1])
+    base = fr["type"] == meta["base_type"]
+    assert np.all(fr["vx"][base] == 0)
+    assert 0.8 < meta["base_surface_y"] < 1.6
+    assert meta["n_atoms"]["base"] > 0.6 * 1.1547 * 36   # at least 60 % of a dense monolayer
+
+
+def test_tiny_chute_fractions_match_scene_within_one_particle(tiny_run):
+    sc, info, res, work = tiny_run
+    fr = li.read_dump(li.dump_files(work)[-1][1])
+    meta = li.read_meta(work)
+    flow = fr["type"] != meta["base_type"]
+    vol = {t: float(np.sum(math.pi / 6 * (2 * fr["radius"][flow & (fr["type"] == t)]) ** 3)) for t in (1, 2, 3)}
+    total = sum(vol.values())
+    for s, spec in zip(sc.species, meta["species"]):
+        v_one = math.pi / 6 * s.d ** 3
+        assert abs(vol[spec["type"]] / total - s.fraction) <= v_one / total, s.name
+        assert np.sum(flow & (fr["type"] == spec["type"])) == spec["count"]
+
+
+def test_kill_half_way_and_rerun_resumes_from_last_restart(tmp_path):
+    sc = tiny_chute(t_end=12.0, restart_interval=1.0)
+    scene_file = tmp_path / "tiny.yaml"
+    raw = {k: v for k, v in sc.data.items() if k in ("name", "theta", "depth", "t_end", "species", "dem")}
+    scene_file.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "lammps_inputs", str(scene_file), "--variant", "small", "--seed", "2",
+           "-o", str(out), "--run"]
+    log = open(tmp_path / "first.log", "w")
+    proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    end_step = None
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and proc.poll() is None:
+            if end_step is None and (out / "dem.json").is_file():
+                end_step = li.read_meta(out)["end_step"]
+            done = [s for s in li.restart_files(out) if s > 0] if (out / "restart").is_dir() else []
+            if end_step and done and max(done) >= 0.4 * end_step:
+                break
+            time.sleep(0.02)
+        assert proc.poll() is None, "the run ended before it could be killed"
+        os.killpg(proc.pid, signal.SIGKILL)                      # the python job and its lmp
+    finally:
+        proc.wait()
+        log.close()
+    at_kill = sorted(li.restart_files(out))
+    killed_at = at_kill[-1]
+    assert 0 < killed_at < end_step
+    assert li.read_meta(out)["complete"] is False
+    assert not (out / "finished.txt").exists()
+
+    # rerun through the CLI, exactly as the workflow would
+    second = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert second.returncode == 0, second.stdout[-2000:] + second.stderr[-2000:]
+    resumed = [l for l in second.stdout.splitlines() if "resuming" in l]
+    assert resumed, second.stdout[-2000:]
+    step = int(resumed[0].split("(step ")[1].split()[0])
+    # the newest restart, or the one before it if the kill hit it half written
+    assert step in at_kill[-2:] and step > 0
+    assert "Loop time" in second.stdout and "Setting up Verlet run" in second.stdout
+    loops = [l for l in second.stdout.splitlines() if l.startswith("Loop time")]
+    assert len(loops) == 1 and f"for {end_step - step} steps" in loops[0]   # no settling again
+    meta = li.read_meta(out)
+    assert meta["complete"] is True and meta["base_surface_y"] > 0
+    frames = [s for s, _ in li.dump_files(out)]
+    assert frames[0] == 0 and frames[-1] == end_step
+    assert np.all(np.diff(frames) == meta["dump"]["interval_steps"])
+
+
+def test_lammps_failure_raises_its_own_message_and_is_not_complete(tmp_path):
+    # a time step three times the collision time: contacts blow up while the base settles
+    sc = tiny_chute(t_end=2.0, restart_interval=0.5, dem={
+        "small": {"base": [6, 6], "depth": 5, "t_end": 2.0}, "contact": {"collision_steps": 0.3},
+        "settle": {"max_time": 25}, "sampling": {"dump_interval": 0.5, "restart_interval": 0.5}})
+    li.build_deck(sc, 1, tmp_path)
+    with pytest.raises(li.LammpsError) as err:
+        li.run_deck(tmp_path, out=io.StringIO())
+    assert err.value.lammps_message.startswith("ERROR") and "Lost atoms" in err.value.lammps_message
+    meta = li.read_meta(tmp_path)
+    assert meta["complete"] is False and "Lost atoms" in meta["error"]
+    assert not (tmp_path / "finished.txt").exists()
