@@ -52,7 +52,7 @@ def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: in
     stem.parent.mkdir(parents=True, exist_ok=True)
     paths = []
     for fmt in formats:
-        path = stem.with_suffix(f".{fmt}")
+        path = stem.parent / f"{stem.name}.{fmt}"   # not with_suffix: case names hold dots
         fig.savefig(path, dpi=dpi, bbox_inches="tight")
         paths.append(path)
     plt.close(fig)
@@ -104,8 +104,13 @@ def profiles_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.
 
 
 def ycom_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
-                model: pd.DataFrame | None = None, model_dashed: pd.DataFrame | None = None):
-    """``y_com,i(t)`` (paper figs. 4a, 6, 8, 9-11); ``model_dashed``: e.g. a restarted model."""
+                model: pd.DataFrame | None = None, model_dashed: pd.DataFrame | None = None,
+                symbol_label: str = "DEM", line_label: str = "model", title: str | None = None):
+    """``y_com,i(t)`` (paper figs. 4a, 6, 8, 9-11); ``model_dashed``: e.g. a restarted model.
+
+    ``dem`` is drawn as symbols and ``model`` as lines; the labels name them when the two are
+    something else (e.g. two model formulations in a consistency check).
+    """
     colours = species_colours(species, diameters)
     fig, ax = plt.subplots(figsize=(4.2, 3.4))
     for s in species:
@@ -114,13 +119,15 @@ def ycom_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.Data
             sl = _thin(len(dem))
             ax.errorbar(dem["t"][sl], dem[f"y_com_{s}"][sl], yerr=dem.get(f"y_com_{s}_sd", pd.Series())[sl]
                         if f"y_com_{s}_sd" in dem else None, fmt="o", mfc="none", ms=4, color=c, lw=0.8,
-                        elinewidth=0.6, label=f"{s} DEM")
+                        elinewidth=0.6, label=f"{s} {symbol_label}")
         if model is not None and not model.empty:
-            ax.plot(model["t"], model[f"y_com_{s}"], "-", color=c, lw=1.4, label=f"{s} model")
+            ax.plot(model["t"], model[f"y_com_{s}"], "-", color=c, lw=1.4, label=f"{s} {line_label}")
         if model_dashed is not None and not model_dashed.empty:
             ax.plot(model_dashed["t"], model_dashed[f"y_com_{s}"], "--", color=c, lw=1.2)
     ax.set_xlabel(LABEL_T)
     ax.set_ylabel(r"$y_{com}/d_s$")
+    if title:
+        ax.set_title(title, fontsize=8)
     ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
     return fig

@@ -175,11 +175,13 @@ def mixture_diameter(f, diameters) -> np.ndarray:
 # rheology
 # --------------------------------------------------------------------------------------
 def mu_of_I(I, mu_s: float, mu_m: float, I0: float):
-    """Jop-Forterre-Pouliquen friction ``mu_s + (mu_m - mu_s)/(1 + I0/I)``, written to be finite at I = 0 and inf."""
+    """Jop-Forterre-Pouliquen friction ``mu_s + (mu_m - mu_s)/(1 + I0/I)``.
+
+    Written as ``mu_m - (mu_m - mu_s) I0/(I + I0)``: finite at I = 0 (mu_s) and I = inf (mu_m)
+    without special cases, so it is cheap on the solver's hot path.
+    """
     I = np.asarray(I, dtype=float)
-    with np.errstate(invalid="ignore"):
-        frac = np.where(np.isinf(I), 1.0, I / (I + I0))
-    return mu_s + (mu_m - mu_s) * frac
+    return mu_m - (mu_m - mu_s) * I0 / (I + I0)
 
 
 def inertial_number_of_mu(mu, mu_s: float, mu_m: float, I0: float):

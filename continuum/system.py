@@ -46,12 +46,17 @@ from . import closures
 from .grid import Grid
 
 
-def bernoulli(x):
-    """``B(x) = x / (exp(x) - 1)``, smooth through 0, finite for any real x (0 for large x, -x for very negative x)."""
-    small = np.abs(x) < 1e-5
-    xs = np.where(small, 1.0, x)
-    with np.errstate(over="ignore"):
-        return np.where(small, 1.0 - 0.5 * x + x * x / 12.0, xs / np.expm1(xs))
+def sg_exchange(pe, d_over_dy, up, down):
+    """Scharfetter-Gummel pair exchange ``(D/dy) [B(-Pe) up - B(Pe) down]``, ``B(x) = x/(exp(x) - 1)``.
+
+    ``up = f_a,k f_b,k+1`` moves species a up, ``down = f_a,k+1 f_b,k`` moves it down. With
+    ``Bs = B(|Pe|)`` (the small weight) and ``B(-|Pe|) = Bs + |Pe|`` the bracket is
+    ``Bs (up - down) + Pe * (up if Pe > 0 else down)``: both weights stay non-negative and
+    exact for any Pe (no cancellation, no overflow), so an empty cell gives nothing away.
+    """
+    ax = np.maximum(np.abs(pe), 1e-300)          # B(1e-300) = 1 to round-off; Pe = 0 for equal sizes
+    bs = ax / np.expm1(np.minimum(ax, 700.0))    # B(|Pe|), 0 to round-off beyond |Pe| = 700
+    return d_over_dy * (bs * (up - down) + pe * np.where(pe > 0.0, up, down))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -152,125 +157,182 @@ class System:
         v = Y[..., ne, :] if self.solve_momentum else None
         return f, v
 
+    # -- constant arrays (built once per system) --------------------------------------------
+    @functools.cached_property
+    def _const(self) -> dict:
+        """Grid factors, pressure at fixed phi and the pair coefficients, computed once."""
+        g, p, pr = self.grid, self.params, self.pairs
+        nc = g.cells
+        w = g.widths
+        tail = np.cumsum(w[::-1])[::-1]                     # int_xi^1 dxi at faces 0..nc-1
+        d_a = self.diameters[pr.a]
+        x_larger = pr.a_larger
+        const = {
+            "w_rev": np.ascontiguousarray(w[::-1]),
+            "inv_w": 1.0 / w,
+            "inv_spacing": 1.0 / g.spacing,                 # faces 0..nc-1 (face 0: base to centre 0)
+            "spacing_in": g.spacing[1:],                    # interior faces 1..nc-1
+            # pairs: alpha = sign lift (phi C - 1)(1 + kappa X), X = F[x_index] or 1 - F[x_index]
+            "x_index": np.where(x_larger, pr.a, pr.b),
+            "k0": (1.0 + np.where(x_larger, 0.0, pr.kappa))[:, None],
+            "k1": np.where(x_larger, pr.kappa, -pr.kappa)[:, None],
+            "c_shape": pr.c_shape[:, None],
+            # Pe = u dy / D with u = cos(theta) d_a^2 |gd| alpha / (6 c mu P): |gd| cancels
+            "pe_coef": (pr.sign * pr.lift * math.cos(self.theta) * d_a**2 / (6.0 * self.params["c"]))[:, None],
+            "groups_trivial": bool(np.array_equal(self.groups, np.eye(self.n_species))),
+            "all_evolved": self.left_out is None and np.array_equal(self.evolved, np.arange(self.n_species)),
+        }
+        if not (self.solve_momentum and self.dilatancy):
+            # phi and h fixed in time: the pressure never changes
+            if self.solve_momentum:
+                phi_val = self.phi_fixed
+            else:
+                I_ss = closures.steady_inertial_number(self.theta, p)
+                const["I_ss"] = I_ss
+                phi_val = float(closures.phi_of_I(I_ss, p["phi_max"], p["beta"], self.phi_min)) if self.dilatancy else self.phi_fixed
+            h = self.h_min * p["phi_max"] / phi_val
+            P_f = np.zeros(nc + 1)
+            P_f[:-1] = self.G * h * phi_val * tail
+            const.update(phi_val=phi_val, h=h, P_f=P_f, sqrt_P=np.sqrt(P_f[:-1]))
+        return const
+
     # -- algebraic fields -----------------------------------------------------------
     def fields(self, f, v, frozen=None):
         """Solids fraction, pressure, layer height and face shear rates for a state.
 
         Returns a dict with ``phi_c`` (cells), ``phi_f``, ``P_f``, ``gd`` (all nc+1 faces,
         base first, surface last), ``h``, ``dmix_c``, ``dmix_f`` (faces; ends copy the end
-        cells). ``frozen`` (``h``, ``P_f`` of another state) skips the nonlocal coupling,
-        as used for the banded Jacobian.
+        cells), and ``rate``, ``I`` (regularised shear rate and inertial number on faces
+        0..nc-1; the surface face, P = 0, is left out). ``frozen`` (``h``, ``P_f`` of another
+        state) skips the nonlocal coupling, as used for the banded Jacobian.
+
+        At the surface face, where ``P = 0``, the inertial number is taken from the face below
+        (``phi_f`` at the surface = ``phi_f`` one face down): the continuum ``I`` stays finite
+        at a free surface (uniform ``I_ss`` in steady flow), and ``I = inf`` there would make
+        the top half cell ``phi_min`` and put a first-order error in ``h``.
         """
-        g = self.grid
+        c = self._const
         p = self.params
-        nc = g.cells
+        nc = self.grid.cells
         batch = f.shape[:-2]
-        dmix_c = np.tensordot(self.diameters, f, axes=([0], [-2])) if f.ndim == 2 else np.einsum("i,...ik->...k", self.diameters, f)
+        dmix_c = np.matmul(self.diameters, f)
         dmix_f = np.empty(batch + (nc + 1,))
-        dmix_f[..., 1:-1] = 0.5 * (dmix_c[..., 1:] + dmix_c[..., :-1])
+        np.add(dmix_c[..., 1:], dmix_c[..., :-1], out=dmix_f[..., 1:-1])
+        dmix_f[..., 1:-1] *= 0.5
         dmix_f[..., 0] = dmix_c[..., 0]
         dmix_f[..., -1] = dmix_c[..., -1]
-        w = g.widths
+        dmix_lo = dmix_f[..., :-1]
+        eps2 = self.eps * self.eps
+        gd = np.empty(batch + (nc + 1,))
 
-        def pressure(phi_c, h):
-            P = np.zeros(batch + (nc + 1,))
-            P[..., :-1] = self.G * h[..., None] * np.cumsum((phi_c * w)[..., ::-1], axis=-1)[..., ::-1]
-            return P
-
-        def shear(v, h):
-            gd = np.zeros(batch + (nc + 1,))
-            gd[..., 0] = v[..., 0] / (h * g.spacing[0])
-            gd[..., 1:-1] = np.diff(v, axis=-1) / (h[..., None] * g.spacing[1:])
-            gd[..., -1] = gd[..., -2]
-            return gd
-
-        if self.solve_momentum:
-            if frozen is not None:
-                h, P_f = frozen["h"], frozen["P_f"]
-                gd = shear(v, h)
-                phi_f, phi_c = self._phi_from(gd, dmix_f, P_f)
-            elif not self.dilatancy:
-                phi_c = np.full(batch + (nc,), self.phi_fixed)
-                h = np.full(batch, self.h_min * p["phi_max"] / self.phi_fixed)
-                P_f = pressure(phi_c, h)
-                gd = shear(v, h)
-                phi_f = np.full(batch + (nc + 1,), self.phi_fixed)
-            else:
-                phi_c = np.full(batch + (nc,), p["phi_max"])
-                for _ in range(self.fixed_point_sweeps):
-                    h = self.h_min * p["phi_max"] / (phi_c @ w)
-                    P_f = pressure(phi_c, h)
-                    gd = shear(v, h)
-                    phi_f, phi_c = self._phi_from(gd, dmix_f, P_f)
-                h = self.h_min * p["phi_max"] / (phi_c @ w)
-        else:
+        if not self.solve_momentum:
             # prescribed quasi-steady mu(I) velocity: I = I_ss everywhere, no momentum solve
-            I_ss = closures.steady_inertial_number(self.theta, p)
-            phi_val = float(closures.phi_of_I(I_ss, p["phi_max"], p["beta"], self.phi_min)) if self.dilatancy else self.phi_fixed
-            phi_c = np.full(batch + (nc,), phi_val)
-            phi_f = np.full(batch + (nc + 1,), phi_val)
-            h = np.full(batch, self.h_min * p["phi_max"] / phi_val)
-            P_f = pressure(phi_c, h) if frozen is None else frozen["P_f"]
-            gd = I_ss * np.sqrt(P_f) / dmix_f
-        return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f}
+            P_f = c["P_f"] if frozen is None else frozen["P_f"]
+            h = np.full(batch, c["h"])
+            phi_c = np.full(batch + (nc,), c["phi_val"])
+            phi_f = np.full(batch + (nc + 1,), c["phi_val"])
+            gd[...] = c["I_ss"] * np.sqrt(P_f) / dmix_f
+            rate = np.sqrt(gd[..., :-1] ** 2 + eps2)
+            I = rate * dmix_lo / np.sqrt(P_f[..., :-1])
+            return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c,
+                    "dmix_f": dmix_f, "rate": rate, "I": I}
 
-    def _phi_from(self, gd, dmix_f, P_f):
-        p = self.params
-        if not self.dilatancy:
-            phi_f = np.full(gd.shape, self.phi_fixed)
-            return phi_f, np.full(gd.shape[:-1] + (gd.shape[-1] - 1,), self.phi_fixed)
-        rate = np.sqrt(gd * gd + self.eps * self.eps)
-        with np.errstate(divide="ignore"):
-            I = rate * dmix_f / np.sqrt(P_f)
-        phi_f = np.maximum(self.phi_min, p["phi_max"] - p["beta"] * I)
-        return phi_f, 0.5 * (phi_f[..., 1:] + phi_f[..., :-1])
+        # velocity differences over the centre spacing at faces 0..nc-1 (v = 0 at the base)
+        dvs = np.empty(batch + (nc,))
+        dvs[..., 0] = v[..., 0]
+        np.subtract(v[..., 1:], v[..., :-1], out=dvs[..., 1:])
+        dvs *= c["inv_spacing"]
+
+        if frozen is None and not self.dilatancy:
+            h = np.full(batch, c["h"])
+            P_f = np.broadcast_to(c["P_f"], batch + (nc + 1,))
+            np.multiply(dvs, 1.0 / c["h"], out=gd[..., :-1])
+            gd[..., -1] = gd[..., -2]
+            rate = np.sqrt(gd[..., :-1] ** 2 + eps2)
+            I = rate * dmix_lo / c["sqrt_P"]
+            phi_c = np.full(batch + (nc,), self.phi_fixed)
+            phi_f = np.full(batch + (nc + 1,), self.phi_fixed)
+            return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c,
+                    "dmix_f": dmix_f, "rate": rate, "I": I}
+
+        def phi_from(h, P_lo):
+            """Face shear rates, inertial numbers and phi for a height and pressure (faces 0..nc-1)."""
+            np.divide(dvs, h[..., None], out=gd[..., :-1])
+            rate = np.sqrt(gd[..., :-1] ** 2 + eps2)
+            I = rate * dmix_lo / np.sqrt(P_lo)
+            if not self.dilatancy:
+                return rate, I, np.full(batch + (nc + 1,), self.phi_fixed), np.full(batch + (nc,), self.phi_fixed)
+            phi_f = np.empty(batch + (nc + 1,))
+            np.maximum(self.phi_min, p["phi_max"] - p["beta"] * I, out=phi_f[..., :-1])
+            phi_f[..., -1] = phi_f[..., -2]
+            phi_c = phi_f[..., 1:] + phi_f[..., :-1]
+            phi_c *= 0.5
+            return rate, I, phi_f, phi_c
+
+        if frozen is not None:
+            h, P_f = frozen["h"], frozen["P_f"]
+            rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
+        else:
+            K = self.h_min * p["phi_max"]
+            phi_c = np.full(batch + (nc,), p["phi_max"])
+            P_f = np.zeros(batch + (nc + 1,))
+            for _ in range(self.fixed_point_sweeps):
+                S = np.cumsum(phi_c[..., ::-1] * c["w_rev"], axis=-1)[..., ::-1]   # int_xi^1 phi dxi
+                h = K / S[..., 0]
+                np.multiply((self.G * h)[..., None], S, out=P_f[..., :-1])
+                rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
+            h = K / (phi_c @ self.grid.widths)
+        gd[..., -1] = gd[..., -2]
+        return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
+                "rate": rate, "I": I}
 
     # -- right-hand side --------------------------------------------------------------
     def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False):
         """Time derivative of the state (any leading batch shape)."""
-        g = self.grid
+        c = self._const
         p = self.params
+        pr = self.pairs
+        nc = self.grid.cells
         f, v = self.unpack(y)
         fl = self.fields(f, v, frozen)
-        h, P_f, gd, phi_f, phi_c = fl["h"], fl["P_f"], fl["gd"], fl["phi_f"], fl["phi_c"]
+        h, P_f, gd, rate, I = fl["h"], fl["P_f"], fl["gd"], fl["rate"], fl["I"]
+        P = P_f[..., :-1]
         hh = h[..., None]
-        rate = np.sqrt(gd * gd + self.eps * self.eps)
+        mu = closures.mu_of_I(I, p["mu_s"], p["mu_m"], p["I0"])        # faces 0..nc-1
 
-        # --- species: pair exchanges at the interior faces
-        P_in = P_f[..., 1:-1]
-        rate_in = rate[..., 1:-1]
-        dmix_in = fl["dmix_f"][..., 1:-1]
-        with np.errstate(divide="ignore"):
-            I_in = rate_in * dmix_in / np.sqrt(P_in)
-        mu_in = closures.mu_of_I(I_in, p["mu_s"], p["mu_m"], p["I0"])
-        dy = hh * g.spacing[1:]
-        D_over_dy = p["b"] * rate_in * dmix_in**2 / dy
-        pr = self.pairs
-        f_face = 0.5 * (f[..., 1:] + f[..., :-1])
-        F = np.einsum("ij,...jk->...ik", self.groups, f_face)
-        X = np.where(pr.a_larger[:, None], F[..., pr.a, :], 1.0 - F[..., pr.b, :])
-        phi_in = phi_f[..., None, 1:-1]
-        alpha = pr.sign[:, None] * (phi_in * pr.c_shape[:, None] - 1.0) * pr.lift[:, None] * (1.0 + pr.kappa[:, None] * X)
-        # Pe = u dy / D with u = cos(theta) d_a^2 |gd| alpha / (6 c mu P): |gd| cancels
-        d_a = self.diameters[pr.a][:, None]
-        pe = math.cos(self.theta) * d_a**2 * alpha / (6.0 * p["c"] * (mu_in * P_in)[..., None, :]) \
-            * (dy / (p["b"] * dmix_in**2))[..., None, :]
+        # --- species: pair exchanges at the interior faces 1..nc-1
+        bd2 = fl["dmix_f"][..., 1:-1] ** 2
+        bd2 *= p["b"]
+        dy = hh * c["spacing_in"]
+        d_over_dy = rate[..., 1:] * bd2 / dy                               # D/dy
+        pe_face = dy / (mu[..., 1:] * P[..., 1:] * bd2)                    # Pe / (pe_coef alpha')
+        f_face = f[..., 1:] + f[..., :-1]
+        f_face *= 0.5
+        F = f_face if c["groups_trivial"] else np.matmul(self.groups, f_face)
+        phi_in = fl["phi_f"][..., None, 1:-1]
+        pe = (phi_in * c["c_shape"] - 1.0) * (c["k0"] + c["k1"] * F[..., c["x_index"], :])
+        pe *= c["pe_coef"]
+        pe *= pe_face[..., None, :]
         fa, fb = f[..., pr.a, :], f[..., pr.b, :]
-        q = D_over_dy[..., None, :] * (bernoulli(-pe) * fa[..., :-1] * fb[..., 1:] - bernoulli(pe) * fa[..., 1:] * fb[..., :-1])
-        J = np.zeros(f.shape[:-1] + (g.cells + 1,))
-        J[..., 1:-1] = np.einsum("ip,...pk->...ik", self._scatter, q)
-        dfdt = -np.diff(J, axis=-1) / (hh[..., None, :] * g.widths)
+        q = sg_exchange(pe, d_over_dy[..., None, :], fa[..., :-1] * fb[..., 1:], fa[..., 1:] * fb[..., :-1])
+        J = np.zeros(f.shape[:-1] + (nc + 1,))
+        np.matmul(self._scatter, q, out=J[..., 1:-1])
+        dfdt = J[..., :-1] - J[..., 1:]
+        dfdt *= (c["inv_w"] / hh)[..., None, :]
 
-        parts = [dfdt[..., self.evolved, :]]
+        out = np.empty(y.shape[:-1] + (nc, self.n_vars))
+        ne = self.evolved.size
+        out[..., :ne] = np.swapaxes(dfdt if c["all_evolved"] else dfdt[..., self.evolved, :], -1, -2)
         if self.solve_momentum:
-            mu_f = closures.mu_of_I(np.where(P_f > 0, rate * fl["dmix_f"] / np.sqrt(np.where(P_f > 0, P_f, 1.0)), np.inf),
-                                    p["mu_s"], p["mu_m"], p["I0"])
-            tau = mu_f * P_f * gd / rate
-            tau[..., -1] = 0.0                      # stress-free surface
-            dvdt = math.sin(self.theta) + np.diff(tau, axis=-1) / (hh * g.widths * phi_c)
-            parts.append(dvdt[..., None, :])
-        out = np.concatenate(parts, axis=-2)
-        out = np.swapaxes(out, -1, -2).reshape(y.shape)
+            tau = mu * P * gd[..., :-1] / rate                             # tau = 0 at the surface face
+            dtau = np.empty(tau.shape)
+            np.subtract(tau[..., 1:], tau[..., :-1], out=dtau[..., :-1])
+            np.negative(tau[..., -1], out=dtau[..., -1])
+            dtau *= c["inv_w"]
+            dtau /= hh * fl["phi_c"]
+            dtau += math.sin(self.theta)
+            out[..., ne] = dtau
+        out = out.reshape(y.shape)
         return (out, fl) if return_fields else out
 
     # -- banded Jacobian -----------------------------------------------------------------

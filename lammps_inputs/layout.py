@@ -82,6 +82,19 @@ def particle_counts(fractions: Sequence[float], diameters: Sequence[float], volu
     return [int(c) for c in counts]
 
 
+def flowing_counts(scene: Scene) -> list[int]:
+    """Flowing particles per species of a DEM scene: solid volume ``depth * phi_max`` per base area."""
+    lx, lz = (float(w) for w in scene.dem["base"])
+    return particle_counts(scene.fractions, scene.diameters, scene.depth * scene.params["phi_max"] * lx * lz)
+
+
+def planned_ranks(scene: Scene) -> int:
+    """MPI ranks a scene's run will use: ``dem.mpi_ranks``, or by its size (see ``deck.auto_ranks``)."""
+    from .deck import auto_ranks
+
+    return int(scene.dem["mpi_ranks"]) or auto_ranks(sum(flowing_counts(scene)))
+
+
 def fraction_error_in_particles(counts: Sequence[int], fractions: Sequence[float],
                                 diameters: Sequence[float]) -> np.ndarray:
     """``|N_i - f_i V'/v_i|``: how many particles each species is off the scene's fraction."""
@@ -183,7 +196,7 @@ def build_layout(scene: Scene, seed: int) -> Layout:
     # flowing spheres: cubic lattice above the base lattice
     d = np.asarray(scene.diameters)
     volume_per_area = scene.depth * scene.params["phi_max"]
-    counts = particle_counts(scene.fractions, d, volume_per_area * lx * lz)
+    counts = flowing_counts(scene)
     species = np.repeat(np.arange(n_species), counts)
     if scene.init == "mixed":
         rng.shuffle(species)

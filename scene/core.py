@@ -139,9 +139,10 @@ class Scene:
         return self.parameters.values
 
     def profile_times(self) -> list[float]:
-        """Times at which profiles are written (always includes 0 and t_end)."""
+        """Times at which profiles are written (always 0 and t_end, and a DEM restart time)."""
         times = list(self.output["profile_times"]) or [self.t_end * k / 5 for k in range(6)]
-        times = sorted({0.0, *map(float, times), self.t_end})
+        restart = self.data["dem"]["restart_model_at"] if self.has_dem else None
+        times = sorted({0.0, *map(float, times), self.t_end, *([float(restart)] if restart is not None else [])})
         return [t for t in times if t <= self.t_end]
 
     def timeseries_dt(self) -> float:
@@ -163,6 +164,7 @@ class Scene:
             data["depth"], data["t_end"] = small["depth"], small["t_end"]
             data["dem"]["base"], data["dem"]["seeds"] = small["base"], small["seeds"]
             data["dem"]["restart_model_at"] = small["restart_model_at"]
+            data["dem"]["mpi_ranks"] = small["mpi_ranks"]
             # profile times given for the paper size make no sense beyond the small t_end
             data["output"]["profile_times"] = [t for t in data["output"]["profile_times"] if t <= small["t_end"]]
             if data["output"]["timeseries_dt"] > small["t_end"] / 10:
@@ -294,9 +296,18 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
     data = copy.deepcopy(dict(mapping))
     if "cases" in data:
         raise SceneError(origin, "cases", "expand cases first (use read_scene_file)")
+    # a resolved scene (results/<case>/scene.yaml) carries its variant and the parameter
+    # values it ran with: reading it back gives the same scene
+    variant = data.pop("variant", None) or variant
+    recorded = data.pop("parameters", None)
     validate_with_defaults(data, origin)
     _check_physics(data, origin)
-    pset = load_parameter_set(data["model"]["parameter_set"], origin, base_dir)
+    if recorded is not None:
+        pset = ParameterSet(name=str(recorded.get("set", "recorded")), calibrated=bool(recorded.get("calibrated")),
+                            provenance=str(recorded.get("provenance", "")),
+                            values={k: float(recorded["values"][k]) for k in PARAMETER_NAMES})
+    else:
+        pset = load_parameter_set(data["model"]["parameter_set"], origin, base_dir)
     overridden = tuple(p for p in PARAMETER_NAMES if p in data["model"])
     values = {**pset.values, **{p: float(data["model"][p]) for p in overridden}}
     _check_parameters(values, data, origin)

@@ -187,6 +187,7 @@ properties:
               t_end: {type: number, default: 1000}
               seeds: {type: array, items: {type: integer}, minItems: 1, default: [1]}
               restart_model_at: {type: [number, "null"], default: null}
+              mpi_ranks: {type: integer, default: 1, description: "small boxes run one rank each, several at once"}
           contact:
             type: object
             default: {}
@@ -224,7 +225,7 @@ properties:
           mpi_ranks:
             type: integer
             default: 0
-            description: "0: one rank for small boxes, more from about 5000 atoms"
+            description: "MPI ranks of the paper-size run; 0: by size (one rank below about 5000 atoms, else the local cores)"
   cases:
     type: object
     description: "several cases in one file: key -> overrides of the fields above; case name = name-key"

@@ -13,4 +13,4 @@ init: mixed
 depth: 35
 t_end: 6000
 output: {profile_times: [0, 500, 1000, 3000, 6000]}
-dem: {base: [20, 20], seeds: [1]}
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4}

@@ -14,4 +14,4 @@ depth: 28
 t_end: 5000
 model: {allow_accelerating: true}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-dem: {base: [20, 20], seeds: [1]}
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4}

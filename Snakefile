@@ -1,0 +1,24 @@
+# Workbench: continuum models of multicomponent size segregation against LAMMPS DEM.
+# Table of contents only; the stages live in workflow/rules/.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/continuum.smk"
+include: "workflow/rules/dem.smk"
+include: "workflow/rules/compare.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_targets,

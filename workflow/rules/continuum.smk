@@ -1,0 +1,132 @@
+"""Continuum model runs: every chute case at paper size, and the model matched to each DEM case."""
+
+
+rule resolve_scene:
+    input:
+        case_scene_file,
+    output:
+        "results/{case}/scene.yaml",
+    params:
+        facts=case_facts,
+    log:
+        "logs/{case}/resolve_scene.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=2,
+    script:
+        "../scripts/resolve_scene.py"
+
+
+rule model:
+    input:
+        unpack(model_inputs),
+    output:
+        timeseries="results/{case}/model/timeseries.csv",
+        profiles="results/{case}/model/profiles.csv",
+        run="results/{case}/model/run.json",
+    log:
+        "logs/{case}/continuum.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
+    script:
+        "../scripts/run_continuum.py"
+
+
+rule model_restart:
+    input:
+        scene="results/{case}/scene.yaml",
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+        dem_profiles="results/{case}/dem/profiles.csv",
+    output:
+        timeseries="results/{case}/model_restart/timeseries.csv",
+        profiles="results/{case}/model_restart/profiles.csv",
+        run="results/{case}/model_restart/run.json",
+        init="results/{case}/model_restart/initial_state.csv",
+    params:
+        restart_time=lambda wc: CASES[wc.case]["restart"],
+    log:
+        "logs/{case}/continuum_restart.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
+    script:
+        "../scripts/run_continuum.py"
+
+
+rule model_figures:
+    input:
+        scene="results/{case}/scene.yaml",
+        timeseries="results/{case}/model/timeseries.csv",
+        profiles="results/{case}/model/profiles.csv",
+        run="results/{case}/model/run.json",
+    output:
+        ycom=report("results/{case}/figures/ycom.png", caption="../report/model_ycom.rst",
+                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "y_com(t)"}),
+        profiles=report("results/{case}/figures/profiles.png", caption="../report/model_profiles.rst",
+                        category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "profiles"}),
+        vavg=report("results/{case}/figures/vavg.png", caption="../report/model_vavg.rst",
+                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "v_avg(t)"}),
+    params:
+        facts=lambda wc, input: read_json(input.run),
+    log:
+        "logs/{case}/model_figures.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=5,
+    script:
+        "../scripts/model_figures.py"
+
+
+rule alpha_map:
+    input:
+        scene="results/{case}/scene.yaml",
+    output:
+        report("results/{case}/figures/alpha_map.png", caption="../report/alpha_map.rst",
+               category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "alpha map"}),
+    log:
+        "logs/{case}/alpha_map.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=5,
+    script:
+        "../scripts/alpha_map.py"
+
+
+rule overlay:
+    input:
+        lambda wc: expand("results/{case}/model/timeseries.csv", case=OVERLAYS[wc.stem]),
+        scenes=lambda wc: expand("results/{case}/scene.yaml", case=OVERLAYS[wc.stem]),
+    output:
+        figure=report("results/overlays/{stem}.png", caption="../report/overlay.rst",
+                      category="Model consistency checks", labels={"pair": "{stem}"}),
+        table="results/overlays/{stem}.csv",
+    params:
+        cases=lambda wc: OVERLAYS[wc.stem],
+    log:
+        "logs/overlays/{stem}.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=5,
+    script:
+        "../scripts/overlay.py"
+
+
+rule continuum:
+    """Quick check: every model scene at paper size, figures included; no DEM, no LAMMPS."""
+    input:
+        continuum_targets(),

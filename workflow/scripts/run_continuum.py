@@ -1,0 +1,32 @@
+"""Run the continuum model of a case: at its own depth, matched to its DEM, or restarted from DEM."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import pandas as pd  # noqa: E402
+
+from continuum import run, write_outputs  # noqa: E402
+from scene import load_scene  # noqa: E402
+
+sc = load_scene(snakemake.input.scene)
+h_min = None
+if "dem_timeseries" in snakemake.input.keys():
+    # same material as the DEM layer: its flowing solid volume per base area over phi_max
+    solid_depth = float(pd.read_csv(snakemake.input.dem_timeseries)["solid_depth"].iloc[0])
+    h_min = solid_depth / sc.params["phi_max"]
+if "dem_profiles" in snakemake.input.keys():
+    t0 = float(snakemake.params.restart_time)
+    prof = pd.read_csv(snakemake.input.dem_profiles)
+    times = prof["t"].unique()
+    t_near = times[abs(times - t0).argmin()]
+    state = prof[prof["t"] == t_near].copy()
+    dem_ts = pd.read_csv(snakemake.input.dem_timeseries)
+    state["h"] = float(dem_ts["h"].iloc[(dem_ts["t"] - t_near).abs().argmin()])  # maps y to xi = y/h
+    state.to_csv(snakemake.output.init, index=False)
+    sc = sc.with_changes(init={"table": snakemake.output.init, "time": float(t_near)})
+result = run(sc, h_min=h_min)
+write_outputs(result, sc, snakemake.output.run.rsplit("/", 1)[0])
+s = result.stats
+print(f"{sc.name}: {s['cells']} cells, {s['wall_time_s']:.2f} s, sum f error {s['sum_f_error']:.1e}, "
+      f"h_min {h_min if h_min is not None else sc.depth:.4g}", file=sys.stderr)

@@ -1,0 +1,10 @@
+"""Summary table of DEM-vs-model errors over all DEM cases."""
+
+import sys
+from pathlib import Path
+
+sys.stderr = open(snakemake.log[0], "w")
+
+from analysis.compare import write_summary  # noqa: E402
+
+write_summary([Path(p).parent for p in snakemake.input], Path(snakemake.output.table).parent)
