@@ -25,10 +25,11 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+# the bulk band of phi_avg is defined once, below both model and DEM
+from scene import BAND_DIAMETERS, bulk_band  # noqa: F401
+
 #: Free surface: where phi falls to this fraction of its bulk value.
 SURFACE_FRACTION = 0.5
-#: Bulk band: this many largest diameters from base and surface (at most h/4 each).
-BAND_DIAMETERS = 2.0
 
 
 def cell_widths(y: np.ndarray) -> np.ndarray:
@@ -44,11 +45,6 @@ def _widths(y: np.ndarray, dy: np.ndarray | float | None) -> np.ndarray:
     if dy is None:
         return cell_widths(y)
     return np.broadcast_to(np.asarray(dy, float), np.shape(y))
-
-
-def bulk_band(diameters: Sequence[float], h: float) -> float:
-    """Band left out next to base and surface for ``phi_avg``: ``min(2 d_max, h/4)``."""
-    return min(BAND_DIAMETERS * max(diameters), 0.25 * h)
 
 
 def y_com(y: np.ndarray, phi_i: np.ndarray, dy=None) -> float:

@@ -336,26 +336,28 @@ class System:
         return (out, fl) if return_fields else out
 
     # -- banded Jacobian -----------------------------------------------------------------
-    def jacobian(self, y: np.ndarray) -> sparse.csc_matrix:
-        """Block-tridiagonal finite-difference Jacobian from one batched RHS evaluation.
+    def _jacobian_values(self, y: np.ndarray) -> np.ndarray:
+        """Entries of the Jacobian on :attr:`_pattern`, from one batched RHS evaluation.
 
         Columns are coloured by (cell mod 3, variable), so ``3 n_vars`` perturbed states
-        give every entry. Pressure and layer height are frozen at ``y``'s values: the weak
-        nonlocal coupling through dilatancy is left out, which changes Newton's
-        convergence rate, not the solution.
+        give every entry; the unperturbed state rides in the same batch. Pressure and layer
+        height are frozen at ``y``'s values: the weak nonlocal coupling through dilatancy is
+        left out, which changes Newton's convergence rate, not the solution.
         """
         f, v = self.unpack(y)
         fl = self.fields(f, v)
-        base = self.rhs(y, frozen={"h": fl["h"], "P_f": fl["P_f"]})
         rows, cols, color, ncolor = self._pattern
-        n = self.size
         step = 1e-7 * np.maximum(1.0, np.abs(y))
-        Y = np.repeat(y[None, :], ncolor, axis=0)
-        allc = np.arange(n)
-        Y[self._column_color, allc] += step
-        Fp = self.rhs(Y, frozen={"h": np.full(ncolor, float(fl["h"])), "P_f": np.repeat(fl["P_f"][None], ncolor, 0)})
-        vals = (Fp[color, rows] - base[rows]) / step[cols]
-        return sparse.csc_matrix((vals, (rows, cols)), shape=(n, n))
+        Y = np.repeat(y[None, :], ncolor + 1, axis=0)
+        Y[self._column_color, np.arange(self.size)] += step
+        F = self.rhs(Y, frozen={"h": np.full(ncolor + 1, float(fl["h"])), "P_f": np.repeat(fl["P_f"][None], ncolor + 1, 0)})
+        return (F[color, rows] - F[ncolor, rows]) / step[cols]
+
+    def jacobian(self, y: np.ndarray) -> sparse.csc_matrix:
+        """Block-tridiagonal finite-difference Jacobian as a sparse matrix (see :meth:`_jacobian_values`)."""
+        rows, cols, _, _ = self._pattern
+        n = self.size
+        return sparse.csc_matrix((self._jacobian_values(y), (rows, cols)), shape=(n, n))
 
     @functools.cached_property
     def _column_color(self) -> np.ndarray:

@@ -102,14 +102,13 @@ STYLES = """\
 # -- units and styles: lengths in d_s, masses in m_s (density 6/pi), time in sqrt(d_s/g) ----
 # x streamwise, y normal to the base, z spanwise; periodic in x and z, the floor fixed at
 # y = 0 and the top shrink-wrapped; ghost atoms carry velocities (needed by pair granular).
-# newton on computes each pair with a ghost once: ~1.4x faster on one rank in a 10 x 10 box,
-# but with MPI it left one rank with 3x the pair work, so run_deck passes -var newton off there
-variable        newton index on
+# newton on computes each pair with a ghost once: ~1.4x faster than off on one rank in a
+# 10 x 10 box (bench/in.chute uses off)
 units           lj
 atom_style      sphere
 dimension       3
 boundary        p fm p
-newton          ${newton}
+newton          on
 comm_modify     vel yes
 # ranks split the base (x, z) only: splitting along y was slower (LAMMPS_NOTES.md)
 processors      * 1 *
@@ -225,7 +224,7 @@ def _chute_text(scene: Scene, seed: int, layout: Layout, n_types: int, info: dic
 # LAMMPS deck for scene '{scene.name}' (variant {scene.variant or 'as given'}), seed {seed}.
 # Written by lammps_inputs; periodic chute of the paper's DEM (MODEL.md, DEM section).
 # Species: {species}; frozen base type {base} (d = {d_b:g}).
-# Run by hand:   lmp -in in.chute               (from the start; with mpirun add -var newton off)
+# Run by hand:   lmp -in in.chute               (from the start)
 #                lmp -in in.resume -var restart restart/chute.<step>.restart   (resume)
 # Files: in.contact (pair coefficients, time step), in.flow (tilted stage), data.init (atoms).
 
@@ -303,14 +302,13 @@ include         in.flow
 def _resume_text() -> str:
     return f"""\
 # Resume a killed run of in.chute from one of its restart files:
-#   lmp -in in.resume -var restart {RESTART_DIR}/chute.<step>.restart   (with MPI: add -var newton off)
+#   lmp -in in.resume -var restart {RESTART_DIR}/chute.<step>.restart
 # Restart files keep atoms, groups, box and contact history, not fixes, outputs or pair
 # coefficients: those are given again (in.contact, in.flow). The pair style is given again
 # too: restored from a restart (LAMMPS 20220106) it has a zero cutoff and finds no contacts.
 log             log.lammps append
 processors      * 1 *
-variable        newton index on
-newton          ${{newton}}
+newton          on
 read_restart    ${{restart}}
 pair_style      granular
 comm_modify     vel yes

@@ -88,9 +88,7 @@ def read_setup(workdir: str | Path) -> dict[str, float]:
 
 def lammps_command(deck: str, ranks: int, lmp: str, variables: dict[str, str] | None = None) -> list[str]:
     cmd = [lmp, "-in", deck, "-log", "none", "-nocite"]
-    # newton on is faster on one rank but unbalanced the ranks of small boxes (deck STYLES)
-    variables = {"newton": "on" if ranks == 1 else "off", **(variables or {})}
-    for k, v in variables.items():
+    for k, v in (variables or {}).items():
         cmd += ["-var", k, str(v)]
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + cmd

@@ -5,8 +5,10 @@ scenes through this package and nothing else; it imports none of them.
 """
 
 from .core import (
+    BAND_DIAMETERS,
     PARAMETER_NAMES,
     VARIANTS,
+    bulk_band,
     ParameterSet,
     Scene,
     SceneError,
@@ -21,7 +23,7 @@ from .core import (
 )
 
 __all__ = [
-    "PARAMETER_NAMES", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
+    "BAND_DIAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
     "deep_merge", "load_parameter_set", "load_scene", "parse_overrides", "read_scene_file",
     "resolve_mapping", "write_scene",
 ]

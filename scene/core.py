@@ -27,6 +27,17 @@ PARAMETER_NAMES = (
     "lambda1", "lambda2", "R1", "R2",
 )
 VARIANTS = ("small", "paper")
+#: phi_avg leaves out this many largest diameters next to base and surface (at most h/4)
+BAND_DIAMETERS = 2.0
+
+
+def bulk_band(diameters, h: float) -> float:
+    """Band left out next to base and surface when averaging phi over the bulk: ``min(2 d_max, h/4)``.
+
+    One definition for the model and the DEM (MODEL.md, observables), so that their phi_avg
+    compare like for like.
+    """
+    return min(BAND_DIAMETERS * max(diameters), 0.25 * h)
 
 
 class SceneError(ValueError):

@@ -10,6 +10,7 @@ command -v lmp >/dev/null 2>&1 || need_apt+=(lammps)
 command -v mpirun >/dev/null 2>&1 || need_apt+=(openmpi-bin)
 if [ "${SEGBENCH_WITH_CHROMIUM:-1}" = 1 ]; then
   command -v chromium >/dev/null 2>&1 || need_apt+=(chromium)
+  command -v chromedriver >/dev/null 2>&1 || need_apt+=(chromium-driver)
 fi
 if [ ${#need_apt[@]} -gt 0 ]; then
   SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo

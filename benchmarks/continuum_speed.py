@@ -1,0 +1,158 @@
+"""Speed of the continuum solver on tern-1.5, against a 4x refined run and a pdepe-style baseline.
+
+Targets (the continuum speed issue):
+1. tern-1.5 (config/scenes/tern-1.5.yaml: ternary 1.5:1.25:1, 1/3 each, 25 deg, 28 d deep,
+   well mixed) to t = 5000 in under 0.5 s on one core, at a y_com error below 1e-3 d against
+   a 4x refined run (4x the cells, rtol 1e-8, atol 1e-11);
+2. the same problem solved the way a pdepe user would: method of lines, scipy's BDF with a
+   dense finite-difference Jacobian (no ``jac``, no ``jac_sparsity``), at equal error; ours
+   at least 10x faster.
+
+The baseline integrates the *same* semi-discrete system (``System.rhs``: same grid, same
+finite volumes, same closures), called one state at a time, so its error equals ours by
+construction (the script prints it to show this); what differs is only how the Jacobian is
+formed and factorised: ``n`` RHS calls and a dense LU per Jacobian, against one batched RHS
+call over ``3 n_vars`` coloured perturbations and a sparse LU. Wall times are the minimum of
+several repeats after a warm-up; each covers the whole ``continuum.run`` (set-up, integration,
+output assembly). Pin to one core for the target: ``taskset -c 0 python3 ...``.
+
+    python3 benchmarks/continuum_speed.py [--quick] [--repeats 5] [--cells N] [--rtol R]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+import timeit
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from continuum import run  # noqa: E402
+from continuum.initial import initial_fractions  # noqa: E402
+from continuum.solver import _assemble, output_times  # noqa: E402
+from continuum.system import build_system  # noqa: E402
+from scene import read_scene_file  # noqa: E402
+
+SCENE = ROOT / "config" / "scenes" / "tern-1.5.yaml"
+
+
+def load(t_end: float | None, numerics: dict | None = None):
+    overrides = {"model": {"numerics": numerics or {}}}
+    if t_end is not None:
+        overrides["t_end"] = t_end
+    return read_scene_file(SCENE, overrides=overrides)[0]
+
+
+def timed(fn, repeats: int):
+    """(minimum wall time, last result) of ``repeats`` calls after one warm-up call."""
+    result = fn()
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = fn()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def dense_fd_run(sc):
+    """pdepe-style: method of lines on the same finite volumes, scipy BDF with a dense FD Jacobian."""
+    system = build_system(sc)
+    f0, v0 = initial_fractions(sc.init, system.grid, system.diameters, sc.fractions, sc.species_names)
+    y0 = system.pack(f0, np.zeros(system.grid.cells) if v0 is None else v0)
+    num = sc.model["numerics"]
+    calls = [0]
+
+    def fun(t, y):
+        calls[0] += 1
+        return system.rhs(y)
+
+    start = time.perf_counter()
+    sol = solve_ivp(fun, (0.0, sc.t_end), y0, method="BDF", t_eval=output_times(sc), rtol=num["rtol"], atol=num["atol"])
+    if sol.status != 0:
+        raise RuntimeError(f"dense baseline failed: {sol.message}")
+    result = _assemble(sc, system, sol, time.perf_counter() - start, {})
+    result.stats["steps"] = calls[0] - sol.nfev          # calls made for the FD Jacobian columns
+    result.stats["rhs_evaluations"] = calls[0]
+    return result
+
+
+def rhs_costs(sc, state):
+    """Microseconds per single RHS and milliseconds per banded Jacobian at a given state."""
+    system = build_system(sc)
+    y = system.pack(state.f[-1], state.v[-1])
+    rhs = min(timeit.repeat(lambda: system.rhs(y), number=200, repeat=5)) / 200
+    jac = min(timeit.repeat(lambda: system.jacobian(y), number=50, repeat=5)) / 50
+    return rhs * 1e6, jac * 1e3
+
+
+def error(result, ref) -> np.ndarray:
+    if result.t.shape != ref.t.shape or np.max(np.abs(result.t - ref.t)) > 1e-9:
+        raise RuntimeError("runs have different output times")
+    return np.max(np.abs(result.y_com() - ref.y_com()), axis=0)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--quick", action="store_true", help="t_end = 300, 1 repeat: a smoke run, not the targets")
+    p.add_argument("--repeats", type=int, default=5, help="timed repeats of our solver (baseline: fewer)")
+    p.add_argument("--cells", type=int, default=None, help="override model.numerics.cells")
+    p.add_argument("--rtol", type=float, default=None, help="override model.numerics.rtol")
+    p.add_argument("--refinement", type=float, default=None, help="override model.numerics.surface_refinement")
+    p.add_argument("--no-baseline", action="store_true", help="skip the dense-Jacobian baseline")
+    args = p.parse_args(argv)
+
+    t_end = 300.0 if args.quick else None
+    repeats = 1 if args.quick else max(1, args.repeats)
+    numerics = {k: v for k, v in (("cells", args.cells), ("rtol", args.rtol),
+                                  ("surface_refinement", args.refinement)) if v is not None}
+    sc = load(t_end, numerics)
+    num = sc.model["numerics"]
+    ref_num = {**numerics, "cells": 4 * num["cells"], "rtol": 1e-8, "atol": 1e-11}
+    names = sc.species_names
+
+    print(f"tern-1.5 to t = {sc.t_end:g}: {num['cells']} cells, surface_refinement {num['surface_refinement']:g}, "
+          f"rtol {num['rtol']:g}, atol {num['atol']:g}, eps {sc.model['shear_rate_regularisation']:g}")
+    start = time.perf_counter()
+    ref = run(load(t_end, ref_num))
+    print(f"reference: {ref_num['cells']} cells, rtol 1e-8, atol 1e-11: {time.perf_counter() - start:.1f} s, "
+          f"{ref.stats['rhs_evaluations']} RHS, {ref.stats['jacobian_evaluations']} Jacobians; "
+          f"y_com(t_end) = " + ", ".join(f"{n} {y:.4f}" for n, y in zip(names, ref.y_com()[-1])))
+
+    wall, ours = timed(lambda: run(sc), repeats)
+    err = error(ours, ref)
+    rhs_us, jac_ms = rhs_costs(sc, ours)
+    s = ours.stats
+    print(f"ours:      wall {wall:.3f} s (min of {repeats}), {s['rhs_evaluations']} RHS + {s['jacobian_evaluations']} "
+          f"banded Jacobians, {s['lu_decompositions']} LU; one RHS {rhs_us:.0f} us, one Jacobian {jac_ms:.2f} ms")
+    print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, err)) + " d")
+    print(f"           sum f - 1: {s['sum_f_error']:.1e}, inventory drift: {s['inventory_error']:.1e}, "
+          f"f in [{min(s['f_min']):.2e}, {max(s['f_max']):.6f}]")
+    ok_time, ok_err = wall < 0.5, float(err.max()) < 1e-3
+    print(f"target 1:  wall < 0.5 s: {'PASS' if ok_time else 'FAIL'}; error < 1e-3 d: {'PASS' if ok_err else 'FAIL'}")
+
+    ok_ratio = True
+    if not args.no_baseline:
+        base_wall, base = timed(lambda: dense_fd_run(sc), 1 if args.quick else max(1, repeats // 2))
+        base_err = error(base, ref)
+        ratio = base_wall / wall
+        print(f"baseline:  method of lines on the same finite volumes (System.rhs, one state per call), "
+              f"scipy BDF, dense FD Jacobian")
+        print(f"           wall {base_wall:.3f} s, {base.stats['rhs_evaluations']} RHS calls ({base.stats['steps']} for the "
+              f"{base.stats['jacobian_evaluations']} dense Jacobians' columns), {base.stats['lu_decompositions']} LU")
+        print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, base_err))
+              + f" d; max |y_com - ours| {np.max(np.abs(base.y_com() - ours.y_com())):.1e} d")
+        ok_ratio = ratio >= 10
+        print(f"target 2:  speed-up {ratio:.1f}x (>= 10x): {'PASS' if ok_ratio else 'FAIL'}")
+    if args.quick:
+        print("(--quick: short run, the targets refer to t_end = 5000)")
+    return 0 if (ok_time and ok_err and ok_ratio) or args.quick else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,115 @@
+"""The Snakemake workflow: lint, whole-DAG dry runs for both variants, scene validation, and a
+tiny end-to-end run (a tiny DEM scene and a model scene through comparison and report)."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "tests" / "data" / "scenes"
+
+
+def snakemake(*args, cwd=ROOT, check=True):
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"), *args]
+    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    return proc
+
+
+def test_lint_is_clean():
+    out = snakemake("--lint")
+    assert "Congratulations, your workflow is in a good condition!" in out.stdout + out.stderr
+
+
+@pytest.mark.parametrize("variant", ["small", "paper"])
+def test_whole_dag_dry_run(variant):
+    out = snakemake("-n", "--config", f"variant={variant}")
+    text = out.stdout + out.stderr
+    for rule in ("dem_run", "dem_bin", "model", "compare", "summary", "alpha_map", "overlay"):
+        assert f"\n{rule} " in text or f"{rule}  " in text, rule
+    # the paper variant runs the 100 d boxes with the scene's MPI ranks
+    assert f"tern-3.{variant}" in text
+
+
+def test_continuum_target_needs_no_dem():
+    text = "".join(snakemake("-n", "continuum").stdout)
+    assert "dem_run" not in text and "model_figures" in text
+
+
+def test_model_only_scene_has_no_dem_jobs():
+    text = snakemake("-n", "--config", f"scenes_dir={TINY}", "scenes=[tiny-model]").stdout
+    assert "dem_deck" not in text and "model " in text
+
+
+def test_invalid_scene_stops_before_any_job(tmp_path):
+    bad = tmp_path / "scenes"
+    bad.mkdir()
+    text = (TINY / "tiny-model.yaml").read_text().replace("fraction: 0.4", "fraction: 0.5")
+    (bad / "broken.yaml").write_text(text)
+    out = snakemake("-n", "--config", f"scenes_dir={bad}", check=False)
+    assert out.returncode != 0
+    msg = out.stdout + out.stderr
+    assert "broken.yaml" in msg and "species" in msg and "sum to 1" in msg
+
+
+def open_report_in_chromium(report):
+    """Load the report in headless Chromium; return the page text and each embedded PNG's decoded size."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    opts = webdriver.ChromeOptions()
+    for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--disable-dev-shm-usage"):
+        opts.add_argument(flag)
+    opts.binary_location = shutil.which("chromium") or "/usr/bin/chromium"
+    driver = webdriver.Chrome(service=Service(shutil.which("chromedriver") or "/usr/bin/chromedriver"), options=opts)
+    try:
+        driver.get(Path(report).resolve().as_uri())
+        WebDriverWait(driver, 30).until(lambda d: "DEM vs model" in d.find_element("tag name", "body").text)
+        text = driver.find_element("tag name", "body").text
+        sizes = driver.execute_async_script("""
+            const done = arguments[arguments.length - 1];
+            const pngs = Object.entries(results).filter(([k, v]) => v.mime_type === 'image/png');
+            Promise.all(pngs.map(([k, v]) => new Promise(ok => {
+                const img = new Image();
+                img.onload = () => ok([k, img.naturalWidth, img.naturalHeight]);
+                img.onerror = () => ok([k, 0, 0]);
+                img.src = v.data_uri;
+            }))).then(done);""")
+    finally:
+        driver.quit()
+    return text, {k: (w, h) for k, w, h in sizes}
+
+
+@pytest.mark.lammps
+@pytest.mark.slow
+def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
+    import pandas as pd
+
+    common = ("--configfile", str(ROOT / "config/config.yaml"), "--config", f"scenes_dir={TINY}")
+    snakemake(*common, "--cores", "2", cwd=tmp_path)
+    res = tmp_path / "results"
+    dem_ts = pd.read_csv(res / "tiny-dem.small/dem/timeseries.csv")
+    model_ts = pd.read_csv(res / "tiny-dem.small/model/timeseries.csv")
+    assert {"t", "h", "v_avg", "phi_avg", "y_com_L", "y_com_S"} <= set(dem_ts.columns)
+    assert list(model_ts.columns) == ["t", "h", "v_avg", "phi_avg", "y_com_L", "y_com_S"]
+    assert dem_ts["t"].iloc[-1] == pytest.approx(4.0) and dem_ts["v_avg"].iloc[-1] > dem_ts["v_avg"].iloc[1] > 0
+    # the matched model holds the DEM's material: h_min phi_max = DEM solid volume per base area
+    assert model_ts["h"].iloc[0] * 0.6 == pytest.approx(dem_ts["solid_depth"].iloc[0], rel=0.02)
+    summary = pd.read_csv(res / "summary.csv")
+    assert summary["scene"].tolist() == ["tiny-dem.small"] and summary["ycom_max_L"].iloc[0] < 1.0
+    assert not (res / "tiny-model.small").exists()          # a model-only scene has no DEM case
+
+    snakemake(*common, "--report", "report.html", cwd=tmp_path)
+    text, sizes = open_report_in_chromium(tmp_path / "report.html")
+    assert "Model (paper size)" in text and "UNCALIBRATED" in text
+    figures = {k for k in sizes if k.endswith(".png")}
+    assert {"results/tiny-dem.small/compare/ycom.png", "results/tiny-dem.small/compare/profiles.png",
+            "results/tiny-model/figures/ycom.png"} <= figures
+    assert all(w > 100 and h > 100 for w, h in sizes.values()), sizes
