@@ -55,6 +55,47 @@ class Bins:
         return self.y0 + self.width * (np.arange(self.n) + 0.5)
 
 
+def slab_pieces(y: np.ndarray, radius: np.ndarray, bins: Bins) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every (sphere, bin) overlap: the sphere's index, the bin's column and the exact volume.
+
+    Parameters
+    ----------
+    y, radius : ndarray, shape (n,)
+        Sphere centre heights and radii (d_s).
+    bins : Bins
+
+    Returns
+    -------
+    atom : ndarray of int
+        Index of the sphere (into ``y``) of each piece.
+    column : ndarray of int
+        ``1 + k`` for bin ``k``; 0 below the first edge, ``bins.n + 1`` above the last.
+    volume : ndarray
+        Volume of the sphere in that column; a sphere's pieces add up to its volume.
+    """
+    y, radius = np.asarray(y, float), np.asarray(radius, float)
+    # number of bins a sphere can touch; spheres are handled in classes of equal count
+    n_touch = np.ceil(2.0 * radius / bins.width).astype(np.int64) + 1
+    counts = np.bincount(n_touch) if n_touch.size else np.zeros(0, np.int64)
+    atoms, columns, pieces = [], [], []
+    for n_off in np.flatnonzero(counts):
+        sel = np.flatnonzero(n_touch == n_off)
+        yc, rc = y[sel], radius[sel]
+        lo = np.floor((yc - rc - bins.y0) / bins.width).astype(np.int64)
+        cum_prev = 0.0
+        for k in range(int(n_off)):
+            # volume below the top edge of the k-th bin touched; the last edge lies above
+            # the sphere, so the pieces add up to the whole sphere
+            cum = cap_volume(bins.y0 + (lo + k + 1) * bins.width - yc, rc)
+            atoms.append(sel)
+            columns.append(np.clip(lo + k, -1, bins.n) + 1)
+            pieces.append(cum - cum_prev)
+            cum_prev = cum
+    if not atoms:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)
+    return np.concatenate(atoms), np.concatenate(columns), np.concatenate(pieces)
+
+
 def slab_volumes(y: np.ndarray, radius: np.ndarray, channel: np.ndarray, n_channels: int, bins: Bins,
                  weights: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
     """Solid volume of each channel (e.g. species) in each bin, exactly; optionally a weighted sum.
@@ -81,29 +122,13 @@ def slab_volumes(y: np.ndarray, radius: np.ndarray, channel: np.ndarray, n_chann
     """
     nb = bins.n + 2
     size = n_channels * nb
-    volume = np.zeros(size)
-    weighted = np.zeros(size) if weights is not None else None
     keep = channel >= 0
     y, radius, channel = y[keep], radius[keep], channel[keep].astype(np.int64)
-    weights = None if weights is None else weights[keep]
-    # number of bins a sphere can touch; spheres are handled in classes of equal count
-    n_touch = np.ceil(2.0 * radius / bins.width).astype(np.int64) + 1
-    counts = np.bincount(n_touch) if n_touch.size else np.zeros(0, np.int64)
-    for n_off in np.flatnonzero(counts):
-        sel = np.flatnonzero(n_touch == n_off) if counts[n_off] < n_touch.size else slice(None)
-        yc, rc, base = y[sel], radius[sel], channel[sel] * nb
-        wc = None if weights is None else weights[sel]
-        lo = np.floor((yc - rc - bins.y0) / bins.width).astype(np.int64)
-        cum_prev = 0.0
-        for k in range(int(n_off)):
-            # volume below the top edge of the k-th bin touched; the last edge lies above
-            # the sphere, so the pieces add up to the whole sphere
-            cum = cap_volume(bins.y0 + (lo + k + 1) * bins.width - yc, rc)
-            piece = cum - cum_prev
-            cum_prev = cum
-            idx = base + np.clip(lo + k, -1, bins.n) + 1
-            volume += np.bincount(idx, weights=piece, minlength=size)
-            if wc is not None:
-                weighted += np.bincount(idx, weights=piece * wc, minlength=size)
+    atom, column, piece = slab_pieces(y, radius, bins)
+    idx = channel[atom] * nb + column
+    volume = np.bincount(idx, weights=piece, minlength=size)
+    weighted = None
+    if weights is not None:
+        weighted = np.bincount(idx, weights=piece * weights[keep][atom], minlength=size)
     shape = (n_channels, nb)
     return volume.reshape(shape), None if weighted is None else weighted.reshape(shape)

@@ -90,6 +90,23 @@ def auto_ranks(n_atoms: int) -> int:
     return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
 
 
+#: particle columns of every dump
+DUMP_COLUMNS = ("id", "type", "radius", "x", "y", "z", "vx", "vy", "vz")
+#: per-atom virial stress x volume (xx, yy, zz, xy) appended with ``dem.sampling.stress``
+STRESS_COLUMNS = ("c_satom[1]", "c_satom[2]", "c_satom[3]", "c_satom[4]")
+STRESS_TEXT = """\
+# per-atom stress x volume of the contacts (pair virial, no kinetic part: the analysis takes
+# the velocity fluctuations about each bin's mean from the dumped velocities), evaluated only
+# on dump steps; columns xx yy zz xy (LAMMPS sign: minus the pressure tensor times volume)
+compute         satom all stress/atom NULL virial
+"""
+
+
+def dump_columns(sampling) -> tuple[str, ...]:
+    """Columns of the particle dumps: the particle columns, and the stress ones when asked."""
+    return DUMP_COLUMNS + (STRESS_COLUMNS if sampling["stress"] else ())
+
+
 def steps(time: float, dt: float) -> int:
     """Whole number of steps (at least 1) covering ``time``."""
     return max(1, int(round(time / dt)))
@@ -202,7 +219,7 @@ fix             blowup all halt {info['thermo_steps']} v_vmax > {info['v_limit']
 
 # output: particle frames every {info['dump_interval']:g} time units ({info['dump_steps']} steps),
 # flowing and base atoms; restart files every {info['restart_interval']:g} ({info['restart_steps']} steps)
-dump            frames all {info['dump_format']} {info['dump_steps']} {info['dump_pattern']} id type radius x y z vx vy vz
+{info['stress_text']}dump            frames all {info['dump_format']} {info['dump_steps']} {info['dump_pattern']} {' '.join(info['dump_columns'])}
 dump_modify     frames sort id
 restart         {info['restart_steps']} {RESTART_DIR}/chute.*.restart
 
@@ -371,6 +388,7 @@ def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -
         # no particle outruns free sliding down the slope (or the initial fall) by 2x
         v_limit=max(100.0, 2.0 * scene.t_end * math.sin(scene.theta), 4.0 * math.sqrt(2 * layout.lattice_top)),
         dump_format=dump_format, dump_pattern=dump_pattern,
+        dump_columns=dump_columns(sampling), stress_text=STRESS_TEXT if sampling["stress"] else "",
         wall_args=ct.PairCoeff(0, 0, ct.sphere_mass(d_b), dem["contact"]["kn"],
                                dem["contact"]["kn"] * dem["contact"]["kt_over_kn"],
                                ct.pair_damping(dem["contact"]["kn"], ct.sphere_mass(d_b), dem["contact"]["restitution"]),
@@ -417,7 +435,10 @@ def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -
         "contact": {**dict(dem["contact"]), "collision_time_min": t_c,
                     "damping": {f"{p.i}-{p.j}": p.damping for p in pairs}},
         "dump": {"pattern": info["dump_pattern"], "interval_steps": info["dump_steps"],
-                 "columns": ["id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"]},
+                 "columns": list(info["dump_columns"]),
+                 "stress": bool(sampling["stress"]),
+                 "stress_units": "per-atom virial stress x volume (m_s g d_s), contact part only; "
+                                 "kinetic part from the velocities" if sampling["stress"] else None},
         "restart_interval_steps": info["restart_steps"],
         "mpi_ranks": dem["mpi_ranks"] or auto_ranks(len(layout.types)),
         "complete": False,

@@ -215,6 +215,10 @@ properties:
               thermo_interval: {type: number, default: 1.0}
               bin_width: {type: number, default: 0.5, description: "profile bin width in d_s"}
               average_window: {type: number, default: 20.0, description: "time window of averaged profiles"}
+              stress:
+                type: boolean
+                default: false
+                description: "also dump the per-atom contact stress (LAMMPS compute stress/atom, columns c_satom[1..4] = xx yy zz xy) for the calibration; off keeps the dumps lean"
           settle:
             type: object
             default: {}
