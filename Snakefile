@@ -14,6 +14,7 @@ report: "workflow/report/workflow.rst"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/continuum.smk"
 include: "workflow/rules/dem.smk"
+include: "workflow/rules/calibration.smk"
 include: "workflow/rules/compare.smk"
 include: "workflow/rules/report.smk"
 

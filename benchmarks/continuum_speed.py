@@ -3,7 +3,7 @@
 Targets (the continuum speed issue):
 1. tern-1.5 (config/scenes/tern-1.5.yaml: ternary 1.5:1.25:1, 1/3 each, 25 deg, 28 d deep,
    well mixed) to t = 5000 in under 0.5 s on one core, at a y_com error below 1e-3 d against
-   a 4x refined run (4x the cells, rtol 1e-8, atol 1e-11);
+   a 4x refined run (4x the cells, rtol 1e-7, atol 1e-10);
 2. the same problem solved the way a pdepe user would: method of lines, scipy's BDF with a
    dense finite-difference Jacobian (no ``jac``, no ``jac_sparsity``), at equal error; ours
    at least 10x faster.
@@ -40,6 +40,9 @@ from continuum.system import build_system  # noqa: E402
 from scene import read_scene_file  # noqa: E402
 
 SCENE = ROOT / "config" / "scenes" / "tern-1.5.yaml"
+#: tolerances of the refined reference: its time error (~1e-7 d) is far below the target; the
+#: stiff start-up on a 4x grid makes rtol 1e-8 cost several minutes
+REF_RTOL, REF_ATOL = 1e-7, 1e-10
 
 
 def load(t_end: float | None, numerics: dict | None = None):
@@ -77,7 +80,7 @@ def dense_fd_run(sc):
     if sol.status != 0:
         raise RuntimeError(f"dense baseline failed: {sol.message}")
     result = _assemble(sc, system, sol, time.perf_counter() - start, {})
-    result.stats["steps"] = calls[0] - sol.nfev          # calls made for the FD Jacobian columns
+    result.stats["jacobian_column_calls"] = calls[0] - sol.nfev
     result.stats["rhs_evaluations"] = calls[0]
     return result
 
@@ -99,7 +102,7 @@ def error(result, ref) -> np.ndarray:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--quick", action="store_true", help="t_end = 300, 1 repeat: a smoke run, not the targets")
+    p.add_argument("--quick", action="store_true", help="t_end = 300, 1 repeat, 2x refined reference: a smoke run, not the targets")
     p.add_argument("--repeats", type=int, default=5, help="timed repeats of our solver (baseline: fewer)")
     p.add_argument("--cells", type=int, default=None, help="override model.numerics.cells")
     p.add_argument("--rtol", type=float, default=None, help="override model.numerics.rtol")
@@ -113,14 +116,16 @@ def main(argv=None) -> int:
                                   ("surface_refinement", args.refinement)) if v is not None}
     sc = load(t_end, numerics)
     num = sc.model["numerics"]
-    ref_num = {**numerics, "cells": 4 * num["cells"], "rtol": 1e-8, "atol": 1e-11}
+    factor = 2 if args.quick else 4
+    ref_num = {**numerics, "cells": factor * num["cells"], "rtol": REF_RTOL, "atol": REF_ATOL}
     names = sc.species_names
 
     print(f"tern-1.5 to t = {sc.t_end:g}: {num['cells']} cells, surface_refinement {num['surface_refinement']:g}, "
           f"rtol {num['rtol']:g}, atol {num['atol']:g}, eps {sc.model['shear_rate_regularisation']:g}")
     start = time.perf_counter()
     ref = run(load(t_end, ref_num))
-    print(f"reference: {ref_num['cells']} cells, rtol 1e-8, atol 1e-11: {time.perf_counter() - start:.1f} s, "
+    print(f"reference: {factor}x refined, {ref_num['cells']} cells, rtol {REF_RTOL:g}, atol {REF_ATOL:g}: "
+          f"{time.perf_counter() - start:.1f} s, "
           f"{ref.stats['rhs_evaluations']} RHS, {ref.stats['jacobian_evaluations']} Jacobians; "
           f"y_com(t_end) = " + ", ".join(f"{n} {y:.4f}" for n, y in zip(names, ref.y_com()[-1])))
 
@@ -143,7 +148,7 @@ def main(argv=None) -> int:
         ratio = base_wall / wall
         print(f"baseline:  method of lines on the same finite volumes (System.rhs, one state per call), "
               f"scipy BDF, dense FD Jacobian")
-        print(f"           wall {base_wall:.3f} s, {base.stats['rhs_evaluations']} RHS calls ({base.stats['steps']} for the "
+        print(f"           wall {base_wall:.3f} s, {base.stats['rhs_evaluations']} RHS calls ({base.stats['jacobian_column_calls']} for the "
               f"{base.stats['jacobian_evaluations']} dense Jacobians' columns), {base.stats['lu_decompositions']} LU")
         print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, base_err))
               + f" d; max |y_com - ours| {np.max(np.abs(base.y_com() - ours.y_com())):.1e} d")

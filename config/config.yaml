@@ -7,3 +7,10 @@ scenes: []
 variant: small
 # false: model scenes only, no DEM jobs
 dem: true
+# calibration from this run's own DEM (config/calibration/ scenes); the DEM comparisons use
+# the refitted set results/calibration/parameters.yaml, the model-only scenes the committed one
+calibration:
+  enabled: true
+  scenes_dir: config/calibration
+  min_steady_angles: 4
+  steady_fraction: 0.4

@@ -243,3 +243,21 @@ def bagnold_velocity(y, h: float, theta: float, params: Mapping[str, float], phi
     I_ss = steady_inertial_number(theta, params)
     y = np.asarray(y, dtype=float)
     return (2.0 / 3.0) * I_ss * math.sqrt(G * phi) / d * (h**1.5 - (h - y) ** 1.5)
+
+
+def phi_max_of_composition(f, diameters, phi_max: float, chi: float):
+    """Composition-dependent random-close packing (beyond the paper; its conclusion asks for it).
+
+    ``phi_max(f) = phi_max + chi sum_{d_i > d_j} f_i f_j (1 - d_j/d_i)``: equal to the
+    monodisperse ``phi_max`` for any single size, raised (``chi > 0``) where sizes mix, the
+    more the further apart they are. ``f`` has shape ``(N, ...)``; ``chi`` is fitted from the
+    DEM mixtures' bulk phi (``analysis.calibration.fit_phi_composition``).
+    """
+    f = np.asarray(f, dtype=float)
+    d = np.asarray(diameters, dtype=float)
+    mix = np.zeros(f.shape[1:])
+    for i in range(d.size):
+        for j in range(d.size):
+            if d[i] > d[j] * (1 + 1e-12):
+                mix = mix + f[i] * f[j] * (1.0 - d[j] / d[i])
+    return phi_max + chi * mix

@@ -24,12 +24,15 @@ and every inventory are kept to round-off.
 
 Momentum (``phi dv/dt = phi sin(theta) + (1/h) dtau/dxi``): ``tau = mu(I) P gd/|gd|_eps`` at
 faces, ``v = 0`` at the base, ``tau = 0`` at the surface. ``|gd|_eps = sqrt(gd^2 + eps^2)``
-regularises the yield jump at rest (eps from the scene, default 1e-9).
+regularises the yield jump at rest (eps from the scene, default 1e-5).
 
 Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
 ``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by a few fixed-point
-sweeps (contraction ~ beta I / 2 phi, a few per cent).
+sweeps (contraction ~ beta I / phi, a few per cent; 4 sweeps leave ~3e-7 d in y_com). At the
+surface face (P = 0) the inertial number is that of the face below: the continuum I stays
+finite at a free surface, and ``I = inf`` there (``phi_min`` in the top half cell) was a
+first-order error in h that dominated the y_com error (0.012 d at 80 cells on tern-1.5).
 """
 
 from __future__ import annotations

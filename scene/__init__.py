@@ -5,7 +5,9 @@ scenes through this package and nothing else; it imports none of them.
 """
 
 from .core import (
+    ALL_PARAMETERS,
     BAND_DIAMETERS,
+    OPTIONAL_PARAMETERS,
     PARAMETER_NAMES,
     VARIANTS,
     bulk_band,
@@ -14,6 +16,7 @@ from .core import (
     SceneError,
     Species,
     deep_merge,
+    default_parameter_set,
     load_parameter_set,
     load_scene,
     parse_overrides,
@@ -23,7 +26,7 @@ from .core import (
 )
 
 __all__ = [
-    "BAND_DIAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
-    "deep_merge", "load_parameter_set", "load_scene", "parse_overrides", "read_scene_file",
+    "ALL_PARAMETERS", "BAND_DIAMETERS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
+    "deep_merge", "default_parameter_set", "load_parameter_set", "load_scene", "parse_overrides", "read_scene_file",
     "resolve_mapping", "write_scene",
 ]

@@ -26,6 +26,11 @@ PARAMETER_NAMES = (
     "mu_s", "mu_m", "I0", "phi_max", "beta", "a", "c", "b",
     "lambda1", "lambda2", "R1", "R2",
 )
+#: Optional model parameters and their value when a parameter set lacks them.
+#: chi_phi: composition dependence of phi_max (model.phi_composition, beyond the paper)
+OPTIONAL_PARAMETERS = {"chi_phi": 0.0}
+#: Every parameter a set or a scene may give.
+ALL_PARAMETERS = PARAMETER_NAMES + tuple(OPTIONAL_PARAMETERS)
 VARIANTS = ("small", "paper")
 #: phi_avg leaves out this many largest diameters next to base and surface (at most h/4)
 BAND_DIAMETERS = 2.0
@@ -190,6 +195,12 @@ class Scene:
         data.update(fields)
         return resolve_mapping(data, origin=self.origin, variant=self.variant)
 
+    def with_parameter_set(self, name_or_path: str | Path) -> "Scene":
+        """This scene with another parameter set (a name or a path); its own overrides still win."""
+        data = copy.deepcopy(dict(self.data))
+        data["model"]["parameter_set"] = str(name_or_path)
+        return resolve_mapping(data, origin=self.origin, variant=self.variant)
+
     def to_dict(self) -> dict[str, Any]:
         """The resolved scene, every default filled in, with the parameter values used."""
         out = copy.deepcopy(dict(self.data))
@@ -210,6 +221,11 @@ class Scene:
 def _schema() -> dict:
     with open(SCHEMA_PATH) as fh:
         return yaml.safe_load(fh)
+
+
+def default_parameter_set() -> str:
+    """The parameter set a scene uses when it names none (the schema's ``model.parameter_set`` default)."""
+    return _schema()["properties"]["model"]["properties"]["parameter_set"]["default"]
 
 
 def _validator_with_defaults():
@@ -296,9 +312,16 @@ def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = N
                 name=str(raw.get("name", cand.stem)),
                 calibrated=bool(raw.get("calibrated", False)),
                 provenance=str(raw.get("provenance", "")).strip(),
-                values={k: float(values[k]) for k in PARAMETER_NAMES},
+                values=_parameter_values(values),
             )
     raise SceneError(origin, "model.parameter_set", f"no parameter set '{name_or_path}' (looked in {PARAMETER_DIR})")
+
+
+def _parameter_values(values: Mapping[str, Any]) -> dict[str, float]:
+    """Required parameters as given, optional ones defaulted (:data:`OPTIONAL_PARAMETERS`)."""
+    out = {k: float(values[k]) for k in PARAMETER_NAMES}
+    out.update({k: float(values.get(k, default)) for k, default in OPTIONAL_PARAMETERS.items()})
+    return out
 
 
 def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant: str | None = None,
@@ -316,10 +339,10 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
     if recorded is not None:
         pset = ParameterSet(name=str(recorded.get("set", "recorded")), calibrated=bool(recorded.get("calibrated")),
                             provenance=str(recorded.get("provenance", "")),
-                            values={k: float(recorded["values"][k]) for k in PARAMETER_NAMES})
+                            values=_parameter_values(recorded["values"]))
     else:
         pset = load_parameter_set(data["model"]["parameter_set"], origin, base_dir)
-    overridden = tuple(p for p in PARAMETER_NAMES if p in data["model"])
+    overridden = tuple(p for p in ALL_PARAMETERS if p in data["model"])
     values = {**pset.values, **{p: float(data["model"][p]) for p in overridden}}
     _check_parameters(values, data, origin)
     pset = dataclasses.replace(pset, values=values, overridden=overridden)

@@ -100,6 +100,14 @@ properties:
       lambda2: {type: number}
       R1: {type: number}
       R2: {type: number}
+      chi_phi: {type: number, description: "composition dependence of phi_max (used only with phi_composition)"}
+      phi_composition:
+        type: boolean
+        default: false
+        description: >
+          beyond the paper (its conclusion asks for it): phi_max depends on the local composition,
+          phi_max(f) = phi_max + chi_phi sum_{d_i > d_j} f_i f_j (1 - d_j/d_i), chi_phi fitted from the
+          DEM mixtures (calibration); false: one phi_max for every composition, as in the paper
       phi_min:
         type: number
         default: 0.45
@@ -147,7 +155,7 @@ properties:
         default: {}
         additionalProperties: false
         properties:
-          cells: {type: integer, default: 80, description: "finite volumes across the layer"}
+          cells: {type: integer, default: 144, description: "finite volumes across the layer; 144 keeps y_com within 1e-3 d of a 4x refined run on tern-1.5 to t = 5000 (7e-4; 128 cells: 9e-4; benchmarks/continuum_speed.py)"}
           surface_refinement: {type: number, default: 4.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base)"}
           rtol: {type: number, default: 1.0e-5}
           atol: {type: number, default: 1.0e-8}

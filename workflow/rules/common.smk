@@ -55,7 +55,36 @@ def _case_table():
     return table
 
 
+def _calibration_table():
+    """Calibration cases (config/calibration): DEM runs with per-atom stress, at the variant."""
+    table = {}
+    if not (config["dem"] and config["calibration"]["enabled"]):
+        return table
+    for path in sorted(Path(config["calibration"]["scenes_dir"]).glob("*.yaml")):
+        try:
+            cases = scenes.read_scene_file(path)
+            for sc in cases:
+                scv = sc.at_variant(VARIANT)
+                if not scv.dem["sampling"]["stress"]:
+                    raise scenes.SceneError(str(path), "dem.sampling.stress", "a calibration scene needs the stress output")
+                table[f"{sc.name}.{VARIANT}"] = {
+                    "file": str(path), "name": sc.name, "figure": "calibration", "kind": "calibration",
+                    "variant": VARIANT, "dem": False, "calibration": True, "seeds": list(scv.dem["seeds"]),
+                    "restart": None, "mixture": len(sc.species) > 1}
+        except scenes.SceneError as exc:
+            raise WorkflowError(f"invalid calibration scene: {exc}")
+    return table
+
+
 CASES = _case_table()
+CALIBRATION_CASES = _calibration_table()
+if set(CASES) & set(CALIBRATION_CASES):
+    raise WorkflowError(f"calibration case names clash with scene cases: {sorted(set(CASES) & set(CALIBRATION_CASES))}")
+CASES.update(CALIBRATION_CASES)
+CALIBRATION_RHEOLOGY = sorted(c for c, f in CALIBRATION_CASES.items() if not f["mixture"])
+CALIBRATION_MIXTURES = sorted(c for c, f in CALIBRATION_CASES.items() if f["mixture"])
+#: the parameter set the DEM comparisons use: refitted from this run's DEM, or the committed one
+REFIT = "results/calibration/parameters.yaml" if CALIBRATION_CASES else None
 CHUTE_CASES = sorted(c for c, f in CASES.items() if f["kind"] == "chute" and not f["dem"])
 MAP_CASES = sorted(c for c, f in CASES.items() if f["kind"] == "alpha_map")
 DEM_CASES = sorted(c for c, f in CASES.items() if f["dem"])
@@ -69,6 +98,18 @@ wildcard_constraints:
 
 def case_scene_file(wildcards):
     return CASES[wildcards.case]["file"]
+
+
+def resolve_inputs(wildcards):
+    """The scene file; for a DEM comparison also the refitted parameter set (default run).
+
+    Model-only cases (the quick ``continuum`` target) and the calibration runs themselves use
+    the committed set (scene/parameters/, model.parameter_set).
+    """
+    inputs = {"scene": CASES[wildcards.case]["file"]}
+    if CASES[wildcards.case]["dem"] and REFIT:
+        inputs["parameters"] = REFIT
+    return inputs
 
 
 def case_facts(wildcards):
@@ -165,5 +206,15 @@ def dem_targets():
     )
 
 
+def calibration_mixture_runs():
+    return [f"results/{c}/dem/seed{s}/complete.json" for c in CALIBRATION_MIXTURES for s in CASES[c]["seeds"]]
+
+
+def calibration_targets():
+    if not CALIBRATION_CASES:
+        return []
+    return ["results/calibration/parameters.yaml", "results/calibration/mu_I.png"]
+
+
 def all_targets(wildcards=None):
-    return continuum_targets() + dem_targets()
+    return continuum_targets() + calibration_targets() + dem_targets()

@@ -3,7 +3,7 @@
 
 rule resolve_scene:
     input:
-        case_scene_file,
+        unpack(resolve_inputs),
     output:
         "results/{case}/scene.yaml",
     params:

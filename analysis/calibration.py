@@ -1,0 +1,427 @@
+"""Calibration of the model constants from the workbench's own DEM (MODEL.md, Parameters).
+
+From the steady states of monodisperse chutes at several angles, with the DEM stress per bin
+(:mod:`analysis.stress`: contact plus kinetic parts), in the bulk (a band of ``min(2 d_max,
+h/4)`` next to base and surface left out, as for ``phi_avg``):
+
+- ``mu = tau/P`` and ``I = gammadot d / sqrt(P/rho_p)`` fitted to ``mu_s + (mu_m - mu_s)/(1 + I0/I)``;
+- ``phi`` against ``I`` fitted to ``phi_max - beta I``;
+- ``a`` from ``P/sigma_yy = 1 - a tan(theta)`` (the model's P is the mean pressure);
+
+and from a binary mixture, the drag coefficient ``c`` by matching the model's ``y_com(t)`` to
+the DEM's (:func:`fit_scalar` with a misfit the caller builds, since running the model is
+the workflow's business), and optionally the composition-dependent ``phi_max(f)``
+(:func:`fit_phi_composition`). Units: the model's (lengths d_s, stress rho_p g d_s, rho_p = 1).
+
+A calibration with fewer steady angles than asked raises :class:`CalibrationError`; nothing
+is written then. Fits use ``scipy.optimize.curve_fit``; uncertainties are one standard
+deviation from its covariance (scaled by the residuals).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime
+import math
+from pathlib import Path
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import yaml
+from scipy.optimize import curve_fit, minimize_scalar
+
+from continuum.closures import mu_of_I, phi_max_of_composition
+
+from . import observables as obs
+from .stress import StressFrame
+
+
+class CalibrationError(ValueError):
+    """The DEM does not support a fit (too few steady angles, no steady state ...)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Fit:
+    """Fitted values with one-sigma uncertainties, the rms residual and the number of points."""
+
+    values: dict[str, float]
+    sd: dict[str, float]
+    rms_residual: float
+    n_points: int
+
+    def as_dict(self) -> dict:
+        return {"values": self.values, "sd": self.sd, "rms_residual": self.rms_residual, "n_points": self.n_points}
+
+
+# ----------------------------------------------------------------------------------------
+# steady state and bulk profiles of one run
+# ----------------------------------------------------------------------------------------
+def steady_state(t: np.ndarray, v_avg: np.ndarray, window: float, tolerance: float,
+                 v_arrest: float) -> tuple[str, float]:
+    """Whether a run reached a steady flow over its last ``window`` time units.
+
+    The window is split in halves; the relative change of the mean ``v_avg`` between them
+    must stay below ``tolerance``.
+
+    Returns
+    -------
+    state : str
+        ``"steady"``, ``"arrested"`` (``v_avg`` at the end below ``v_arrest``),
+        ``"accelerating"`` or ``"decelerating"`` (change above the tolerance), or
+        ``"too short"`` (fewer than 4 samples in the window).
+    change : float
+        Relative change of the mean velocity between the halves of the window.
+    """
+    t, v = np.asarray(t, float), np.asarray(v_avg, float)
+    sel = t >= t[-1] - window
+    if sel.sum() < 4:
+        return "too short", float("nan")
+    tw, vw = t[sel], v[sel]
+    mid = 0.5 * (tw[0] + tw[-1])
+    first, second = vw[tw <= mid].mean(), vw[tw > mid].mean()
+    if abs(vw[-max(1, sel.sum() // 4):].mean()) < v_arrest:
+        return "arrested", float("nan")
+    change = float((second - first) / max(abs(vw.mean()), 1e-12))
+    if abs(change) <= tolerance:
+        return "steady", change
+    return ("accelerating" if change > 0 else "decelerating"), change
+
+
+@dataclasses.dataclass(frozen=True)
+class BulkState:
+    """Time-averaged profiles of a steady window, and the bulk bins (model units)."""
+
+    y: np.ndarray
+    phi: np.ndarray
+    v: np.ndarray
+    shear_rate: np.ndarray
+    pressure: np.ndarray      # mean pressure (Pxx + Pyy + Pzz)/3
+    sigma_yy: np.ndarray
+    tau: np.ndarray
+    bulk: np.ndarray          # bool mask of the bulk bins
+    h: float
+    n_frames: int
+
+    @property
+    def mu(self) -> np.ndarray:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.abs(self.tau) / self.pressure
+
+    def inertial_number(self, d_mix: np.ndarray | float = 1.0) -> np.ndarray:
+        """``I = |gammadot| d / sqrt(P/rho_p)`` (rho_p = 1)."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.abs(self.shear_rate) * d_mix / np.sqrt(self.pressure)
+
+
+def frame_v_avg(frames: Sequence[StressFrame]) -> tuple[np.ndarray, np.ndarray]:
+    """Times and mass-weighted mean velocity of binned stress frames."""
+    t = np.array([f.t for f in frames])
+    v = np.array([np.nansum(f.phi * f.v) / max(f.phi.sum(), 1e-300) for f in frames])
+    return t, v
+
+
+def bulk_state(frames: Sequence[StressFrame], y: np.ndarray, t_start: float, diameters: Sequence[float],
+               extra: Mapping[str, np.ndarray] | None = None) -> BulkState:
+    """Average frames at ``t >= t_start`` and mark the bulk bins.
+
+    ``gammadot`` is the centred difference of the averaged velocity profile; the bulk leaves
+    out ``min(2 d_max, h/4)`` next to the base and below the free surface ``h``
+    (:func:`analysis.observables.layer_height`), and bins without pressure.
+    """
+    sel = [f for f in frames if f.t >= t_start - 1e-9]
+    if not sel:
+        raise CalibrationError(f"no frame after t = {t_start:g}")
+    phi = np.mean([f.phi for f in sel], axis=0)
+    mom = np.mean([f.phi * f.v for f in sel], axis=0)
+    stress = np.mean([f.stress for f in sel], axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = np.where(phi > 0, mom / phi, np.nan)
+    dy = float(y[1] - y[0]) if len(y) > 1 else 1.0
+    h = obs.layer_height(y, phi, diameters, dy=dy)
+    band = obs.bulk_band(diameters, h)
+    pressure = stress[:3].mean(axis=0)
+    shear = np.gradient(np.nan_to_num(v), y)
+    bulk = (y >= band) & (y <= h - band) & (pressure > 0) & (phi > 0)
+    return BulkState(y=y, phi=phi, v=v, shear_rate=shear, pressure=pressure, sigma_yy=stress[1], tau=stress[3],
+                     bulk=bulk, h=float(h), n_frames=len(sel))
+
+
+def angle_summary(state: BulkState, theta_deg: float) -> dict[str, float]:
+    """Bulk means of one steady run: mu, I, phi, P/sigma_yy and the momentum check tau/sigma_yy vs tan(theta)."""
+    b = state.bulk
+    I = state.inertial_number()[b]
+    ratio = (state.pressure / state.sigma_yy)[b]
+    return {
+        "theta": float(theta_deg), "tan_theta": math.tan(math.radians(theta_deg)),
+        "mu": float(np.mean(state.mu[b])), "mu_sd": float(np.std(state.mu[b], ddof=1)),
+        "I": float(np.mean(I)), "I_sd": float(np.std(I, ddof=1)),
+        "phi": float(np.mean(state.phi[b])), "phi_sd": float(np.std(state.phi[b], ddof=1)),
+        "P_over_sigma_yy": float(np.mean(ratio)), "P_over_sigma_yy_sd": float(np.std(ratio, ddof=1)),
+        "tau_over_sigma_yy": float(np.mean((state.tau / state.sigma_yy)[b])),
+        "h": state.h, "n_bulk_bins": int(b.sum()), "n_frames": state.n_frames,
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class Settings:
+    """How calibration runs are judged and averaged (workflow config ``calibration``)."""
+
+    steady_fraction: float = 0.4     # the last fraction of each run: steady test and averages
+    tolerance: float = 0.03          # largest relative change of v_avg between its halves
+    v_arrest: float = 0.05           # below this v_avg (sqrt(g d_s)) a run has stopped
+    bin_width: float = 1.0           # stress bins, d_s
+    min_steady_angles: int = 4
+
+
+def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, species: Sequence[str],
+                            diameters: Sequence[float], t_end: float, settings: Settings):
+    """Steady state and bulk state of one calibration case (its seeds pooled).
+
+    Returns
+    -------
+    summary : dict
+        ``state`` (steady only if every seed is), per-seed states and velocity changes, the
+        window, and (steady or not) the bulk means of :func:`angle_summary`.
+    profiles : pandas.DataFrame
+        Time-averaged profiles of the window: ``y, phi, phi_<sp>, v, shear_rate, P,
+        sigma_yy, tau, mu, I, d_mix, bulk``.
+    series : pandas.DataFrame
+        ``t, v_avg`` of every seed (column ``seed``).
+    """
+    import pandas as pd
+
+    from .stress import stress_frames
+
+    t_start = t_end * (1.0 - settings.steady_fraction)
+    window = t_end - t_start
+    frames, states, changes, series, ys = [], [], [], [], None
+    for run_dir in run_dirs:
+        bins, fr = stress_frames(run_dir, settings.bin_width)
+        ys = bins.centres
+        t, v = frame_v_avg(fr)
+        state, change = steady_state(t, v, window, settings.tolerance, settings.v_arrest)
+        states.append(state)
+        changes.append(change)
+        series.append(pd.DataFrame({"seed": str(run_dir), "t": t, "v_avg": v}))
+        frames += fr
+    state = "steady" if all(s == "steady" for s in states) else next(s for s in states if s != "steady")
+    bulk = bulk_state(frames, ys, t_start, diameters)
+    phi_sp = np.mean([f.phi_species for f in frames if f.t >= t_start - 1e-9], axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        f_sp = np.where(bulk.phi > 0, phi_sp / bulk.phi, np.nan)
+    d_mix = np.tensordot(np.asarray(diameters, float), np.nan_to_num(f_sp), axes=1)
+    prof = {"y": bulk.y, "phi": bulk.phi}
+    prof.update({f"phi_{n}": phi_sp[k] for k, n in enumerate(species)})
+    prof.update(v=bulk.v, shear_rate=bulk.shear_rate, P=bulk.pressure, sigma_yy=bulk.sigma_yy, tau=bulk.tau,
+                mu=bulk.mu, I=bulk.inertial_number(np.where(d_mix > 0, d_mix, 1.0)), d_mix=d_mix, bulk=bulk.bulk)
+    summary = {"theta": float(theta_deg), "state": state, "seed_states": states, "v_avg_change": changes,
+               "window": [t_start, t_end], "v_avg_end": float(series[0]["v_avg"].iloc[-1])}
+    if bulk.bulk.sum() >= 2:
+        summary.update(angle_summary(bulk, theta_deg))
+    return summary, pd.DataFrame(prof), pd.concat(series, ignore_index=True)
+
+
+def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_steady: int) -> dict:
+    """Fit mu(I), phi(I) and a from the monodisperse cases' bulk bins (steady cases only).
+
+    ``cases``: ``(summary, profiles)`` of :func:`analyse_calibration_run`. Returns the fits
+    (:meth:`Fit.as_dict`), the angles used and rejected (with their state), and the data
+    points. Raises :class:`CalibrationError` with fewer than ``min_steady`` steady angles.
+    """
+    summaries = [c[0] for c in cases]
+    check_angles(summaries, min_steady)
+    used = [(s, p) for s, p in cases if s["state"] == "steady"]
+    I = np.concatenate([p["I"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
+    mu = np.concatenate([p["mu"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
+    phi = np.concatenate([p["phi"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
+    fit_mu = fit_mu_of_I(I, mu)
+    fit_phi = fit_phi_of_I(I, phi)
+    tan = np.array([s["tan_theta"] for s, _ in used])
+    ratio = np.array([s["P_over_sigma_yy"] for s, _ in used])
+    ratio_se = np.array([s["P_over_sigma_yy_sd"] / math.sqrt(max(s["n_bulk_bins"], 1)) for s, _ in used])
+    fit_a = fit_pressure_ratio(tan, ratio, sigma=np.maximum(ratio_se, 1e-6))
+    return {
+        "mu_of_I": fit_mu.as_dict(), "phi_of_I": fit_phi.as_dict(), "pressure_ratio": fit_a.as_dict(),
+        "angles_used": [s["theta"] for s, _ in used],
+        "angles_rejected": {f"{s['theta']:g}": s["state"] for s in summaries if s["state"] != "steady"},
+        "per_angle": [{k: s[k] for k in s if k not in ("seed_states",)} for s in summaries],
+        "momentum_check": {f"{s['theta']:g}": {"tau_over_sigma_yy": s["tau_over_sigma_yy"],
+                                                "tan_theta": s["tan_theta"]} for s, _ in used},
+    }
+
+
+# ----------------------------------------------------------------------------------------
+# fits
+# ----------------------------------------------------------------------------------------
+def _fit(model, x, y, p0, names, bounds=(-np.inf, np.inf), sigma=None) -> Fit:
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if x.size <= len(p0):
+        raise CalibrationError(f"{x.size} data points cannot fit {len(p0)} parameters ({', '.join(names)})")
+    popt, pcov = curve_fit(model, x, y, p0=p0, bounds=bounds, sigma=sigma, absolute_sigma=False, maxfev=20000)
+    resid = y - model(x, *popt)
+    sd = np.sqrt(np.clip(np.diag(pcov), 0, np.inf))
+    return Fit({n: float(v) for n, v in zip(names, popt)}, {n: float(s) for n, s in zip(names, sd)},
+               float(np.sqrt(np.mean(resid ** 2))), int(x.size))
+
+
+def fit_mu_of_I(I, mu, p0=(0.35, 0.6, 0.3)) -> Fit:
+    """Fit ``mu_s, mu_m, I0`` of ``mu(I) = mu_s + (mu_m - mu_s)/(1 + I0/I)``."""
+    return _fit(lambda x, ms, mm, i0: mu_of_I(x, ms, mm, i0), I, mu, list(p0), ("mu_s", "mu_m", "I0"),
+                bounds=([0.0, 0.0, 1e-4], [2.0, 3.0, 10.0]))
+
+
+def fit_phi_of_I(I, phi) -> Fit:
+    """Fit ``phi_max, beta`` of ``phi = phi_max - beta I``."""
+    return _fit(lambda x, pm, b: pm - b * x, I, phi, [0.6, 0.2], ("phi_max", "beta"))
+
+
+def fit_pressure_ratio(tan_theta, ratio, sigma=None) -> Fit:
+    """Fit ``a`` of ``P/sigma_yy = 1 - a tan(theta)``."""
+    return _fit(lambda x, a: 1.0 - a * x, tan_theta, ratio, [0.0], ("a",), sigma=sigma)
+
+
+def fit_scalar(misfit: Callable[[float], float], bounds: tuple[float, float], n_points: int,
+               name: str = "c", xtol: float = 1e-3) -> Fit:
+    """Minimise a sum-of-squares misfit over one parameter (bounded Brent).
+
+    ``misfit(x)`` returns the sum of squared residuals of ``n_points`` data. The uncertainty
+    is the Gauss-Newton one: ``sd^2 = 2 s^2 / misfit''(x*)``, ``s^2 = misfit(x*)/(n - 1)``.
+    """
+    res = minimize_scalar(misfit, bounds=bounds, method="bounded", options={"xatol": xtol})
+    x, f0 = float(res.x), float(res.fun)
+    step = max(1e-3, 0.05 * abs(x))
+    lo, hi = max(bounds[0], x - step), min(bounds[1], x + step)
+    f_lo, f_hi = misfit(lo), misfit(hi)
+    # second derivative from the three points (uneven spacing near a bound)
+    curv = 2.0 * ((f_hi - f0) / (hi - x) - (f0 - f_lo) / (x - lo)) / (hi - lo) if hi > x > lo else float("nan")
+    s2 = f0 / max(n_points - 1, 1)
+    sd = math.sqrt(2.0 * s2 / curv) if curv > 0 else float("inf")
+    return Fit({name: x}, {name: sd}, math.sqrt(f0 / max(n_points, 1)), int(n_points))
+
+
+def ycom_sse(dem_t, dem_ycom: np.ndarray, model_t, model_ycom: np.ndarray) -> tuple[float, int]:
+    """Sum of squared differences of ``y_com_i(t) - y_com_i(0)`` (model interpolated to the DEM's times).
+
+    The displacement since the start is compared, so that a small offset of the initial
+    states (settled DEM packing vs the model's uniform mixture) does not bias the rate.
+    """
+    dem_ycom, model_ycom = np.atleast_2d(dem_ycom), np.atleast_2d(model_ycom)
+    sse, n = 0.0, 0
+    for d_col, m_col in zip(dem_ycom, model_ycom):
+        m = np.interp(dem_t, model_t, m_col)
+        r = (d_col - d_col[0]) - (m - m[0])
+        sse += float(np.sum(r ** 2))
+        n += r.size
+    return sse, n
+
+
+def fit_phi_composition(phi, I, f, diameters, phi_max: float, beta: float) -> Fit:
+    """Fit ``chi`` of the composition-dependent packing ``phi = phi_max(f) - beta I``.
+
+    ``phi_max(f) = phi_max + chi sum_{d_i > d_j} f_i f_j (1 - d_j/d_i)``
+    (:func:`continuum.closures.phi_max_of_composition`), with ``phi_max`` and ``beta`` from
+    the monodisperse fit; ``f`` has shape (N, n_points).
+    """
+    f = np.asarray(f, float)
+    x = np.arange(f.shape[1])
+    target = np.asarray(phi, float) + beta * np.asarray(I, float)
+
+    def model(idx, chi):
+        return phi_max_of_composition(f[:, idx.astype(int)], diameters, phi_max, chi)
+
+    return _fit(model, x, target, [0.0], ("chi_phi",))
+
+
+# ----------------------------------------------------------------------------------------
+# the parameter set
+# ----------------------------------------------------------------------------------------
+def parameter_set(name: str, fitted: Mapping[str, float], base: Mapping[str, float], provenance: str,
+                  fit: Mapping) -> dict:
+    """A parameter-set mapping (the format of ``scene/parameters/*.yaml``) with a ``fit`` block.
+
+    ``base`` supplies what is not fitted (``b`` and the Yennemadi constants, as the paper
+    gives them); ``fit`` records scenes, seeds, angles used and rejected, residuals and
+    uncertainties.
+    """
+    values = {k: float(v) for k, v in base.items()}
+    values.update({k: float(v) for k, v in fitted.items()})
+    return {"name": name, "calibrated": True, "provenance": provenance,
+            "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "values": values, "fit": _plain(fit)}
+
+
+def _plain(obj):
+    """numpy scalars and tuples -> plain YAML types."""
+    if isinstance(obj, Mapping):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if isinstance(obj, (np.floating, float)):
+        return float(obj)
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    return obj
+
+
+def write_parameter_set(path: str | Path, pset: Mapping, header: str = "") -> None:
+    """Write a parameter set as YAML (``header``: comment lines on top)."""
+    text = "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(dict(pset), sort_keys=False)
+    Path(path).write_text(text)
+
+
+def check_angles(summaries: Sequence[Mapping], min_steady: int) -> None:
+    """Raise :class:`CalibrationError` unless at least ``min_steady`` angles are steady."""
+    steady = [s for s in summaries if s["state"] == "steady"]
+    if len(steady) < min_steady:
+        states = ", ".join(f"{s['theta']:g} deg {s['state']}" for s in summaries)
+        raise CalibrationError(f"only {len(steady)} steady angle(s), {min_steady} needed ({states}): "
+                               "no parameter set written")
+
+
+# ----------------------------------------------------------------------------------------
+# files of the workflow
+# ----------------------------------------------------------------------------------------
+BULK_FILES = ("bulk.json", "profiles.csv", "vavg.csv")
+
+
+def write_bulk(out_dir: str | Path, summary: Mapping, profiles, series) -> None:
+    """A calibration case's ``bulk.json``, ``profiles.csv`` and ``vavg.csv``."""
+    import json
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "bulk.json").write_text(json.dumps(_plain(summary), indent=1))
+    profiles.to_csv(out_dir / "profiles.csv", index=False)
+    series.to_csv(out_dir / "vavg.csv", index=False)
+
+
+def read_bulk(case_dir: str | Path):
+    """``(summary, profiles)`` written by :func:`write_bulk`."""
+    import json
+
+    import pandas as pd
+
+    case_dir = Path(case_dir)
+    return json.loads((case_dir / "bulk.json").read_text()), pd.read_csv(case_dir / "profiles.csv")
+
+
+def rheology_from_files(case_dirs: Sequence[str | Path], min_steady: int, out_json: str | Path,
+                        failure_report: str | Path) -> dict:
+    """Fit the rheology from calibration cases on disk and write ``out_json``.
+
+    When the DEM does not support the fit, nothing is written to ``out_json``; the reason
+    goes to ``failure_report`` (and :class:`CalibrationError` is raised).
+    """
+    import json
+
+    Path(failure_report).unlink(missing_ok=True)
+    try:
+        result = calibrate_rheology([read_bulk(d) for d in case_dirs], min_steady)
+    except CalibrationError as exc:
+        Path(failure_report).parent.mkdir(parents=True, exist_ok=True)
+        Path(failure_report).write_text(f"Calibration NOT written: {exc}\ncases: {', '.join(map(str, case_dirs))}\n")
+        raise
+    result["cases"] = [str(d) for d in case_dirs]
+    Path(out_json).parent.mkdir(parents=True, exist_ok=True)
+    Path(out_json).write_text(json.dumps(_plain(result), indent=1))
+    return result

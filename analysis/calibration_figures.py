@@ -1,0 +1,106 @@
+"""Figures of the calibration: mu(I) and phi(I) data with the fitted curves, P/sigma_yy, the binary fit."""
+
+from __future__ import annotations
+
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from continuum.closures import mu_of_I
+
+from .figures import plt, species_colours
+
+
+def _bulk(profiles: pd.DataFrame) -> pd.DataFrame:
+    return profiles[profiles["bulk"].astype(bool)]
+
+
+def mu_I_figure(cases: Sequence[tuple[Mapping, pd.DataFrame]], fit: Mapping):
+    """Bulk bins' mu = |tau|/P against I per angle (steady: filled; rejected: open), and the fit."""
+    fig, ax = plt.subplots(figsize=(5.2, 3.8))
+    cmap = plt.get_cmap("viridis")
+    thetas = sorted(s["theta"] for s, _ in cases)
+    I_max = 0.0
+    for summary, prof in sorted(cases, key=lambda c: c[0]["theta"]):
+        b = _bulk(prof)
+        colour = cmap(thetas.index(summary["theta"]) / max(1, len(thetas) - 1))
+        steady = summary["state"] == "steady"
+        ax.plot(b["I"], b["mu"], "o", ms=4, color=colour, mfc=colour if steady else "none",
+                label=f"{summary['theta']:g} deg" + ("" if steady else f" ({summary['state']})"))
+        if steady:
+            I_max = max(I_max, float(b["I"].max()))
+    v, sd = fit["values"], fit["sd"]
+    I = np.linspace(1e-3, 1.5 * max(I_max, 0.1), 200)
+    ax.plot(I, mu_of_I(I, v["mu_s"], v["mu_m"], v["I0"]), "k-",
+            label=(f"fit: mu_s = {v['mu_s']:.3f}$\\pm${sd['mu_s']:.3f}, mu_m = {v['mu_m']:.3f}$\\pm${sd['mu_m']:.3f},\n"
+                   f"I0 = {v['I0']:.3f}$\\pm${sd['I0']:.3f} (rms {fit['rms_residual']:.3g})"))
+    ax.set_xlabel("I = $\\dot\\gamma$ d / $\\sqrt{P/\\rho_p}$")
+    ax.set_ylabel("$\\mu = |\\tau|/P$")
+    ax.legend(fontsize=6.5, loc="lower right")
+    ax.set_title("DEM bulk (monodisperse chutes): $\\mu(I)$", fontsize=9)
+    return fig
+
+
+def phi_I_figure(cases: Sequence[tuple[Mapping, pd.DataFrame]], fit_phi: Mapping, fit_a: Mapping):
+    """phi against I with the dilatancy fit; P/sigma_yy against tan(theta) with the fit of a."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(8.4, 3.4))
+    I_all = []
+    for summary, prof in sorted(cases, key=lambda c: c[0]["theta"]):
+        if summary["state"] != "steady":
+            continue
+        b = _bulk(prof)
+        ax1.plot(b["I"], b["phi"], "o", ms=3.5, label=f"{summary['theta']:g} deg")
+        I_all += list(b["I"])
+    v, sd = fit_phi["values"], fit_phi["sd"]
+    I = np.linspace(0, 1.2 * max(I_all or [0.5]), 50)
+    ax1.plot(I, v["phi_max"] - v["beta"] * I, "k-",
+             label=f"phi_max = {v['phi_max']:.4f}$\\pm${sd['phi_max']:.4f}\nbeta = {v['beta']:.3f}$\\pm${sd['beta']:.3f}")
+    ax1.set_xlabel("I")
+    ax1.set_ylabel("$\\phi$")
+    ax1.legend(fontsize=6.5)
+    steady = [s for s, _ in cases if s["state"] == "steady"]
+    tan = np.array([s["tan_theta"] for s in steady])
+    ax2.errorbar(tan, [s["P_over_sigma_yy"] for s in steady], yerr=[s["P_over_sigma_yy_sd"] for s in steady],
+                 fmt="o", label="DEM bulk (bin sd)")
+    ax2.plot(tan, [s["tau_over_sigma_yy"] / s["tan_theta"] for s in steady], "s", mfc="none",
+             label="$\\tau/\\sigma_{yy}$ / tan$\\theta$ (momentum check)")
+    t = np.linspace(tan.min() * 0.97, tan.max() * 1.03, 20) if tan.size else np.array([0.3, 0.5])
+    a, sa = fit_a["values"]["a"], fit_a["sd"]["a"]
+    ax2.plot(t, 1 - a * t, "k-", label=f"1 - a tan$\\theta$, a = {a:.3f}$\\pm${sa:.3f}")
+    ax2.set_xlabel("tan$\\theta$")
+    ax2.set_ylabel("P / $\\sigma_{yy}$")
+    ax2.legend(fontsize=6.5)
+    fig.tight_layout()
+    return fig
+
+
+def binary_fit_figure(names: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame,
+                      models: Mapping[str, pd.DataFrame], phi_points: pd.DataFrame | None = None,
+                      phi_curve: pd.DataFrame | None = None):
+    """y_com(t) of the binary: DEM symbols, model lines for a few c (the fit thick);
+    and bulk phi + beta I against the mixing term, with the composition fit."""
+    ncol = 2 if phi_points is not None else 1
+    fig, axes = plt.subplots(1, ncol, figsize=(4.6 * ncol, 3.6), squeeze=False)
+    ax = axes[0, 0]
+    colours = species_colours(list(names), list(diameters))
+    for n in names:
+        ax.plot(dem["t"], dem[f"y_com_{n}"], "o", ms=3, color=colours[n], label=f"DEM {n}")
+    for label, table in models.items():
+        fitted = label.startswith("fit")
+        for n in names:
+            ax.plot(table["t"], table[f"y_com_{n}"], "-" if fitted else ":", color=colours[n], lw=2 if fitted else 1,
+                    label=f"model {label}" if n == names[0] else None)
+    ax.set_xlabel("t")
+    ax.set_ylabel("$y_{com}$")
+    ax.legend(fontsize=6.5)
+    if phi_points is not None:
+        ax2 = axes[0, 1]
+        ax2.plot(phi_points["mix"], phi_points["phi_plus_beta_I"], "o", ms=3, alpha=0.6, label="DEM bulk bins")
+        if phi_curve is not None:
+            ax2.plot(phi_curve["mix"], phi_curve["phi_max"], "k-", label="phi_max(f) fit")
+        ax2.set_xlabel("$\\sum f_i f_j (1 - d_j/d_i)$")
+        ax2.set_ylabel("$\\phi + \\beta I$")
+        ax2.legend(fontsize=6.5)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,89 @@
+"""Calibration: mu(I), phi(I), a, c (and chi_phi) fitted from this run's own DEM.
+
+The calibration cases (config/calibration/, at the configured variant) run through the DEM
+rules of dem.smk with per-atom stress output. Their steady states are binned here, fitted,
+and written to results/calibration/parameters.yaml, which the DEM comparisons of this run
+use (resolve_scene); model-only cases keep the committed set (scene/parameters/).
+"""
+
+
+rule calibration_bulk:
+    """Stress, shear rate, inertial number and phi per bin over the steady window of one case."""
+    input:
+        runs=dem_seed_runs,
+        scene="results/{case}/scene.yaml",
+    output:
+        bulk="results/{case}/calibration/bulk.json",
+        profiles="results/{case}/calibration/profiles.csv",
+        vavg="results/{case}/calibration/vavg.csv",
+    params:
+        settings=config["calibration"],
+    log:
+        "logs/{case}/calibration_bulk.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    script:
+        "../scripts/calibrate_bulk.py"
+
+
+rule calibration_rheology:
+    """mu(I), phi(I) and a from the steady monodisperse angles; too few steady angles: no fit."""
+    input:
+        bulk=expand("results/{case}/calibration/bulk.json", case=CALIBRATION_RHEOLOGY),
+    output:
+        fit="results/calibration/rheology.json",
+        mu=report("results/calibration/mu_I.png", caption="../report/calibration_mu.rst",
+                  category="Calibration", labels={"figure": "mu(I)"}),
+        phi=report("results/calibration/phi_I.png", caption="../report/calibration_phi.rst",
+                   category="Calibration", labels={"figure": "phi(I) and P/sigma_yy"}),
+    params:
+        settings=config["calibration"],
+        fit=lambda wc, output: read_json(output.fit),
+    log:
+        "logs/calibration/rheology.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=5,
+    script:
+        "../scripts/calibrate_rheology.py"
+
+
+rule calibration_drag:
+    """c from the binary mixture's y_com(t) (the model with the fitted rheology matched to the
+    DEM), chi_phi from its bulk phi; writes the fitted parameter set with its provenance."""
+    input:
+        rheology="results/calibration/rheology.json",
+        bulk=expand("results/{case}/calibration/bulk.json", case=CALIBRATION_MIXTURES),
+        scenes=expand("results/{case}/scene.yaml", case=CALIBRATION_MIXTURES),
+        dem_timeseries=expand("results/{case}/dem/timeseries.csv", case=CALIBRATION_MIXTURES),
+        runs=calibration_mixture_runs(),
+    output:
+        parameters="results/calibration/parameters.yaml",
+        drag="results/calibration/drag.json",
+        figure=report("results/calibration/binary_fit.png", caption="../report/calibration_binary.rst",
+                      category="Calibration", labels={"figure": "binary y_com(t), c and chi_phi"}),
+    params:
+        settings=config["calibration"],
+        cases=CALIBRATION_MIXTURES,
+        fit=lambda wc, output: read_json(output.drag),
+    log:
+        "logs/calibration/drag.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=30,
+    script:
+        "../scripts/calibrate_drag.py"
+
+
+rule calibration:
+    """Only the calibration: `snakemake calibration`."""
+    input:
+        calibration_targets(),

@@ -1,0 +1,28 @@
+"""Fit mu(I), phi(I) and a from the monodisperse calibration cases; figures with the fits.
+
+Too few steady angles: no fit is written (the reason goes to results/calibration/FAILED.txt
+and the log), and the job fails, so no comparison runs on an unfitted set.
+"""
+
+import sys
+from pathlib import Path
+
+sys.stderr = open(snakemake.log[0], "w")
+
+from analysis import calibration as cal  # noqa: E402
+from analysis import calibration_figures as cf  # noqa: E402
+from analysis.figures import save  # noqa: E402
+
+dirs = [Path(p).parent for p in snakemake.input.bulk]
+out = snakemake.output
+try:
+    fit = cal.rheology_from_files(dirs, snakemake.params.settings["min_steady_angles"], out.fit,
+                                  Path(out.fit).parent / "FAILED.txt")
+except cal.CalibrationError as exc:
+    print(f"calibration failed: {exc}", file=sys.stderr)
+    raise SystemExit(1)
+cases = [cal.read_bulk(d) for d in dirs]
+save(cf.mu_I_figure(cases, fit["mu_of_I"]), out.mu[:-4])
+save(cf.phi_I_figure(cases, fit["phi_of_I"], fit["pressure_ratio"]), out.phi[:-4])
+print({k: fit[k]["values"] for k in ("mu_of_I", "phi_of_I", "pressure_ratio")}, file=sys.stderr)
+print(f"angles used {fit['angles_used']}, rejected {fit['angles_rejected']}", file=sys.stderr)
