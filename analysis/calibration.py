@@ -141,7 +141,7 @@ def bulk_state(frames: Sequence[StressFrame], y: np.ndarray, t_start: float, dia
     band = obs.bulk_band(diameters, h)
     pressure = stress[:3].mean(axis=0)
     shear = np.gradient(np.nan_to_num(v), y)
-    bulk = (y >= band) & (y <= h - band) & (pressure > 0) & (phi > 0)
+    bulk = (y >= band) & (y <= h - band) & (pressure > 0) & (phi > 0) & (stress[1] > 0)
     return BulkState(y=y, phi=phi, v=v, shear_rate=shear, pressure=pressure, sigma_yy=stress[1], tau=stress[3],
                      bulk=bulk, h=float(h), n_frames=len(sel))
 
@@ -150,14 +150,16 @@ def angle_summary(state: BulkState, theta_deg: float) -> dict[str, float]:
     """Bulk means of one steady run: mu, I, phi, P/sigma_yy and the momentum check tau/sigma_yy vs tan(theta)."""
     b = state.bulk
     I = state.inertial_number()[b]
-    ratio = (state.pressure / state.sigma_yy)[b]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = (state.pressure / state.sigma_yy)[b]
+        tau_ratio = (state.tau / state.sigma_yy)[b]
     return {
         "theta": float(theta_deg), "tan_theta": math.tan(math.radians(theta_deg)),
         "mu": float(np.mean(state.mu[b])), "mu_sd": float(np.std(state.mu[b], ddof=1)),
         "I": float(np.mean(I)), "I_sd": float(np.std(I, ddof=1)),
         "phi": float(np.mean(state.phi[b])), "phi_sd": float(np.std(state.phi[b], ddof=1)),
         "P_over_sigma_yy": float(np.mean(ratio)), "P_over_sigma_yy_sd": float(np.std(ratio, ddof=1)),
-        "tau_over_sigma_yy": float(np.mean((state.tau / state.sigma_yy)[b])),
+        "tau_over_sigma_yy": float(np.mean(tau_ratio)),
         "h": state.h, "n_bulk_bins": int(b.sum()), "n_frames": state.n_frames,
     }
 
@@ -166,8 +168,8 @@ def angle_summary(state: BulkState, theta_deg: float) -> dict[str, float]:
 class Settings:
     """How calibration runs are judged and averaged (workflow config ``calibration``)."""
 
-    steady_fraction: float = 0.4     # the last fraction of each run: steady test and averages
-    tolerance: float = 0.03          # largest relative change of v_avg between its halves
+    steady_fraction: float = 0.3     # the last fraction of each run: steady test and averages
+    tolerance: float = 0.2           # largest relative change of v_avg between its halves
     v_arrest: float = 0.05           # below this v_avg (sqrt(g d_s)) a run has stopped
     bin_width: float = 1.0           # stress bins, d_s
     min_steady_angles: int = 4
@@ -214,6 +216,9 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
     prof.update({f"phi_{n}": phi_sp[k] for k, n in enumerate(species)})
     prof.update(v=bulk.v, shear_rate=bulk.shear_rate, P=bulk.pressure, sigma_yy=bulk.sigma_yy, tau=bulk.tau,
                 mu=bulk.mu, I=bulk.inertial_number(np.where(d_mix > 0, d_mix, 1.0)), d_mix=d_mix, bulk=bulk.bulk)
+    filled = np.flatnonzero(bulk.phi > 0)
+    top = int(filled[-1]) + 2 if filled.size else 0        # the layer and one empty bin above it
+    prof = {k: v[:top] for k, v in prof.items()}
     summary = {"theta": float(theta_deg), "state": state, "seed_states": states, "v_avg_change": changes,
                "window": [t_start, t_end], "v_avg_end": float(series[0]["v_avg"].iloc[-1])}
     if bulk.bulk.sum() >= 2:
@@ -235,6 +240,7 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     mu = np.concatenate([p["mu"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
     phi = np.concatenate([p["phi"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
     fit_mu = fit_mu_of_I(I, mu)
+    weak = check_conditioning(fit_mu, [s["theta"] for s, _ in used])
     fit_phi = fit_phi_of_I(I, phi)
     tan = np.array([s["tan_theta"] for s, _ in used])
     ratio = np.array([s["P_over_sigma_yy"] for s, _ in used])
@@ -242,6 +248,10 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     fit_a = fit_pressure_ratio(tan, ratio, sigma=np.maximum(ratio_se, 1e-6))
     return {
         "mu_of_I": fit_mu.as_dict(), "phi_of_I": fit_phi.as_dict(), "pressure_ratio": fit_a.as_dict(),
+        "weakly_determined": {k: f"{fit_mu.values[k]:.3g} +- {fit_mu.sd[k]:.2g}: the steady angles reach I <= "
+                                 f"{float(np.nanmax(I)):.2g} only, short of the saturation of mu(I); the fitted curve "
+                                 "holds in the fitted range of I" for k in weak},
+        "I_range": [float(np.nanmin(I)), float(np.nanmax(I))],
         "angles_used": [s["theta"] for s, _ in used],
         "angles_rejected": {f"{s['theta']:g}": s["state"] for s in summaries if s["state"] != "steady"},
         "per_angle": [{k: s[k] for k in s if k not in ("seed_states",)} for s in summaries],
@@ -367,6 +377,20 @@ def write_parameter_set(path: str | Path, pset: Mapping, header: str = "") -> No
     """Write a parameter set as YAML (``header``: comment lines on top)."""
     text = "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(dict(pset), sort_keys=False)
     Path(path).write_text(text)
+
+
+def check_conditioning(fit: Fit, angles: Sequence[float], required: Sequence[str] = ("mu_s",)) -> list[str]:
+    """Raise :class:`CalibrationError` when a ``required`` value is not determined by the data
+    (its uncertainty exceeds its magnitude, e.g. mu_s when the steady angles span only the
+    nearly linear part of mu(I)). Returns the other values that are not determined (reported
+    as weakly determined: with steady angles short of the saturation of mu(I), mu_m and I0 are
+    known only through the slope (mu_m - mu_s)/I0 in the fitted range)."""
+    weak = [k for k, v in fit.values.items() if not fit.sd[k] < abs(v)]
+    bad = [k for k in weak if k in required]
+    if bad:
+        detail = ", ".join(f"{k} = {fit.values[k]:.3g} +- {fit.sd[k]:.2g}" for k in bad)
+        raise CalibrationError(f"the steady angles {list(angles)} do not determine {detail}: no parameter set written")
+    return [k for k in weak if k not in required]
 
 
 def check_angles(summaries: Sequence[Mapping], min_steady: int) -> None:

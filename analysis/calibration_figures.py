@@ -104,3 +104,34 @@ def binary_fit_figure(names: Sequence[str], diameters: Sequence[float], dem: pd.
         ax2.legend(fontsize=6.5)
     fig.tight_layout()
     return fig
+
+
+def phi_composition_figure(names: Sequence[str], diameters: Sequence[float], dem: tuple[pd.DataFrame, pd.DataFrame],
+                           models: Mapping[str, tuple[pd.DataFrame, pd.DataFrame]], t_profile: float):
+    """y_com(t) and the phi(y) profile at ``t_profile``: DEM against models (e.g. with and
+    without the composition-dependent phi_max)."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    colours = species_colours(list(names), list(diameters))
+    dem_ts, dem_prof = dem
+    for n in names:
+        ax1.plot(dem_ts["t"], dem_ts[f"y_com_{n}"], "o", ms=2.5, color=colours[n], label=f"DEM {n}")
+    styles = ["-", "--", ":"]
+    for k, (label, (ts, prof)) in enumerate(models.items()):
+        for n in names:
+            ax1.plot(ts["t"], ts[f"y_com_{n}"], styles[k % 3], color=colours[n], label=label if n == names[0] else None)
+        times = prof["t"].unique()
+        tp = times[abs(times - t_profile).argmin()]
+        p = prof[prof["t"] == tp]
+        ax2.plot(p["phi"], p["y"], styles[k % 3], color="k", label=f"{label} (t = {tp:g})")
+    times = dem_prof["t"].unique()
+    tp = times[abs(times - t_profile).argmin()]
+    p = dem_prof[dem_prof["t"] == tp]
+    ax2.plot(p["phi"], p["y"], "o", ms=3, color="0.4", label=f"DEM (t = {tp:g})")
+    ax1.set_xlabel("t")
+    ax1.set_ylabel("$y_{com}$")
+    ax1.legend(fontsize=6)
+    ax2.set_xlabel("$\\phi$")
+    ax2.set_ylabel("y")
+    ax2.legend(fontsize=6)
+    fig.tight_layout()
+    return fig

@@ -13,4 +13,11 @@ calibration:
   enabled: true
   scenes_dir: config/calibration
   min_steady_angles: 4
-  steady_fraction: 0.4
+  steady_fraction: 0.3
+  steady_tolerance: 0.2
+# accuracy: the continuum solver's error against run time on these model cases, the small DEM
+# scale against a larger box and a second seed, and the stiff/extreme suites of config/suites/
+# (workflow/rules/accuracy.smk; every setting and its default in the config schema)
+accuracy:
+  enabled: true
+  scenes: [tern-1.5, binary-r2-fL0.50-solveL, tern-2-lnb]

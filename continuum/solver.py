@@ -143,11 +143,15 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     y0 = system.pack(f0, v0)
     times = output_times(scene, t0) if t_eval is None else np.asarray(t_eval, dtype=float)
     num = scene.model["numerics"]
-    counter = {"rhs": 0, "jac": 0, "t": t0}
+    counter = {"rhs": 0, "jac": 0, "t": t0, "steps": 0}
 
     def fun(t, y):
         counter["rhs"] += 1
-        counter["t"] = max(counter["t"], t)
+        if t > counter["t"]:
+            # time steps: attempts past the furthest time reached (the retries of a rejected
+            # step stay below it); about the accepted steps, exact when none is rejected
+            counter["steps"] += 1
+            counter["t"] = t
         return system.rhs(y)
 
     def jac(t, y):
@@ -186,7 +190,7 @@ def _assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
     inventory = f @ w                              # (T, N)
     stats = {
         "wall_time_s": wall,
-        "steps": int(sol.t.size and getattr(sol, "nfev", 0)),
+        "steps": int(counter.get("steps", 0)),
         "rhs_evaluations": int(sol.nfev),
         "jacobian_evaluations": int(sol.njev),
         "lu_decompositions": int(sol.nlu),

@@ -125,6 +125,7 @@ class System:
     evolved: np.ndarray           # indices of the species in the state
     left_out: int | None          # species reconstructed as 1 - sum (N-1 mode)
     fixed_point_sweeps: int = 4
+    chi_phi: float = 0.0          # model.phi_composition: phi_max(f) (closures.phi_max_of_composition); 0: one phi_max
 
     @property
     def n_species(self) -> int:
@@ -258,6 +259,18 @@ class System:
             return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c,
                     "dmix_f": dmix_f, "rate": rate, "I": I}
 
+        if self.chi_phi:
+            # beyond the paper: phi_max of the local composition at faces 0..nc-1 (face values of f
+            # as for d_mix: mean of the neighbouring cells, the base face takes the first cell)
+            f_lo = np.empty(f.shape)
+            f_lo[..., 0] = f[..., 0]
+            np.add(f[..., 1:], f[..., :-1], out=f_lo[..., 1:])
+            f_lo[..., 1:] *= 0.5
+            phimax_lo = closures.phi_max_of_composition(np.moveaxis(f_lo, -2, 0), self.diameters, p["phi_max"],
+                                                        self.chi_phi)
+        else:
+            phimax_lo = p["phi_max"]
+
         def phi_from(h, P_lo):
             """Face shear rates, inertial numbers and phi for a height and pressure (faces 0..nc-1)."""
             np.divide(dvs, h[..., None], out=gd[..., :-1])
@@ -266,7 +279,7 @@ class System:
             if not self.dilatancy:
                 return rate, I, np.full(batch + (nc + 1,), self.phi_fixed), np.full(batch + (nc,), self.phi_fixed)
             phi_f = np.empty(batch + (nc + 1,))
-            np.maximum(self.phi_min, p["phi_max"] - p["beta"] * I, out=phi_f[..., :-1])
+            np.maximum(self.phi_min, phimax_lo - p["beta"] * I, out=phi_f[..., :-1])
             phi_f[..., -1] = phi_f[..., -2]
             phi_c = phi_f[..., 1:] + phi_f[..., :-1]
             phi_c *= 0.5
@@ -346,11 +359,16 @@ class System:
         give every entry; the unperturbed state rides in the same batch. Pressure and layer
         height are frozen at ``y``'s values: the weak nonlocal coupling through dilatancy is
         left out, which changes Newton's convergence rate, not the solution.
+
+        The difference step is ``1e-7 max(|y|, 1e-3)``: small next to the yield kink of
+        ``tau`` (``gd ~ eps``, i.e. velocity differences ``eps h dxi``, ~1e-7 on a thin layer
+        or a fine grid). A step of 1e-7 spanned the kink, Newton failed on the start from
+        rest, and a 5 d layer at 144 cells took 18000 RHS evaluations instead of 1000.
         """
         f, v = self.unpack(y)
         fl = self.fields(f, v)
         rows, cols, color, ncolor = self._pattern
-        step = 1e-7 * np.maximum(1.0, np.abs(y))
+        step = 1e-7 * np.maximum(1e-3, np.abs(y))
         Y = np.repeat(y[None, :], ncolor + 1, axis=0)
         Y[self._column_color, np.arange(self.size)] += step
         F = self.rhs(Y, frozen={"h": np.full(ncolor + 1, float(fl["h"])), "P_f": np.repeat(fl["P_f"][None], ncolor + 1, 0)})
@@ -429,4 +447,5 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
         groups=groups,
         evolved=evolved,
         left_out=left_out,
+        chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0,
     )

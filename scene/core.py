@@ -446,6 +446,9 @@ def _check_physics(data: dict, origin: str) -> None:
             if lift[key] is None:
                 raise SceneError(origin, f"model.lift.{key}",
                                  "lift is enabled but has no value (the paper gives none; supply A and B)")
+    if model["phi_composition"] and not (model["dilatancy"] and model["velocity"] == "solve"):
+        raise SceneError(origin, "model.phi_composition",
+                         "the composition-dependent phi_max needs dilatancy: true and velocity: solve")
     if model["evolve"] is not None:
         evolve = model["evolve"]
         unknown = [n for n in evolve if n not in names]

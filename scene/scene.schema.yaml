@@ -86,7 +86,7 @@ properties:
     properties:
       parameter_set:
         type: string
-        default: default
+        default: calibrated
         description: "name of a set in scene/parameters/ or a path to a YAML parameter set"
       mu_s: {type: number}
       mu_m: {type: number}

@@ -124,3 +124,15 @@ def test_a_calibration_without_enough_steady_angles_is_reported_not_written(tmp_
     assert not out.exists()
     text = report.read_text()
     assert "NOT written" in text and "21 deg arrested" in text and "26 deg accelerating" in text
+
+
+def test_angles_that_do_not_determine_mu_s_are_reported_not_fitted():
+    """Steady angles only on the nearly linear part of mu(I): mu_s is not determined."""
+    rng = np.random.default_rng(7)
+    cases = []
+    for th in (25.0, 25.5, 26.0, 26.5):
+        summary, prof = synthetic_case(th, "steady", rng, mu_s=0.1, mu_m=2.0, I0=3.0)
+        prof["mu"] = 0.39 + 0.45 * prof["I"] + rng.normal(0, 0.02, len(prof))
+        cases.append((summary, prof))
+    with pytest.raises(cal.CalibrationError, match="do not determine"):
+        cal.calibrate_rheology(cases, 4)

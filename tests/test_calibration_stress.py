@@ -1,7 +1,6 @@
 """Stress binning of synthetic configurations: a known per-atom stress field comes back per bin."""
 
 import numpy as np
-import pytest
 
 from analysis.binning import Bins, slab_pieces, slab_volumes
 from analysis.stress import bin_stress

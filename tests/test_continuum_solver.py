@@ -27,6 +27,8 @@ TERN2 = species(("L", 2.0, 1 / 3), ("M", 1.5, 1 / 3), ("S", 1.0, 1 / 3))
 
 def scene(sp=TERN15, theta=25, depth=20, t_end=400, cells=32, **model):
     numerics = model.pop("numerics", {})
+    # the placeholder set: the peer anchors and the window checks below are made with its rheology
+    model.setdefault("parameter_set", "default")
     return load_scene({"name": "t", "species": sp, "theta": theta, "depth": depth, "t_end": t_end,
                        "model": {"numerics": {"cells": cells, **numerics}, **model}})
 

@@ -27,7 +27,7 @@ def test_defaults_are_filled():
     sc = load_scene(dict(BASE, dem={}))
     assert sc.model["numerics"]["cells"] > 0 and sc.model["velocity"] == "solve"
     assert sc.dem["contact"]["restitution"] == 0.88 and sc.dem["small"]["base"] == [10, 10]
-    assert sc.parameters.name == "default" and not sc.parameters.calibrated
+    assert sc.parameters.name == "calibrated" and sc.parameters.calibrated        # the committed fit
     assert sc.profile_times()[0] == 0 and sc.profile_times()[-1] == 100
 
 

@@ -92,7 +92,9 @@ def open_report_in_chromium(report):
 def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     import pandas as pd
 
-    common = ("--configfile", str(ROOT / "config/config.yaml"), "--config", f"scenes_dir={TINY}")
+    no_accuracy = tmp_path / "no_accuracy.yaml"       # the accuracy study and suites: tests of their own
+    no_accuracy.write_text("accuracy: {enabled: false}\n")
+    common = ("--configfile", str(ROOT / "config/config.yaml"), str(no_accuracy), "--config", f"scenes_dir={TINY}")
     snakemake(*common, "--cores", "2", cwd=tmp_path)
     res = tmp_path / "results"
     dem_ts = pd.read_csv(res / "tiny-dem.small/dem/timeseries.csv")
@@ -101,7 +103,9 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     assert list(model_ts.columns) == ["t", "h", "v_avg", "phi_avg", "y_com_L", "y_com_S"]
     assert dem_ts["t"].iloc[-1] == pytest.approx(4.0) and dem_ts["v_avg"].iloc[-1] > dem_ts["v_avg"].iloc[1] > 0
     # the matched model holds the DEM's material: h_min phi_max = DEM solid volume per base area
-    assert model_ts["h"].iloc[0] * 0.6 == pytest.approx(dem_ts["solid_depth"].iloc[0], rel=0.02)
+    import yaml
+    phi_max = yaml.safe_load((res / "tiny-dem.small/scene.yaml").read_text())["parameters"]["values"]["phi_max"]
+    assert model_ts["h"].iloc[0] * phi_max == pytest.approx(dem_ts["solid_depth"].iloc[0], rel=0.02)
     summary = pd.read_csv(res / "summary.csv")
     assert summary["scene"].tolist() == ["tiny-dem.small"] and summary["ycom_max_L"].iloc[0] < 1.0
     assert not (res / "tiny-model.small").exists()          # a model-only scene has no DEM case

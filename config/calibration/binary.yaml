@@ -12,6 +12,9 @@ init: mixed
 depth: 12
 t_end: 200
 output: {timeseries_dt: 2}
+# the placeholder set fixes only the amount of material placed (depth x phi_max), so the
+# calibration never depends on an earlier fit; the fits override every fitted value
+model: {parameter_set: default}
 dem:
   base: [10, 10]
   seeds: [1]

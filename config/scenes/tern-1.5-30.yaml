@@ -1,6 +1,8 @@
 # Paper fig. 4a,b: the tern-1.5 mixture at 30 deg (v_avg more than 4x that at 25 deg).
-# With the uncalibrated default parameters tan(30) > mu_m: no steady state exists, so the
-# model runs the accelerating flow to t_end on purpose (model.allow_accelerating).
+# With the uncalibrated placeholder set tan(30) > mu_m: no steady state exists, so the model
+# may run an accelerating flow to t_end (model.allow_accelerating). With the calibrated set
+# (mu_m = 0.79, weakly determined: the calibration DEM reaches I <= 0.3) 30 deg lies inside the
+# steady window, an extrapolation of mu(I) beyond the fitted range.
 name: tern-1.5-30
 figure: tern-1.5-30
 description: ternary 1.5:1.25:1, 1/3 each, 30 deg, well mixed

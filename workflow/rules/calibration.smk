@@ -87,3 +87,54 @@ rule calibration:
     """Only the calibration: `snakemake calibration`."""
     input:
         calibration_targets(),
+
+
+rule model_phi_composition:
+    """Beyond the paper: the model of a DEM case with the composition-dependent phi_max(f)."""
+    input:
+        scene=model_scene,
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+    output:
+        timeseries="results/{case}/model_phicomp/timeseries.csv",
+        profiles="results/{case}/model_phicomp/profiles.csv",
+        run="results/{case}/model_phicomp/run.json",
+    params:
+        model_overrides={"phi_composition": True},
+    log:
+        "logs/{case}/continuum_phicomp.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
+    script:
+        "../scripts/run_continuum.py"
+
+
+rule phi_composition_compare:
+    """Does phi_max(f) narrow the model-DEM gap? Both models against the same DEM."""
+    input:
+        scene=model_scene,
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+        dem_profiles="results/{case}/dem/profiles.csv",
+        model_timeseries="results/{case}/model/timeseries.csv",
+        model_profiles="results/{case}/model/profiles.csv",
+        comp_timeseries="results/{case}/model_phicomp/timeseries.csv",
+        comp_profiles="results/{case}/model_phicomp/profiles.csv",
+    output:
+        table="results/{case}/compare_phicomp/errors.csv",
+        figure=report("results/{case}/compare_phicomp/phi_composition.png", caption="../report/phi_composition.rst",
+                      category="DEM vs model", subcategory="{case}",
+                      labels={"case": "{case}", "figure": "phi_max(f) option"}),
+    params:
+        table=lambda wc, output: read_csv_records(output.table),
+    log:
+        "logs/{case}/phi_composition_compare.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=5,
+    script:
+        "../scripts/calibrate_phi_composition.py"

@@ -100,16 +100,14 @@ def case_scene_file(wildcards):
     return CASES[wildcards.case]["file"]
 
 
-def resolve_inputs(wildcards):
-    """The scene file; for a DEM comparison also the refitted parameter set (default run).
-
-    Model-only cases (the quick ``continuum`` target) and the calibration runs themselves use
-    the committed set (scene/parameters/, model.parameter_set).
-    """
-    inputs = {"scene": CASES[wildcards.case]["file"]}
+def model_scene(wildcards):
+    """The scene the model of a case runs with: for a DEM comparison of the default run the
+    scene with the set refitted from this run's own DEM (results/<case>/model/scene.yaml);
+    otherwise the resolved scene with the committed set. The DEM itself (deck, runs, binning)
+    always uses results/<case>/scene.yaml, so it never waits for the calibration."""
     if CASES[wildcards.case]["dem"] and REFIT:
-        inputs["parameters"] = REFIT
-    return inputs
+        return f"results/{wildcards.case}/model/scene.yaml"
+    return f"results/{wildcards.case}/scene.yaml"
 
 
 def case_facts(wildcards):
@@ -144,7 +142,7 @@ def read_json(path, default=None):
 
 
 def model_inputs(wildcards):
-    inputs = {"scene": f"results/{wildcards.case}/scene.yaml"}
+    inputs = {"scene": model_scene(wildcards)}
     if CASES[wildcards.case]["dem"]:
         # the model holds as much material as the DEM layer (MODEL.md, layer dilation)
         inputs["dem_timeseries"] = f"results/{wildcards.case}/dem/timeseries.csv"
@@ -161,7 +159,7 @@ def dem_ranks(wildcards):
 def compare_inputs(wildcards):
     case = wildcards.case
     inputs = {
-        "scene": f"results/{case}/scene.yaml",
+        "scene": model_scene(wildcards),
         "model_timeseries": f"results/{case}/model/timeseries.csv",
         "model_profiles": f"results/{case}/model/profiles.csv",
         "model_run": f"results/{case}/model/run.json",
@@ -210,11 +208,32 @@ def calibration_mixture_runs():
     return [f"results/{c}/dem/seed{s}/complete.json" for c in CALIBRATION_MIXTURES for s in CASES[c]["seeds"]]
 
 
+def read_csv_records(path):
+    """Rows of a small CSV for report captions ([] while it does not exist)."""
+    import csv
+
+    try:
+        with open(path) as fh:
+            return list(csv.DictReader(fh))
+    except OSError:
+        return []
+
+
+PHI_COMPOSITION_CASES = sorted(c for c in DEM_CASES if CASES[c]["figure"] in config["phi_composition_figures"])
+
+
 def calibration_targets():
     if not CALIBRATION_CASES:
         return []
     return ["results/calibration/parameters.yaml", "results/calibration/mu_I.png"]
 
 
+def phi_composition_targets():
+    """Beyond the paper: both models against the DEM of these cases (needs the calibration's chi_phi)."""
+    if not CALIBRATION_CASES:
+        return []
+    return expand("results/{case}/compare_phicomp/phi_composition.png", case=PHI_COMPOSITION_CASES)
+
+
 def all_targets(wildcards=None):
-    return continuum_targets() + calibration_targets() + dem_targets()
+    return continuum_targets() + calibration_targets() + dem_targets() + phi_composition_targets() + accuracy_targets()   # accuracy.smk

@@ -3,13 +3,34 @@
 
 rule resolve_scene:
     input:
-        unpack(resolve_inputs),
+        scene=case_scene_file,
     output:
         "results/{case}/scene.yaml",
     params:
         facts=case_facts,
     log:
         "logs/{case}/resolve_scene.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=2,
+    script:
+        "../scripts/resolve_scene.py"
+
+
+rule refit_scene:
+    """A DEM case's scene with the parameter set refitted from this run's DEM (the model and
+    the comparison use it; a scene naming another set, and a scene's own values, still win)."""
+    input:
+        scene="results/{case}/scene.yaml",
+        parameters="results/calibration/parameters.yaml",
+    output:
+        "results/{case}/model/scene.yaml",
+    params:
+        facts=case_facts,
+    log:
+        "logs/{case}/refit_scene.log",
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -40,7 +61,7 @@ rule model:
 
 rule model_restart:
     input:
-        scene="results/{case}/scene.yaml",
+        scene=model_scene,
         dem_timeseries="results/{case}/dem/timeseries.csv",
         dem_profiles="results/{case}/dem/profiles.csv",
     output:

@@ -44,8 +44,8 @@ properties:
       enabled: {type: boolean, default: true, description: "false: the DEM comparisons use the committed set"}
       scenes_dir: {type: string, default: config/calibration}
       min_steady_angles: {type: integer, minimum: 4, default: 4, description: "fewer steady monodisperse angles: no set is written"}
-      steady_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.4, description: "last fraction of each run: steady test and averages"}
-      steady_tolerance: {type: number, default: 0.03, description: "largest relative change of v_avg between the halves of that window"}
+      steady_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.3, description: "last fraction of each run: steady test and averages"}
+      steady_tolerance: {type: number, default: 0.2, description: "largest relative change of v_avg between the halves of that window (quasi-steady: thin layers near h_stop creep by 10-20 % while their momentum balance holds to a few %)"}
       v_arrest: {type: number, default: 0.05, description: "a run whose v_avg falls below this (sqrt(g d_s)) has stopped"}
       bin_width: {type: number, default: 1.0, description: "stress bin width, d_s"}
       drag_bounds: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.5, 30.0], description: "search interval of c"}
@@ -54,4 +54,35 @@ properties:
     items: {type: string}
     default: [tern-3]
     description: "DEM scenes (figure ids) whose comparison also runs the model with the composition-dependent phi_max"
+  accuracy:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: >
+      accuracy and robustness (workflow/rules/accuracy.smk): the continuum solver's error against
+      run time, the small DEM scale against a larger box and a second seed, the stiff suites
+    properties:
+      enabled: {type: boolean, default: true, description: "false: none of it in the default run"}
+      scenes:
+        type: array
+        items: {type: string}
+        default: [tern-1.5, binary-r2-fL0.50-solveL, tern-2-lnb]
+        description: model cases (names) of the work-precision study; cases not in this run are skipped
+      cells: {type: array, items: {type: integer, minimum: 8}, default: [36, 72, 144, 288], description: "grids; the reference has 4x the finest"}
+      rtols: {type: array, items: {type: number}, default: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7], description: "solver tolerances (atol = 1e-3 rtol)"}
+      reference_rtol: {type: number, default: 1.0e-8}
+      suites_dir: {type: string, default: config/suites}
+      model_suite: {type: string, default: model-stiff, description: "scene file stem of the model suite"}
+      dem_suite: {type: string, default: dem-stiff, description: "scene file stem of the DEM suite (runs only with dem: true)"}
+      dem_scale:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "the small variant of one DEM scene against a larger box and a second seed (small variant only)"
+        properties:
+          enabled: {type: boolean, default: true}
+          scene: {type: string, default: tern-1.5, description: "DEM scene (case name) whose small run is the reference"}
+          t_end: {type: number, default: 200, description: "duration of the two extra runs (compared over the times both cover)"}
+          larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20, 20]}
+          second_seed: {type: integer, default: 2}
 required: [scenes_dir, variant]

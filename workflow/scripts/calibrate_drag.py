@@ -82,11 +82,13 @@ provenance = (
     f"of {', '.join(sc.name for sc, *_ in mixtures)}; chi_phi (composition-dependent phi_max, used only with "
     f"model.phi_composition) from their bulk phi; b and the Yennemadi constants as given by the paper")
 fit_block = {
-    "scenes": sorted({str(Path(p)) for p in [*rheology["cases"], *inp.bulk]}),
-    "seeds": {sc.name: list(sc.dem["seeds"]) for sc, *_ in mixtures},
+    "scenes": sorted({str(Path(p)) for p in [*rheology["cases"], *(Path(b).parent for b in inp.bulk)]}),
+    "seeds": {**{a["case"]: a["seeds"] for a in rheology["per_angle"]},
+              **{f"{sc.name}.{sc.variant}": list(sc.dem["seeds"]) for sc, *_ in mixtures}},
     "variant": mixtures[0][0].variant,
     "angles_used": steady, "angles_rejected": rheology["angles_rejected"],
-    "mu_of_I": rheology["mu_of_I"], "phi_of_I": rheology["phi_of_I"], "pressure_ratio": rheology["pressure_ratio"],
+    "mu_of_I": rheology["mu_of_I"], "weakly_determined": rheology.get("weakly_determined", {}),
+    "I_range": rheology.get("I_range"), "phi_of_I": rheology["phi_of_I"], "pressure_ratio": rheology["pressure_ratio"],
     "drag": {**drag.as_dict(), "misfit": "sum over species and DEM frames of (y_com(t) - y_com(0)) model - DEM",
              "bounds": list(cfg["drag_bounds"])},
     "phi_composition": chi.as_dict(),

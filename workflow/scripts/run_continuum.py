@@ -10,6 +10,9 @@ from continuum import run, write_outputs  # noqa: E402
 from scene import load_scene  # noqa: E402
 
 sc = load_scene(snakemake.input.scene)
+overrides = snakemake.params.get("model_overrides", None)
+if overrides:
+    sc = sc.with_changes(model={**sc.model, **overrides})
 h_min = None
 if "dem_timeseries" in snakemake.input.keys():
     # same material as the DEM layer: its flowing solid volume per base area over phi_max

@@ -1,0 +1,83 @@
+"""Figures of the accuracy study: work-precision of the continuum solver, DEM scale and seed.
+
+Style as :mod:`analysis.figures` (species colours by size rank, axes in d_s and
+sqrt(d_s/g), PNG + PDF through :func:`analysis.figures.save`).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+from matplotlib.ticker import NullFormatter
+
+from .figures import LABEL_T, LABEL_V, LINESTYLES, MARKERS, plt, species_colours
+
+LABEL_WALL = "wall time / s"
+LABEL_ERR_YCOM = r"max$_{t,i}\,|y_{com,i} - y_{com,i}^{ref}|\,/\,d_s$"
+LABEL_ERR_F = r"max$_{t,i}\int_0^1 |f_i - f_i^{ref}|\,d\xi$"
+
+
+def work_precision_figure(table: pd.DataFrame, default: Mapping, orders: Mapping[str, float], title: str = ""):
+    """Error against wall time, one line per grid (points: tolerances), and error against cells.
+
+    ``table`` is :attr:`continuum.studies.WorkPrecision.table`; ``default`` its ``cells`` and
+    ``rtol``; ``orders`` the observed orders in space (``err_ycom``, ``err_f``).
+    """
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    ok = table[np.isfinite(table["wall_time_s"])]
+    cells = sorted(ok["cells"].unique())
+    cmap = plt.get_cmap("viridis")
+    for k, n in enumerate(cells):
+        rows = ok[ok["cells"] == n].sort_values("rtol", ascending=False)
+        colour = cmap(k / max(1, len(cells) - 1))
+        for ax, col in zip(axes[:2], ("err_ycom", "err_f")):
+            ax.plot(rows["wall_time_s"], rows[col], marker=MARKERS[k % len(MARKERS)], color=colour,
+                    label=f"{n} cells (rtol {rows['rtol'].max():g} to {rows['rtol'].min():g})")
+    marked = ok[ok["is_default"].astype(bool)]
+    for ax, col, label in zip(axes[:2], ("err_ycom", "err_f"), (LABEL_ERR_YCOM, LABEL_ERR_F)):
+        if not marked.empty:
+            ax.plot(marked["wall_time_s"], marked[col], "o", ms=16, mfc="none", mec="black", mew=1.8,
+                    label=f"default: {default['cells']} cells, rtol {default['rtol']:g}")
+        ax.set(xscale="log", yscale="log", xlabel=LABEL_WALL, ylabel=label)
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.grid(True, which="both", alpha=0.3)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.36, 0.0), ncol=3, fontsize=8, frameon=False)
+    tight = ok[np.isclose(ok["rtol"], ok["rtol"].min())].sort_values("cells")
+    ax = axes[2]
+    for col, marker, name in (("err_ycom", "o", "y_com"), ("err_f", "s", "f")):
+        ax.plot(tight["cells"], tight[col], marker=marker, label=f"{name}: observed order {orders.get(col, np.nan):.2f}")
+    n = tight["cells"].to_numpy(dtype=float)
+    if n.size:
+        guide = tight["err_ycom"].iloc[0] * (n / n[0]) ** -2.0
+        ax.plot(n, guide, "k:", label="slope -2")
+    ax.set(xscale="log", yscale="log", xlabel="cells", ylabel="error at the tightest rtol")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def dem_scale_figure(species: Sequence[str], diameters: Sequence[float], runs: Mapping[str, pd.DataFrame]):
+    """y_com(t) of every species and v_avg(t) for the small reference run and its variants.
+
+    ``runs`` maps a label to a DEM ``timeseries.csv`` table; the first is the reference
+    (symbols), the others lines (one line style each).
+    """
+    colours = species_colours(list(species), list(diameters))
+    fig, (ax_y, ax_v) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, (label, ts) in enumerate(runs.items()):
+        style = {"ls": "none", "marker": "o", "ms": 3} if k == 0 else {"ls": LINESTYLES[(k - 1) % len(LINESTYLES)]}
+        for s in species:
+            ax_y.plot(ts["t"], ts[f"y_com_{s}"], color=colours[s], label=f"{s}, {label}", **style)
+        ax_v.plot(ts["t"], ts["v_avg"], color="black", label=label, **style)
+    ax_y.set(xlabel=LABEL_T, ylabel=r"$y_{com}/d_s$")
+    ax_v.set(xlabel=LABEL_T, ylabel=LABEL_V)
+    ax_y.legend(fontsize=7, ncol=2)
+    ax_v.legend(fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,38 @@
+"""The calibration in the workflow: the default run refits and its DEM comparisons use the refit;
+the quick continuum target needs no DEM and keeps the committed set."""
+
+import re
+
+from test_workflow import snakemake
+
+
+def jobs(text):
+    """rule -> count from Snakemake's job stats table."""
+    block = text.split("Job stats:", 1)[1].split("total", 1)[0]
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)\s*$", block, re.M)}
+
+
+def test_default_run_calibrates_and_its_comparisons_use_the_refit():
+    out = snakemake("-n", "-F", "results/tern-1.5.small/compare/ycom.png")     # -F: whatever exists already
+    text = out.stdout + out.stderr
+    counts = jobs(text)
+    assert counts["calibration_bulk"] >= 6 and counts["calibration_rheology"] == 1 and counts["calibration_drag"] == 1
+    assert counts["refit_scene"] == 1
+    # the DEM of the comparison does not wait for the calibration: its scene has the committed set
+    blocks = {}
+    for block in re.split(r"\n(?=\[|rule |localrule )", text):
+        head, _, body = block.partition(":\n")
+        inputs = next((line for line in body.splitlines() if line.strip().startswith("input:")), "")
+        blocks.setdefault(head.strip(), []).append(inputs)
+    assert any("results/calibration/parameters.yaml" in i and "results/tern-1.5.small/scene.yaml" in i
+               for i in blocks["rule refit_scene"])
+    assert blocks["rule dem_deck"] and not any("parameters.yaml" in i for i in blocks["rule dem_deck"])
+
+
+def test_continuum_target_and_a_run_without_calibration_need_no_calibration_dem(tmp_path):
+    text = snakemake("-n", "continuum").stdout
+    assert "calibration" not in jobs(text) and "dem_run" not in text
+    cfg = tmp_path / "no_calibration.yaml"
+    cfg.write_text("calibration: {enabled: false}\n")
+    counts = jobs(snakemake("-n", "-F", "--configfile", "config/config.yaml", str(cfg)).stdout)
+    assert "calibration_bulk" not in counts and "refit_scene" not in counts and counts["compare"] >= 1

@@ -1,0 +1,68 @@
+"""Case table and inputs of the accuracy rules (accuracy.smk); included after common.smk."""
+
+
+ACCURACY = config["accuracy"]
+#: the suites belong to the whole run: a selection of scenes (config ``scenes``) leaves them out
+SUITES = ACCURACY["enabled"] and not config["scenes"]
+#: suite scenes: relative to the working directory, else to the workflow (a run in another folder)
+SUITES_DIR = Path(ACCURACY["suites_dir"])
+if not SUITES_DIR.is_absolute() and not SUITES_DIR.is_dir():
+    SUITES_DIR = Path(workflow.basedir) / SUITES_DIR
+
+
+def _accuracy_cases():
+    """DEM cases of the DEM suite and of the DEM scale study, added to the case table.
+
+    They run through the rules of dem.smk (resolve_scene applies a case's ``changes`` on
+    top of its scene at the variant) and are no DEM-vs-model comparisons (``dem`` False).
+    """
+    table = {}
+    if not (ACCURACY["enabled"] and config["dem"]):
+        return table
+    suite = SUITES_DIR / f"{ACCURACY['dem_suite']}.yaml"
+    try:
+        for sc in scenes.read_scene_file(suite) if SUITES else []:
+            scv = sc.at_variant(VARIANT)
+            table[f"{sc.name}.{VARIANT}"] = {"file": str(suite), "name": sc.name, "figure": "stiff-dem", "kind": "accuracy",
+                                            "variant": VARIANT, "dem": False, "seeds": list(scv.dem["seeds"]),
+                                            "restart": None, "suite": True}
+    except scenes.SceneError as exc:
+        raise WorkflowError(f"invalid DEM suite scene: {exc}")
+    scale = ACCURACY["dem_scale"]
+    reference = f"{scale['scene']}.{VARIANT}"
+    if scale["enabled"] and VARIANT == "small" and reference in DEM_CASES:
+        facts = CASES[reference]
+        base = {"file": facts["file"], "name": facts["name"], "figure": "dem-scale", "kind": "accuracy",
+                "variant": VARIANT, "dem": False, "restart": None, "suite": False, "reference": reference}
+        seed = int(scale["second_seed"])
+        box = [float(x) for x in scale["larger_base"]]
+        table[f"{reference}-seed{seed}"] = dict(base, seeds=[seed], label=f"second seed ({seed})",
+                                                changes={"t_end": scale["t_end"], "dem": {"seeds": [seed]}})
+        table[f"{reference}-box{box[0]:g}x{box[1]:g}"] = dict(
+            base, seeds=[facts["seeds"][0]], label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
+            changes={"t_end": scale["t_end"], "dem": {"base": box}})
+    return table
+
+
+ACCURACY_CASES = _accuracy_cases()
+if set(CASES) & set(ACCURACY_CASES):
+    raise WorkflowError(f"accuracy case names clash with scene cases: {sorted(set(CASES) & set(ACCURACY_CASES))}")
+CASES.update(ACCURACY_CASES)
+WP_CASES = [c for c in ACCURACY["scenes"] if ACCURACY["enabled"] and c in CHUTE_CASES]
+DEM_SUITE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f["suite"])
+DEM_SCALE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if not f["suite"])
+
+
+def accuracy_targets():
+    if not ACCURACY["enabled"]:
+        return []
+    targets = expand("results/accuracy/continuum/{case}/work_precision.png", case=WP_CASES)
+    targets += ["results/accuracy/continuum/work_precision.csv"] if WP_CASES else []
+    targets += [f"results/accuracy/suites/{ACCURACY['model_suite']}.csv"] if SUITES else []
+    targets += [f"results/accuracy/suites/{ACCURACY['dem_suite']}.{VARIANT}.csv"] if DEM_SUITE_CASES else []
+    targets += ["results/accuracy/dem_scale/dem_scale.png"] if DEM_SCALE_CASES else []
+    return targets
+
+
+def _case_runs(case):
+    return [f"results/{case}/dem/seed{s}/complete.json" for s in CASES[case]["seeds"]]
