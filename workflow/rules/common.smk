@@ -58,7 +58,8 @@ def _case_table():
 def _calibration_table():
     """Calibration cases (config/calibration): DEM runs with per-atom stress, at the variant."""
     table = {}
-    if not (config["dem"] and config["calibration"]["enabled"]):
+    # the refit serves only the DEM comparisons: none selected, no calibration
+    if not (config["dem"] and config["calibration"]["enabled"] and any(f["dem"] for f in CASES.values())):
         return table
     for path in sorted(Path(config["calibration"]["scenes_dir"]).glob("*.yaml")):
         try:
