@@ -62,5 +62,5 @@ cases:
     description: a thick layer, 200 d_s at rest
     depth: 200
   lnb:
-    description: sharp large-near-base start (layers L | M | S from the base up)
+    description: sharp large-near-base start (layers L, then M, then S from the base up)
     init: lnb
