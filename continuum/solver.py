@@ -18,6 +18,8 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
+from scene import bulk_band
+
 from . import closures
 from .grid import Grid
 from .initial import initial_fractions
@@ -50,7 +52,6 @@ class Result:
     phi: np.ndarray            # (T, nc)
     h: np.ndarray              # (T,)
     stats: dict
-    bulk_band: float = 0.2
 
     @property
     def y(self) -> np.ndarray:
@@ -70,10 +71,11 @@ class Result:
         return (wphi * self.v).sum(axis=1) / wphi.sum(axis=1)
 
     def phi_avg(self) -> np.ndarray:
-        """Mean phi in the bulk: cells within ``bulk_band`` (fraction of h) of base or surface left out."""
-        keep = (self.xi > self.bulk_band) & (self.xi < 1.0 - self.bulk_band)
+        """Mean phi in the bulk, leaving out :func:`scene.bulk_band` next to base and surface (as the DEM side)."""
+        band = np.array([bulk_band(self.diameters, h) for h in self.h])[:, None]
+        keep = (self.y > band) & (self.y < self.h[:, None] - band)
         w = self.widths * keep
-        return (self.phi * w).sum(axis=1) / w.sum()
+        return (self.phi * w).sum(axis=1) / w.sum(axis=1)
 
     def timeseries(self) -> pd.DataFrame:
         data = {"t": self.t, "h": self.h, "v_avg": self.v_avg(), "phi_avg": self.phi_avg()}
@@ -203,7 +205,7 @@ def _assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
     }
     return Result(names=list(scene.species_names), diameters=system.diameters, t=sol.t, xi=system.grid.centres,
                   widths=w, f=f, v=v, phi=fl["phi_c"], h=np.broadcast_to(fl["h"], sol.t.shape).copy(),
-                  stats=stats, bulk_band=float(scene.output.get("bulk_band", 0.2)))
+                  stats=stats)
 
 
 def write_outputs(result: Result, scene, outdir) -> dict[str, Path]:

@@ -16,15 +16,14 @@ if overrides:
 h_min = None
 if "dem_timeseries" in snakemake.input.keys():
     # same material as the DEM layer: its flowing solid volume per base area over phi_max
-    solid_depth = float(pd.read_csv(snakemake.input.dem_timeseries)["solid_depth"].iloc[0])
-    h_min = solid_depth / sc.params["phi_max"]
+    dem_ts = pd.read_csv(snakemake.input.dem_timeseries)
+    h_min = float(dem_ts["solid_depth"].iloc[0]) / sc.params["phi_max"]
 if "dem_profiles" in snakemake.input.keys():
     t0 = float(snakemake.params.restart_time)
     prof = pd.read_csv(snakemake.input.dem_profiles)
     times = prof["t"].unique()
     t_near = times[abs(times - t0).argmin()]
     state = prof[prof["t"] == t_near].copy()
-    dem_ts = pd.read_csv(snakemake.input.dem_timeseries)
     state["h"] = float(dem_ts["h"].iloc[(dem_ts["t"] - t_near).abs().argmin()])  # maps y to xi = y/h
     state.to_csv(snakemake.output.init, index=False)
     sc = sc.with_changes(init={"table": snakemake.output.init, "time": float(t_near)})
