@@ -201,6 +201,13 @@ class Scene:
         data["model"]["parameter_set"] = str(name_or_path)
         return resolve_mapping(data, origin=self.origin, variant=self.variant)
 
+    def with_refitted_set(self, path: str | Path) -> "Scene":
+        """This scene with a refitted parameter set, unless it names a set of its own (its own
+        values still override either way)."""
+        if self.model["parameter_set"] != default_parameter_set():
+            return self
+        return self.with_parameter_set(path)
+
     def to_dict(self) -> dict[str, Any]:
         """The resolved scene, every default filled in, with the parameter values used."""
         out = copy.deepcopy(dict(self.data))
@@ -399,6 +406,22 @@ def load_scene(source: str | Path | Mapping[str, Any], case: str | None = None,
         if s.name == case or s.name.endswith(f"-{case}"):
             return s
     raise SceneError(str(source), "cases", f"no case '{case}'")
+
+
+def load_case(path: str | Path, case: str, variant: str | None = None,
+              changes: Mapping[str, Any] | None = None) -> Scene:
+    """A workflow case: ``case`` of the scene file at ``path``, at a DEM ``variant`` if given,
+    with ``changes`` (top-level fields, merged into the scene's own) on top, re-validated.
+
+    ``changes`` derive a case from a scene (accuracy: a second seed, a larger box, a shorter run).
+    """
+    sc = load_scene(path, case=case)
+    if variant:
+        sc = sc.at_variant(variant)
+    if changes:
+        merged = deep_merge(sc.data, changes)
+        sc = sc.with_changes(**{key: merged[key] for key in changes})
+    return sc
 
 
 def write_scene(scene: Scene, path: str | Path) -> None:

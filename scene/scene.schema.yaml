@@ -191,8 +191,8 @@ properties:
             description: "small-scale variant: keeps sizes, fractions, angle, arrangement"
             properties:
               base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [10, 10]}
-              depth: {type: number, default: 15}
-              t_end: {type: number, default: 1000}
+              depth: {type: number, default: 10}
+              t_end: {type: number, default: 500}
               seeds: {type: array, items: {type: integer}, minItems: 1, default: [1]}
               restart_model_at: {type: [number, "null"], default: null}
               mpi_ranks: {type: integer, default: 1, description: "small boxes run one rank each, several at once"}

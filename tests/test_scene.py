@@ -36,8 +36,8 @@ def test_small_variant_keeps_mixture_and_angle():
     small = paper.at_variant("small")
     assert (small.fractions, small.diameters, small.theta_deg, small.init) == \
         (paper.fractions, paper.diameters, paper.theta_deg, paper.init)
-    assert small.dem["base"] == [10, 10] and small.depth == 15 and small.t_end == 1000
-    assert 500.0 in small.profile_times()            # the restart time is profiled
+    assert small.dem["base"] == [10, 10] and small.depth == 10 and small.t_end == 500
+    assert 200.0 in small.profile_times()            # the restart time is profiled
     with pytest.raises(SceneError, match="model-only"):
         load_scene(BASE).at_variant("small")
 

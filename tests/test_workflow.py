@@ -37,7 +37,7 @@ def test_whole_dag_dry_run(variant):
 
 def test_continuum_target_needs_no_dem():
     text = "".join(snakemake("-n", "continuum").stdout)
-    assert "dem_run" not in text and "model_figures" in text
+    assert "dem_run" not in text and "model_matched" not in text and "\nmodel " in text and "overlay" in text
 
 
 def test_model_only_scene_has_no_dem_jobs():

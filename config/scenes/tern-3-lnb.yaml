@@ -13,4 +13,4 @@ init: lnb
 depth: 50
 t_end: 1000
 output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
-dem: {base: [100, 100], seeds: [1], mpi_ranks: 64, small: {base: [12, 24], depth: 15, t_end: 800}}
+dem: {base: [100, 100], seeds: [1], mpi_ranks: 64, small: {base: [12, 20], depth: 15}}

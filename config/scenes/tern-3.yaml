@@ -11,4 +11,4 @@ init: mixed
 depth: 50
 t_end: 5000
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-dem: {base: [100, 100], seeds: [1], mpi_ranks: 64, small: {base: [12, 12], depth: 18}}
+dem: {base: [100, 100], seeds: [1], mpi_ranks: 64, small: {base: [12, 12], depth: 15}}

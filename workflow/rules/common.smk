@@ -7,6 +7,7 @@ A *case* is one resolved scene the workflow runs, and one folder under results/:
 """
 
 import json
+import re
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -90,6 +91,16 @@ CHUTE_CASES = sorted(c for c, f in CASES.items() if f["kind"] == "chute" and not
 MAP_CASES = sorted(c for c, f in CASES.items() if f["kind"] == "alpha_map")
 DEM_CASES = sorted(c for c, f in CASES.items() if f["dem"])
 RESTART_CASES = sorted(c for c in DEM_CASES if CASES[c]["restart"] is not None)
+
+
+def case_pattern(cases):
+    """A wildcard constraint matching exactly these case names (never matches when empty)."""
+    return "|".join(re.escape(c) for c in cases) or "(?!)"
+
+
+def case_pattern_except(cases):
+    """A wildcard constraint matching any case name but these (a path component, so '/' follows)."""
+    return f"(?!(?:{case_pattern(cases)})/)[^/]+" if cases else "[^/]+"
 
 
 wildcard_constraints:

@@ -2,6 +2,10 @@
 
 
 rule resolve_scene:
+    """The resolved scene of a DEM, calibration, accuracy or map case (rule model writes
+    that of a model-only case itself)."""
+    wildcard_constraints:
+        case=case_pattern_except(CHUTE_CASES),
     input:
         scene=case_scene_file,
     output:
@@ -41,6 +45,43 @@ rule refit_scene:
 
 
 rule model:
+    """A model-only case at the paper's size: its resolved scene, the run and its paper-style
+    figures in one job (Python start-up, not the solve, dominates such a small job)."""
+    wildcard_constraints:
+        case=case_pattern(CHUTE_CASES),
+    input:
+        scene_file=case_scene_file,
+    output:
+        scene="results/{case}/scene.yaml",
+        timeseries="results/{case}/model/timeseries.csv",
+        profiles="results/{case}/model/profiles.csv",
+        run="results/{case}/model/run.json",
+        ycom=report("results/{case}/figures/ycom.png", caption="../report/model_ycom.rst",
+                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "y_com(t)"}),
+        profiles_figure=report("results/{case}/figures/profiles.png", caption="../report/model_profiles.rst",
+                               category="Model (paper size)", subcategory="{case}",
+                               labels={"case": "{case}", "figure": "profiles"}),
+        vavg=report("results/{case}/figures/vavg.png", caption="../report/model_vavg.rst",
+                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "v_avg(t)"}),
+    params:
+        case=case_facts,
+        facts=lambda wc, output: read_json(output.run),
+    log:
+        "logs/{case}/continuum.log",
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
+    script:
+        "../scripts/run_continuum.py"
+
+
+rule model_matched:
+    """The model of a DEM case, holding as much material as the DEM layer (compared, no figures of its own)."""
+    wildcard_constraints:
+        case=case_pattern(DEM_CASES),
     input:
         unpack(model_inputs),
     output:
@@ -81,32 +122,6 @@ rule model_restart:
         runtime=20,
     script:
         "../scripts/run_continuum.py"
-
-
-rule model_figures:
-    input:
-        scene="results/{case}/scene.yaml",
-        timeseries="results/{case}/model/timeseries.csv",
-        profiles="results/{case}/model/profiles.csv",
-        run="results/{case}/model/run.json",
-    output:
-        ycom=report("results/{case}/figures/ycom.png", caption="../report/model_ycom.rst",
-                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "y_com(t)"}),
-        profiles=report("results/{case}/figures/profiles.png", caption="../report/model_profiles.rst",
-                        category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "profiles"}),
-        vavg=report("results/{case}/figures/vavg.png", caption="../report/model_vavg.rst",
-                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "v_avg(t)"}),
-    params:
-        facts=lambda wc, input: read_json(input.run),
-    log:
-        "logs/{case}/model_figures.log",
-    conda:
-        "../envs/segbench.yaml"
-    threads: 1
-    resources:
-        runtime=5,
-    script:
-        "../scripts/model_figures.py"
 
 
 rule alpha_map:

@@ -26,6 +26,14 @@ properties:
     type: string
     default: "mpirun --allow-run-as-root --oversubscribe"
     description: MPI launcher prefix used when a DEM run has more than one rank
+  figure_formats:
+    type: array
+    items: {type: string, enum: [png, pdf, svg]}
+    contains: {const: png}
+    default: [png]
+    description: >
+      file formats of every figure; png is the one the report shows, add pdf or svg for
+      vector copies next to it (each costs about as much again as the png)
   overlay_figures:
     type: array
     items: {type: string}
@@ -83,6 +91,6 @@ properties:
           enabled: {type: boolean, default: true}
           scene: {type: string, default: tern-1.5, description: "DEM scene (case name) whose small run is the reference"}
           t_end: {type: number, default: 200, description: "duration of the two extra runs (compared over the times both cover)"}
-          larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20, 20]}
+          larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16]}
           second_seed: {type: integer, default: 2}
 required: [scenes_dir, variant]

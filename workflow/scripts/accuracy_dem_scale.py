@@ -25,5 +25,5 @@ Path(snakemake.output.facts).write_text(json.dumps({"case": snakemake.params.ref
 runs = {"small (reference)": pd.read_csv(inp.ref_timeseries), **{lab: pd.read_csv(ts) for lab, ts in zip(labels, inp.timeseries)}}
 t_max = min(ts["t"].max() for ts in runs.values())
 runs = {k: v[v["t"] <= t_max + 1e-9] for k, v in runs.items()}
-fg.save(dem_scale_figure(sc.species_names, sc.diameters, runs), snakemake.output.figure[:-4])
+fg.save(dem_scale_figure(sc.species_names, sc.diameters, runs), snakemake.output.figure[:-4], snakemake.config["figure_formats"])
 print(table.to_string(), file=sys.stderr)

@@ -11,4 +11,4 @@ sc = load_scene(snakemake.input[0])
 d = sc.diameters
 medium = sorted(range(len(d)), key=lambda i: d[i])[1]
 fig = fg.alpha_map_figure(d, sc.params["phi_max"], sc.params, medium, name=sc.species_names[medium])
-fg.save(fig, snakemake.output[0][:-4])
+fg.save(fig, snakemake.output[0][:-4], snakemake.config["figure_formats"])

@@ -114,6 +114,6 @@ mix = np.concatenate(mix_all)
 points = pd.DataFrame({"mix": mix, "phi_plus_beta_I": np.concatenate(phi_all) + fitted["beta"] * np.concatenate(I_all)})
 grid = np.linspace(0, max(mix.max(), 0.01) * 1.1, 20)
 curve = pd.DataFrame({"mix": grid, "phi_max": fitted["phi_max"] + chi.values["chi_phi"] * grid})
-save(cf.binary_fit_figure(sc.species_names, sc.diameters, dem, models, points, curve), out.figure[:-4])
+save(cf.binary_fit_figure(sc.species_names, sc.diameters, dem, models, points, curve), out.figure[:-4], snakemake.config["figure_formats"])
 print(f"c = {c_fit:.4g} +- {drag.sd['c']:.2g}; chi_phi = {chi.values['chi_phi']:.4g} +- {chi.sd['chi_phi']:.2g}",
       file=sys.stderr)

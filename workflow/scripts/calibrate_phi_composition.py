@@ -28,5 +28,5 @@ tables = {label: (pd.read_csv(Path(d) / "timeseries.csv"), pd.read_csv(Path(d) /
           for label, d in (("model, phi_max (paper)", Path(inp.model_timeseries).parent),
                            ("model, phi_max(f)", Path(inp.comp_timeseries).parent))}
 dem = (pd.read_csv(inp.dem_timeseries), pd.read_csv(inp.dem_profiles))
-save(cf.phi_composition_figure(sc.species_names, sc.diameters, dem, tables, sc.t_end), out.figure[:-4])
+save(cf.phi_composition_figure(sc.species_names, sc.diameters, dem, tables, sc.t_end), out.figure[:-4], snakemake.config["figure_formats"])
 print(table.to_string(), file=sys.stderr)

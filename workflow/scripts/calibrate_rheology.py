@@ -22,7 +22,7 @@ except cal.CalibrationError as exc:
     print(f"calibration failed: {exc}", file=sys.stderr)
     raise SystemExit(1)
 cases = [cal.read_bulk(d) for d in dirs]
-save(cf.mu_I_figure(cases, fit["mu_of_I"]), out.mu[:-4])
-save(cf.phi_I_figure(cases, fit["phi_of_I"], fit["pressure_ratio"]), out.phi[:-4])
+save(cf.mu_I_figure(cases, fit["mu_of_I"]), out.mu[:-4], snakemake.config["figure_formats"])
+save(cf.phi_I_figure(cases, fit["phi_of_I"], fit["pressure_ratio"]), out.phi[:-4], snakemake.config["figure_formats"])
 print({k: fit[k]["values"] for k in ("mu_of_I", "phi_of_I", "pressure_ratio")}, file=sys.stderr)
 print(f"angles used {fit['angles_used']}, rejected {fit['angles_rejected']}", file=sys.stderr)

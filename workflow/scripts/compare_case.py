@@ -44,10 +44,10 @@ names, d = sc.species_names, sc.diameters
 dem_ts, dem_prof = pd.read_csv(inp.dem_timeseries), pd.read_csv(inp.dem_profiles)
 mod_ts, mod_prof = pd.read_csv(inp.model_timeseries), pd.read_csv(inp.model_profiles)
 restart = pd.read_csv(inp.restart_timeseries) if "restart_timeseries" in inp.keys() else None
-fg.save(fg.ycom_figure(names, d, dem_ts, mod_ts, restart, title=snakemake.wildcards.case), out.ycom[:-4])
-fg.save(fg.profiles_figure(names, d, dem_prof, mod_prof), out.profiles[:-4])
-fg.save(fg.vavg_figure(dem_ts, mod_ts), out.vavg[:-4])
-fg.save(fg.phi_profiles_figure(dem_prof, mod_prof), out.phi[:-4])
+fg.save(fg.ycom_figure(names, d, dem_ts, mod_ts, restart, title=snakemake.wildcards.case), out.ycom[:-4], snakemake.config["figure_formats"])
+fg.save(fg.profiles_figure(names, d, dem_prof, mod_prof), out.profiles[:-4], snakemake.config["figure_formats"])
+fg.save(fg.vavg_figure(dem_ts, mod_ts), out.vavg[:-4], snakemake.config["figure_formats"])
+fg.save(fg.phi_profiles_figure(dem_prof, mod_prof), out.phi[:-4], snakemake.config["figure_formats"])
 
 run_dir = Path(inp.dem_runs[0]).parent
 info = RunInfo.read(run_dir)
@@ -57,4 +57,4 @@ type_colours[info.base_type] = fg.BASE
 times = [0.0, 0.5 * sc.t_end, sc.t_end]
 frames = frames_near(run_dir, times)
 titles = [f"t = {info.time(f.timestep):g}" for f in frames]
-fg.save(fg.snapshots_figure(frames, titles, type_colours, info.base_surface_y), out.snapshots[:-4])
+fg.save(fg.snapshots_figure(frames, titles, type_colours, info.base_surface_y), out.snapshots[:-4], snakemake.config["figure_formats"])

@@ -25,4 +25,4 @@ table.to_csv(snakemake.output.table, index=False)
 worst = table["max_abs_diff_y_com"].max()
 fig = fg.ycom_figure(common, diam, dem=second, model=first, symbol_label=cases[1].rpartition("-")[2],
                      line_label=cases[0].rpartition("-")[2], title=f"{cases[0]} vs {cases[1]}: max |dy_com| = {worst:.2e}")
-fg.save(fig, snakemake.output.figure[:-4])
+fg.save(fig, snakemake.output.figure[:-4], snakemake.config["figure_formats"])
