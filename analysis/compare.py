@@ -197,3 +197,15 @@ def write_summary(compare_dirs: Sequence[str | Path], out: str | Path) -> pd.Dat
         lines.append("| " + " | ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in r) + " |")
     (out / "summary.md").write_text("\n".join(lines) + "\n")
     return table
+
+
+def formulation_differences(first: pd.DataFrame, second: pd.DataFrame, species: Sequence[str]) -> pd.DataFrame:
+    """Largest |y_com,i| difference over time between two model formulations of one case.
+
+    ``second`` is interpolated to the times of ``first``; one row per species present in both.
+    """
+    rows = []
+    for s in species:
+        diff = np.abs(np.interp(first["t"], second["t"], second[f"y_com_{s}"]) - first[f"y_com_{s}"])
+        rows.append({"species": s, "max_abs_diff_y_com": float(diff.max())})
+    return pd.DataFrame(rows, columns=["species", "max_abs_diff_y_com"])

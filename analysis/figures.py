@@ -4,8 +4,8 @@ One colour per species in every figure, by size rank as in the paper: the larges
 the smallest (olive) green, the medium red (further middle sizes purple, orange, brown);
 the frozen base black. Axes in the paper's units: ``y/d_s``, ``t (d_s/g)^{1/2}``,
 ``v (g d_s)^{1/2}``. Where several DEM seeds ran, symbols carry error bars of one seed
-standard deviation (``<col>_sd``). Every figure is saved as PNG (report) and PDF (papers)
-by :func:`save`.
+standard deviation (``<col>_sd``). :func:`save` writes PNG (the report's) and, on request, PDF or SVG
+(papers).
 """
 
 from __future__ import annotations
@@ -76,13 +76,12 @@ def _thin(n: int, target: int = 40) -> slice:
     return slice(None, None, max(1, n // target))
 
 
-def profiles_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
-                    model: pd.DataFrame | None = None, times: Sequence[float] | None = None):
-    """``f_i(y)`` at several times, one panel per species (paper figs. 3 and 5)."""
+def draw_profiles(axes, species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
+                  model: pd.DataFrame | None = None, times: Sequence[float] | None = None) -> None:
+    """``f_i(y)`` at several times onto ``axes``, one axes per species."""
     colours = species_colours(species, diameters)
     times = list(times) if times is not None else (_times(dem) or _times(model))
-    fig, axes = plt.subplots(1, len(species), figsize=(3.2 * len(species), 3.4), sharey=True, squeeze=False)
-    for ax, s in zip(axes[0], species):
+    for ax, s in zip(axes, species):
         c = colours[s]
         for k, t in enumerate(times):
             if dem is not None and not dem.empty:
@@ -97,22 +96,24 @@ def profiles_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.
         ax.set_xlabel(rf"$f_{{{s}}}$")
         ax.set_xlim(-0.02, 1.02)
         ax.set_title(s, color=c)
-    axes[0][0].set_ylabel(LABEL_Y)
-    axes[0][-1].legend(fontsize=6, loc="best")
+    axes[0].set_ylabel(LABEL_Y)
+    axes[len(species) - 1].legend(fontsize=6, loc="best")
+
+
+def profiles_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
+                    model: pd.DataFrame | None = None, times: Sequence[float] | None = None):
+    """``f_i(y)`` at several times, one panel per species (paper figs. 3 and 5)."""
+    fig, axes = plt.subplots(1, len(species), figsize=(3.2 * len(species), 3.4), sharey=True, squeeze=False)
+    draw_profiles(axes[0], species, diameters, dem, model, times)
     fig.tight_layout()
     return fig
 
 
-def ycom_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
-                model: pd.DataFrame | None = None, model_dashed: pd.DataFrame | None = None,
-                symbol_label: str = "DEM", line_label: str = "model", title: str | None = None):
-    """``y_com,i(t)`` (paper figs. 4a, 6, 8, 9-11); ``model_dashed``: e.g. a restarted model.
-
-    ``dem`` is drawn as symbols and ``model`` as lines; the labels name them when the two are
-    something else (e.g. two model formulations in a consistency check).
-    """
+def draw_ycom(ax, species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
+              model: pd.DataFrame | None = None, model_dashed: pd.DataFrame | None = None,
+              symbol_label: str = "DEM", line_label: str = "model", title: str | None = None) -> None:
+    """``y_com,i(t)`` onto ``ax``: ``dem`` as symbols, ``model`` as lines, ``model_dashed`` dashed."""
     colours = species_colours(species, diameters)
-    fig, ax = plt.subplots(figsize=(4.2, 3.4))
     for s in species:
         c = colours[s]
         if dem is not None and not dem.empty:
@@ -129,13 +130,25 @@ def ycom_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.Data
     if title:
         ax.set_title(title, fontsize=8)
     ax.legend(fontsize=6, ncol=2)
+
+
+def ycom_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame | None = None,
+                model: pd.DataFrame | None = None, model_dashed: pd.DataFrame | None = None,
+                symbol_label: str = "DEM", line_label: str = "model", title: str | None = None):
+    """``y_com,i(t)`` (paper figs. 4a, 6, 8, 9-11); ``model_dashed``: e.g. a restarted model.
+
+    ``dem`` is drawn as symbols and ``model`` as lines; the labels name them when the two are
+    something else (e.g. two model formulations in a consistency check).
+    """
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    draw_ycom(ax, species, diameters, dem, model, model_dashed, symbol_label, line_label, title)
     fig.tight_layout()
     return fig
 
 
-def vavg_figure(dem: pd.DataFrame | None = None, model: pd.DataFrame | None = None):
-    """``v_avg(t)`` with ``phi_avg(t)`` in an inset (paper figs. 4b, 9e-f, 10c-d)."""
-    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+def draw_vavg(ax, dem: pd.DataFrame | None = None, model: pd.DataFrame | None = None,
+              title: str | None = None) -> None:
+    """``v_avg(t)`` onto ``ax`` with ``phi_avg(t)`` in an inset."""
     inset = ax.inset_axes([0.5, 0.12, 0.45, 0.38])
     for table, is_dem in ((dem, True), (model, False)):
         if table is None or table.empty:
@@ -152,7 +165,71 @@ def vavg_figure(dem: pd.DataFrame | None = None, model: pd.DataFrame | None = No
     ax.set_ylabel(LABEL_V)
     inset.set_ylabel(r"$\phi_{avg}$", fontsize=7)
     inset.tick_params(labelsize=6)
+    if title:
+        ax.set_title(title, fontsize=8)
     ax.legend(fontsize=7, loc="upper left")
+
+
+def vavg_figure(dem: pd.DataFrame | None = None, model: pd.DataFrame | None = None):
+    """``v_avg(t)`` with ``phi_avg(t)`` in an inset (paper figs. 4b, 9e-f, 10c-d)."""
+    fig, ax = plt.subplots(figsize=(4.2, 3.4))
+    draw_vavg(ax, dem, model)
+    fig.tight_layout()
+    return fig
+
+
+def _panel_grid(n: int, width: float = 4.2, height: float = 3.4, max_columns: int = 3):
+    """A figure with ``n`` panels in rows of up to ``max_columns``; the spare axes hidden."""
+    ncols = min(n, max_columns)
+    nrows = -(-n // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows), squeeze=False)
+    flat = list(axes.ravel())
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    return fig, flat[:n]
+
+
+def cases_figure(kind: str, cases: Sequence[Mapping]):
+    """The model-only cases of one scene file side by side, one panel (row for profiles) per case.
+
+    ``kind``: ``ycom``, ``vavg`` or ``profiles``. Each case is a mapping with ``name``,
+    ``species``, ``diameters``, ``timeseries`` and ``profiles`` (the model's tables).
+    """
+    if kind == "profiles":
+        ncols = max(len(c["species"]) for c in cases)
+        fig, axes = plt.subplots(len(cases), ncols, figsize=(3.2 * ncols, 3.4 * len(cases)), squeeze=False)
+        for row, case in zip(axes, cases):
+            n = len(case["species"])
+            draw_profiles(row[:n], case["species"], case["diameters"], model=case["profiles"])
+            row[0].set_ylabel(f"{case['name']}\n{LABEL_Y}", fontsize=8)
+            for ax in row[n:]:
+                ax.set_visible(False)
+    elif kind in ("ycom", "vavg"):
+        fig, axes = _panel_grid(len(cases))
+        for ax, case in zip(axes, cases):
+            if kind == "ycom":
+                draw_ycom(ax, case["species"], case["diameters"], model=case["timeseries"], title=case["name"])
+            else:
+                draw_vavg(ax, model=case["timeseries"], title=case["name"])
+    else:
+        raise ValueError(f"unknown kind '{kind}': use ycom, vavg or profiles")
+    fig.tight_layout()
+    return fig
+
+
+def overlays_figure(pairs: Sequence[Mapping]):
+    """Consistency checks: per pair, y_com(t) of two formulations (lines: first, symbols: second).
+
+    Each pair: ``label`` (its title), ``names`` (two case names), ``species``, ``diameters``
+    (those in both), ``first``, ``second`` (timeseries), ``worst`` (largest |dy_com| over time
+    and species).
+    """
+    fig, axes = _panel_grid(len(pairs))
+    for ax, pair in zip(axes, pairs):
+        a, b = pair["names"]
+        draw_ycom(ax, pair["species"], pair["diameters"], dem=pair["second"], model=pair["first"],
+                  symbol_label=b.rpartition("-")[2], line_label=a.rpartition("-")[2],
+                  title=f"{pair['label']}: max $|\\Delta y_{{com}}|$ = {pair['worst']:.1e}")
     fig.tight_layout()
     return fig
 

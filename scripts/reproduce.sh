@@ -4,4 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-exec snakemake --cores "${CORES:-all}" "$@"
+snakemake --cores "${CORES:-all}" "$@"
+# the whole run (no arguments): also the HTML report of every figure
+if [ "$#" -eq 0 ]; then
+    snakemake --report results/report.html
+fi

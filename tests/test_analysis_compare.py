@@ -92,3 +92,15 @@ def test_cli_compare_and_missing_tables(tmp_path, capsys):
     assert (tmp_path / "out" / "errors.json").is_file()
     assert main(["compare", "--model", str(tmp_path / "nope"), "--dem", str(dem), "-o", str(tmp_path / "o2")]) == 2
     assert "timeseries.csv: missing" in capsys.readouterr().err
+
+
+def test_formulation_differences_of_a_known_offset_and_interpolation():
+    from analysis.compare import formulation_differences
+
+    first, _ = model_tables()
+    # the second formulation on another time grid, L shifted by a ramp reaching 0.3 at t = 100
+    t = np.linspace(0, 100, 7)
+    second = pd.DataFrame({"t": t, "y_com_L": 5 + 0.01 * t + 0.003 * t, "y_com_S": 5 - 0.01 * t})
+    table = formulation_differences(first, second, ["L", "S"])
+    assert table["species"].tolist() == ["L", "S"]
+    assert table["max_abs_diff_y_com"].tolist() == pytest.approx([0.3, 0.0], abs=1e-12)

@@ -71,3 +71,21 @@ t_end: 100
 """)
     assert main(["alpha-map", "--scene", str(scene), "--phi", "0.58", "-o", str(tmp_path / "a")]) == 0
     assert (tmp_path / "a" / "alpha_M_map.pdf").is_file()
+
+
+def test_cases_figure_one_panel_per_case_and_overlays(tmp_path):
+    ts, prof = model_tables()
+    cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}
+             for k in range(4)]
+    cases.append({"name": "one", "species": ["S"], "diameters": [1.0], "timeseries": ts.drop(columns="y_com_L"),
+                  "profiles": prof.drop(columns="f_L")})
+    fig = fg.cases_figure("ycom", cases)
+    assert sum(ax.get_visible() for ax in fig.axes if ax.get_title()) == 5   # 3 + 2 panels, one spare hidden
+    fig = fg.cases_figure("profiles", cases)
+    assert sum(ax.get_visible() for ax in fig.axes) == 4 * 2 + 1            # a row per case, a panel per species
+    assert fg.save(fig, tmp_path / "p", ["png"])[0].stat().st_size > 1000
+    with pytest.raises(ValueError, match="unknown kind"):
+        fg.cases_figure("snapshots", cases)
+    pair = {"label": "c", "names": ("c-a", "c-b"), "species": ["L", "S"], "diameters": [2.0, 1.0],
+            "first": ts, "second": ts, "worst": 0.0}
+    assert "c: max" in fg.overlays_figure([pair]).axes[0].get_title()

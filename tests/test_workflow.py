@@ -29,7 +29,8 @@ def test_lint_is_clean():
 def test_whole_dag_dry_run(variant):
     out = snakemake("-n", "--config", f"variant={variant}")
     text = out.stdout + out.stderr
-    for rule in ("dem_run", "dem_bin", "model", "compare", "summary", "alpha_map", "overlay"):
+    for rule in ("dem_run", "dem_bin", "model_tern_2_comp", "model_binary_r2", "model_matched", "compare", "summary",
+                 "alpha_map"):
         assert f"\n{rule} " in text or f"{rule}  " in text, rule
     # the paper variant runs the 100 d boxes with the scene's MPI ranks
     assert f"tern-3.{variant}" in text
@@ -37,12 +38,14 @@ def test_whole_dag_dry_run(variant):
 
 def test_continuum_target_needs_no_dem():
     text = "".join(snakemake("-n", "continuum").stdout)
-    assert "dem_run" not in text and "model_matched" not in text and "\nmodel " in text and "overlay" in text
+    assert "dem_run" not in text and "model_matched" not in text and "resolve_scene" in text   # the alpha map's
+    # one job per scene file of model-only cases, overlays included
+    assert "model_reduced_quat " in text and "results/figures/reduced-quat/overlays.png" in text
 
 
 def test_model_only_scene_has_no_dem_jobs():
     text = snakemake("-n", "--config", f"scenes_dir={TINY}", "scenes=[tiny-model]").stdout
-    assert "dem_deck" not in text and "model " in text
+    assert "dem_deck" not in text and "model_tiny_model " in text
 
 
 def test_invalid_scene_stops_before_any_job(tmp_path):
@@ -115,5 +118,5 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     assert "Model (paper size)" in text and "UNCALIBRATED" in text
     figures = {k for k in sizes if k.endswith(".png")}
     assert {"results/tiny-dem.small/compare/ycom.png", "results/tiny-dem.small/compare/profiles.png",
-            "results/tiny-model/figures/ycom.png"} <= figures
+            "results/figures/tiny-model/ycom.png"} <= figures
     assert all(w > 100 and h > 100 for w, h in sizes.values()), sizes

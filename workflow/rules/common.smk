@@ -142,7 +142,30 @@ def overlay_groups():
     return {stem: sorted(members) for stem, members in groups.items() if len(members) == 2}
 
 
+def model_scene_files():
+    """Scene file stem -> its model-only cases (one job runs them all: Python start-up, not
+    the solve, dominates a single case) and the overlay pairs among them."""
+    files = {}
+    for case in CHUTE_CASES:
+        stem = Path(CASES[case]["file"]).stem
+        entry = files.setdefault(stem, {"file": CASES[case]["file"], "cases": [], "overlays": {}})
+        entry["cases"].append(case)
+    for pair, members in OVERLAYS.items():
+        files[Path(CASES[members[0]]["file"]).stem]["overlays"][pair] = members
+    return files
+
+
+def model_file_outputs(stem):
+    """Where a scene file's model-only cases and figures go (results/figures/<stem>/)."""
+    entry = MODEL_FILES[stem]
+    figures = {kind: f"results/figures/{stem}/{kind}.png" for kind in ("ycom", "profiles", "vavg")}
+    if entry["overlays"]:
+        figures["overlays"] = f"results/figures/{stem}/overlays.png"
+    return figures
+
+
 OVERLAYS = overlay_groups()
+MODEL_FILES = model_scene_files()
 
 
 def read_json(path, default=None):
@@ -195,17 +218,17 @@ def scene_targets(wildcards):
             targets.append(f"results/{case}/figures/alpha_map.png")
         elif facts["dem"]:
             targets.append(f"results/{case}/compare/ycom.png")
-        else:
-            targets.append(f"results/{case}/figures/ycom.png")
-    targets += [f"results/overlays/{stem}.png" for stem, cases in OVERLAYS.items() if cases[0] in members]
-    return targets
+            if case in PHI_COMPOSITION_CASES and CALIBRATION_CASES:
+                targets.append(f"results/{case}/compare_phicomp/phi_composition.png")
+        elif case in CHUTE_CASES:
+            targets += list(model_file_outputs(Path(facts["file"]).stem).values())
+    return sorted(set(targets))
 
 
 def continuum_targets():
     return (
-        expand("results/{case}/figures/ycom.png", case=CHUTE_CASES)
+        [path for stem in sorted(MODEL_FILES) for path in model_file_outputs(stem).values()]
         + expand("results/{case}/figures/alpha_map.png", case=MAP_CASES)
-        + expand("results/overlays/{stem}.png", stem=sorted(OVERLAYS))
     )
 
 

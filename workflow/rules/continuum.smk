@@ -44,38 +44,49 @@ rule refit_scene:
         "../scripts/resolve_scene.py"
 
 
-rule model:
-    """A model-only case at the paper's size: its resolved scene, the run and its paper-style
-    figures in one job (Python start-up, not the solve, dominates such a small job)."""
-    wildcard_constraints:
-        case=case_pattern(CHUTE_CASES),
-    input:
-        scene_file=case_scene_file,
-    output:
-        scene="results/{case}/scene.yaml",
-        timeseries="results/{case}/model/timeseries.csv",
-        profiles="results/{case}/model/profiles.csv",
-        run="results/{case}/model/run.json",
-        ycom=report("results/{case}/figures/ycom.png", caption="../report/model_ycom.rst",
-                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "y_com(t)"}),
-        profiles_figure=report("results/{case}/figures/profiles.png", caption="../report/model_profiles.rst",
-                               category="Model (paper size)", subcategory="{case}",
-                               labels={"case": "{case}", "figure": "profiles"}),
-        vavg=report("results/{case}/figures/vavg.png", caption="../report/model_vavg.rst",
-                    category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "v_avg(t)"}),
-    params:
-        case=case_facts,
-        facts=lambda wc, output: read_json(output.run),
-    log:
-        "logs/{case}/continuum.log",
-    conda:
-        "../envs/segbench.yaml"
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=20,
-    script:
-        "../scripts/run_continuum.py"
+# The model-only cases of a scene file at the paper's size: resolved scenes, runs, the
+# paper-style figures (one panel per case) and the overlays of paired formulations, in one
+# job per file (Python start-up, not the solve, dominates a single case). One rule per file,
+# since a file's cases are its outputs.
+for _stem, _entry in MODEL_FILES.items():
+    _figures = model_file_outputs(_stem)
+
+    rule:
+        name:
+            f"model_{re.sub(r'[^0-9A-Za-z]', '_', _stem)}"
+        input:
+            scene_file=_entry["file"],
+        output:
+            scenes=expand("results/{case}/scene.yaml", case=_entry["cases"]),
+            timeseries=expand("results/{case}/model/timeseries.csv", case=_entry["cases"]),
+            profiles=expand("results/{case}/model/profiles.csv", case=_entry["cases"]),
+            runs=expand("results/{case}/model/run.json", case=_entry["cases"]),
+            ycom=report(_figures["ycom"], caption="../report/model_ycom.rst", category="Model (paper size)",
+                        subcategory=_stem, labels={"scene": _stem, "figure": "y_com(t)"}),
+            profiles_figure=report(_figures["profiles"], caption="../report/model_profiles.rst",
+                                   category="Model (paper size)", subcategory=_stem,
+                                   labels={"scene": _stem, "figure": "profiles"}),
+            vavg=report(_figures["vavg"], caption="../report/model_vavg.rst", category="Model (paper size)",
+                        subcategory=_stem, labels={"scene": _stem, "figure": "v_avg(t)"}),
+            overlays=[report(_figures["overlays"], caption="../report/overlay.rst", category="Model consistency checks",
+                             labels={"scene": _stem})] if "overlays" in _figures else [],
+            overlay_table=[f"results/figures/{_stem}/overlays.csv"] if "overlays" in _figures else [],
+        params:
+            stem=_stem,
+            cases=_entry["cases"],
+            overlays=_entry["overlays"],
+            facts=lambda wc, output: [read_json(path) for path in output.runs],
+            overlay_rows=lambda wc, output: read_csv_records(output.overlay_table[0]) if output.overlay_table else [],
+        log:
+            f"logs/figures/{_stem}/model.log",
+        conda:
+            "../envs/segbench.yaml"
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=30,
+        script:
+            "../scripts/model_scene_file.py"
 
 
 rule model_matched:
@@ -139,27 +150,6 @@ rule alpha_map:
         runtime=5,
     script:
         "../scripts/alpha_map.py"
-
-
-rule overlay:
-    input:
-        lambda wc: expand("results/{case}/model/timeseries.csv", case=OVERLAYS[wc.stem]),
-        scenes=lambda wc: expand("results/{case}/scene.yaml", case=OVERLAYS[wc.stem]),
-    output:
-        figure=report("results/overlays/{stem}.png", caption="../report/overlay.rst",
-                      category="Model consistency checks", labels={"pair": "{stem}"}),
-        table="results/overlays/{stem}.csv",
-    params:
-        cases=lambda wc: OVERLAYS[wc.stem],
-    log:
-        "logs/overlays/{stem}.log",
-    conda:
-        "../envs/segbench.yaml"
-    threads: 1
-    resources:
-        runtime=5,
-    script:
-        "../scripts/overlay.py"
 
 
 rule continuum:

@@ -1,7 +1,4 @@
-"""Run the continuum model of a case: at its own depth, matched to its DEM, or restarted from DEM.
-
-A model-only case (rule model) also gets its paper-style figures here, in the same job.
-"""
+"""Run the continuum model of a DEM case: matched to its DEM layer, restarted from DEM, or with a model option."""
 
 import sys
 
@@ -10,15 +7,9 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd  # noqa: E402
 
 from continuum import run, write_outputs  # noqa: E402
-from scene import load_case, load_scene, write_scene  # noqa: E402
+from scene import load_scene  # noqa: E402
 
-if "scene_file" in snakemake.input.keys():
-    # a model-only case resolves its own scene (rule model)
-    facts = snakemake.params.case
-    sc = load_case(snakemake.input.scene_file, facts["name"])
-    write_scene(sc, snakemake.output.scene)
-else:
-    sc = load_scene(snakemake.input.scene)
+sc = load_scene(snakemake.input.scene)
 overrides = snakemake.params.get("model_overrides", None)
 if overrides:
     sc = sc.with_changes(model={**sc.model, **overrides})
@@ -42,12 +33,3 @@ s = result.stats
 print(f"{sc.name}: {s['cells']} cells, {s['wall_time_s']:.2f} s, sum f error {s['sum_f_error']:.1e}, "
       f"h_min {h_min if h_min is not None else sc.depth:.4g}", file=sys.stderr)
 
-if "ycom" in snakemake.output.keys():
-    from analysis import figures as fg  # noqa: E402
-
-    formats = snakemake.config["figure_formats"]
-    names, d = sc.species_names, sc.diameters
-    ts, prof = pd.read_csv(snakemake.output.timeseries), pd.read_csv(snakemake.output.profiles)
-    fg.save(fg.ycom_figure(names, d, model=ts, title=sc.name), snakemake.output.ycom[:-4], formats)
-    fg.save(fg.profiles_figure(names, d, model=prof), snakemake.output.profiles_figure[:-4], formats)
-    fg.save(fg.vavg_figure(model=ts), snakemake.output.vavg[:-4], formats)
