@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -161,6 +161,8 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
     later = perr[perr["t"] > 0] if (perr["t"] > 0).any() else perr
     for s in species:
         summary[f"rms_f_{s}"] = float(later[f"rms_f_{s}"].mean()) if len(later) else float("nan")
+    if "rms_phi" in later:
+        summary["rms_phi"] = float(later["rms_phi"].mean()) if len(later) else float("nan")
     summary.update(timeseries_errors(ts_at, dem_ts, species))
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -209,3 +211,22 @@ def formulation_differences(first: pd.DataFrame, second: pd.DataFrame, species: 
         diff = np.abs(np.interp(first["t"], second["t"], second[f"y_com_{s}"]) - first[f"y_com_{s}"])
         rows.append({"species": s, "max_abs_diff_y_com": float(diff.max())})
     return pd.DataFrame(rows, columns=["species", "max_abs_diff_y_com"])
+
+
+#: error measures of :func:`compare`'s summary that say how far a model is from the DEM
+GAP_MEASURES = ("ycom_rms_", "rms_f_", "rms_phi", "phi_avg_rel", "v_avg_rel", "h_rel")
+
+
+def gap_change(baseline: Mapping, alternative: Mapping) -> pd.DataFrame:
+    """How a model option changes each model-DEM error of :func:`compare`'s summaries.
+
+    One row per error measure both summaries hold: the two values and ``ratio`` =
+    alternative / baseline (below 1: the option narrows that gap).
+    """
+    rows = []
+    for key, base in baseline.items():
+        if key.startswith(GAP_MEASURES) and key in alternative:
+            base, alt = float(base), float(alternative[key])
+            ratio = alt / base if base else float("nan")
+            rows.append({"measure": key, "baseline": base, "alternative": alt, "ratio": ratio})
+    return pd.DataFrame(rows, columns=["measure", "baseline", "alternative", "ratio"])

@@ -104,3 +104,13 @@ def test_formulation_differences_of_a_known_offset_and_interpolation():
     table = formulation_differences(first, second, ["L", "S"])
     assert table["species"].tolist() == ["L", "S"]
     assert table["max_abs_diff_y_com"].tolist() == pytest.approx([0.3, 0.0], abs=1e-12)
+
+
+def test_gap_change_ratios_of_two_summaries():
+    from analysis.compare import gap_change
+
+    base = {"scene": "x", "ycom_rms_L": 0.4, "rms_phi": 0.02, "phi_avg_rel": 0.05, "n_times": 10, "v_avg_sd_rel": 0.1}
+    alt = {"scene": "x", "ycom_rms_L": 0.2, "rms_phi": 0.03, "phi_avg_rel": 0.05, "n_times": 10}
+    table = gap_change(base, alt).set_index("measure")
+    assert sorted(table.index) == ["phi_avg_rel", "rms_phi", "ycom_rms_L"]     # counts and spreads are no gaps
+    assert table["ratio"].to_dict() == pytest.approx({"ycom_rms_L": 0.5, "rms_phi": 1.5, "phi_avg_rel": 1.0})

@@ -124,11 +124,13 @@ rule phi_composition_compare:
         comp_profiles="results/{case}/model_phicomp/profiles.csv",
     output:
         table="results/{case}/compare_phicomp/errors.csv",
+        gap="results/{case}/compare_phicomp/gap_change.csv",
         figure=report("results/{case}/compare_phicomp/phi_composition.png", caption="../report/phi_composition.rst",
                       category="DEM vs model", subcategory="{case}",
                       labels={"case": "{case}", "figure": "phi_max(f) option"}),
     params:
         table=lambda wc, output: read_csv_records(output.table),
+        gap=lambda wc, output: read_csv_records(output.gap),
     log:
         "logs/{case}/phi_composition_compare.log",
     conda:

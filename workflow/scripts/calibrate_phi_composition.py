@@ -8,7 +8,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd  # noqa: E402
 
 from analysis import calibration_figures as cf  # noqa: E402
-from analysis.compare import compare  # noqa: E402
+from analysis.compare import compare, gap_change  # noqa: E402
 from analysis.figures import save  # noqa: E402
 from scene import load_scene  # noqa: E402
 
@@ -24,6 +24,8 @@ for label, model_dir in (("phi_max (paper)", Path(inp.model_timeseries).parent),
 table = pd.DataFrame(rows)
 table.insert(1, "chi_phi", sc.params["chi_phi"])
 table.to_csv(out.table, index=False)
+# does phi_max(f) narrow the model-DEM gap? each error of the paper's model against the option's
+gap_change(rows[0], rows[1]).to_csv(out.gap, index=False)
 tables = {label: (pd.read_csv(Path(d) / "timeseries.csv"), pd.read_csv(Path(d) / "profiles.csv"))
           for label, d in (("model, phi_max (paper)", Path(inp.model_timeseries).parent),
                            ("model, phi_max(f)", Path(inp.comp_timeseries).parent))}
