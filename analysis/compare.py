@@ -230,3 +230,26 @@ def gap_change(baseline: Mapping, alternative: Mapping) -> pd.DataFrame:
             ratio = alt / base if base else float("nan")
             rows.append({"measure": key, "baseline": base, "alternative": alt, "ratio": ratio})
     return pd.DataFrame(rows, columns=["measure", "baseline", "alternative", "ratio"])
+
+
+def size_classes(timeseries: pd.DataFrame, species: Sequence[str], diameters: Sequence[float],
+                 fractions: Sequence[float]) -> tuple[pd.DataFrame, dict[float, str]]:
+    """``y_com`` of each size class: species of one diameter taken together.
+
+    A class's centre of mass is the inventory-weighted mean of its species' (inventories are
+    conserved and proportional to the overall fractions), so a quaternary whose two medium
+    species have one size compares with the ternary of that size. Returns a table with
+    ``t`` and ``y_com_<class>`` and the class names by diameter (``Ma+Mb`` for a merged class).
+    """
+    classes: dict[float, list[int]] = {}
+    for i, d in enumerate(diameters):
+        classes.setdefault(float(d), []).append(i)
+    out = pd.DataFrame({"t": timeseries["t"]})
+    names = {}
+    for d, members in classes.items():
+        name = "+".join(species[i] for i in members)
+        weights = np.array([fractions[i] for i in members], dtype=float)
+        cols = np.column_stack([timeseries[f"y_com_{species[i]}"] for i in members])
+        out[f"y_com_{name}"] = cols @ weights / weights.sum()
+        names[d] = name
+    return out, names

@@ -114,3 +114,16 @@ def test_gap_change_ratios_of_two_summaries():
     table = gap_change(base, alt).set_index("measure")
     assert sorted(table.index) == ["phi_avg_rel", "rms_phi", "ycom_rms_L"]     # counts and spreads are no gaps
     assert table["ratio"].to_dict() == pytest.approx({"ycom_rms_L": 0.5, "rms_phi": 1.5, "phi_avg_rel": 1.0})
+
+
+def test_size_classes_merge_equal_diameters_by_inventory():
+    from analysis.compare import size_classes
+
+    t = np.linspace(0, 10, 5)
+    ts = pd.DataFrame({"t": t, "y_com_L": 8.0 + 0 * t, "y_com_Ma": 4.0 + t, "y_com_Mb": 7.0 + t, "y_com_S": 2.0 + 0 * t})
+    classes, names = size_classes(ts, ["L", "Ma", "Mb", "S"], [2.0, 1.5, 1.5, 1.0], [0.2, 0.1, 0.2, 0.5])
+    assert names == {2.0: "L", 1.5: "Ma+Mb", 1.0: "S"}
+    # (0.1 * (4 + t) + 0.2 * (7 + t)) / 0.3 = 6 + t
+    assert classes["y_com_Ma+Mb"].to_numpy() == pytest.approx(6.0 + t, abs=1e-12)
+    assert classes["y_com_L"].to_numpy() == pytest.approx(8.0) and list(classes.columns) == [
+        "t", "y_com_L", "y_com_Ma+Mb", "y_com_S"]

@@ -9,7 +9,7 @@ from pathlib import Path  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from analysis import figures as fg  # noqa: E402
-from analysis.compare import formulation_differences  # noqa: E402
+from analysis.compare import formulation_differences, size_classes  # noqa: E402
 from continuum import run, write_outputs  # noqa: E402
 from scene import load_case, write_scene  # noqa: E402
 
@@ -23,8 +23,9 @@ for k, name in enumerate(snakemake.params.cases):
     write_outputs(result, sc, Path(out.runs[k]).parent)
     s = result.stats
     print(f"{name}: {s['cells']} cells, {s['wall_time_s']:.2f} s, sum f error {s['sum_f_error']:.1e}", file=sys.stderr)
-    panels[name] = {"name": name, "species": sc.species_names, "diameters": sc.diameters,
-                    "timeseries": pd.read_csv(out.timeseries[k]), "profiles": pd.read_csv(out.profiles[k])}
+    panels[name] = {"name": name, "species": sc.species_names, "diameters": sc.diameters, "fractions": sc.fractions,
+                    # in memory, not re-read: the overlays compare beyond the CSV's 8 digits
+                    "timeseries": result.timeseries(), "profiles": result.profiles(sc.profile_times())}
 
 cases = list(panels.values())
 fg.save(fg.cases_figure("ycom", cases), out.ycom[:-4], formats)
@@ -35,12 +36,17 @@ if snakemake.params.overlays:
     pairs, tables = [], []
     for pair, (a, b) in sorted(snakemake.params.overlays.items()):
         first, second = panels[a], panels[b]
-        # species present in both (a reduced quaternary splits one species in two: compare the rest)
-        common = [n for n in first["species"] if n in second["species"]]
-        diameters = [first["diameters"][first["species"].index(n)] for n in common]
-        table = formulation_differences(first["timeseries"], second["timeseries"], common)
+        # size classes (species of one diameter together: a quaternary that splits the medium
+        # species in two compares with the ternary), matched by diameter, named by an unsplit one
+        classes = [size_classes(c["timeseries"], c["species"], c["diameters"], c["fractions"]) for c in (first, second)]
+        (first_ts, first_names), (second_ts, second_names) = classes
+        diameters = [d for d in first_names if d in second_names]
+        common = [second_names[d] if "+" in first_names[d] else first_names[d] for d in diameters]
+        first_ts, second_ts = (ts.rename(columns={f"y_com_{names[d]}": f"y_com_{c}" for d, c in zip(diameters, common)})
+                               for ts, names in ((first_ts, first_names), (second_ts, second_names)))
+        table = formulation_differences(first_ts, second_ts, common)
         tables.append(table.assign(pair=pair, first=a, second=b))
-        pairs.append({"label": pair, "names": (a, b), "species": common, "diameters": diameters, "first": first["timeseries"],
-                      "second": second["timeseries"], "worst": float(table["max_abs_diff_y_com"].max())})
+        pairs.append({"label": pair, "names": (a, b), "species": common, "diameters": diameters, "first": first_ts,
+                      "second": second_ts, "worst": float(table["max_abs_diff_y_com"].max())})
     pd.concat(tables)[["pair", "first", "second", "species", "max_abs_diff_y_com"]].to_csv(out.overlay_table[0], index=False)
     fg.save(fg.overlays_figure(pairs), out.overlays[0][:-4], formats)
