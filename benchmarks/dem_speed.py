@@ -5,7 +5,7 @@ Runs, on this machine in this script:
    /work/shared/anchors/lammps-bench-chute/data.chute, gran/hooke/history k_n = 2e5,
    gamma_n = 50, friction 0.5, dt = 1e-4) on one and two ranks;
 2. a ``lammps_inputs`` deck of the ternary 1.5:1.25:1 mixture (tern-1.5, small variant:
-   10 x 10 base, 15 deep, theta 25), flowed for a while after the tilt, then timed from the
+   8 x 8 base, 15 deep, theta 25), flowed for a while after the tilt, then timed from the
    same restart on one and two ranks.
 Prints ns per atom-step (wall time / (steps x atoms)), the ratio ours/theirs on one rank
 (target: at most 1.3) and the two-rank speed-ups.

@@ -21,7 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("scene", help="scene YAML file")
     ap.add_argument("--case", help="case name when the file holds several")
     ap.add_argument("--variant", choices=scene.VARIANTS, default="small",
-                    help="small (default scale: 10 x 10 base, ~15 deep, t_end ~1000) or paper")
+                    help="small (default scale: 8 x 8 base, 15 deep, t_end 400; scenes may set their own) or paper")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("-o", "--out", required=True, help="run directory")
     ap.add_argument("--run", action="store_true", help="run the deck (resumes from the newest restart)")

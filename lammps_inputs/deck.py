@@ -229,6 +229,20 @@ print           "finished step $(step) time $(step*dt)" file {FINISHED_FILE}
 """
 
 
+def _start_shear_text(surface_velocity: float) -> str:
+    """Commands giving the settled layer a linear downhill velocity profile at the tilt (none for 0)."""
+    if surface_velocity <= 0:
+        return ""
+    return f"""\
+#    start-up shear (dem.start_shear): downhill velocity {surface_velocity:g} sqrt(g d_s) at the surface,
+#    falling linearly to zero at the base, added to the settled spheres (surface: twice the
+#    centre of mass height, not the highest sphere, which may still bounce)
+variable        y_top equal $(2.0*xcm(flow,y)-v_base_surface_y)
+variable        v_start atom {surface_velocity:.10g}*(y>v_base_surface_y)*(y-v_base_surface_y)/(v_y_top-v_base_surface_y)
+velocity        flow set v_v_start NULL NULL sum yes
+"""
+
+
 def _chute_text(scene: Scene, seed: int, layout: Layout, n_types: int, info: dict) -> str:
     dem = scene.dem
     base = n_types
@@ -310,7 +324,7 @@ print           "lowest_flowing_y $(bound(flow,ymin))" append {SETUP_FILE}
 print           "settled $(v_ke_flow<{ke_thr:g})" append {SETUP_FILE}
 
 # -- 3. the tilt: t = 0 here; the step counter restarts at 0 and the state is saved
-reset_timestep  0
+{_start_shear_text(float(dem["start_shear"]))}reset_timestep  0
 write_restart   {RESTART_DIR}/chute.0.restart
 include         in.flow
 """

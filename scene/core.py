@@ -181,6 +181,7 @@ class Scene:
             data["dem"]["base"], data["dem"]["seeds"] = small["base"], small["seeds"]
             data["dem"]["restart_model_at"] = small["restart_model_at"]
             data["dem"]["mpi_ranks"] = small["mpi_ranks"]
+            data["dem"]["start_shear"] = small["start_shear"]
             # profile times given for the paper size make no sense beyond the small t_end
             data["output"]["profile_times"] = [t for t in data["output"]["profile_times"] if t <= small["t_end"]]
             if data["output"]["timeseries_dt"] > small["t_end"] / 10:

@@ -184,18 +184,34 @@ properties:
             type: [number, "null"]
             default: null
             description: "also run the model restarted from the binned DEM state at this time (paper fig. 10)"
+          start_shear:
+            type: number
+            minimum: 0
+            default: 0.0
+            description: >
+              downhill velocity of the surface (sqrt(g d_s)) given to the settled layer at the tilt,
+              a linear profile from zero at the base; 0 starts from rest as the paper does
           small:
             type: object
             default: {}
             additionalProperties: false
             description: "small-scale variant: keeps sizes, fractions, angle, arrangement"
             properties:
-              base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [10, 10]}
-              depth: {type: number, default: 10}
-              t_end: {type: number, default: 500}
+              base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [8, 8]}
+              depth: {type: number, default: 15}
+              t_end: {type: number, default: 400}
               seeds: {type: array, items: {type: integer}, minItems: 1, default: [1]}
               restart_model_at: {type: [number, "null"], default: null}
               mpi_ranks: {type: integer, default: 1, description: "small boxes run one rank each, several at once"}
+              start_shear:
+                type: number
+                minimum: 0
+                default: 1.0
+                description: >
+                  as dem.start_shear: the settled mixtures of 2:1 and 3:1 size ratios in these thin
+                  layers sit below their start threshold at 25 deg (a settled packing needs a steeper
+                  angle to start than a flowing one to stop) and creep for hundreds of time units;
+                  the model's mu(I) has no such hysteresis, so the small layer is set shearing
           contact:
             type: object
             default: {}

@@ -127,3 +127,12 @@ def test_size_classes_merge_equal_diameters_by_inventory():
     assert classes["y_com_Ma+Mb"].to_numpy() == pytest.approx(6.0 + t, abs=1e-12)
     assert classes["y_com_L"].to_numpy() == pytest.approx(8.0) and list(classes.columns) == [
         "t", "y_com_L", "y_com_Ma+Mb", "y_com_S"]
+
+
+def test_flow_state_tells_an_arrested_layer():
+    from analysis.compare import flow_state
+
+    t = np.linspace(0, 100, 101)
+    assert flow_state(pd.DataFrame({"t": t, "v_avg": 2.0 * (1 - np.exp(-t / 20))})) == "flowing"
+    creep_then_stop = np.where(t < 50, 0.5, 0.01)
+    assert flow_state(pd.DataFrame({"t": t, "v_avg": creep_then_stop})) == "arrested"

@@ -92,9 +92,9 @@ def test_small_variant_layout_is_contact_free_and_arranged():
             assert y_large < y_small
         else:
             assert abs(y_large - y_small) < 0.15 * np.ptp(pos[:, 1])
-    # the default DEM variant: 10 x 10 base, ~15 deep
-    assert lay.box[0] == 10 and lay.box[2] == 10
-    assert 900 < sum(lay.counts) < 1200
+    # the default DEM variant: 8 x 8 base, 15 deep
+    assert lay.box[0] == 8 and lay.box[2] == 8
+    assert 0.64 * 900 < sum(lay.counts) < 0.64 * 1200
 
 
 def test_deck_is_commented_and_complete(tmp_path):
@@ -116,8 +116,8 @@ def test_deck_is_commented_and_complete(tmp_path):
     meta = li.read_meta(tmp_path)
     assert meta["complete"] is False and meta["base_type"] == 4 and meta["tilt_step"] == 0
     assert [s["type"] for s in meta["species"]] == [1, 2, 3]
-    assert meta["box"][0] == 10 and meta["box"][2] == 10 and meta["theta"] == 24
-    assert info.end_step * info.dt == pytest.approx(1000, rel=1e-6)
+    assert meta["box"][0] == 8 and meta["box"][2] == 8 and meta["theta"] == 24
+    assert info.end_step * info.dt == pytest.approx(400, rel=1e-6)
     data = (tmp_path / "data.init").read_text()
     assert f"{info.n_flowing + info.n_base_dropped} atoms" in data and "4 atom types" in data
 
@@ -179,3 +179,16 @@ def test_cli_bad_scene_exits_with_field(tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "theta" in proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_start_shear_only_in_the_small_variant(tmp_path):
+    # the paper's layers start from rest; the small variant's thin layer is set shearing at the tilt
+    li.build_deck(dem_scene().at_variant("paper"), 1, tmp_path / "paper")
+    assert "velocity        flow set" not in (tmp_path / "paper" / "in.chute").read_text()
+    li.build_deck(dem_scene(dem={"small": {"start_shear": 0.5}}).at_variant("small"), 1, tmp_path / "small")
+    chute = (tmp_path / "small" / "in.chute").read_text()
+    tilt = chute.index("reset_timestep  0")
+    shear = chute.index("velocity        flow set v_v_start NULL NULL sum yes")
+    assert shear < tilt and "variable        v_start atom 0.5*(y>v_base_surface_y)*" in chute   # saved in the t = 0 restart
+    with pytest.raises(scene.SceneError, match="start_shear"):
+        dem_scene(dem={"start_shear": -1.0})

@@ -26,7 +26,7 @@ def test_every_paper_scene_resolves():
 def test_defaults_are_filled():
     sc = load_scene(dict(BASE, dem={}))
     assert sc.model["numerics"]["cells"] > 0 and sc.model["velocity"] == "solve"
-    assert sc.dem["contact"]["restitution"] == 0.88 and sc.dem["small"]["base"] == [10, 10]
+    assert sc.dem["contact"]["restitution"] == 0.88 and sc.dem["small"]["base"] == [8, 8]
     assert sc.parameters.name == "calibrated" and sc.parameters.calibrated        # the committed fit
     assert sc.profile_times()[0] == 0 and sc.profile_times()[-1] == 100
 
@@ -36,7 +36,7 @@ def test_small_variant_keeps_mixture_and_angle():
     small = paper.at_variant("small")
     assert (small.fractions, small.diameters, small.theta_deg, small.init) == \
         (paper.fractions, paper.diameters, paper.theta_deg, paper.init)
-    assert small.dem["base"] == [10, 10] and small.depth == 10 and small.t_end == 500
+    assert small.dem["base"] == [8, 8] and small.depth == 15 and small.t_end == 400
     assert 200.0 in small.profile_times()            # the restart time is profiled
     with pytest.raises(SceneError, match="model-only"):
         load_scene(BASE).at_variant("small")

@@ -11,7 +11,7 @@ theta: 25
 init: mixed
 depth: 28
 t_end: 5000
-dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, small: {t_end: 400}}
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, small: {t_end: 300}}
 cases:
   a: {species: [{name: L, d: 2.0, fraction: 0.25}, {name: M, d: 1.5, fraction: 0.25}, {name: S, d: 1.0, fraction: 0.50}]}
   b: {species: [{name: L, d: 2.0, fraction: 0.25}, {name: M, d: 1.5, fraction: 0.50}, {name: S, d: 1.0, fraction: 0.25}]}

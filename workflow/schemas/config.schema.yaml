@@ -90,7 +90,7 @@ properties:
         properties:
           enabled: {type: boolean, default: true}
           scene: {type: string, default: tern-1.5, description: "DEM scene (case name) whose small run is the reference"}
-          t_end: {type: number, default: 200, description: "duration of the two extra runs (compared over the times both cover)"}
+          t_end: {type: number, default: 150, description: "duration of the two extra runs (compared over the times both cover)"}
           larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16]}
           second_seed: {type: integer, default: 2}
 required: [scenes_dir, variant]
