@@ -177,6 +177,8 @@ class Scene:
         data = copy.deepcopy(dict(self.data))
         if variant == "small":
             small = data["dem"]["small"]
+            if small["skip"]:
+                raise SceneError(self.origin, "dem.small.skip", f"no small-scale DEM variant: {small['skip']}")
             data["depth"], data["t_end"] = small["depth"], small["t_end"]
             data["dem"]["base"], data["dem"]["seeds"] = small["base"], small["seeds"]
             data["dem"]["restart_model_at"] = small["restart_model_at"]
@@ -364,6 +366,7 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
     scene = Scene(data=data, parameters=pset, origin=origin, variant=variant)
     if scene.has_dem:
         _check_dem_geometry(data, origin)
+    if scene.has_dem and not data["dem"]["small"]["skip"]:
         small = dict(data, **{"depth": data["dem"]["small"]["depth"]})
         _check_dem_geometry(dict(small, dem=dict(data["dem"], base=data["dem"]["small"]["base"])), origin,
                             prefix="dem.small.")

@@ -203,6 +203,10 @@ properties:
               seeds: {type: array, items: {type: integer}, minItems: 1, default: [1]}
               restart_model_at: {type: [number, "null"], default: null}
               mpi_ranks: {type: integer, default: 1, description: "small boxes run one rank each, several at once"}
+              skip:
+                type: [string, "null"]
+                default: null
+                description: "why this scene has no small-scale DEM (it then runs DEM at paper size only; the model still runs)"
               start_shear:
                 type: number
                 minimum: 0

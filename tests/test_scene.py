@@ -80,3 +80,10 @@ def test_overrides_and_resolved_round_trip(tmp_path):
 def test_bulk_band_is_two_largest_diameters_at_most_a_quarter():
     assert bulk_band([2.0, 1.0], 28.0) == 4.0
     assert bulk_band([3.0, 1.0], 8.0) == 2.0
+
+
+def test_a_scene_without_small_variant_says_why():
+    paper = load_scene(ROOT / "config/scenes/tern-3.yaml")
+    assert paper.at_variant("paper").depth == 50
+    with pytest.raises(SceneError, match="no small-scale DEM variant: the well-mixed 3:2:1 layer arrests"):
+        paper.at_variant("small")

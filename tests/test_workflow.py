@@ -33,7 +33,7 @@ def test_whole_dag_dry_run(variant):
                  "alpha_map"):
         assert f"\n{rule} " in text or f"{rule}  " in text, rule
     # the paper variant runs the 100 d boxes with the scene's MPI ranks
-    assert f"tern-3.{variant}" in text
+    assert f"tern-3-lnb.{variant}" in text and (f"tern-3.{variant}" in text) == (variant == "paper")
 
 
 def test_continuum_target_needs_no_dem():

@@ -11,4 +11,12 @@ init: mixed
 depth: 50
 t_end: 5000
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-dem: {base: [100, 100], seeds: [1], mpi_ranks: 64, small: {base: [12, 12], depth: 15}}
+# No small variant: the well-mixed 3:2:1 layer does not flow at 25 deg in a small box. Measured
+# on a 12 x 12 base: 15, 22 and 30 d_s deep, with and without the start-up shear, v_avg fell to
+# 0.01-0.1 sqrt(g d_s) within 20 time units (the paper's layer is 50 d_s deep). The same mixture
+# started large-near-base flows at 30 d_s (tern-3-lnb), which carries the small 3:2:1 comparison.
+dem:
+  base: [100, 100]
+  seeds: [1]
+  mpi_ranks: 64
+  small: {skip: "the well-mixed 3:2:1 layer arrests at 25 deg in small boxes (15-30 d_s deep); see tern-3-lnb"}

@@ -45,7 +45,7 @@ def _case_table():
             if sc.name in table:
                 raise WorkflowError(f"{path}: case name {sc.name} is used twice")
             table[sc.name] = dict(base, variant=None, dem=False)
-            if sc.has_dem and config["dem"]:
+            if sc.has_dem and config["dem"] and not (VARIANT == "small" and sc.dem["small"]["skip"]):
                 try:
                     scv = sc.at_variant(VARIANT)
                 except scenes.SceneError as exc:

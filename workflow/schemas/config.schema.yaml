@@ -60,7 +60,7 @@ properties:
   phi_composition_figures:
     type: array
     items: {type: string}
-    default: [tern-3]
+    default: [tern-3, tern-3-lnb]
     description: "DEM scenes (figure ids) whose comparison also runs the model with the composition-dependent phi_max"
   accuracy:
     type: object
