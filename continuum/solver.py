@@ -141,7 +141,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     t0 = float(init.get("time", 0.0)) if isinstance(init, dict) else 0.0
     f0, v0 = initial_fractions(init, system.grid, system.diameters, scene.fractions, scene.species_names)
     if v0 is None:
-        v0 = np.zeros(system.grid.cells)
+        # from rest, or sheared as the DEM layer it is matched to (scene.start_shear)
+        v0 = scene.start_shear * system.grid.centres
     y0 = system.pack(f0, v0)
     times = output_times(scene, t0) if t_eval is None else np.asarray(t_eval, dtype=float)
     num = scene.model["numerics"]

@@ -154,6 +154,12 @@ class Scene:
         """Model parameter values (parameter set merged with the scene's overrides)."""
         return self.parameters.values
 
+    @property
+    def start_shear(self) -> float:
+        """Surface downhill velocity (sqrt(g d_s)) of the layer at t = 0, a linear profile from
+        zero at the base: the DEM variant's start-up shear (``dem.start_shear``), else 0 (rest)."""
+        return float(self.data["dem"]["start_shear"]) if self.has_dem else 0.0
+
     def profile_times(self) -> list[float]:
         """Times at which profiles are written (always 0 and t_end, and a DEM restart time)."""
         times = list(self.output["profile_times"]) or [self.t_end * k / 5 for k in range(6)]

@@ -243,3 +243,19 @@ def test_command_line_writes_tables_with_overrides(tmp_path):
     assert "mu_s: 0.36" in resolved and "overridden:\n  - mu_s" in resolved
     bad = subprocess.run(cmd[:-1] + ["model.mu_s=-1"], capture_output=True, text=True, cwd=ROOT)
     assert bad.returncode == 2 and "mu_s" in bad.stderr
+
+
+def test_model_of_a_small_dem_case_starts_sheared_as_its_dem():
+    # the small DEM variant sets its layer shearing at the tilt (dem.small.start_shear); the
+    # model matched to it starts from the same linear profile, the paper-size model from rest
+    data = {"name": "t", "species": TERN15, "theta": 25, "depth": 12, "t_end": 400,
+            "output": {"profile_times": [0, 400]}, "model": {"parameter_set": "default", "numerics": {"cells": 24}},
+            "dem": {"small": {"depth": 12, "t_end": 400, "start_shear": 0.8}}}
+    paper = load_scene(data)
+    small = paper.at_variant("small")
+    assert paper.start_shear == 0.0 and small.start_shear == 0.8
+    at_rest, sheared = run(paper), run(small)
+    assert np.all(at_rest.v[0] == 0.0)
+    assert sheared.v[0] == pytest.approx(0.8 * sheared.xi, abs=1e-12)
+    # both approach the same steady flow
+    assert sheared.v_avg()[-1] == pytest.approx(at_rest.v_avg()[-1], rel=1e-3)
