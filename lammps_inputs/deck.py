@@ -200,6 +200,10 @@ fix             freeze base freeze
 neigh_modify    exclude none
 neigh_modify    exclude type {base} {base}
 
+# the flat wall under the base: a small sphere that slips through a hole in the one-layer
+# base rests on it inside the base instead of leaving the box (LAMMPS: "Lost atoms")
+fix             floor flow wall/gran granular {info['wall_args']} yplane 0 NULL
+
 # the tilt: gravity g = 1 turned by theta (x downhill, y into the base), applied to the flow
 fix             grav flow gravity 1.0 vector {math.sin(th):.15g} {-math.cos(th):.15g} 0
 fix             move flow nve/sphere
@@ -307,6 +311,7 @@ print           "base: $(count(base)) frozen particles, surface at y = ${{base_s
 #    {ke_thr:g} m_s g d_s (not before {info['settle_min_time']:.3g}, the time to fall; at most {dem['settle']['max_time']:g})
 fix             grav flow gravity 1.0 vector 0 -1 0
 fix             move flow nve/sphere
+fix             settle_floor flow wall/gran granular {info['wall_args']} yplane 0 NULL
 variable        ke_flow equal ke(flow)/count(flow)
 variable        s1 equal $(step)
 variable        flow_settled equal (v_ke_flow<{ke_thr:g})&&(step>v_s1+{info['settle_min_steps']})
@@ -315,6 +320,7 @@ thermo_style    custom step atoms v_ke_flow cpuremain
 thermo_modify   lost error norm no flush yes
 run             {info['settle_max_steps']}
 unfix           settled
+unfix           settle_floor
 print           "base_surface_y ${{base_surface_y}}" file {SETUP_FILE}
 print           "n_base $(count(base))" append {SETUP_FILE}
 print           "n_flowing $(count(flow))" append {SETUP_FILE}

@@ -25,7 +25,7 @@ TERNARY = [{"name": "L", "d": 1.5, "fraction": 1 / 3}, {"name": "M", "d": 1.25, 
 def tiny_chute(t_end, restart_interval, **extra):
     """A 6 x 6 base, 5 deep ternary chute (~120 flowing spheres + ~35 base) at 26 degrees."""
     data = {"name": "tiny", "theta": 26, "depth": 5, "t_end": t_end, "species": TERNARY,
-            "dem": {"small": {"base": [6, 6], "depth": 5, "t_end": t_end},
+            "dem": {"small": {"base": [6, 6], "depth": 5, "t_end": t_end, "start_shear": 0.0},   # from rest
                     "sampling": {"dump_interval": 0.5, "restart_interval": restart_interval, "thermo_interval": 0.1},
                     "settle": {"max_time": 25}}}
     data.update(extra)
