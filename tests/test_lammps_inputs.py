@@ -109,6 +109,7 @@ def test_deck_is_commented_and_complete(tmp_path):
     flow = (tmp_path / "in.flow").read_text()
     assert "vector 0.406736643075800 -0.913545457642601 0" in flow.replace("0.4067366430758 ", "0.406736643075800 ")
     assert f"run             {info.end_step} upto" in flow
+    assert "fix             floor flow wall/gran granular hooke" in flow   # nothing slips out under the base
     assert "id type radius x y z vx vy vz" in flow
     contact = (tmp_path / "in.contact").read_text()
     assert contact.count("pair_coeff") == 10 and "damping mass_velocity" in contact
