@@ -198,6 +198,8 @@ def _assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
         "jacobian_evaluations": int(sol.njev),
         "lu_decompositions": int(sol.nlu),
         "cells": int(system.grid.cells),
+        # the material the layer holds: solid volume per base area (d_s), h_min phi_max
+        "solid_depth": float(system.h_min * system.params["phi_max"]),
         "sum_f_error": float(np.max(np.abs(f.sum(axis=1) - 1.0))),
         "inventory_error": float(np.max(np.abs(inventory - inventory[0]))),
         "f_min": [float(x) for x in f.min(axis=(0, 2))],

@@ -108,7 +108,11 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     # the matched model holds the DEM's material: h_min phi_max = DEM solid volume per base area
     import yaml
     phi_max = yaml.safe_load((res / "tiny-dem.small/scene.yaml").read_text())["parameters"]["values"]["phi_max"]
-    assert model_ts["h"].iloc[0] * phi_max == pytest.approx(dem_ts["solid_depth"].iloc[0], rel=0.02)
+    import json
+    model_run = json.loads((res / "tiny-dem.small/model/run.json").read_text())
+    assert model_run["solid_depth"] == pytest.approx(dem_ts["solid_depth"].iloc[0], rel=1e-9)
+    # ...and starts sheared as the DEM layer (the small variant's start-up shear): h(0) dilated
+    assert model_ts["h"].iloc[0] * phi_max > model_run["solid_depth"]
     summary = pd.read_csv(res / "summary.csv")
     assert summary["scene"].tolist() == ["tiny-dem.small"] and summary["ycom_max_L"].iloc[0] < 1.0
     assert not (res / "tiny-model.small").exists()          # a model-only scene has no DEM case
