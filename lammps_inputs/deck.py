@@ -330,7 +330,7 @@ print           "lowest_flowing_y $(bound(flow,ymin))" append {SETUP_FILE}
 print           "settled $(v_ke_flow<{ke_thr:g})" append {SETUP_FILE}
 
 # -- 3. the tilt: t = 0 here; the step counter restarts at 0 and the state is saved
-{_start_shear_text(float(dem["start_shear"]))}reset_timestep  0
+{_start_shear_text(scene.start_shear)}reset_timestep  0
 write_restart   {RESTART_DIR}/chute.0.restart
 include         in.flow
 """

@@ -29,7 +29,7 @@ facts = {
     "base": sc.dem["base"],
     "depth": sc.depth,
     "t_end": sc.t_end,
-    "start_shear": sc.dem["start_shear"],
+    "start_shear": sc.start_shear,
     "seeds": len(runs),
     "dem_atoms": runs[0]["n_atoms"]["flowing"],
     "dem_wall_time_s": sum(r.get("wall_time_s_this_attempt", 0.0) for r in runs),
