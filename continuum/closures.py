@@ -208,24 +208,8 @@ def pressure_factor(theta: float, a: float) -> float:
     return math.cos(theta) * (1.0 - a * math.tan(theta))
 
 
-def stress_ratio(theta: float, a: float) -> float:
-    """Steady friction the chute demands: ``tan(theta) / (1 - a tan(theta))``."""
-    t = math.tan(theta)
-    return t / (1.0 - a * t)
-
-
-def steady_flow_window(theta: float, params: Mapping[str, float]) -> tuple[str, float]:
-    """Where ``theta`` lies relative to ``mu_s < tan/(1 - a tan) < mu_m``.
-
-    Returns ``(state, ratio)`` with state ``"steady"``, ``"static"`` (never starts) or
-    ``"accelerating"`` (no steady state).
-    """
-    ratio = stress_ratio(theta, params["a"])
-    if ratio <= params["mu_s"]:
-        return "static", ratio
-    if ratio >= params["mu_m"]:
-        return "accelerating", ratio
-    return "steady", ratio
+# the steady-flow window has one owner, the scene validation every entry point runs
+from scene.flow import steady_flow_window, stress_ratio  # noqa: E402,F401
 
 
 def steady_inertial_number(theta: float, params: Mapping[str, float]) -> float:

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
+
+from scene import read_init_table
 
 from .grid import Grid
 
@@ -29,10 +30,10 @@ def initial_fractions(kind, grid: Grid, diameters, fractions, names=None):
 
     Parameters
     ----------
-    kind : ``"mixed"``, ``"snb"``, ``"lnb"`` or a mapping ``{"table": path, ...}``
+    kind : ``"mixed"``, ``"snb"``, ``"lnb"`` or a resolved scene's ``init`` mapping ``{"table": path, ...}``
         A table is a CSV with ``xi`` (0..1) or ``y`` (d_s; the layer height is its ``h``
-        column or the top bin edge) and ``f_<name>`` columns, optionally ``v``; when it
-        holds several times, the last is used.
+        column or the top bin edge) and ``f_<name>`` columns, optionally ``v`` and ``t`` (the
+        rows at ``kind["time"]`` are used); read and checked by :func:`scene.read_init_table`.
     """
     d = np.asarray(diameters, dtype=float)
     fr = np.asarray(fractions, dtype=float)
@@ -43,37 +44,14 @@ def initial_fractions(kind, grid: Grid, diameters, fractions, names=None):
     if kind == "lnb":
         return layered(grid, fr, np.argsort(-d, kind="stable")), None
     if isinstance(kind, dict) and "table" in kind:
-        return from_table(kind["table"], grid, names, use_velocity=kind.get("velocity", True))
+        renormalise = kind.get("inventory") == "renormalise"
+        return from_table(kind["table"], grid, names, use_velocity=kind.get("velocity", True),
+                          time=float(kind.get("time", 0.0)), fractions=fr if renormalise else None)
     raise ValueError(f"unknown initial state {kind!r}")
 
 
-def from_table(path, grid: Grid, names, use_velocity: bool = True):
-    """Cell-averaged fractions (and velocity) from a profile table (e.g. binned DEM)."""
-    table = pd.read_csv(path)
-    if "t" in table.columns:
-        table = table[table["t"] == table["t"].max()]
-    missing = [f"f_{n}" for n in names if f"f_{n}" not in table.columns]
-    if missing:
-        raise ValueError(f"{path}: profile table lacks columns {missing}")
-    if "xi" in table.columns:
-        xi = table["xi"].to_numpy(float)
-    elif "y" in table.columns:
-        y = table["y"].to_numpy(float)
-        if "h" in table.columns:
-            top = float(table["h"].iloc[0])
-        else:
-            top = y.max() + 0.5 * (y[-1] - y[-2]) if y.size > 1 else 2 * y.max()
-        xi = y / top
-    else:
-        raise ValueError(f"{path}: profile table needs an 'xi' or a 'y' column")
-    order = np.argsort(xi)
-    xi = xi[order]
-    f = np.vstack([np.interp(grid.centres, xi, np.clip(table[f"f_{n}"].to_numpy(float)[order], 0, 1)) for n in names])
-    total = f.sum(axis=0, keepdims=True)
-    if np.any(total <= 0):
-        raise ValueError(f"{path}: concentrations vanish somewhere in the layer")
-    f = f / total
-    v = None
-    if use_velocity and "v" in table.columns:
-        v = np.interp(grid.centres, xi, table["v"].to_numpy(float)[order])
-    return f, v
+def from_table(path, grid: Grid, names, use_velocity: bool = True, time: float = 0.0, fractions=None):
+    """Cell-averaged fractions (and velocity) from a profile table (e.g. binned DEM) at ``time``;
+    with ``fractions``, rescaled so that the inventories equal them (``init.inventory: renormalise``)."""
+    table = read_init_table(path, names, time, origin=str(path), use_velocity=use_velocity)
+    return table.on_cells(grid.centres, grid.widths, fractions), table.velocity_on(grid.centres)

@@ -19,6 +19,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from scene import bulk_band
+from scene.flow import flow_window_refusal
 
 from . import closures
 from .grid import Grid
@@ -97,20 +98,12 @@ class Result:
 
 
 def check_flow_window(scene) -> str:
-    """Refuse, before integrating, a chute that never flows or (unless asked) accelerates for ever."""
-    state, ratio = closures.steady_flow_window(scene.theta, scene.params)
-    p = scene.params
-    window = f"mu_s = {p['mu_s']:.4g} < tan(theta)/(1 - a tan(theta)) = {ratio:.4g} < mu_m = {p['mu_m']:.4g}"
-    if state == "static":
-        raise ModelError(f"{scene.name}: theta = {scene.theta_deg} deg is below the steady-flow window "
-                         f"({window} fails): the layer never starts to flow")
-    if state == "accelerating" and not scene.model["allow_accelerating"]:
-        raise ModelError(f"{scene.name}: theta = {scene.theta_deg} deg is above the steady-flow window "
-                         f"({window} fails): the flow accelerates without bound. Set "
-                         f"model.allow_accelerating: true to run it to t_end anyway")
-    if state == "accelerating" and scene.model["velocity"] == "steady":
-        raise ModelError(f"{scene.name}: a prescribed steady velocity needs a steady state ({window} fails)")
-    return state
+    """Refuse, before integrating, a chute that never flows or (unless asked) accelerates for ever
+    (the window and its wording: :func:`scene.flow.flow_window_refusal`)."""
+    reason = flow_window_refusal(scene)
+    if reason:
+        raise ModelError(f"{scene.name}: {reason}")
+    return closures.steady_flow_window(scene.theta, scene.params)[0]
 
 
 def output_times(scene, t0: float = 0.0) -> np.ndarray:

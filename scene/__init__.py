@@ -25,9 +25,16 @@ from .core import (
     resolve_mapping,
     write_scene,
 )
+from .flow import check_model_run, flow_window_refusal, steady_flow_window, stress_ratio
+from .init_table import InitTable, read_init_table
+from .outputs import atomic_output_dir, atomic_output_file, check_output_dir
+from .yamlio import YamlError, parse_yaml, read_yaml
 
 __all__ = [
     "ALL_PARAMETERS", "BAND_DIAMETERS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
     "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "load_scene", "parse_overrides", "read_scene_file",
     "resolve_mapping", "write_scene",
+    "check_model_run", "flow_window_refusal", "steady_flow_window", "stress_ratio",
+    "InitTable", "read_init_table", "atomic_output_dir", "atomic_output_file", "check_output_dir",
+    "YamlError", "parse_yaml", "read_yaml",
 ]

@@ -18,6 +18,8 @@ from typing import Any, Iterable, Mapping
 import jsonschema
 import yaml
 
+from .yamlio import YamlError, parse_yaml, read_yaml
+
 SCHEMA_PATH = Path(__file__).with_name("scene.schema.yaml")
 PARAMETER_DIR = Path(__file__).with_name("parameters")
 
@@ -32,6 +34,13 @@ OPTIONAL_PARAMETERS = {"chi_phi": 0.0}
 #: Every parameter a set or a scene may give.
 ALL_PARAMETERS = PARAMETER_NAMES + tuple(OPTIONAL_PARAMETERS)
 VARIANTS = ("small", "paper")
+#: a chute layer is at least this many largest diameters deep (a continuum needs several grains)
+MIN_DEPTH_DIAMETERS = 2.0
+#: finite volumes a model run may ask for
+MAX_CELLS = 20000
+#: rows of timeseries.csv and entries of output.profile_times a scene may ask for
+MAX_TIMESERIES_ROWS = 200_000
+MAX_PROFILE_TIMES = 1000
 #: phi_avg leaves out this many largest diameters next to base and surface (at most h/4)
 BAND_DIAMETERS = 2.0
 
@@ -86,6 +95,8 @@ class Scene:
     parameters: ParameterSet
     origin: str = "<scene>"
     variant: str | None = None
+    #: what resolving changed and the user should hear (e.g. a renormalised init table)
+    notes: tuple[str, ...] = ()
 
     # -- convenient typed views -------------------------------------------------------
     @property
@@ -195,7 +206,7 @@ class Scene:
             if data["output"]["timeseries_dt"] > small["t_end"] / 10:
                 data["output"]["timeseries_dt"] = 0
         scene = dataclasses.replace(self, data=data, variant=variant)
-        _check_dem_geometry(scene.data, scene.origin)
+        _check_dem_geometry(scene.data, scene.origin, prefix="dem.small." if variant == "small" else "dem.")
         return scene
 
     def with_changes(self, **fields: Any) -> "Scene":
@@ -258,29 +269,79 @@ def _validator_with_defaults():
     return jsonschema.validators.extend(base, {"properties": set_defaults})
 
 
-def _error_field(error: jsonschema.ValidationError) -> str:
+def _error_field(error: jsonschema.ValidationError, extra: str | None = None) -> str:
     parts = []
-    for p in error.absolute_path:
+    for p in [*error.absolute_path, *([extra] if extra else [])]:
         parts.append(f"[{p}]" if isinstance(p, int) else (("." if parts else "") + str(p)))
     return "".join(parts) or "<top>"
 
 
-def _best_error(error: jsonschema.ValidationError) -> jsonschema.ValidationError:
-    # for oneOf failures, report the branch that got furthest
-    return jsonschema.exceptions.best_match([error]) if not error.context else jsonschema.exceptions.best_match(error.context)
+def _is_kind_mismatch(error: jsonschema.ValidationError) -> bool:
+    """The branch of a oneOf failed because the value is of another kind (not a branch's fault)."""
+    return not error.relative_path and error.validator in ("type", "enum", "const")
+
+
+def _innermost(error: jsonschema.ValidationError) -> jsonschema.ValidationError:
+    """The error that names the innermost field: for a oneOf/anyOf, the branch of the value's
+    kind (not "... is not of type 'null'" for a whole mapping), then its deepest error."""
+    while error.context:
+        branches: dict = {}
+        for sub in error.context:
+            branches.setdefault(sub.relative_schema_path[0], []).append(sub)
+        fitting = [errs for errs in branches.values() if not any(_is_kind_mismatch(e) for e in errs)]
+        if len(fitting) != 1:
+            kinds = [e for errs in branches.values() for e in errs if _is_kind_mismatch(e)]
+            if not fitting and kinds:
+                # every branch wants another kind: say which kinds would do
+                allowed = []
+                for e in kinds:
+                    allowed += [repr(v) for v in e.validator_value] if e.validator == "enum" else [str(e.validator_value)]
+                error.message = f"{error.instance!r} is none of: {', '.join(allowed)}"
+            return error
+        error = max(fitting[0], key=lambda e: len(e.absolute_path))
+    return error
+
+
+def _describe(error: jsonschema.ValidationError) -> tuple[str, str]:
+    """(field, reason) of a schema error, naming the innermost field."""
+    error = _innermost(error)
+    if error.validator == "required":
+        missing = next((r for r in error.validator_value if isinstance(error.instance, dict) and r not in error.instance),
+                       None)
+        if missing is not None:
+            return _error_field(error, missing), "required field is missing"
+    if error.validator == "additionalProperties" and isinstance(error.instance, dict):
+        known = sorted(error.schema.get("properties", {}))
+        extra = sorted(k for k in error.instance if k not in known)
+        if extra:
+            return _error_field(error, str(extra[0])), f"unknown field (allowed here: {', '.join(known)})"
+    return _error_field(error), error.message
 
 
 def validate_with_defaults(mapping: dict, origin: str) -> dict:
     """Validate ``mapping`` against the scene schema, filling defaults in place."""
     validator = _validator_with_defaults()(_schema())
-    errors = sorted(validator.iter_errors(mapping), key=lambda e: len(list(e.absolute_path)))
-    if errors:
-        err = _best_error(errors[0])
-        raise SceneError(origin, _error_field(err), err.message)
-    # a second pass fills defaults inside branches the first pass created
-    for err in validator.iter_errors(mapping):
-        raise SceneError(origin, _error_field(err), err.message)
+    for _ in range(2):
+        # the second pass fills defaults inside branches the first pass created
+        errors = list(validator.iter_errors(mapping))
+        if errors:
+            described = [_describe(e) for e in errors]
+            field, reason = max(described, key=lambda fr: fr[0].count(".") + fr[0].count("["))
+            raise SceneError(origin, field, reason)
+    _check_finite(mapping, origin)
     return mapping
+
+
+def _check_finite(node: Any, origin: str, field: str = "") -> None:
+    """Every number of a scene is finite (YAML's .nan and .inf pass the schema's type check)."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            _check_finite(value, origin, f"{field}.{key}" if field else str(key))
+    elif isinstance(node, list):
+        for k, value in enumerate(node):
+            _check_finite(value, origin, f"{field}[{k}]")
+    elif isinstance(node, float) and not math.isfinite(node):
+        raise SceneError(origin, field, f"must be a finite number, got {node}")
 
 
 def deep_merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
@@ -295,22 +356,37 @@ def deep_merge(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[st
 
 
 def parse_overrides(items: Iterable[str]) -> dict[str, Any]:
-    """``["model.mu_s=0.4", "theta=27"]`` -> nested mapping (values parsed as YAML)."""
+    """``["model.mu_s=0.4", "theta=27"]`` -> nested mapping (values parsed as YAML, ``2e4`` a number)."""
     result: dict[str, Any] = {}
     for item in items:
         if "=" not in item:
-            raise SceneError("<command line>", item, "an override must read KEY=VALUE, e.g. model.mu_s=0.38")
+            raise SceneError("<command line>", f"--set {item}", "an override must read KEY=VALUE, e.g. model.mu_s=0.38")
         key, raw = item.split("=", 1)
-        node = result
         parts = key.strip().split(".")
-        for part in parts[:-1]:
+        if not all(p.strip() for p in parts):
+            raise SceneError("<command line>", f"--set {item}", "the key must be a dotted field name, e.g. model.mu_s")
+        try:
+            value = parse_yaml(raw)
+        except YamlError as exc:
+            raise SceneError("<command line>", f"--set {key.strip()}", exc.reason) from None
+        node = result
+        for depth, part in enumerate(parts[:-1]):
             node = node.setdefault(part, {})
-        node[parts[-1]] = yaml.safe_load(raw)
+            if not isinstance(node, dict):
+                raise SceneError("<command line>", f"--set {key.strip()}",
+                                 f"{'.'.join(parts[:depth + 1])} is set to a value by another --set")
+        if isinstance(node.get(parts[-1]), dict) and not isinstance(value, dict):
+            raise SceneError("<command line>", f"--set {key.strip()}", "its fields are set by another --set")
+        node[parts[-1]] = value
     return result
 
 
 def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = None) -> ParameterSet:
-    """Read a parameter set by name (``scene/parameters/NAME.yaml``) or by path."""
+    """Read a parameter set by name (``scene/parameters/NAME.yaml``) or by path.
+
+    Raises :class:`SceneError` naming the set's file and field (malformed YAML, not a mapping,
+    a missing or non-numeric value).
+    """
     candidates = [PARAMETER_DIR / f"{name_or_path}.yaml"]
     path = Path(name_or_path)
     if base_dir is not None and not path.is_absolute():
@@ -318,9 +394,18 @@ def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = N
     candidates.insert(0, path)
     for cand in candidates:
         if cand.is_file():
-            with open(cand) as fh:
-                raw = yaml.safe_load(fh) or {}
+            try:
+                raw = read_yaml(cand)
+            except YamlError as exc:
+                raise SceneError(str(cand), "<file>", exc.reason) from None
+            if raw is None:
+                raw = {}
+            if not isinstance(raw, dict):
+                raise SceneError(str(cand), "<top>", f"a parameter set must be a mapping with 'values', "
+                                                     f"got a {type(raw).__name__}")
             values = raw.get("values", {})
+            if not isinstance(values, dict):
+                raise SceneError(str(cand), "values", f"must map parameter names to numbers, got {values!r}")
             missing = [p for p in PARAMETER_NAMES if p not in values]
             if missing:
                 raise SceneError(str(cand), "values", f"parameter set lacks {', '.join(missing)}")
@@ -328,40 +413,60 @@ def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = N
                 name=str(raw.get("name", cand.stem)),
                 calibrated=bool(raw.get("calibrated", False)),
                 provenance=str(raw.get("provenance", "")).strip(),
-                values=_parameter_values(values),
+                values=_parameter_values(values, str(cand), "values"),
             )
     raise SceneError(origin, "model.parameter_set", f"no parameter set '{name_or_path}' (looked in {PARAMETER_DIR})")
 
 
-def _parameter_values(values: Mapping[str, Any]) -> dict[str, float]:
+def _parameter_values(values: Mapping[str, Any], origin: str = "<parameters>", field: str = "values") -> dict[str, float]:
     """Required parameters as given, optional ones defaulted (:data:`OPTIONAL_PARAMETERS`)."""
-    out = {k: float(values[k]) for k in PARAMETER_NAMES}
-    out.update({k: float(values.get(k, default)) for k, default in OPTIONAL_PARAMETERS.items()})
+    unknown = sorted(k for k in values if k not in ALL_PARAMETERS)
+    if unknown:
+        raise SceneError(origin, f"{field}.{unknown[0]}", f"unknown parameter (known: {', '.join(ALL_PARAMETERS)})")
+    out = {}
+    for k in ALL_PARAMETERS:
+        value = values.get(k, OPTIONAL_PARAMETERS.get(k))
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise SceneError(origin, f"{field}.{k}", f"must be a finite number, got {value!r}")
+        out[k] = float(value)
     return out
 
 
 def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant: str | None = None,
                     base_dir: Path | None = None) -> Scene:
-    """Validate one case mapping and return the resolved :class:`Scene`."""
+    """Validate one case mapping and return the resolved :class:`Scene`.
+
+    The one validation path of every entry point: the schema (defaults filled), the physical
+    checks a schema cannot express (:func:`_check_physics`), the parameter set and its values,
+    an initial table's columns, bounds, time and inventory, and the DEM geometry of both
+    variants. Raises :class:`SceneError` naming the innermost field.
+    """
+    if not isinstance(mapping, Mapping):
+        raise SceneError(origin, "<top>", f"a scene must be a mapping, got a {type(mapping).__name__}")
     data = copy.deepcopy(dict(mapping))
     if "cases" in data:
         raise SceneError(origin, "cases", "expand cases first (use read_scene_file)")
     # a resolved scene (results/<case>/scene.yaml) carries its variant and the parameter
     # values it ran with: reading it back gives the same scene
     variant = data.pop("variant", None) or variant
+    if variant is not None and variant not in VARIANTS:
+        raise SceneError(origin, "variant", f"unknown variant {variant!r}, use one of {VARIANTS}")
     recorded = data.pop("parameters", None)
     validate_with_defaults(data, origin)
     _check_physics(data, origin)
     if recorded is not None:
+        if not isinstance(recorded, dict) or not isinstance(recorded.get("values"), dict):
+            raise SceneError(origin, "parameters.values", "a resolved scene's parameters need a 'values' mapping")
         pset = ParameterSet(name=str(recorded.get("set", "recorded")), calibrated=bool(recorded.get("calibrated")),
                             provenance=str(recorded.get("provenance", "")),
-                            values=_parameter_values(recorded["values"]))
+                            values=_parameter_values(recorded["values"], origin, "parameters.values"))
     else:
         pset = load_parameter_set(data["model"]["parameter_set"], origin, base_dir)
     overridden = tuple(p for p in ALL_PARAMETERS if p in data["model"])
     values = {**pset.values, **{p: float(data["model"][p]) for p in overridden}}
     _check_parameters(values, data, origin)
     pset = dataclasses.replace(pset, values=values, overridden=overridden)
+    notes = []
     if isinstance(data["init"], dict):
         table = Path(data["init"]["table"])
         if not table.is_absolute() and base_dir is not None:
@@ -369,36 +474,60 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
         if not table.is_file():
             raise SceneError(origin, "init.table", f"profile table '{table}' does not exist")
         data["init"]["table"] = str(table)
-    scene = Scene(data=data, parameters=pset, origin=origin, variant=variant)
+        from .init_table import check_init_table
+
+        _, note = check_init_table(data, origin)
+        if note:
+            notes.append(note)
+    scene = Scene(data=data, parameters=pset, origin=origin, variant=variant, notes=tuple(notes))
     if scene.has_dem:
         _check_dem_geometry(data, origin)
     if scene.has_dem and not data["dem"]["small"]["skip"]:
-        small = dict(data, **{"depth": data["dem"]["small"]["depth"]})
+        small = dict(data, **{"depth": data["dem"]["small"]["depth"], "t_end": data["dem"]["small"]["t_end"]})
         _check_dem_geometry(dict(small, dem=dict(data["dem"], base=data["dem"]["small"]["base"])), origin,
                             prefix="dem.small.")
     return scene
 
 
 def read_scene_file(path: str | Path, overrides: Mapping[str, Any] | None = None) -> list[Scene]:
-    """All cases of a scene file, resolved. ``overrides`` apply to every case."""
+    """All cases of a scene file, resolved. ``overrides`` apply to every case.
+
+    A refusal inside a case names the case's field (``cases.<key>.<field>``) when the case
+    sets it, else the file's own field.
+    """
     path = Path(path)
     origin = str(path)
+    if path.is_dir():
+        raise SceneError(origin, "<file>", "is a folder, not a scene file")
     try:
-        with open(path) as fh:
-            raw = yaml.safe_load(fh)
-    except OSError as exc:
-        raise SceneError(origin, "<file>", f"cannot read: {exc.strerror}") from None
-    except yaml.YAMLError as exc:
-        raise SceneError(origin, "<file>", f"not valid YAML: {exc}") from None
+        raw = read_yaml(path)
+    except YamlError as exc:
+        raise SceneError(origin, "<file>", exc.reason) from None
     if not isinstance(raw, dict):
-        raise SceneError(origin, "<top>", "a scene file must be a mapping")
+        raise SceneError(origin, "<top>", f"a scene file must be a mapping, got {type(raw).__name__}"
+                                          + (" (the file is empty)" if raw is None else ""))
     cases = raw.pop("cases", None)
     if cases is not None and not isinstance(cases, dict):
         raise SceneError(origin, "cases", "must map a case key to its overrides")
-    expanded = [raw] if not cases else [
-        deep_merge(raw, {**case, "name": f"{raw.get('name', path.stem)}-{key}"}) for key, case in cases.items()
-    ]
-    return [resolve_mapping(deep_merge(m, overrides or {}), origin, base_dir=path.parent) for m in expanded]
+    for key, case in (cases or {}).items():
+        if not isinstance(case, dict):
+            raise SceneError(origin, f"cases.{key}", f"must be a mapping of overrides, got {case!r}")
+        if "name" in case or "cases" in case:
+            raise SceneError(origin, f"cases.{key}.{'name' if 'name' in case else 'cases'}",
+                             "a case takes its name from the file's name and its key, and holds no cases")
+    if not cases:
+        return [resolve_mapping(deep_merge(raw, overrides or {}), origin, base_dir=path.parent)]
+    scenes = []
+    for key, case in cases.items():
+        merged = deep_merge(deep_merge(raw, {**case, "name": f"{raw.get('name', path.stem)}-{key}"}), overrides or {})
+        try:
+            scenes.append(resolve_mapping(merged, origin, base_dir=path.parent))
+        except SceneError as exc:
+            top = exc.field.split(".")[0].split("[")[0]
+            if top in case and not (overrides and top in overrides):
+                raise SceneError(origin, f"cases.{key}.{exc.field}", exc.reason) from None
+            raise SceneError(origin, exc.field, f"{exc.reason} (in case {key})") from None
+    return scenes
 
 
 def load_scene(source: str | Path | Mapping[str, Any], case: str | None = None,
@@ -435,8 +564,10 @@ def load_case(path: str | Path, case: str, variant: str | None = None,
 
 
 def write_scene(scene: Scene, path: str | Path) -> None:
-    """Write the resolved scene (all defaults, parameter values and provenance) as YAML."""
-    with open(path, "w") as fh:
+    """Write the resolved scene (all defaults, parameter values and provenance) as YAML, all or nothing."""
+    from .outputs import atomic_output_file
+
+    with atomic_output_file(path) as tmp, open(tmp, "w") as fh:
         yaml.safe_dump(scene.to_dict(), fh, sort_keys=False)
 
 
@@ -451,6 +582,9 @@ def _check_physics(data: dict, origin: str) -> None:
             raise SceneError(origin, f"species[{i}].d", f"diameter must be positive, got {s['d']}")
         if not (0.0 <= s["fraction"] <= 1.0):
             raise SceneError(origin, f"species[{i}].fraction", f"must lie in [0, 1], got {s['fraction']}")
+        if s["fraction"] == 0.0:
+            raise SceneError(origin, f"species[{i}].fraction",
+                             f"is 0: species '{s['name']}' would hold no material (y_com undefined); leave it out")
     dup = {n for n in names if names.count(n) > 1}
     if dup:
         raise SceneError(origin, "species", f"species names must be unique, repeated: {sorted(dup)}")
@@ -470,8 +604,13 @@ def _check_physics(data: dict, origin: str) -> None:
         data.setdefault("t_end", 1.0)
     if not data["depth"] > 0:
         raise SceneError(origin, "depth", f"must be positive, got {data['depth']}")
+    dmax = max(s["d"] for s in species)
+    if data["kind"] == "chute" and data["depth"] < MIN_DEPTH_DIAMETERS * dmax:
+        raise SceneError(origin, "depth", f"{data['depth']:g} is thinner than {MIN_DEPTH_DIAMETERS:g} largest "
+                                          f"diameters ({MIN_DEPTH_DIAMETERS * dmax:g} d_s): no continuum layer")
     if not data["t_end"] > 0:
         raise SceneError(origin, "t_end", f"must be positive, got {data['t_end']}")
+    _check_output(data, origin)
     model = data["model"]
     lift = model["lift"]
     if lift["enabled"]:
@@ -493,34 +632,112 @@ def _check_physics(data: dict, origin: str) -> None:
     num = model["numerics"]
     if num["cells"] < 8:
         raise SceneError(origin, "model.numerics.cells", f"at least 8 cells, got {num['cells']}")
+    if num["cells"] > MAX_CELLS:
+        raise SceneError(origin, "model.numerics.cells", f"at most {MAX_CELLS} cells, got {num['cells']}")
     if num["surface_refinement"] < 1:
-        raise SceneError(origin, "model.numerics.surface_refinement", "must be >= 1")
-    if not (0 < num["rtol"] < 1 and num["atol"] > 0):
-        raise SceneError(origin, "model.numerics", "rtol must lie in (0, 1) and atol be positive")
-    for key in ("profile_times",):
-        bad = [t for t in data["output"][key] if t < 0]
-        if bad:
-            raise SceneError(origin, f"output.{key}", f"times must be >= 0, got {bad}")
+        raise SceneError(origin, "model.numerics.surface_refinement", f"must be >= 1, got {num['surface_refinement']}")
+    if not 0 < num["rtol"] < 1:
+        raise SceneError(origin, "model.numerics.rtol", f"must lie in (0, 1), got {num['rtol']}")
+    if not num["atol"] > 0:
+        raise SceneError(origin, "model.numerics.atol", f"must be positive, got {num['atol']}")
+    if num["max_step"] < 0:
+        raise SceneError(origin, "model.numerics.max_step", f"must be >= 0 (0: no limit), got {num['max_step']}")
+    if not model["shear_rate_regularisation"] > 0:
+        raise SceneError(origin, "model.shear_rate_regularisation",
+                         f"must be positive, got {model['shear_rate_regularisation']}")
     if data["dem"] is not None:
         if not (0.0 < theta <= 45.0):
             raise SceneError(origin, "theta", f"a DEM scene needs 0 < theta <= 45 degrees, got {theta}")
         contact = data["dem"]["contact"]
         if not (0.0 < contact["restitution"] < 1.0):
             raise SceneError(origin, "dem.contact.restitution", f"must lie in (0, 1), got {contact['restitution']}")
-        for key in ("kn", "friction", "collision_steps"):
+        for key in ("kn", "kt_over_kn", "friction", "collision_steps"):
             if not contact[key] > 0:
                 raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
+        _check_dem_settings(data, origin)
+
+
+def _check_output(data: dict, origin: str) -> None:
+    """Output times inside the run, and no more rows than a table can sensibly hold."""
+    out, t_end = data["output"], data["t_end"]
+    bad = [t for t in out["profile_times"] if t < 0]
+    if bad:
+        raise SceneError(origin, "output.profile_times", f"times must be >= 0, got {bad}")
+    if len(out["profile_times"]) > MAX_PROFILE_TIMES:
+        raise SceneError(origin, "output.profile_times",
+                         f"{len(out['profile_times'])} times, at most {MAX_PROFILE_TIMES}")
+    dt = out["timeseries_dt"]
+    if dt < 0:
+        raise SceneError(origin, "output.timeseries_dt", f"must be >= 0 (0: t_end/500), got {dt}")
+    if dt > 0 and t_end / dt > MAX_TIMESERIES_ROWS:
+        raise SceneError(origin, "output.timeseries_dt",
+                         f"{dt:g} gives {t_end / dt:.3g} rows to t_end = {t_end:g}, more than {MAX_TIMESERIES_ROWS}; "
+                         f"use at least {t_end / MAX_TIMESERIES_ROWS:.3g}")
+
+
+def _check_dem_settings(data: dict, origin: str) -> None:
+    """DEM fields of both variants that the deck would otherwise refuse late, blaming another field."""
+    dem = data["dem"]
+    small = dem["small"]
+    if not small["skip"]:
+        if not small["t_end"] > 0:
+            raise SceneError(origin, "dem.small.t_end", f"must be positive, got {small['t_end']}")
+        if not small["depth"] > 0:
+            raise SceneError(origin, "dem.small.depth", f"must be positive, got {small['depth']}")
+        if small["mpi_ranks"] < 1:
+            raise SceneError(origin, "dem.small.mpi_ranks", f"must be >= 1, got {small['mpi_ranks']}")
+    if dem["mpi_ranks"] < 0:
+        raise SceneError(origin, "dem.mpi_ranks", f"must be >= 0 (0: by size), got {dem['mpi_ranks']}")
+    for field, seeds in (("dem.seeds", dem["seeds"]), ("dem.small.seeds", small["seeds"])):
+        bad = [x for x in seeds if x < 1]
+        if bad:
+            raise SceneError(origin, field, f"LAMMPS seeds must be positive integers, got {bad}")
+        if len(set(seeds)) != len(seeds):
+            raise SceneError(origin, field, f"seeds must differ (repeated: {sorted({x for x in seeds if seeds.count(x) > 1})})")
+    for field, at, t_end in (("dem.restart_model_at", dem["restart_model_at"], data["t_end"]),
+                             ("dem.small.restart_model_at", small["restart_model_at"], small["t_end"])):
+        if at is not None and not 0 < at < t_end:
+            raise SceneError(origin, field, f"must lie in (0, t_end = {t_end:g}), got {at:g}")
+    rough = dem["base_roughness"]
+    for key in ("d", "layers"):
+        if not rough[key] > 0:
+            raise SceneError(origin, f"dem.base_roughness.{key}", f"must be positive, got {rough[key]}")
+    sampling = dem["sampling"]
+    for key in ("dump_interval", "restart_interval", "thermo_interval", "bin_width", "average_window"):
+        if not sampling[key] > 0:
+            raise SceneError(origin, f"dem.sampling.{key}", f"must be positive, got {sampling[key]}")
+    settle = dem["settle"]
+    for key in ("max_time", "ke_per_particle"):
+        if not settle[key] > 0:
+            raise SceneError(origin, f"dem.settle.{key}", f"must be positive, got {settle[key]}")
 
 
 def _check_dem_geometry(data: Mapping[str, Any], origin: str, prefix: str = "dem.") -> None:
+    """Box, depth and sampling of one DEM variant (``prefix`` names the variant's fields)."""
     dmax = max(s["d"] for s in data["species"])
-    for axis, width in zip("xz", data["dem"]["base"]):
+    dem = data["dem"]
+    for axis, width in zip("xz", dem["base"]):
         if width < 4 * dmax:
             raise SceneError(origin, f"{prefix}base",
                              f"box {axis} width {width} is narrower than 4 largest diameters ({4 * dmax})")
+    d_base = dem["base_roughness"]["d"]
+    if d_base > min(dem["base"]) / 4:
+        raise SceneError(origin, "dem.base_roughness.d",
+                         f"base sphere diameter {d_base:g} is wider than a quarter of the {prefix}base "
+                         f"{min(dem['base']):g} d_s (the base needs several spheres across)")
     if data["depth"] < 2 * dmax:
         raise SceneError(origin, f"{prefix}depth" if prefix != "dem." else "depth",
                          f"depth {data['depth']} is less than two largest diameters ({2 * dmax})")
+    t_end = data["t_end"]
+    t_field = "dem.small.t_end" if prefix == "dem.small." else "t_end"
+    for key in ("dump_interval", "restart_interval", "thermo_interval"):
+        if dem["sampling"][key] > t_end:
+            raise SceneError(origin, f"dem.sampling.{key}",
+                             f"{dem['sampling'][key]:g} exceeds {t_field} = {t_end:g} (no frame after the tilt)")
+    if dem["sampling"]["bin_width"] > data["depth"] / 4:
+        raise SceneError(origin, "dem.sampling.bin_width",
+                         f"{dem['sampling']['bin_width']:g} is wider than a quarter of the {prefix if prefix != 'dem.' else ''}"
+                         f"depth {data['depth']:g}: too few bins for a profile")
 
 
 def _check_parameters(values: Mapping[str, float], data: Mapping[str, Any], origin: str) -> None:

@@ -48,7 +48,7 @@ properties:
     type: number
     description: inclination in degrees
   init:
-    description: "mixed | snb | lnb | {table: CSV with columns y (or xi) and f_<species>}"
+    description: "mixed | snb | lnb | {table: CSV with columns y (or xi) and f_<species>, time, inventory}"
     default: mixed
     oneOf:
       - {type: string, enum: [mixed, snb, lnb]}
@@ -57,7 +57,14 @@ properties:
         required: [table]
         properties:
           table: {type: string}
-          time: {type: number, default: 0.0, description: "time of the table state; the run starts there"}
+          time: {type: number, default: 0.0, description: "time of the table state; the run starts there (0 <= time < t_end; a table with a t column must hold this time, whose rows are used)"}
+          inventory:
+            type: string
+            enum: [refuse, renormalise]
+            default: refuse
+            description: >
+              the table's inventory (int f_i dxi) must hold the scene's fractions within 2 % (refuse);
+              renormalise: rescale the table to them (every cell still sums to 1), and say so
           velocity: {type: boolean, default: true, description: "take v from the table when it has a v column"}
   depth:
     type: number

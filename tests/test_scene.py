@@ -44,13 +44,13 @@ def test_small_variant_keeps_mixture_and_angle():
 
 @pytest.mark.parametrize("change, field, words", [
     ({"theta": "steep"}, "theta", "not of type"),
-    ({"species": [{"name": "L", "d": 2.0}]}, "species[0]", "fraction"),
+    ({"species": [{"name": "L", "d": 2.0}]}, "species[0].fraction", "required field is missing"),
     ({"species": [{"name": "L", "d": 2.0, "fraction": 1.0}]}, "species", "smallest must be 1"),
     ({"model": {"mu_m": 0.3}}, "model.mu_m", "must exceed mu_s"),
     ({"model": {"numerics": {"cells": 3}}}, "model.numerics.cells", "at least 8"),
     ({"dem": {"base": [5, 20]}}, "dem.base", "narrower than 4 largest diameters"),
     ({"theta": 50, "dem": {}}, "theta", "DEM scene needs"),
-    ({"colour": "red"}, "<top>", "Additional properties"),
+    ({"colour": "red"}, "colour", "unknown field"),
 ])
 def test_bad_scene_names_field_and_reason(change, field, words):
     with pytest.raises(SceneError) as err:
