@@ -6,8 +6,10 @@
     python -m analysis figures --dem DIR [--model DIR] [--model-dashed DIR] [--run RUN_DIR] -o OUT
     python -m analysis alpha-map --scene SCENE.yaml [--case C] [--phi PHI] [--species NAME] -o OUT
 
-Errors in inputs (scene, dump, run directory, tables) print one line naming the file and
-exit with status 2.
+Errors in inputs (scene, dump, run directory, tables, arguments, an output path that is a
+file or an input folder) print one line naming the file and exit with status 2, before any
+output is written; each output folder is written into a temporary sibling and renamed into
+place when complete.
 """
 
 from __future__ import annotations
@@ -154,8 +156,8 @@ def cmd_alpha_map(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m analysis", description=__doc__.split("\n\n")[0])
+def build_parser(parser_class=argparse.ArgumentParser) -> argparse.ArgumentParser:
+    p = parser_class(prog="python -m analysis", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
 
     def scene_args(q, variant=True):
@@ -208,19 +210,56 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+#: what each subcommand writes into its output folder (refused as folders there)
+OUTPUTS = {
+    "dem": ("timeseries.csv", "profiles.csv", "dem_analysis.json", "spanwise_profiles.csv", "spanwise_map.csv"),
+    "compare": ("summary.csv", "errors.json", "profile_errors.csv"),
+    "summary": ("summary.csv", "summary.md"),
+    "figures": (),
+    "alpha-map": (),
+}
+
+
+def _input_dirs(args) -> list[Path]:
+    """Folders a subcommand reads (its output must not replace them)."""
+    found = [*(getattr(args, "runs", None) or []), *(getattr(args, "dirs", None) or [])]
+    found += [getattr(args, key, None) for key in ("model", "dem", "model_dashed", "run")]
+    return [Path(p).resolve() for p in found if p]
+
+
+def _check_output(args) -> Path:
+    from scene import SceneError, check_output_dir
+
+    out = check_output_dir(args.output, OUTPUTS[args.command])
+    target = out.resolve()
+    for source in _input_dirs(args):
+        if target == source or target in source.parents:
+            raise SceneError("<command line>", "-o", f"'{args.output}' would replace the input folder '{source}'")
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    from scene import SceneError
+    from scene import SceneError, atomic_output_dir
+    from scene.cli import ArgumentParser, guarded, refuse
 
     from .compare import CompareError
     from .dem import RunError
     from .dump import DumpError
 
-    args = build_parser().parse_args(argv)
-    try:
-        return args.func(args)
-    except (SceneError, DumpError, RunError, CompareError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    def body() -> int:
+        args = build_parser(ArgumentParser).parse_args(argv)
+        out = _check_output(args)
+        try:
+            # the whole output folder appears at once, or not at all
+            with atomic_output_dir(out) as tmp:
+                args.output = str(tmp)
+                return args.func(args)
+        except SystemExit as exc:
+            if isinstance(exc.code, str):          # a subcommand's refusal
+                return refuse(exc.code)
+            raise
+
+    return guarded(body, (SceneError, DumpError, RunError, CompareError))
 
 
 if __name__ == "__main__":

@@ -149,6 +149,15 @@ def check_scene(scene: Scene) -> None:
     settle = dem["settle"]
     if not settle["max_time"] > 0 or not settle["ke_per_particle"] > 0:
         raise SceneError(origin, "dem.settle", "max_time and ke_per_particle must be positive")
+    # every interval a whole number of time steps at least (a shorter one would round to 0 steps)
+    from . import contact as ct
+
+    dt = ct.time_step(ct.pair_table(d, float(rough["d"]), contact), contact["collision_steps"])
+    for key in ("dump_interval", "restart_interval", "thermo_interval"):
+        if sampling[key] < dt:
+            raise SceneError(origin, f"dem.sampling.{key}",
+                             f"{sampling[key]:g} is shorter than the time step {dt:.4g} (shortest collision "
+                             f"time / dem.contact.collision_steps)")
     volume = scene.depth * scene.params["phi_max"] * lx * lz
     counts = particle_counts(f, d, volume)
     for s, n in zip(scene.species, counts):

@@ -206,7 +206,7 @@ class Scene:
             if data["output"]["timeseries_dt"] > small["t_end"] / 10:
                 data["output"]["timeseries_dt"] = 0
         scene = dataclasses.replace(self, data=data, variant=variant)
-        _check_dem_geometry(scene.data, scene.origin, prefix="dem.small." if variant == "small" else "dem.")
+        _check_dem_geometry(scene.data, scene.origin, prefix="dem.small." if variant == "small" else "dem.", timing=True)
         return scene
 
     def with_changes(self, **fields: Any) -> "Scene":
@@ -712,8 +712,9 @@ def _check_dem_settings(data: dict, origin: str) -> None:
             raise SceneError(origin, f"dem.settle.{key}", f"must be positive, got {settle[key]}")
 
 
-def _check_dem_geometry(data: Mapping[str, Any], origin: str, prefix: str = "dem.") -> None:
-    """Box, depth and sampling of one DEM variant (``prefix`` names the variant's fields)."""
+def _check_dem_geometry(data: Mapping[str, Any], origin: str, prefix: str = "dem.", timing: bool = False) -> None:
+    """Box, depth and (``timing``: when the variant is the one to run) sampling against the
+    duration of one DEM variant (``prefix`` names the variant's fields)."""
     dmax = max(s["d"] for s in data["species"])
     dem = data["dem"]
     for axis, width in zip("xz", dem["base"]):
@@ -730,7 +731,7 @@ def _check_dem_geometry(data: Mapping[str, Any], origin: str, prefix: str = "dem
                          f"depth {data['depth']} is less than two largest diameters ({2 * dmax})")
     t_end = data["t_end"]
     t_field = "dem.small.t_end" if prefix == "dem.small." else "t_end"
-    for key in ("dump_interval", "restart_interval", "thermo_interval"):
+    for key in () if not timing else ("dump_interval", "restart_interval", "thermo_interval"):
         if dem["sampling"][key] > t_end:
             raise SceneError(origin, f"dem.sampling.{key}",
                              f"{dem['sampling'][key]:g} exceeds {t_field} = {t_end:g} (no frame after the tilt)")

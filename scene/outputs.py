@@ -20,6 +20,12 @@ from .core import SceneError
 COMMAND_LINE = "<command line>"
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def check_output_dir(path: str | Path, names: Iterable[str] = (), field: str = "-o") -> Path:
     """Refuse, before any work, an output folder that cannot receive ``names``.
 
@@ -68,6 +74,7 @@ def atomic_output_dir(path: str | Path, keep: Iterable[str] = ()) -> Iterator[Pa
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.tmp-", dir=path.parent))
+    os.chmod(tmp, 0o777 & ~_umask())          # mkdtemp makes it private; a plain mkdir would not
     try:
         yield tmp
         if path.is_dir():
@@ -93,6 +100,7 @@ def atomic_output_file(path: str | Path) -> Iterator[Path]:
     fd, name = tempfile.mkstemp(prefix=f".{path.name}.tmp-", dir=path.parent)
     os.close(fd)
     tmp = Path(name)
+    os.chmod(tmp, 0o666 & ~_umask())
     try:
         yield tmp
         os.replace(tmp, path)
