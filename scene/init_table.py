@@ -100,31 +100,44 @@ def read_init_table(path: str | Path, names: Sequence[str], time: float, origin:
     coord = "xi" if "xi" in table.columns else "y" if "y" in table.columns else None
     if coord is None:
         refuse("table", "needs an 'xi' or a 'y' column")
-    wanted = [coord, *(f"f_{n}" for n in names)] + (["h"] if coord == "y" and "h" in table.columns else []) \
-        + (["v"] if use_velocity and "v" in table.columns else [])
-    values = {}
-    for col in wanted:
+
+    def numbers(col, rows=None):
         x = pd.to_numeric(table[col], errors="coerce").to_numpy(float)
-        if not np.all(np.isfinite(x)):
-            row = int(np.argmax(~np.isfinite(x)))
+        sel = np.ones(x.size, bool) if rows is None else rows
+        if not np.all(np.isfinite(x[sel])):
+            row = int(np.flatnonzero(sel & ~np.isfinite(x))[0])
             refuse("table", f"column {col} holds a missing or non-numeric value ('{table[col].iloc[row]}')")
-        values[col] = x
+        return x
+
     if coord == "xi":
-        xi = values["xi"]
+        xi = numbers("xi")
         if xi.min() < 0 or xi.max() > 1:
             refuse("table", f"xi must lie in [0, 1], it spans [{xi.min():g}, {xi.max():g}]")
     else:
-        y = values["y"]
+        y = numbers("y")
         if y.min() < 0:
             refuse("table", f"y must be >= 0 (height above the base), got {y.min():g}")
-        if "h" in values:
-            top = float(values["h"][0])
+        if "h" in table.columns:
+            top = float(numbers("h")[0])
         else:
             ys = np.unique(y)
             top = ys[-1] + 0.5 * (ys[-1] - ys[-2]) if ys.size > 1 else 2 * ys[-1]
-        if not top > 0 or y.max() > top * (1 + 1e-9):
-            refuse("table", f"layer height {top:g} must be positive and above every y (max {y.max():g})")
+        if not top > 0:
+            refuse("table", f"the layer height must be positive, got {top:g}")
         xi = y / top
+    # the layer is 0 <= xi <= 1; bins above its surface (binned DEM) count only as the
+    # nearest neighbour of the top cells
+    rows = xi <= 1.0
+    if not rows.any():
+        refuse("table", "no row lies inside the layer (0 <= y <= h)")
+    if (~rows).any():
+        above = np.flatnonzero(~rows)[np.argmin(xi[~rows])]
+        f_above = np.array([pd.to_numeric(table[f"f_{n}"], errors="coerce").iloc[above] for n in names], float)
+        rows[above] = bool(np.all(np.isfinite(f_above)) and f_above.sum() > 0)
+    values = {f"f_{n}": numbers(f"f_{n}", rows)[rows] for n in names}
+    if use_velocity and "v" in table.columns:
+        values["v"] = numbers("v", rows)[rows]
+    xi = xi[rows]
     f = np.vstack([values[f"f_{n}"] for n in names])
     lo, hi = f.min(axis=1), f.max(axis=1)
     for n, a, b in zip(names, lo, hi):

@@ -8,6 +8,7 @@ A *case* is one resolved scene the workflow runs, and one folder under results/:
 
 import json
 import re
+import sys
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -32,24 +33,45 @@ def _scene_files():
     return files
 
 
+def refuse_scene(exc):
+    """A bad scene stops the workflow before any job as the command lines do: one line
+    ``file: field: reason`` (the same message) and exit code 2."""
+    print(f"error: {exc}", file=sys.stderr)
+    sys.exit(2)
+
+
+def checked_scene_file(path):
+    """The cases of a scene file, each through the validation every command line runs: the
+    scene (scene.read_scene_file), the model's steady-flow window (scene.check_model_run) and,
+    for a DEM case at the configured variant, the deck's checks (lammps_inputs check_scene).
+    Returns [(scene, scene at the variant or None)]."""
+    from lammps_inputs.layout import check_scene
+
+    checked = []
+    try:
+        for sc in scenes.read_scene_file(path):
+            if sc.kind == "chute":
+                scenes.check_model_run(sc)
+            scv = None
+            if sc.has_dem and config["dem"] and not (VARIANT == "small" and sc.dem["small"]["skip"]):
+                scv = sc.at_variant(VARIANT)
+                check_scene(scv)
+            checked.append((sc, scv))
+    except scenes.SceneError as exc:
+        refuse_scene(exc)
+    return checked
+
+
 def _case_table():
     """case id -> facts; every scene is validated here, before any job runs."""
     table = {}
     for path in _scene_files():
-        try:
-            cases = scenes.read_scene_file(path)
-        except scenes.SceneError as exc:
-            raise WorkflowError(f"invalid scene: {exc}")
-        for sc in cases:
+        for sc, scv in checked_scene_file(path):
             base = {"file": str(path), "name": sc.name, "figure": sc.data["figure"] or path.stem, "kind": sc.kind}
             if sc.name in table:
                 raise WorkflowError(f"{path}: case name {sc.name} is used twice")
             table[sc.name] = dict(base, variant=None, dem=False)
-            if sc.has_dem and config["dem"] and not (VARIANT == "small" and sc.dem["small"]["skip"]):
-                try:
-                    scv = sc.at_variant(VARIANT)
-                except scenes.SceneError as exc:
-                    raise WorkflowError(f"invalid scene: {exc}")
+            if scv is not None:
                 restart = scv.dem["restart_model_at"]
                 table[f"{sc.name}.{VARIANT}"] = dict(base, variant=VARIANT, dem=True, seeds=list(scv.dem["seeds"]),
                                                      restart=restart)
@@ -62,11 +84,14 @@ def _calibration_table():
     # the refit serves only the DEM comparisons: none selected, no calibration
     if not (config["dem"] and config["calibration"]["enabled"] and any(f["dem"] for f in CASES.values())):
         return table
+    from lammps_inputs.layout import check_scene
+
     for path in sorted(Path(config["calibration"]["scenes_dir"]).glob("*.yaml")):
         try:
             cases = scenes.read_scene_file(path)
             for sc in cases:
                 scv = sc.at_variant(VARIANT)
+                check_scene(scv)
                 if not scv.dem["sampling"]["stress"]:
                     raise scenes.SceneError(str(path), "dem.sampling.stress", "a calibration scene needs the stress output")
                 table[f"{sc.name}.{VARIANT}"] = {
@@ -74,7 +99,7 @@ def _calibration_table():
                     "variant": VARIANT, "dem": False, "calibration": True, "seeds": list(scv.dem["seeds"]),
                     "restart": None, "mixture": len(sc.species) > 1}
         except scenes.SceneError as exc:
-            raise WorkflowError(f"invalid calibration scene: {exc}")
+            refuse_scene(exc)
     return table
 
 

@@ -26,7 +26,11 @@ if "dem_profiles" in snakemake.input.keys():
     state = prof[prof["t"] == t_near].copy()
     state["h"] = float(dem_ts["h"].iloc[(dem_ts["t"] - t_near).abs().argmin()])  # maps y to xi = y/h
     state.to_csv(snakemake.output.init, index=False)
-    sc = sc.with_changes(init={"table": snakemake.output.init, "time": float(t_near)})
+    # the binned DEM state holds the scene's material, not exactly its fractions in the model's
+    # measure (int f dxi): rescaled to them, and the log says so (scene.read_init_table)
+    sc = sc.with_changes(init={"table": snakemake.output.init, "time": float(t_near), "inventory": "renormalise"})
+    for note in sc.notes:
+        print(f"{sc.name}: {note}", file=sys.stderr)
 result = run(sc, h_min=h_min)
 write_outputs(result, sc, snakemake.output.run.rsplit("/", 1)[0])
 s = result.stats
