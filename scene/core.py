@@ -290,12 +290,13 @@ def _innermost(error: jsonschema.ValidationError) -> jsonschema.ValidationError:
             branches.setdefault(sub.relative_schema_path[0], []).append(sub)
         fitting = [errs for errs in branches.values() if not any(_is_kind_mismatch(e) for e in errs)]
         if len(fitting) != 1:
-            kinds = [e for errs in branches.values() for e in errs if _is_kind_mismatch(e)]
-            if not fitting and kinds:
-                # every branch wants another kind: say which kinds would do
+            if not fitting:
+                # every branch wants another kind: say which would do (a branch's values, else its type)
                 allowed = []
-                for e in kinds:
-                    allowed += [repr(v) for v in e.validator_value] if e.validator == "enum" else [str(e.validator_value)]
+                for errs in branches.values():
+                    enum = next((e for e in errs if e.validator == "enum"), None)
+                    allowed += [repr(v) for v in enum.validator_value] if enum else \
+                        [str(e.validator_value) for e in errs if e.validator == "type"][:1]
                 error.message = f"{error.instance!r} is none of: {', '.join(allowed)}"
             return error
         error = max(fitting[0], key=lambda e: len(e.absolute_path))
