@@ -103,12 +103,14 @@ def test_quaternary_with_two_equal_sizes_equals_ternary():
     np.testing.assert_allclose(q.f[:, 1] / 0.05, q.f[:, 2] / 0.15, rtol=1e-6)
 
 
-def test_ternary_with_one_species_absent_equals_binary():
-    tern = species(("L", 2.0, 0.4), ("M", 1.5, 0.0), ("S", 1.0, 0.6))
+def test_ternary_with_a_trace_species_equals_binary():
+    # a species of fraction 0 is refused by the scene (its y_com is undefined); a trace of
+    # 1e-9 is the same limit: it leaves the binary alone and stays a trace
+    tern = species(("L", 2.0, 0.4), ("M", 1.5, 1e-9), ("S", 1.0, 0.6 - 1e-9))
     binary = species(("L", 2.0, 0.4), ("S", 1.0, 0.6))
     t, b = run(scene(sp=tern, numerics=TIGHT)), run(scene(sp=binary, numerics=TIGHT))
     assert np.max(np.abs(t.f[:, [0, 2]] - b.f)) < 1e-7
-    assert np.max(np.abs(t.f[:, 1])) == 0.0
+    assert 0 < np.max(np.abs(t.f[:, 1])) < 1e-8
 
 
 # --- analytic limits -----------------------------------------------------------------------
