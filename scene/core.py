@@ -631,6 +631,7 @@ def _check_physics(data: dict, origin: str) -> None:
             raise SceneError(origin, "model.evolve",
                              f"name N-1 = {len(names) - 1} distinct species (the last one is 1 - sum)")
     num = model["numerics"]
+    _whole_numbers(data)
     if num["cells"] < 8:
         raise SceneError(origin, "model.numerics.cells", f"at least 8 cells, got {num['cells']}")
     if num["cells"] > MAX_CELLS:
@@ -656,6 +657,19 @@ def _check_physics(data: dict, origin: str) -> None:
             if not contact[key] > 0:
                 raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
         _check_dem_settings(data, origin)
+
+
+def _whole_numbers(data: dict) -> None:
+    """Integer fields given as integral floats (``cells: 1e3`` reads as 1000.0, which the schema
+    accepts as an integer) become ints, as the solver and the deck need."""
+    num = data["model"]["numerics"]
+    num["cells"] = int(num["cells"])
+    if data["dem"] is not None:
+        dem = data["dem"]
+        dem["mpi_ranks"] = int(dem["mpi_ranks"])
+        dem["seeds"] = [int(x) for x in dem["seeds"]]
+        dem["small"]["mpi_ranks"] = int(dem["small"]["mpi_ranks"])
+        dem["small"]["seeds"] = [int(x) for x in dem["small"]["seeds"]]
 
 
 def _check_output(data: dict, origin: str) -> None:
