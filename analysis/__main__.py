@@ -15,6 +15,8 @@ place when complete.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import sys
 from pathlib import Path
@@ -249,11 +251,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     def body() -> int:
         args = build_parser(ArgumentParser).parse_args(argv)
         out = _check_output(args)
+        report = io.StringIO()
         try:
             # the whole output folder appears at once, or not at all
             with atomic_output_dir(out) as tmp:
                 args.output = str(tmp)
-                return args.func(args)
+                try:
+                    with contextlib.redirect_stdout(report):
+                        rc = args.func(args)
+                finally:
+                    # what the subcommand printed, naming the folder its output ends up in
+                    print(report.getvalue().replace(str(tmp), str(out)), end="")
+            return rc
         except SystemExit as exc:
             if isinstance(exc.code, str):          # a subcommand's refusal
                 return refuse(exc.code)

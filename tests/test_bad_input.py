@@ -18,7 +18,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import pytest
 import yaml
@@ -680,6 +679,7 @@ def test_init_table_inventory_renormalised_only_when_asked(tmp_path, capsys):
     assert "init.table renormalised to the scene's fractions (L 0.5, S 0.5); it held L 0.6, S 0.4" in capsys.readouterr().err
     prof = pd.read_csv(out / "profiles.csv")
     first = prof[prof["t"] == prof["t"].min()]
+    assert abs(first["f_L"].mean() - 0.5) < 0.02 and first["f_L"].std() < 1e-9    # rescaled uniformly
     run = json.loads((out / "run.json").read_text())
     assert run["inventory_error"] < 1e-12
     # a layered table within the tolerance runs as given, from the rows at its time
