@@ -41,6 +41,8 @@ MAX_CELLS = 20000
 #: rows of timeseries.csv and entries of output.profile_times a scene may ask for
 MAX_TIMESERIES_ROWS = 200_000
 MAX_PROFILE_TIMES = 1000
+#: dump frames, restart files or thermo lines a DEM run may write (each a whole file or line per output)
+MAX_DEM_OUTPUTS = 100_000
 #: phi_avg leaves out this many largest diameters next to base and surface (at most h/4)
 BAND_DIAMETERS = 2.0
 
@@ -750,6 +752,10 @@ def _check_dem_geometry(data: Mapping[str, Any], origin: str, prefix: str = "dem
         if dem["sampling"][key] > t_end:
             raise SceneError(origin, f"dem.sampling.{key}",
                              f"{dem['sampling'][key]:g} exceeds {t_field} = {t_end:g} (no frame after the tilt)")
+        if t_end / dem["sampling"][key] > MAX_DEM_OUTPUTS:
+            raise SceneError(origin, f"dem.sampling.{key}",
+                             f"{dem['sampling'][key]:g} gives {t_end / dem['sampling'][key]:.3g} outputs to {t_field} = "
+                             f"{t_end:g}, more than {MAX_DEM_OUTPUTS}; use at least {t_end / MAX_DEM_OUTPUTS:.3g}")
     if dem["sampling"]["bin_width"] > data["depth"] / 4:
         raise SceneError(origin, "dem.sampling.bin_width",
                          f"{dem['sampling']['bin_width']:g} is wider than a quarter of the {prefix if prefix != 'dem.' else ''}"
