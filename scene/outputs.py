@@ -63,13 +63,11 @@ def check_output_dir(path: str | Path, names: Iterable[str] = (), field: str = "
 
 
 @contextlib.contextmanager
-def atomic_output_dir(path: str | Path, keep: Iterable[str] = ()) -> Iterator[Path]:
+def atomic_output_dir(path: str | Path) -> Iterator[Path]:
     """Yield a temporary sibling of ``path`` to write into; rename it to ``path`` on success.
 
     On an exception the temporary folder is removed and ``path`` is left as it was. On
-    success the previous folder is replaced whole, except the entries named in ``keep``,
-    which are carried over when the new output does not write them (e.g. a run directory's
-    restart files).
+    success the previous folder is replaced whole.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -78,9 +76,6 @@ def atomic_output_dir(path: str | Path, keep: Iterable[str] = ()) -> Iterator[Pa
     try:
         yield tmp
         if path.is_dir():
-            for name in keep:
-                if (path / name).exists() and not (tmp / name).exists():
-                    os.replace(path / name, tmp / name)
             old = Path(tempfile.mkdtemp(prefix=f".{path.name}.old-", dir=path.parent))
             os.replace(path, old / path.name)
             os.replace(tmp, path)
