@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import math
 from pathlib import Path
 from typing import Any, Iterable, Mapping
@@ -247,9 +248,10 @@ class Scene:
 # ----------------------------------------------------------------------------------------
 # loading
 # ----------------------------------------------------------------------------------------
+@functools.lru_cache(maxsize=1)
 def _schema() -> dict:
-    with open(SCHEMA_PATH) as fh:
-        return yaml.safe_load(fh)
+    """The scene schema, read once (read-only: defaults are copied out of it)."""
+    return read_yaml(SCHEMA_PATH)
 
 
 def default_parameter_set() -> str:

@@ -14,8 +14,9 @@ from typing import Any
 import yaml
 
 
-class NumberLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that also reads ``1e-6``, ``2E4``, ``-3e+2`` as floats."""
+class NumberLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """``yaml.SafeLoader`` (libyaml's when present: the same results, faster) that also reads
+    ``1e-6``, ``2E4``, ``-3e+2`` as floats."""
 
 
 NumberLoader.add_implicit_resolver(
