@@ -28,7 +28,7 @@ def _scene_files():
         wanted = set(config["scenes"])
         unknown = wanted - {f.stem for f in files}
         if unknown:
-            raise WorkflowError(f"config scenes: no scene file for {sorted(unknown)} in {folder}")
+            refuse_scene(scenes.SceneError("config", "scenes", f"no scene file for {sorted(unknown)} in {folder}"))
         files = [f for f in files if f.stem in wanted]
     return files
 
