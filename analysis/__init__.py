@@ -1,6 +1,7 @@
 """Analysis: everything between raw DEM (and model) output and a published figure.
 
-- :mod:`analysis.dump`: streaming reader of LAMMPS ``dump custom`` files (plain, gzipped)
+- dumps are read by :mod:`scene.dump` (one reader for the deck's files, shared with ``lammps_inputs``)
+- :mod:`analysis.runs`: the checks a DEM run directory passes before it is analysed
 - :mod:`analysis.binning`: exact sphere volumes in depth slabs
 - :mod:`analysis.observables`: ``y_com``, ``v_avg``, ``phi_avg``, ``h`` from profiles
 - :mod:`analysis.dem`: a DEM run directory -> ``timeseries.csv``, ``profiles.csv`` (seeds: mean, sd)
@@ -13,11 +14,9 @@ Command line: ``python -m analysis {dem,compare,summary,figures,alpha-map} ...``
 """
 
 from .binning import Bins, cap_volume, slab_volume, slab_volumes
-from .dump import DumpError, Frame, dump_files, iter_frames, iter_run_frames, read_frames
 from .observables import bulk_band, layer_height, phi_bulk, profile_observables, v_avg, y_com
 
 __all__ = [
     "Bins", "cap_volume", "slab_volume", "slab_volumes",
-    "DumpError", "Frame", "dump_files", "iter_frames", "iter_run_frames", "read_frames",
     "bulk_band", "layer_height", "phi_bulk", "profile_observables", "v_avg", "y_com",
 ]

@@ -37,7 +37,8 @@ def cmd_dem(args) -> int:
 
     spanwise = None if args.no_spanwise else SpanwiseSpec(n_slices=args.slices)
     sc = _scene(args)
-    settings = dem.Settings.from_scene(sc, spanwise) if sc is not None else dem.Settings(spanwise=spanwise)
+    settings = (dem.Settings.from_scene(sc, spanwise, args.skip_damaged) if sc is not None
+                else dem.Settings(spanwise=spanwise, skip_damaged=args.skip_damaged))
     changes = {}
     if args.bin_width:
         changes["bin_width"] = args.bin_width
@@ -50,7 +51,8 @@ def cmd_dem(args) -> int:
 
         settings = dataclasses.replace(settings, **changes)
     meta = dem.analyse_runs(args.runs, settings, args.output)
-    print(f"{len(args.runs)} run(s), {meta['frames']} frames -> {args.output}")
+    skipped = f", {len(meta['skipped_runs'])} damaged run(s) skipped" if meta["skipped_runs"] else ""
+    print(f"{len(meta['runs'])} run(s), {meta['frames']} frames{skipped} -> {args.output}")
     return 0
 
 
@@ -172,6 +174,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--profile-times", type=float, nargs="+", help="override the scene's profile times")
     q.add_argument("--slices", type=int, default=5, help="spanwise slices for slice profiles (default 5)")
     q.add_argument("--no-spanwise", action="store_true", help="skip spanwise fields")
+    q.add_argument("--skip-damaged", action="store_true",
+                   help="leave out runs that fail the checks (unfinished, frame gaps, lost atoms, another deck) "
+                        "instead of refusing; they are named in dem_analysis.json (skipped_runs)")
     q.add_argument("-o", "--output", required=True)
     q.set_defaults(func=cmd_dem)
 
@@ -213,7 +218,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     from .compare import CompareError
     from .dem import RunError
-    from .dump import DumpError
+    from scene.dump import DumpError
 
     args = build_parser().parse_args(argv)
     try:

@@ -192,8 +192,12 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
     """
     import pandas as pd
 
+    from .runs import RunInfo, check_same_deck
     from .stress import stress_frames
 
+    infos = [RunInfo.read(r) for r in run_dirs]
+    for other in infos[1:]:
+        check_same_deck(infos[0], other)
     t_start = t_end * (1.0 - settings.steady_fraction)
     window = t_end - t_start
     frames, states, changes, series, ys = [], [], [], [], None

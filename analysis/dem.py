@@ -21,87 +21,36 @@ velocity, and exact particle sums for the centres of mass. From these:
 Several seeds: each seed's tables, then mean columns under the plain names and the sample
 standard deviation over seeds as ``<column>_sd`` (with ``n_seeds``), rows matched on time
 (and ``y``).
+
+No run is trusted blindly (:mod:`analysis.runs`): an unfinished run, a gap or duplicate in
+the frame sequence, a frame whose atom set differs from the deck's, seeds of different decks
+or a deck of another scene are refused with a :class:`~analysis.runs.RunError` before any
+table is written; with ``Settings.skip_damaged`` such runs are left out instead and named,
+with the reason, under ``skipped_runs`` in ``dem_analysis.json``.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
-import math
+import sys
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Sequence
 
 import numpy as np
 import pandas as pd
 
+from scene.defaults import schema_default
+from scene.dump import dump_step, iter_run_frames
+from scene.solids import sphere_volume
+
 from . import observables as obs
 from .binning import Bins, slab_volumes
-from .dump import DumpError, dump_files, iter_run_frames
+from .runs import (ExpectedDeck, FrameChecker, RunError, RunInfo, check_complete, check_same_deck, check_scene,
+                   checked_dump_files)
 
 #: Columns read from the dumps for depth profiles (z for spanwise fields, x for snapshots).
 PROFILE_COLUMNS = ("type", "y", "vx")
-
-
-class RunError(ValueError):
-    """A run directory that cannot be analysed; the message names the run and the reason."""
-
-    def __init__(self, run: str | Path, reason: str):
-        self.run, self.reason = str(run), reason
-        super().__init__(f"{run}: {reason}")
-
-
-@dataclasses.dataclass(frozen=True)
-class RunInfo:
-    """What ``dem.json`` says about a run (lengths in d_s, time in sqrt(d_s/g))."""
-
-    path: Path
-    species: tuple[str, ...]
-    diameters: tuple[float, ...]
-    types: tuple[int, ...]
-    base_type: int
-    base_surface_y: float
-    dt: float
-    tilt_step: int
-    theta: float
-    box: tuple[float, ...]
-    seed: int
-    complete: bool
-    raw: Mapping
-
-    @classmethod
-    def read(cls, run_dir: str | Path) -> "RunInfo":
-        run_dir = Path(run_dir)
-        path = run_dir / "dem.json"
-        try:
-            with open(path) as fh:
-                raw = json.load(fh)
-        except OSError as exc:
-            raise RunError(run_dir, f"cannot read dem.json: {exc.strerror}") from None
-        except json.JSONDecodeError as exc:
-            raise RunError(run_dir, f"dem.json is not valid JSON: {exc}") from None
-        try:
-            species = raw["species"]
-            return cls(
-                path=run_dir,
-                species=tuple(str(s["name"]) for s in species),
-                diameters=tuple(float(s["d"]) for s in species),
-                types=tuple(int(s["type"]) for s in species),
-                base_type=int(raw["base_type"]),
-                base_surface_y=float(raw["base_surface_y"]),
-                dt=float(raw["dt"]),
-                tilt_step=int(raw["tilt_step"]),
-                theta=float(raw.get("theta", float("nan"))),
-                box=tuple(float(v) for v in raw.get("box", ())),
-                seed=int(raw.get("seed", 0)),
-                complete=bool(raw.get("complete", True)),
-                raw=raw,
-            )
-        except (KeyError, TypeError, ValueError) as exc:
-            raise RunError(run_dir, f"dem.json lacks or garbles {exc}") from None
-
-    def time(self, timestep: int | np.ndarray) -> float | np.ndarray:
-        """Time since the tilt of a frame."""
-        return (np.asarray(timestep) - self.tilt_step) * self.dt
 
 
 @dataclasses.dataclass
@@ -142,8 +91,8 @@ def _type_map(info: RunInfo, order: Sequence[str]) -> np.ndarray:
 
 
 def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None = None,
-            spanwise=None, files: Sequence[Path] | None = None) -> RunBins:
-    """Bin every frame after the tilt of one run.
+            spanwise=None) -> RunBins:
+    """Bin every frame after the tilt of one run, after checking that the run may be used.
 
     Parameters
     ----------
@@ -155,16 +104,22 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
         Species order of the output (default: dem.json's).
     spanwise : analysis.spanwise.SpanwiseSpec, optional
         Also accumulate (y, z) fields.
+
+    Raises
+    ------
+    RunError
+        The run is unfinished, its frame sequence has a gap or a duplicate, or a frame's atom
+        set is not the deck's (:mod:`analysis.runs`); a damaged dump raises its ``DumpError``.
     """
     info = RunInfo.read(run_dir)
+    check_complete(info)
     order = tuple(species or info.species)
     if sorted(order) != sorted(info.species):
-        raise RunError(run_dir, f"species {list(order)} do not match dem.json's {list(info.species)}")
+        raise RunError(info.meta_path, "species", f"{list(info.species)} but the scene has {list(order)}")
     diameters = tuple(info.diameters[info.species.index(n)] for n in order)
     lut = _type_map(info, order)
-    files = list(files) if files is not None else dump_files(Path(run_dir) / "dump")
-    if not files:
-        raise RunError(run_dir, "no dump files (dump/flow.*)")
+    files = checked_dump_files(info)
+    check_frame = FrameChecker(info, files)
     times, volumes, moms, ycoms, vavgs, nflow = [], [], [], [], [], []
     bins = area = lz = None
     acc = None
@@ -187,15 +142,10 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
             yield from iter_run_frames(rest, with_radius if read_radius else (*PROFILE_COLUMNS, *extra))
 
     for frame in frames():
+        check_frame(frame)
         t = float(info.time(frame.timestep))
         typ = frame["type"].astype(np.int64)
-        known = (typ >= 0) & (typ < lut.size)
-        group = np.full(typ.size, -2, np.int64)
-        group[known] = lut[typ[known]]
-        if (group == -2).any():
-            bad = sorted(set(typ[group == -2].tolist()))
-            raise DumpError(frame.source, frame.index, f"atom types {bad} are neither a species nor the base "
-                            f"in {info.path / 'dem.json'}", frame.timestep)
+        group = lut[typ]
         if "radius" in frame.columns:
             r = frame["radius"]
             if read_radius is None:
@@ -203,8 +153,6 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
                 read_radius = not np.allclose(r[flowing], r_lut[typ[flowing]], rtol=1e-5, atol=0)
         else:
             r = r_lut[typ]
-        if t < -0.5 * info.dt:
-            continue  # settling, before the tilt
         y = frame["y"] - info.base_surface_y
         vx = frame["vx"]
         if bins is None:
@@ -217,7 +165,7 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
 
                 acc = SpanAccumulator(spanwise, n_s, bins, frame.box, diameters)
         vol, mom = slab_volumes(y, r, group, n_s, bins, vx)
-        pv = (4.0 * np.pi / 3.0) * r ** 3
+        pv = sphere_volume(2.0 * r)
         flowing = group >= 0
         g, pv, yf, vf = group[flowing], pv[flowing], y[flowing], vx[flowing]
         sv = np.bincount(g, weights=pv, minlength=n_s)
@@ -230,8 +178,7 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
         moms.append(mom[:, 1:-1].sum(axis=0))
         if acc is not None:
             acc.add(y, r, frame["z"], group)
-    if not times:
-        raise RunError(run_dir, "no frame at or after the tilt")
+    check_frame.finish()
     run = RunBins(info, order, diameters, bins, area, np.array(times), np.array(volumes), np.array(moms),
                   np.array(ycoms), np.array(vavgs), np.array(nflow), lz)
     if acc is not None:
@@ -330,61 +277,113 @@ def combine_seeds(tables: Sequence[pd.DataFrame], keys: Sequence[str]) -> pd.Dat
     return pd.concat([mean, sd, count], axis=1).reset_index()
 
 
+def _sampling_default(name: str):
+    return dataclasses.field(default_factory=lambda: float(schema_default(f"dem.sampling.{name}")))
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
-    """How a run is analysed (from the scene, or given directly)."""
+    """How a run is analysed (from the scene, or given directly).
 
-    bin_width: float = 0.5
-    window: float = 20.0
+    ``bin_width`` and ``window`` default to the schema's ``dem.sampling.bin_width`` and
+    ``average_window``. ``expected``: the deck the scene implies (runs of another deck are
+    refused); ``skip_damaged``: leave damaged runs out (named in ``dem_analysis.json``)
+    instead of refusing the case.
+    """
+
+    bin_width: float = _sampling_default("bin_width")
+    window: float = _sampling_default("average_window")
     profile_times: tuple[float, ...] = ()
     species: tuple[str, ...] | None = None
-    diameters: tuple[float, ...] | None = None
     spanwise: object | None = None
     label: str = ""
+    expected: ExpectedDeck | None = None
+    skip_damaged: bool = False
 
     @classmethod
-    def from_scene(cls, scene, spanwise=None) -> "Settings":
-        sampling = scene.dem["sampling"] if scene.has_dem else {}
-        return cls(bin_width=float(sampling.get("bin_width", 0.5)), window=float(sampling.get("average_window", 20.0)),
+    def from_scene(cls, scene, spanwise=None, skip_damaged: bool = False) -> "Settings":
+        """The settings of a DEM scene at the variant that ran."""
+        if not scene.has_dem:
+            raise RunError(scene.origin, "dem", "a model-only scene has no DEM runs to analyse")
+        sampling = scene.dem["sampling"]
+        return cls(bin_width=float(sampling["bin_width"]), window=float(sampling["average_window"]),
                    profile_times=tuple(scene.profile_times()), species=tuple(scene.species_names),
-                   diameters=tuple(scene.diameters), spanwise=spanwise,
-                   label=f"{scene.name} ({scene.variant or 'scene'} variant)")
+                   spanwise=spanwise, label=f"{scene.name} ({scene.variant or 'scene'} variant)",
+                   expected=ExpectedDeck.from_scene(scene), skip_damaged=skip_damaged)
 
 
 def analyse_run(run_dir: str | Path, settings: Settings) -> tuple[RunBins, pd.DataFrame, pd.DataFrame]:
-    """One run: its binned frames, timeseries and profiles tables."""
+    """One run (checked, see :func:`bin_run`): its binned frames, timeseries and profiles tables."""
     run = bin_run(run_dir, settings.bin_width, settings.species, settings.spanwise)
-    if settings.diameters is not None:
-        for name, d_scene in zip(run.species, settings.diameters):
-            d_run = run.diameters[run.species.index(name)]
-            if not math.isclose(d_scene, d_run, rel_tol=1e-6):
-                raise RunError(run_dir, f"species {name}: d = {d_run} in dem.json but {d_scene} in the scene")
     times = settings.profile_times or tuple(np.linspace(0, run.times[-1], 6))
     return run, timeseries_table(run), profiles_table(run, times, settings.window)
+
+
+def _usable_runs(run_dirs: Sequence[str | Path], settings: Settings) -> tuple[list[Path], list[dict]]:
+    """The runs that pass the checks made before binning, and the skipped ones with reasons.
+
+    Checks ``dem.json`` (complete), the frame sequence, the deck against the scene's and
+    against the first usable seed's. Without ``skip_damaged`` the first failure is raised.
+    """
+    usable, skipped, reference = [], [], None
+    for run_dir in map(Path, run_dirs):
+        try:
+            info = RunInfo.read(run_dir)
+            check_complete(info)
+            if settings.expected is not None:
+                check_scene(info, settings.expected)
+            if reference is not None:
+                check_same_deck(reference, info)
+            checked_dump_files(info)
+        except RunError as exc:
+            if not settings.skip_damaged:
+                raise
+            skipped.append({"run": str(run_dir), "reason": str(exc)})
+            continue
+        reference = reference or info
+        usable.append(run_dir)
+    return usable, skipped
 
 
 def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: str | Path) -> dict:
     """Analyse the seeds of one case and write the tables to ``out_dir``.
 
-    Writes ``timeseries.csv`` and ``profiles.csv`` (means, and ``_sd`` columns when there
-    are several seeds), per seed ``seeds/<seed>/{timeseries,profiles}.csv`` (several seeds
-    only), spanwise tables per seed (see :mod:`analysis.spanwise`) and ``dem_analysis.json``
-    describing what was done. Returns that description.
+    Every run is checked and binned before anything is written (a refused case leaves
+    ``out_dir`` as it was). Writes ``timeseries.csv`` and ``profiles.csv`` (means, and
+    ``_sd`` columns when there are several seeds), per seed
+    ``seeds/<seed>/{timeseries,profiles}.csv`` (several seeds only), spanwise tables per seed
+    (see :mod:`analysis.spanwise`) and ``dem_analysis.json`` describing what was done
+    (``skipped_runs``: runs left out by ``settings.skip_damaged``, with the reason). Returns
+    that description.
+
+    Raises
+    ------
+    RunError, scene.dump.DumpError
+        A damaged run (without ``skip_damaged``), or no usable run at all.
     """
+    usable, skipped = _usable_runs(run_dirs, settings)
+    analysed = []
+    for run_dir in usable:
+        try:
+            analysed.append(analyse_run(run_dir, settings))
+        except RunError as exc:     # DumpError too: damage found while streaming the frames
+            if not settings.skip_damaged:
+                raise
+            skipped.append({"run": str(run_dir), "reason": str(exc)})
+    if not analysed:
+        raise RunError(Path(run_dirs[0]) / "dem.json", "runs",
+                       "no usable run: " + "; ".join(s["reason"] for s in skipped))
+    for s in skipped:
+        print(f"warning: skipped damaged run {s['reason']}", file=sys.stderr)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    series, profiles, seeds, incomplete = [], [], [], []
-    for run_dir in run_dirs:
-        run, ts, prof = analyse_run(run_dir, settings)
-        seed = run.info.seed
-        if seed in seeds:
-            seed = f"{seed}-{len(seeds)}"
-        seeds.append(seed)
-        if not run.info.complete:
-            incomplete.append(str(run_dir))
-        target = out_dir if len(run_dirs) == 1 else out_dir / "seeds" / str(seed)
+    several = len(analysed) > 1
+    series, profiles, seeds = [], [], []
+    for run, ts, prof in analysed:
+        seeds.append(run.info.seed)
+        target = out_dir / "seeds" / str(run.info.seed) if several else out_dir
         target.mkdir(parents=True, exist_ok=True)
-        if len(run_dirs) > 1:
+        if several:
             ts.to_csv(target / "timeseries.csv", index=False)
             prof.to_csv(target / "profiles.csv", index=False)
         if run.span is not None:
@@ -393,11 +392,12 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
         profiles.append(prof)
     combine_seeds(series, ["t"]).to_csv(out_dir / "timeseries.csv", index=False)
     combine_seeds(profiles, ["t", "y"]).to_csv(out_dir / "profiles.csv", index=False)
+    run = analysed[0][0]
     meta = {
         "label": settings.label,
-        "runs": [str(r) for r in run_dirs],
+        "runs": [str(r.info.path) for r, _, _ in analysed],
         "seeds": seeds,
-        "incomplete_runs": incomplete,
+        "skipped_runs": skipped,
         "species": list(run.species),
         "diameters": list(run.diameters),
         "bin_width": settings.bin_width,
@@ -417,29 +417,12 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
 
 def frames_near(run_dir: str | Path, times: Sequence[float],
                 columns: Sequence[str] = ("type", "radius", "x", "y", "z")) -> list:
-    """The frame nearest each of ``times`` (for snapshots); reads only the files it needs
-    when the file names carry the time step (``flow.<timestep>[.gz]``)."""
+    """The frame nearest each of ``times`` (for snapshots) of a run that passes the checks of
+    :mod:`analysis.runs`; reads only the files it needs."""
     info = RunInfo.read(run_dir)
-    files = dump_files(Path(run_dir) / "dump")
-    if not files:
-        raise RunError(run_dir, "no dump files (dump/flow.*)")
-    steps = [_step_of(p) for p in files]
-    if all(s is not None for s in steps):
-        file_times = info.time(np.array(steps))
-        picks = [files[int(np.argmin(np.abs(file_times - t)))] for t in times]
-        cache = {p: next(iter_run_frames([p], columns)) for p in set(picks)}
-        return [cache[p] for p in picks]
-    best: list = [None] * len(times)
-    for frame in iter_run_frames(files, columns):
-        tf = info.time(frame.timestep)
-        for k, t in enumerate(times):
-            if best[k] is None or abs(tf - t) < abs(info.time(best[k].timestep) - t):
-                best[k] = frame
-    return best
-
-
-def _step_of(path: Path) -> int | None:
-    import re
-
-    m = re.search(r"\.(\d+)(?:\.gz)?$", path.name)
-    return int(m.group(1)) if m else None
+    check_complete(info)
+    files = checked_dump_files(info)
+    file_times = info.time(np.array([dump_step(p) for p in files]))
+    picks = [files[int(np.argmin(np.abs(file_times - t)))] for t in times]
+    cache = {p: next(iter_run_frames([p], columns)) for p in set(picks)}
+    return [cache[p] for p in picks]

@@ -24,12 +24,12 @@ from typing import Sequence
 
 import numpy as np
 
-from .binning import Bins, slab_pieces
-from .dem import RunError, RunInfo, _type_map
-from .dump import dump_files, iter_run_frames
+from scene.dump import STRESS_COLUMNS, dump_step, iter_run_frames
+from scene.solids import sphere_volume
 
-#: dump columns of the per-atom contact stress x volume: xx, yy, zz, xy
-STRESS_COLUMNS = ("c_satom[1]", "c_satom[2]", "c_satom[3]", "c_satom[4]")
+from .binning import Bins, slab_pieces
+from .dem import _type_map
+from .runs import FrameChecker, RunError, RunInfo, check_complete, checked_dump_files
 #: components of a stress profile, in this order
 COMPONENTS = ("Pxx", "Pyy", "Pzz", "tau")
 
@@ -85,7 +85,7 @@ def bin_stress(y: np.ndarray, radius: np.ndarray, species: np.ndarray, n_species
     """
     nb = bins.n + 2
     atom, col, piece = slab_pieces(y, radius, bins)
-    frac = piece / ((4.0 * np.pi / 3.0) * radius[atom] ** 3)        # share of the sphere in the bin
+    frac = piece / (sphere_volume(2.0 * radius[atom]))        # share of the sphere in the bin
     bin_volume = area * bins.width
 
     def per_bin(weight):
@@ -95,7 +95,7 @@ def bin_stress(y: np.ndarray, radius: np.ndarray, species: np.ndarray, n_species
     sign = np.array([-1.0, -1.0, -1.0, 1.0])
     contact = np.array([sign[k] * per_bin(stress_volume[atom, k]) for k in range(4)]) / bin_volume
     fl = (species[atom] >= 0).astype(float)
-    mass = density * (4.0 * np.pi / 3.0) * radius[atom] ** 3 * fl
+    mass = density * sphere_volume(2.0 * radius[atom]) * fl
     m_bin = per_bin(mass)
     vx, vy, vz = (velocity[atom, k] for k in range(3))
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -112,8 +112,7 @@ def bin_stress(y: np.ndarray, radius: np.ndarray, species: np.ndarray, n_species
     return phi, mean[0], (contact + kinetic) / density, contact / density
 
 
-def stress_frames(run_dir: str | Path, bin_width: float, files: Sequence[Path] | None = None,
-                  t_min: float = 0.0) -> tuple[Bins, list[StressFrame]]:
+def stress_frames(run_dir: str | Path, bin_width: float, t_min: float = 0.0) -> tuple[Bins, list[StressFrame]]:
     """Bin every frame at or after ``t_min`` of a run written with ``dem.sampling.stress``.
 
     Returns the bins (from the base surface, ``y = 0``) and one :class:`StressFrame` per frame.
@@ -121,22 +120,25 @@ def stress_frames(run_dir: str | Path, bin_width: float, files: Sequence[Path] |
     Raises
     ------
     RunError
-        No dumps, or dumps without the stress columns (the deck lacked ``dem.sampling.stress``).
+        Dumps without the stress columns (the deck lacked ``dem.sampling.stress``), or a run
+        the checks of :mod:`analysis.runs` refuse (unfinished, gaps, a lost atom).
     """
     info = RunInfo.read(run_dir)
+    check_complete(info)
     if not info.raw.get("dump", {}).get("stress"):
-        raise RunError(run_dir, "the run has no per-atom stress (build its deck with dem.sampling.stress: true)")
+        raise RunError(info.meta_path, "dump.stress",
+                       "the run has no per-atom stress (build its deck with dem.sampling.stress: true)")
     density = float(info.raw["density"])
     lut = _type_map(info, info.species)
-    files = list(files) if files is not None else dump_files(Path(run_dir) / "dump")
-    if not files:
-        raise RunError(run_dir, "no dump files (dump/flow.*)")
+    files = checked_dump_files(info)
+    # every file is checked by name; only those from t_min on are read
+    files = [p for p in files if info.time(dump_step(p)) >= t_min - 0.5 * info.dt]
+    check_frame = FrameChecker(info, files)
     columns = ("type", "radius", "y", "vx", "vy", "vz", *STRESS_COLUMNS)
     bins, out = None, []
     for frame in iter_run_frames(files, columns):
+        check_frame(frame)
         t = float(info.time(frame.timestep))
-        if t < t_min - 0.5 * info.dt:
-            continue
         typ = frame["type"].astype(np.int64)
         y = frame["y"] - info.base_surface_y
         if bins is None:
@@ -147,6 +149,7 @@ def stress_frames(run_dir: str | Path, bin_width: float, files: Sequence[Path] |
         phi, v, stress, contact = bin_stress(y, frame["radius"], lut[typ], len(info.species), vel, sv, bins, area,
                                              density)
         out.append(StressFrame(t, phi.sum(axis=0), phi, v, stress, contact))
+    check_frame.finish()
     if not out:
-        raise RunError(run_dir, f"no frame at or after t = {t_min:g}")
+        raise RunError(info.meta_path, "end_step", f"no frame at or after t = {t_min:g}")
     return bins, out

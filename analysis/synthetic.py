@@ -1,8 +1,8 @@
 """Synthetic LAMMPS output for tests and benchmarks: dump frames and run directories.
 
 Writes what ``lammps_inputs`` runs write (INTERFACES.md): ``dump custom`` text frames with
-columns ``id type radius x y z vx vy vz`` (one space after every value, as LAMMPS does),
-plain or gzipped, and a ``dem.json``.
+the deck's columns (:data:`scene.dump.DUMP_COLUMNS`; one space after every value, as LAMMPS
+does), plain or gzipped, named as the deck names them, and a ``dem.json`` of a complete run.
 """
 
 from __future__ import annotations
@@ -14,7 +14,9 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
-COLUMNS = ("id", "type", "radius", "x", "y", "z", "vx", "vy", "vz")
+from scene.dump import DUMP_COLUMNS as COLUMNS
+from scene.dump import DUMP_DIR, DUMP_STEM
+from scene.solids import sphere_volume
 
 
 def format_frame(timestep: int, box: np.ndarray, atoms: Mapping[str, np.ndarray],
@@ -64,22 +66,51 @@ def simple_cubic(lx: float, ly: float, lz: float, spacing: float = 1.0, y0: floa
 
 def write_run(run_dir: str | Path, species: Sequence[Mapping], frames: Iterable[tuple[int, Mapping[str, np.ndarray]]],
               box: np.ndarray, base_type: int, base_surface_y: float = 0.0, dt: float = 1e-4, tilt_step: int = 0,
-              theta: float = 25.0, seed: int = 1, gz: bool = True, complete: bool = True) -> Path:
+              theta: float = 25.0, seed: int = 1, gz: bool = True, complete: bool = True,
+              scene: Mapping | None = None) -> Path:
     """A run directory: ``dem.json`` and one dump file per frame ``dump/flow.<timestep>[.gz]``.
 
-    ``species``: ``[{"name", "d", "type"}]``; ``frames``: ``(timestep, atoms)`` pairs.
+    ``species``: ``[{"name", "d", "type"}]`` (``fraction`` and ``count`` are taken from the
+    first frame after the tilt unless given); ``frames``: ``(timestep, atoms)`` pairs. The
+    dump interval and last step in ``dem.json`` are those of the frames after the tilt.
+    ``scene``: further ``dem.json`` fields (e.g. ``scene``, ``t_end``, ``contact``) to match a
+    scene the run is analysed with.
     """
     run_dir = Path(run_dir)
-    (run_dir / "dump").mkdir(parents=True, exist_ok=True)
+    (run_dir / DUMP_DIR).mkdir(parents=True, exist_ok=True)
     box = np.asarray(box, float)
-    n_flow = n_base = 0
+    steps, first = [], None
     for step, atoms in frames:
-        name = f"flow.{step}" + (".gz" if gz else "")
-        write_dump(run_dir / "dump" / name, [format_frame(step, box, atoms)])
-        n_base = int(np.sum(np.asarray(atoms["type"]) == base_type))
-        n_flow = len(atoms["type"]) - n_base
-    meta = {"species": [dict(s) for s in species], "base_type": base_type, "base_surface_y": base_surface_y,
-            "dt": dt, "tilt_step": tilt_step, "theta": theta, "box": list(box[:, 1] - box[:, 0]), "seed": seed,
-            "n_atoms": {"flowing": n_flow, "base": n_base}, "complete": complete}
+        name = f"{DUMP_STEM}.{step}" + (".gz" if gz else "")
+        write_dump(run_dir / DUMP_DIR / name, [format_frame(step, box, atoms)])
+        if step >= tilt_step:
+            steps.append(step)
+            first = atoms if first is None else first
+    typ = np.asarray(first["type"]) if first is not None else np.zeros(0, int)
+    radius = np.asarray(first.get("radius", np.full(typ.size, 0.5))) if first is not None else np.zeros(0)
+    volume = {int(t): float(np.sum(sphere_volume(2.0 * radius[typ == t]))) for t in set(typ.tolist())}
+    flowing = sum(v for t, v in volume.items() if t != base_type) or 1.0
+    listed = []
+    for s in species:
+        entry = dict(s)
+        entry.setdefault("count", int(np.sum(typ == entry["type"])))
+        entry.setdefault("fraction", volume.get(int(entry["type"]), 0.0) / flowing)
+        listed.append(entry)
+    steps = sorted(steps)
+    interval = int(np.diff(steps).min()) if len(steps) > 1 else 1
+    end_step = steps[-1] if steps else tilt_step
+    meta = {"species": listed, "base_type": base_type, "base_surface_y": base_surface_y,
+            "dt": dt, "tilt_step": tilt_step, "end_step": end_step, "t_end": (end_step - tilt_step) * dt,
+            "theta": theta, "box": list(box[:, 1] - box[:, 0]), "seed": seed,
+            "n_atoms": {"flowing": int(np.sum(typ != base_type)), "base": int(np.sum(typ == base_type))},
+            "dump": {"interval_steps": interval, "columns": list(COLUMNS)}, "complete": complete,
+            **dict(scene or {})}
     (run_dir / "dem.json").write_text(json.dumps(meta, indent=2))
     return run_dir
+
+
+def deck_fields(scene) -> dict:
+    """The ``dem.json`` fields a deck of ``scene`` (a :class:`scene.Scene` at its variant)
+    records about the scene, for ``write_run(..., scene=deck_fields(sc))``."""
+    return {"scene": scene.name, "variant": scene.variant, "theta": scene.theta_deg, "t_end": scene.t_end,
+            "init": scene.init, "contact": dict(scene.dem["contact"])}

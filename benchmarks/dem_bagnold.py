@@ -27,6 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import scene  # noqa: E402
 import lammps_inputs as li  # noqa: E402
+from scene.dump import dump_files, read_frame  # noqa: E402
 
 
 def slab_volume(yc, r, a, b):
@@ -106,16 +107,16 @@ def main(argv=None):
     print(f"run: {time.time() - start:.0f} s wall; base surface y = {meta['base_surface_y']:.3f}, "
           f"{meta['n_atoms']['base']} base particles, settled: {meta['settle']}")
 
-    frames_all = li.dump_files(out)
+    frames_all = dump_files(out)
     dt = meta["dt"]
     t = np.array([s * dt for s, _ in frames_all])
     vmean = []
     for _, p in frames_all:
-        fr = li.read_dump(p)
+        fr = read_frame(p)
         vmean.append(fr["vx"][fr["type"] != meta["base_type"]].mean())
     vmean = np.array(vmean)
     print("mean velocity v_avg(t):", ", ".join(f"t={ti:.0f}: {vi:.3f}" for ti, vi in zip(t[::4], vmean[::4])))
-    last = [li.read_dump(p) for (s, p), ti in zip(frames_all, t) if ti >= t_end - window - 1e-9]
+    last = [read_frame(p) for (s, p), ti in zip(frames_all, t) if ti >= t_end - window - 1e-9]
     half = len(last) // 2
     drift = (np.mean(vmean[-half:]) - np.mean(vmean[-2 * half:-half])) / np.mean(vmean[-2 * half:])
     print(f"steadiness: mean velocity changes by {100 * drift:+.1f} % between the two halves "

@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 
 from scene import Scene
+from scene.dump import read_frame
 
 from . import contact as ct
 from .deck import STYLES, contact_text, write_data
-from .dumps import read_dump
 from .layout import Layout
 from .run import LammpsError, stream_lammps, lammps_command
 
@@ -87,6 +87,6 @@ def measure_restitution(scene: Scene, workdir: str | Path, lmp: str = "lmp", v0:
         rc, error, _ = stream_lammps(lammps_command("in.collision", 1, lmp), workdir, out)
     if rc != 0:
         raise LammpsError(error or f"exit code {rc}", workdir, rc)
-    frame = read_dump(workdir / "after.txt")
+    frame = read_frame(workdir / "after.txt", ["vx"])
     vx = frame["vx"]
     return {f"{i}-{j}": float((vx[2 * k + 1] - vx[2 * k]) / v0) for k, (i, j) in enumerate(pairs)}

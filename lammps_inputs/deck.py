@@ -33,12 +33,13 @@ from typing import Any
 import numpy as np
 
 from scene import Scene, SceneError
+from scene.dump import DUMP_DIR, dump_columns, dump_pattern
 
 from . import contact as ct
 from .layout import Layout, build_layout, check_scene
 
 DECK_FILES = ("in.chute", "in.contact", "in.flow", "in.resume", "data.init")
-DUMP_DIR, RESTART_DIR = "dump", "restart"
+RESTART_DIR = "restart"
 #: deck-side marker that LAMMPS writes after the last step (read by ``run_deck``)
 FINISHED_FILE = "finished.txt"
 SETUP_FILE = "setup.txt"
@@ -90,21 +91,12 @@ def auto_ranks(n_atoms: int) -> int:
     return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
 
 
-#: particle columns of every dump
-DUMP_COLUMNS = ("id", "type", "radius", "x", "y", "z", "vx", "vy", "vz")
-#: per-atom virial stress x volume (xx, yy, zz, xy) appended with ``dem.sampling.stress``
-STRESS_COLUMNS = ("c_satom[1]", "c_satom[2]", "c_satom[3]", "c_satom[4]")
 STRESS_TEXT = """\
 # per-atom stress x volume of the contacts (pair virial, no kinetic part: the analysis takes
 # the velocity fluctuations about each bin's mean from the dumped velocities), evaluated only
 # on dump steps; columns xx yy zz xy (LAMMPS sign: minus the pressure tensor times volume)
 compute         satom all stress/atom NULL virial
 """
-
-
-def dump_columns(sampling) -> tuple[str, ...]:
-    """Columns of the particle dumps: the particle columns, and the stress ones when asked."""
-    return DUMP_COLUMNS + (STRESS_COLUMNS if sampling["stress"] else ())
 
 
 def steps(time: float, dt: float) -> int:
@@ -394,7 +386,7 @@ def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -
                          f"{settle['max_time']:g} is too short: the lattice needs about {settle_min_time:.3g} to fall")
     base_min_time = math.sqrt(2.0 * float(layout.positions[layout.types == n_types, 1].max())) + 1.0
     dump_format = "custom/gz" if ("custom/gz" in lammps_styles(lmp) or not lammps_styles(lmp)) else "custom"
-    dump_pattern = f"{DUMP_DIR}/flow.*.gz" if dump_format == "custom/gz" else f"{DUMP_DIR}/flow.*"
+    pattern = dump_pattern(gz=dump_format == "custom/gz")
     info = dict(
         thermo_steps=steps(sampling["thermo_interval"], dt),
         check_steps=steps(0.1, dt),
@@ -407,8 +399,8 @@ def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -
         settle_max_steps=steps(settle["max_time"], dt),
         # no particle outruns free sliding down the slope (or the initial fall) by 2x
         v_limit=max(100.0, 2.0 * scene.t_end * math.sin(scene.theta), 4.0 * math.sqrt(2 * layout.lattice_top)),
-        dump_format=dump_format, dump_pattern=dump_pattern,
-        dump_columns=dump_columns(sampling), stress_text=STRESS_TEXT if sampling["stress"] else "",
+        dump_format=dump_format, dump_pattern=pattern,
+        dump_columns=dump_columns(bool(sampling["stress"])), stress_text=STRESS_TEXT if sampling["stress"] else "",
         wall_args=ct.PairCoeff(0, 0, ct.sphere_mass(d_b), dem["contact"]["kn"],
                                dem["contact"]["kn"] * dem["contact"]["kt_over_kn"],
                                ct.pair_damping(dem["contact"]["kn"], ct.sphere_mass(d_b), dem["contact"]["restitution"]),

@@ -8,9 +8,10 @@ import pytest
 
 from analysis import dem
 from analysis.__main__ import main
-from analysis.dump import DumpError
+from scene.dump import DumpError
 from analysis.spanwise import SpanwiseSpec, zvar
-from analysis.synthetic import simple_cubic, write_run
+from analysis.synthetic import deck_fields, simple_cubic, write_run
+from scene import load_scene
 
 SPECIES = [{"name": "L", "d": 1.0, "type": 1}, {"name": "S", "d": 1.0, "type": 2}]
 LX, LZ, DEPTH, BASE_Y = 6.0, 6.0, 8.0, 1.0
@@ -31,12 +32,12 @@ def lattice_atoms(t, split="y", v0=0.0):
             "vx": np.concatenate([v0 + 0.1 * t + 0.2 * y, np.zeros(nb)])}
 
 
-def make_run(path, seed=1, v0=0.0, split="y", gz=True):
+def make_run(path, seed=1, v0=0.0, split="y", gz=True, scene=None):
     box = np.array([[0, LX], [0, 20.0], [0, LZ]])
     steps = [0] + [TILT + 1000 * k for k in range(11)]           # a settling frame before the tilt
     frames = [(s, lattice_atoms(max(0, (s - TILT) * DT), split, v0)) for s in steps]
     return write_run(path, SPECIES, frames, box, base_type=3, base_surface_y=BASE_Y, dt=DT, tilt_step=TILT,
-                     seed=seed, gz=gz)
+                     seed=seed, gz=gz, scene=scene)
 
 
 def test_run_tables(tmp_path):
@@ -114,12 +115,13 @@ def test_zvar_of_a_uniform_state_is_zero():
 def test_unknown_type_and_missing_dumps(tmp_path):
     run = make_run(tmp_path / "run")
     meta = json.loads((run / "dem.json").read_text())
-    meta["species"] = meta["species"][:1]
+    species = meta["species"]
+    meta["species"] = species[:1]
     (run / "dem.json").write_text(json.dumps(meta))
-    with pytest.raises(DumpError, match=r"atom types \[2\]"):
+    with pytest.raises(dem.RunError, match=r"atom types \[2\] are neither"):
         dem.bin_run(run, 0.5)
     (tmp_path / "empty").mkdir()
-    (tmp_path / "empty" / "dem.json").write_text(json.dumps({**meta, "species": SPECIES}))
+    (tmp_path / "empty" / "dem.json").write_text(json.dumps({**meta, "species": species}))
     with pytest.raises(dem.RunError, match="no dump files"):
         dem.bin_run(tmp_path / "empty", 0.5)
 
@@ -140,8 +142,8 @@ dem:
 
 
 def test_cli_dem_with_scene(tmp_path, capsys):
-    make_run(tmp_path / "run")
     (tmp_path / "scene.yaml").write_text(SCENE)
+    make_run(tmp_path / "run", scene=deck_fields(load_scene(tmp_path / "scene.yaml").at_variant("small")))
     code = main(["dem", str(tmp_path / "run"), "--scene", str(tmp_path / "scene.yaml"), "--variant", "small",
                  "-o", str(tmp_path / "out")])
     assert code == 0

@@ -5,7 +5,7 @@ import gzip
 import numpy as np
 import pytest
 
-from analysis.dump import DumpError, dump_files, iter_frames, iter_run_frames, read_frames
+from scene.dump import DumpError, dump_files, dump_step, iter_frames, iter_run_frames, read_frames
 from analysis.synthetic import format_frame, write_dump
 
 BOX = np.array([[0.0, 4.0], [-1.0, 9.0], [0.0, 3.0]])
@@ -54,7 +54,7 @@ def test_plain_and_gzip_agree_and_multimember(tmp_path):
 
 
 def test_streaming_gzip_path(tmp_path, monkeypatch):
-    import analysis.dump as dump
+    import scene.dump as dump
 
     path = write_dump(tmp_path / "s.gz", frames_text([300] * 6))
     whole = read_frames(path)
@@ -76,11 +76,16 @@ def test_padded_columns_are_read(tmp_path):
 
 
 def test_run_files_in_timestep_order(tmp_path):
+    (tmp_path / "dump").mkdir()
     for step in (100, 20, 3):
-        write_dump(tmp_path / f"flow.{step}.gz", [format_frame(step, BOX, atoms(4, step))])
+        write_dump(tmp_path / "dump" / f"flow.{step}.gz", [format_frame(step, BOX, atoms(4, step))])
+    (tmp_path / "dump" / "flow.20.gz.tmp").write_text("a half-written file is not a dump")
+    (tmp_path / "dump" / "flow.20").write_text("")              # a plain twin of a step is listed
     files = dump_files(tmp_path)
-    assert [f.name for f in files] == ["flow.3.gz", "flow.20.gz", "flow.100.gz"]
-    assert [f.timestep for f in iter_run_frames(files)] == [3, 20, 100]
+    assert [(s, f.name) for s, f in files] == [(3, "flow.3.gz"), (20, "flow.20"), (20, "flow.20.gz"),
+                                               (100, "flow.100.gz")]
+    assert [f.timestep for f in iter_run_frames([f for _, f in files])] == [3, 20, 100]
+    assert dump_step("flow.7.gz") == 7 and dump_step("flow.7") == 7 and dump_step("flow.x.gz") is None
 
 
 def _error(path, **kw):

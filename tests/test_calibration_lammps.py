@@ -9,7 +9,8 @@ import pytest
 import lammps_inputs as li
 import scene
 from analysis.calibration import bulk_state
-from analysis.stress import STRESS_COLUMNS, stress_frames
+from analysis.stress import stress_frames
+from scene.dump import STRESS_COLUMNS
 
 pytestmark = pytest.mark.lammps
 

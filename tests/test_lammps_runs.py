@@ -15,6 +15,8 @@ import yaml
 
 import scene
 import lammps_inputs as li
+from scene.dump import dump_files, read_frame
+from scene.solids import sphere_volume
 
 pytestmark = pytest.mark.lammps
 
@@ -69,14 +71,14 @@ def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
     sc, info, res, work = tiny_run
     meta = li.read_meta(work)
     assert res.complete and meta["complete"] is True
-    frames = li.dump_files(work)
+    frames = dump_files(work)
     steps = [s for s, _ in frames]
     assert steps[0] == 0 and steps[-1] == info.end_step          # the frame at the tilt and the last
     assert np.all(np.diff(steps) == info.dump_steps)
     n_total = meta["n_atoms"]["flowing"] + meta["n_atoms"]["base"]
     vx = []
     for _, path in frames:
-        fr = li.read_dump(path)
+        fr = read_frame(path)
         assert len(fr["id"]) == n_total                          # no atom lost
         flow = fr["type"] != meta["base_type"]
         assert flow.sum() == meta["n_atoms"]["flowing"]
@@ -89,7 +91,7 @@ def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
     print("mean downhill velocity per frame:", np.round(vx, 4))
     assert abs(vx[0]) < 0.02 and vx[-1] > 0.1 and np.all(np.diff(vx) > 0)
     # frozen base: base atoms at rest, surface where a monolayer of unit spheres puts it
-    fr = li.read_dump(frames[-1][1])
+    fr = read_frame(frames[-1][1])
     base = fr["type"] == meta["base_type"]
     assert np.all(fr["vx"][base] == 0)
     assert 0.8 < meta["base_surface_y"] < 1.6
@@ -98,13 +100,13 @@ def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
 
 def test_tiny_chute_fractions_match_scene_within_one_particle(tiny_run):
     sc, info, res, work = tiny_run
-    fr = li.read_dump(li.dump_files(work)[-1][1])
+    fr = read_frame(dump_files(work)[-1][1])
     meta = li.read_meta(work)
     flow = fr["type"] != meta["base_type"]
-    vol = {t: float(np.sum(math.pi / 6 * (2 * fr["radius"][flow & (fr["type"] == t)]) ** 3)) for t in (1, 2, 3)}
+    vol = {t: float(np.sum(sphere_volume(2 * fr["radius"][flow & (fr["type"] == t)]))) for t in (1, 2, 3)}
     total = sum(vol.values())
     for s, spec in zip(sc.species, meta["species"]):
-        v_one = math.pi / 6 * s.d ** 3
+        v_one = sphere_volume(s.d)
         assert abs(vol[spec["type"]] / total - s.fraction) <= v_one / total, s.name
         assert np.sum(flow & (fr["type"] == spec["type"])) == spec["count"]
 
@@ -153,7 +155,7 @@ def test_kill_half_way_and_rerun_resumes_from_last_restart(tmp_path):
     assert len(loops) == 1 and f"for {end_step - step} steps" in loops[0]   # no settling again
     meta = li.read_meta(out)
     assert meta["complete"] is True and meta["base_surface_y"] > 0
-    frames = [s for s, _ in li.dump_files(out)]
+    frames = [s for s, _ in dump_files(out)]
     assert frames[0] == 0 and frames[-1] == end_step
     assert np.all(np.diff(frames) == meta["dump"]["interval_steps"])
 

@@ -1,4 +1,12 @@
-"""Streaming reader for LAMMPS ``dump custom`` text files, plain or gzipped.
+"""The particle dumps of a DEM run directory: their file names and columns, and their reader.
+
+One owner for what the deck writes and the analysis reads (INTERFACES.md, "DEM run
+directory"): the dump directory and file-name pattern ``dump/flow.<timestep>[.gz]``
+(:func:`dump_pattern`, :func:`dump_step`, :func:`dump_files`), the columns
+(:func:`dump_columns`), and the streaming reader of LAMMPS ``dump custom`` text files,
+plain or gzipped (:func:`iter_frames`, :func:`iter_run_frames`, :func:`read_frame`).
+It sits in ``scene`` because both ``lammps_inputs`` and ``analysis`` use it and neither
+may import the other.
 
 A file is read frame by frame: only one frame's atoms (and a few MB of buffered text) are
 in memory at a time. The ATOMS block of a frame is located with one byte search for the
@@ -7,7 +15,8 @@ Gzipped files are inflated with libdeflate when the system has it (about twice a
 zlib; a per-frame file is then inflated whole) and stream through zlib otherwise.
 
 Every defect (bad header, missing column, short or non-numeric atom line, truncated file or
-compressed stream) raises :class:`DumpError`, whose message names the file and the frame.
+compressed stream) raises :class:`DumpError` (a :class:`scene.SceneError`), whose message
+names the file and the frame.
 """
 
 from __future__ import annotations
@@ -27,19 +36,57 @@ from typing import Iterator, Sequence
 import numpy as np
 import pandas as pd
 
+from .core import SceneError
+
+#: Directory of the particle dumps inside a run directory.
+DUMP_DIR = "dump"
+#: File-name stem of the particle dumps: ``flow.<timestep>`` or ``flow.<timestep>.gz``.
+DUMP_STEM = "flow"
+#: Particle columns of every dump, in the order the deck writes them.
+DUMP_COLUMNS = ("id", "type", "radius", "x", "y", "z", "vx", "vy", "vz")
+#: Per-atom virial stress x volume (xx, yy, zz, xy) appended with ``dem.sampling.stress``.
+STRESS_COLUMNS = ("c_satom[1]", "c_satom[2]", "c_satom[3]", "c_satom[4]")
+_DUMP_NAME = re.compile(rf"^{DUMP_STEM}\.(\d+)(\.gz)?$")
+
 #: Compressed files up to this size are inflated in one libdeflate call; larger ones stream.
 WHOLE_FILE_LIMIT = 64 << 20
 #: Bytes read (or inflated) per refill when streaming.
 CHUNK = 1 << 22
 
 
-class DumpError(ValueError):
+def dump_columns(stress: bool) -> tuple[str, ...]:
+    """Columns of the particle dumps: the particle columns, and the stress ones when asked."""
+    return DUMP_COLUMNS + (STRESS_COLUMNS if stress else ())
+
+
+def dump_pattern(gz: bool) -> str:
+    """The deck's ``dump`` file argument, relative to the run directory (``*`` = timestep)."""
+    return f"{DUMP_DIR}/{DUMP_STEM}.*" + (".gz" if gz else "")
+
+
+def dump_step(path: str | Path) -> int | None:
+    """Timestep in a dump file's name (``flow.<timestep>[.gz]``); None for any other name."""
+    m = _DUMP_NAME.match(Path(path).name)
+    return int(m.group(1)) if m else None
+
+
+def dump_files(run_dir: str | Path) -> list[tuple[int, Path]]:
+    """Dump files of a run directory as ``(timestep, path)``, by timestep (then name).
+
+    Only names of the pattern count; a plain and a gzipped file of one step both appear
+    (the caller decides: the analysis refuses such a pair).
+    """
+    found = [(dump_step(p), p) for p in (Path(run_dir) / DUMP_DIR).glob(f"{DUMP_STEM}.*") if p.is_file()]
+    return sorted(((s, p) for s, p in found if s is not None), key=lambda sp: (sp[0], sp[1].name))
+
+
+class DumpError(SceneError):
     """A dump file that cannot be read; names the file, the frame (0-based) and the reason."""
 
     def __init__(self, path: str | Path, frame: int | None, reason: str, timestep: int | None = None):
-        self.path, self.frame, self.timestep, self.reason = str(path), frame, timestep, reason
-        where = "" if frame is None else f" frame {frame}" + ("" if timestep is None else f" (timestep {timestep})")
-        super().__init__(f"{path}:{where}: {reason}")
+        self.path, self.frame, self.timestep = str(path), frame, timestep
+        where = "file" if frame is None else f"frame {frame}" + ("" if timestep is None else f" (timestep {timestep})")
+        super().__init__(str(path), where, reason)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -464,16 +511,9 @@ def read_frames(path: str | Path, columns: Sequence[str] | None = None) -> list[
     return list(iter_frames(path, columns))
 
 
-_STEP = re.compile(r"(\d+)(?:\.gz)?$")
-
-
-def dump_files(directory: str | Path, stem: str = "flow") -> list[Path]:
-    """Dump files ``<stem>.<timestep>[.gz]`` (or ``<stem>*``) in ``directory``, in timestep order."""
-    directory = Path(directory)
-    files = [p for p in directory.glob(f"{stem}*") if p.is_file()]
-
-    def key(p: Path):
-        m = _STEP.search(p.name)
-        return (int(m.group(1)) if m else -1, p.name)
-
-    return sorted(files, key=key)
+def read_frame(path: str | Path, columns: Sequence[str] | None = None) -> Frame:
+    """The one frame of a one-frame file (the deck writes one file per frame)."""
+    frames = read_frames(path, columns)
+    if len(frames) != 1:
+        raise DumpError(path, None, f"holds {len(frames)} frames, expected one")
+    return frames[0]

@@ -1,0 +1,298 @@
+"""Which DEM run directories may be analysed: the checks made before (and while) a run is binned.
+
+The analysis trusts no run blindly (issue #13.3). A run is refused, with a
+:class:`RunError` (a :class:`scene.SceneError`: one line naming the file, the field and the
+reason), when
+
+- ``dem.json`` lacks a field the analysis needs, or does not say ``complete: true``
+  (:meth:`RunInfo.read`, :func:`check_complete`);
+- its frame sequence has a gap or a duplicate: a missing or zero-byte dump, a plain and a
+  gzipped dump of one step, a file whose name and frame disagree, a frame off the dump
+  interval or beyond the last step (:func:`checked_dump_files`, :func:`check_frame`);
+- a frame's atom set differs from the deck's (atoms per type against ``dem.json``'s species
+  counts and base count: a lost flowing atom; :func:`check_frame`);
+- the seeds of one case come from different decks, or a deck from another scene than the
+  one analysed (:func:`check_same_deck`, :func:`check_scene`).
+
+Frames before the tilt (settling; the deck writes none) are left out, not checked.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from scene import SceneError
+from scene.dump import DUMP_DIR, Frame, dump_files, dump_step
+
+#: ``dem.json`` fields that define a deck apart from its seed: seeds of one case agree on all.
+DECK_FIELDS = ("scene", "variant", "species", "base_type", "base_d", "dt", "tilt_step", "end_step", "t_end",
+               "theta", "init", "box", "n_atoms.flowing", "solid_volume_per_area", "density", "contact.kn",
+               "contact.kt_over_kn", "contact.friction", "contact.restitution", "contact.collision_steps",
+               "dump.interval_steps", "dump.columns")
+
+
+class RunError(SceneError):
+    """A run directory that cannot be analysed; names the file, the field and the reason."""
+
+    def __init__(self, origin: str | Path, field: str, reason: str):
+        super().__init__(str(origin), field, reason)
+
+
+def _field(raw: Mapping, dotted: str) -> Any:
+    """``raw["a"]["b"]`` for ``"a.b"``; KeyError naming the dotted field when absent."""
+    value: Any = raw
+    for key in dotted.split("."):
+        if not isinstance(value, Mapping) or key not in value:
+            raise KeyError(dotted)
+        value = value[key]
+    return value
+
+
+@dataclasses.dataclass(frozen=True)
+class RunInfo:
+    """What ``dem.json`` says about a run (lengths in d_s, time in sqrt(d_s/g))."""
+
+    path: Path
+    species: tuple[str, ...]
+    diameters: tuple[float, ...]
+    types: tuple[int, ...]
+    counts: tuple[int, ...]          # flowing atoms per species
+    base_type: int
+    base_surface_y: float
+    n_base: int
+    dt: float
+    tilt_step: int
+    end_step: int
+    dump_interval_steps: int
+    theta: float
+    box: tuple[float, ...]
+    seed: int
+    complete: bool
+    raw: Mapping
+
+    @property
+    def meta_path(self) -> Path:
+        return self.path / "dem.json"
+
+    @classmethod
+    def read(cls, run_dir: str | Path) -> "RunInfo":
+        """Read ``dem.json``; :class:`RunError` naming the field when one is missing or garbled.
+
+        An unfinished run (``complete`` false) reads: :func:`check_complete` refuses it.
+        """
+        run_dir = Path(run_dir)
+        path = run_dir / "dem.json"
+        try:
+            with open(path) as fh:
+                raw = json.load(fh)
+        except OSError as exc:
+            raise RunError(path, "dem.json", f"cannot read: {exc.strerror}") from None
+        except json.JSONDecodeError as exc:
+            raise RunError(path, "dem.json", f"not valid JSON ({exc})") from None
+        if not isinstance(raw, dict):
+            raise RunError(path, "dem.json", "not a JSON object")
+        complete = raw.get("complete")
+        if not isinstance(complete, bool):
+            raise RunError(path, "complete", "missing (a run is analysed only when dem.json says complete: true)")
+        field = "species"
+        try:
+            species = raw["species"]
+            names = tuple(str(s["name"]) for s in species)
+            diameters = tuple(float(s["d"]) for s in species)
+            types = tuple(int(s["type"]) for s in species)
+            counts = tuple(int(s["count"]) for s in species)
+            values = {}
+            for field, convert in (("base_type", int), ("base_surface_y", float), ("n_atoms.base", int),
+                                   ("dt", float), ("tilt_step", int), ("end_step", int),
+                                   ("dump.interval_steps", int), ("theta", float), ("seed", int)):
+                value = _field(raw, field)
+                # an unfinished run has no base surface or base count yet
+                values[field] = None if (value is None and not complete) else convert(value)
+            field = "box"
+            box = tuple(float(v) for v in raw["box"])
+        except KeyError as exc:
+            raise RunError(path, exc.args[0] if field != "species" else f"species ({exc.args[0]})",
+                           "missing") from None
+        except (TypeError, ValueError) as exc:
+            raise RunError(path, field, f"garbled ({exc})") from None
+        if not names:
+            raise RunError(path, "species", "empty")
+        if len(set(types)) != len(types) or values["base_type"] in types:
+            raise RunError(path, "species", f"atom types {list(types)} (base {values['base_type']}) are not distinct")
+        if values["dt"] is not None and not values["dt"] > 0:
+            raise RunError(path, "dt", f"{values['dt']} is not positive")
+        if values["dump.interval_steps"] < 1:
+            raise RunError(path, "dump.interval_steps", f"{values['dump.interval_steps']} is not positive")
+        return cls(path=run_dir, species=names, diameters=diameters, types=types, counts=counts,
+                   base_type=values["base_type"], base_surface_y=values["base_surface_y"],
+                   n_base=values["n_atoms.base"], dt=values["dt"], tilt_step=values["tilt_step"],
+                   end_step=values["end_step"], dump_interval_steps=values["dump.interval_steps"],
+                   theta=values["theta"], box=box, seed=values["seed"], complete=complete, raw=raw)
+
+    def time(self, timestep: int | np.ndarray) -> float | np.ndarray:
+        """Time since the tilt of a frame."""
+        return (np.asarray(timestep) - self.tilt_step) * self.dt
+
+    def expected_steps(self) -> np.ndarray:
+        """The timesteps the deck dumps: every interval from the tilt up to the last step."""
+        return np.arange(self.tilt_step, self.end_step + 1, self.dump_interval_steps)
+
+
+def check_complete(info: RunInfo) -> None:
+    """Refuse a run whose ``dem.json`` does not say ``complete: true`` (with LAMMPS's error if any)."""
+    if not info.complete:
+        error = info.raw.get("error")
+        raise RunError(info.meta_path, "complete", "false: the run did not finish"
+                       + (f" ({error})" if error else "") + "; rerun or resume it")
+
+
+def checked_dump_files(info: RunInfo) -> list[Path]:
+    """The dump files from the tilt to the last step, in order, after checking the sequence.
+
+    Raises
+    ------
+    RunError
+        No dumps; a zero-byte dump; two files of one step (plain and gzipped); a step off the
+        dump interval or beyond the last step; a missing step (a gap, or a run cut short).
+    """
+    dump_dir = info.path / DUMP_DIR
+    files = [(s, p) for s, p in dump_files(info.path) if s >= info.tilt_step]
+    if not files:
+        raise RunError(dump_dir, "dump", "no dump files (dump/flow.<timestep>[.gz]) at or after the tilt")
+    for (s0, p0), (s1, p1) in zip(files, files[1:]):
+        if s0 == s1:
+            raise RunError(p1, f"timestep {s1}", f"duplicate frame: {p0.name} holds the same step")
+    for step, path in files:
+        if path.stat().st_size == 0:
+            raise RunError(path, f"timestep {step}", "empty file (0 bytes)")
+        if (step - info.tilt_step) % info.dump_interval_steps or step > info.end_step:
+            raise RunError(path, f"timestep {step}", f"not a dump step of the deck (every "
+                           f"{info.dump_interval_steps} steps from {info.tilt_step} to {info.end_step}, dem.json)")
+    have = np.array([s for s, _ in files])
+    missing = np.setdiff1d(info.expected_steps(), have)
+    if missing.size:
+        s = int(missing[0])
+        more = f" (and {missing.size - 1} more)" if missing.size > 1 else ""
+        kind = "the run ends early" if s > have.max() else "a gap in the frame sequence"
+        raise RunError(dump_dir, f"timestep {s}", f"dump missing{more}: {kind} (dumps every "
+                       f"{info.dump_interval_steps} steps from {info.tilt_step} to {info.end_step}, dem.json)")
+    return [p for _, p in files]
+
+
+class FrameChecker:
+    """Checks each frame of a run as it streams: one frame per file, the file's step, the atom set."""
+
+    def __init__(self, info: RunInfo, files: Sequence[Path]):
+        self.info = info
+        self.pending = {str(p): p for p in files}
+        n_types = max(*info.types, info.base_type) + 1
+        self.want = np.zeros(n_types, np.int64)
+        self.want[list(info.types)] = info.counts
+        self.want[info.base_type] = info.n_base
+
+    def __call__(self, frame: Frame) -> None:
+        """Raise :class:`RunError` naming the frame's file when the frame is not the deck's."""
+        path = self.pending.pop(frame.source, None)
+        if path is None or frame.index != 0:
+            raise RunError(frame.source, f"frame {frame.index} (timestep {frame.timestep})",
+                           "a second frame in one file (the deck writes one frame per file)")
+        if dump_step(path) != frame.timestep:
+            raise RunError(path, "TIMESTEP", f"{frame.timestep} but the file name says {dump_step(path)}")
+        typ = frame["type"].astype(np.int64)
+        have = np.bincount(typ[(typ >= 0) & (typ < self.want.size)], minlength=self.want.size)
+        known = np.zeros(self.want.size, bool)
+        known[[*self.info.types, self.info.base_type]] = True
+        bad = sorted(set(typ[(typ < 0) | (typ >= self.want.size)].tolist()) | set(np.flatnonzero((have > 0) & ~known).tolist()))
+        if bad:
+            raise RunError(path, "type", f"atom types {[int(b) for b in bad]} are neither a species nor the base "
+                           f"in {self.info.meta_path}")
+        if not np.array_equal(have, self.want):
+            t = int(np.flatnonzero(have != self.want)[0])
+            what = "base" if t == self.info.base_type else f"species {self.info.species[self.info.types.index(t)]}"
+            raise RunError(path, f"atoms of type {t}", f"{have[t]} in the frame, {self.want[t]} in the deck "
+                           f"({what}, {self.info.meta_path}): the atom set differs from the deck's")
+
+    def finish(self) -> None:
+        """Refuse files that gave no frame (a dump holding only whitespace)."""
+        if self.pending:
+            raise RunError(next(iter(self.pending)), "dump", "holds no frame")
+
+
+def deck_facts(info: RunInfo) -> dict[str, Any]:
+    """The :data:`DECK_FIELDS` of a run (None where absent), for comparing seeds."""
+    out = {}
+    for name in DECK_FIELDS:
+        try:
+            out[name] = _field(info.raw, name)
+        except KeyError:
+            out[name] = None
+    return out
+
+
+def check_same_deck(reference: RunInfo, other: RunInfo) -> None:
+    """Refuse ``other`` as a seed of ``reference``'s case when their decks differ (or the seed repeats)."""
+    a, b = deck_facts(reference), deck_facts(other)
+    for name in DECK_FIELDS:
+        if a[name] != b[name]:
+            raise RunError(other.meta_path, name, f"{b[name]!r} but {a[name]!r} in {reference.meta_path}: "
+                           "not seeds of one deck")
+    if other.seed == reference.seed:
+        raise RunError(other.meta_path, "seed", f"{other.seed} is also the seed of {reference.path} "
+                       "(the same run given twice?)")
+
+
+@dataclasses.dataclass(frozen=True)
+class ExpectedDeck:
+    """What the analysed scene says a run's deck must hold (compared with ``dem.json``)."""
+
+    scene: str
+    species: tuple[tuple[str, float, float], ...]    # (name, d, fraction)
+    theta: float                                     # degrees
+    t_end: float
+    base: tuple[float, float]                        # Lx, Lz of the base (d_s)
+    contact: Mapping[str, float]
+    dump_interval: float
+
+    @classmethod
+    def from_scene(cls, scene) -> "ExpectedDeck":
+        dem = scene.dem
+        return cls(scene=scene.name, species=tuple((s.name, s.d, s.fraction) for s in scene.species),
+                   theta=scene.theta_deg, t_end=scene.t_end, base=tuple(float(v) for v in dem["base"]),
+                   contact=dict(dem["contact"]), dump_interval=float(dem["sampling"]["dump_interval"]))
+
+
+def check_scene(info: RunInfo, expected: ExpectedDeck) -> None:
+    """Refuse a run whose deck was not built from the scene analysed (names the first difference)."""
+    raw = info.raw
+
+    def differs(field: str, have: Any, want: Any) -> None:
+        ok = (math.isclose(float(have), float(want), rel_tol=1e-9, abs_tol=1e-12)
+              if isinstance(want, float) and isinstance(have, (int, float)) else have == want)
+        if not ok:
+            raise RunError(info.meta_path, field, f"{have!r} but {want!r} in the scene ({expected.scene}): "
+                           "the run's deck is not this scene's")
+
+    differs("scene", raw.get("scene"), expected.scene)
+    run_species = [(s.get("name"), s.get("d"), s.get("fraction")) for s in raw["species"]]
+    if sorted(n for n, _, _ in run_species) != sorted(n for n, _, _ in expected.species):
+        differs("species", [n for n, _, _ in run_species], [n for n, _, _ in expected.species])
+    for name, d, fraction in expected.species:
+        _, d_run, f_run = next(s for s in run_species if s[0] == name)
+        differs(f"species.{name}.d", d_run, float(d))
+        differs(f"species.{name}.fraction", f_run, float(fraction))
+    differs("theta", raw.get("theta"), float(expected.theta))
+    differs("t_end", raw.get("t_end"), float(expected.t_end))
+    box = list(raw.get("box") or [math.nan] * 3)
+    differs("box", [box[0], box[2]], list(expected.base))
+    for key, value in expected.contact.items():
+        differs(f"contact.{key}", (raw.get("contact") or {}).get(key), float(value))
+    interval = info.dump_interval_steps * info.dt
+    if abs(interval - expected.dump_interval) > 0.5 * info.dt:
+        differs("dump.interval_steps", f"{info.dump_interval_steps} steps = {interval:g}",
+                f"dem.sampling.dump_interval {expected.dump_interval:g}")

@@ -1,0 +1,48 @@
+"""Defaults of scene fields, read from the schema (``scene.schema.yaml`` owns every default).
+
+For code that needs a scene setting's default without a scene at hand, e.g. the analysis
+command run on a DEM directory without ``--scene``.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import yaml
+
+from .core import SCHEMA_PATH
+
+
+@functools.lru_cache(maxsize=1)
+def _schema() -> dict:
+    with open(SCHEMA_PATH) as fh:
+        return yaml.safe_load(fh)
+
+
+def _with_properties(node: dict) -> dict:
+    """The object schema of a node (the object branch of a ``oneOf``/``anyOf``, e.g. ``dem``)."""
+    if "properties" in node:
+        return node
+    for key in ("oneOf", "anyOf"):
+        for option in node.get(key, ()):
+            if "properties" in option:
+                return option
+    raise KeyError("no properties")
+
+
+def schema_default(field: str) -> Any:
+    """Default of a dotted scene field, e.g. ``schema_default("dem.sampling.bin_width")`` -> 0.5.
+
+    Raises
+    ------
+    KeyError
+        The field is not in the schema or has no default.
+    """
+    node = _schema()
+    try:
+        for key in field.split("."):
+            node = _with_properties(node)["properties"][key]
+        return node["default"]
+    except KeyError:
+        raise KeyError(f"scene schema has no default for '{field}'") from None
