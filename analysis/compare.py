@@ -31,9 +31,18 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from scene import SceneError
 
-class CompareError(ValueError):
-    """Tables that cannot be compared; the message says which and why."""
+#: Columns every model table must hold, without NaN (``y_com_<sp>`` / ``f_<sp>`` per species too).
+MODEL_TIMESERIES_COLUMNS = ("t", "h", "v_avg", "phi_avg")
+MODEL_PROFILE_COLUMNS = ("t", "y", "phi")
+
+
+class CompareError(SceneError):
+    """Tables that cannot be compared; names the file, the column (or field) and the reason."""
+
+    def __init__(self, origin: str | Path, field: str, reason: str):
+        super().__init__(str(origin), field, reason)
 
 
 def species_of(table: pd.DataFrame, prefix: str) -> list[str]:
@@ -48,9 +57,63 @@ def read_tables(directory: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     for name in ("timeseries.csv", "profiles.csv"):
         path = directory / name
         if not path.is_file():
-            raise CompareError(f"{path}: missing (expected the tables of INTERFACES.md)")
-        out.append(pd.read_csv(path))
+            raise CompareError(path, name, "missing (expected the tables of INTERFACES.md)")
+        try:
+            table = pd.read_csv(path)
+        except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+            raise CompareError(path, name, f"not a readable table ({str(exc).strip().splitlines()[0]})") from None
+        if "t" not in table or table.empty:
+            raise CompareError(path, "t", "no rows" if "t" in table else "missing column")
+        out.append(table)
     return out[0], out[1]
+
+
+def _tol(t: float) -> float:
+    return 1e-9 * max(1.0, abs(t))
+
+
+def check_model_tables(model_dir: str | Path, model_ts: pd.DataFrame, model_prof: pd.DataFrame,
+                       dem_ts: pd.DataFrame, dem_prof: pd.DataFrame, species: Sequence[str]) -> None:
+    """Refuse model tables that are damaged or do not cover the DEM run.
+
+    Raises
+    ------
+    CompareError
+        A needed column missing or holding NaN (or a non-number); times not increasing; the
+        timeseries or the profiles ending before the DEM's last time (a truncated table); a
+        profile with fewer rows than the others (a table cut inside its last profile).
+    """
+    model_dir = Path(model_dir)
+    for name, table, needed, prefix in (("timeseries.csv", model_ts, MODEL_TIMESERIES_COLUMNS, "y_com_"),
+                                        ("profiles.csv", model_prof, MODEL_PROFILE_COLUMNS, "f_")):
+        path = model_dir / name
+        for col in (*needed, *[f"{prefix}{s}" for s in species]):
+            if col not in table:
+                raise CompareError(path, col, "missing column")
+            values = pd.to_numeric(table[col], errors="coerce").to_numpy(dtype=float)
+            bad = np.flatnonzero(~np.isfinite(values))
+            if bad.size:
+                k = int(bad[0])
+                raise CompareError(path, col, f"not a finite number in row {k + 1} of {len(table)} (t = "
+                                   f"{table['t'].iloc[k]}){' and ' + str(bad.size - 1) + ' more' if bad.size > 1 else ''}"
+                                   ": the model table is damaged")
+    ts_path, prof_path = model_dir / "timeseries.csv", model_dir / "profiles.csv"
+    t = model_ts["t"].to_numpy(dtype=float)
+    if np.any(np.diff(t) <= 0):
+        k = int(np.flatnonzero(np.diff(t) <= 0)[0]) + 1
+        raise CompareError(ts_path, "t", f"not increasing at row {k + 1} (t = {t[k]:g} after {t[k - 1]:g})")
+    t_dem = float(dem_ts["t"].max())
+    if t[-1] < t_dem - _tol(t_dem):
+        raise CompareError(ts_path, "t", f"ends at {t[-1]:g}, before the DEM's last time {t_dem:g}: table truncated")
+    rows = model_prof.groupby("t", sort=True).size()
+    if rows.nunique() > 1:
+        short = rows[rows != rows.max()]
+        raise CompareError(prof_path, "y", f"the profile at t = {short.index[0]:g} has {int(short.iloc[0])} rows, "
+                           f"the others {int(rows.max())}: table truncated or corrupt")
+    t_prof = float(dem_prof["t"].max()) if len(dem_prof) else 0.0
+    if float(rows.index.max()) < t_prof - _tol(t_prof):
+        raise CompareError(prof_path, "t", f"last profile at {float(rows.index.max()):g}, before the DEM's last "
+                           f"profile time {t_prof:g}: table truncated")
 
 
 def _profile_at(model: pd.DataFrame, t: float, y: np.ndarray, columns: Sequence[str]) -> dict[str, np.ndarray]:
@@ -161,7 +224,9 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
     species = species_of(dem_ts, "y_com_")
     missing = [s for s in species if f"y_com_{s}" not in model_ts or f"f_{s}" not in model_prof]
     if missing:
-        raise CompareError(f"{model_dir}: model tables lack species {missing} that the DEM ({dem_dir}) has")
+        raise CompareError(Path(model_dir) / "timeseries.csv", f"y_com_{missing[0]}",
+                           f"model tables lack species {missing} that the DEM ({dem_dir}) has")
+    check_model_tables(model_dir, model_ts, model_prof, dem_ts, dem_prof, species)
     ts_at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
     perr = profile_errors(prof_at, dem_prof, dem_ts, model_ts, species)
     summary = {"scene": name or Path(dem_dir).name, "dem_flow": flow_state(dem_ts)}
@@ -191,7 +256,7 @@ def summary_table(compare_dirs: Sequence[str | Path]) -> pd.DataFrame:
     for d in compare_dirs:
         path = Path(d) / "summary.csv"
         if not path.is_file():
-            raise CompareError(f"{path}: missing (run the comparison first)")
+            raise CompareError(path, "summary.csv", "missing (run the comparison first)")
         rows.append(pd.read_csv(path))
     return pd.concat(rows, ignore_index=True)
 

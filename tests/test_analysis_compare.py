@@ -1,5 +1,7 @@
 """Model vs DEM comparison on tables with known differences."""
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -89,7 +91,8 @@ def test_cli_compare_and_missing_tables(tmp_path, capsys):
     model = write(tmp_path / "model", *model_tables())
     dem = write(tmp_path / "dem", *dem_tables())
     assert main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(tmp_path / "out")]) == 0
-    assert (tmp_path / "out" / "errors.json").is_file()
+    errors = json.loads((tmp_path / "out" / "errors.json").read_text())
+    assert errors["summary"]["rms_f_L"] == pytest.approx(0.1, rel=1e-9) and len(errors["profiles"]) == 3
     assert main(["compare", "--model", str(tmp_path / "nope"), "--dem", str(dem), "-o", str(tmp_path / "o2")]) == 2
     assert "timeseries.csv: missing" in capsys.readouterr().err
 
@@ -136,3 +139,51 @@ def test_flow_state_tells_an_arrested_layer():
     assert flow_state(pd.DataFrame({"t": t, "v_avg": 2.0 * (1 - np.exp(-t / 20))})) == "flowing"
     creep_then_stop = np.where(t < 50, 0.5, 0.01)
     assert flow_state(pd.DataFrame({"t": t, "v_avg": creep_then_stop})) == "arrested"
+
+
+def _nan_row(ts, prof):
+    ts.loc[40, "y_com_S"] = np.nan
+    return ts, prof
+
+
+def _cut_last_profile(ts, prof):
+    return ts, prof.iloc[:-7]
+
+
+def _short_timeseries(ts, prof):
+    return ts[ts["t"] <= 80.0], prof
+
+
+def _profiles_end_early(ts, prof):
+    return ts, prof[prof["t"] < 100.0]
+
+
+def _nan_profile(ts, prof):
+    prof.loc[33, "f_L"] = np.nan
+    return ts, prof
+
+
+@pytest.mark.parametrize("damage, where", [
+    (_nan_row, "timeseries.csv: y_com_S: not a finite number in row 41 of 101 (t = 40.0)"),
+    (_nan_profile, "profiles.csv: f_L: not a finite number in row 34 of 60 (t = 100.0)"),
+    (_cut_last_profile, "profiles.csv: y: the profile at t = 100 has 23 rows, the others 30: table truncated"),
+    (_short_timeseries, "timeseries.csv: t: ends at 80, before the DEM's last time 100: table truncated"),
+    (_profiles_end_early, "profiles.csv: t: last profile at 0, before the DEM's last profile time 100"),
+])
+def test_compare_refuses_damaged_model_tables(tmp_path, capsys, damage, where):
+    model = write(tmp_path / "model", *damage(*model_tables()))
+    dem = write(tmp_path / "dem", *dem_tables())
+    assert main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"{model / where.split(':')[0]}:{where.split(':', 1)[1]}" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_compare_refuses_a_table_cut_inside_a_line(tmp_path, capsys):
+    model = write(tmp_path / "model", *model_tables())
+    text = (model / "timeseries.csv").read_text()
+    (model / "timeseries.csv").write_text(text[: text.rindex("\n", 0, len(text) - 1) + 5])
+    dem = write(tmp_path / "dem", *dem_tables())
+    assert main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert f"{model / 'timeseries.csv'}: " in err and "not a finite number in row 101 of 101" in err

@@ -1,0 +1,164 @@
+"""Analysis trusts no DEM run blindly: each kind of damage is refused (exit 2, one line naming the
+file, the field and the reason, no output written), or skipped on request and recorded."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis.__main__ import main
+from analysis.synthetic import format_frame, write_dump
+from scene.dump import read_frame
+
+
+def analyse(runs, out, scene=None, extra=()):
+    args = ["dem", *map(str, runs), "-o", str(out), "--no-spanwise", *extra]
+    if scene is not None:
+        args += ["--scene", str(scene), "--variant", "small"]
+    return main(args)
+
+
+def refused(capsys, runs, out, scene=None, extra=()):
+    """Exit code 2, one stderr line, and no output directory: the message."""
+    assert analyse(runs, out, scene, extra) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert not out.exists()
+    return err
+
+
+def edit_meta(run, **changes):
+    meta = json.loads((run / "dem.json").read_text())
+    for key, value in changes.items():
+        if value is None:
+            meta.pop(key)
+        else:
+            meta[key] = value
+    (run / "dem.json").write_text(json.dumps(meta))
+
+
+def test_a_good_run_is_analysed_with_the_scene(make_dem_run, run_scene_file, tmp_path):
+    run = make_dem_run(tmp_path / "run")
+    assert analyse([run], tmp_path / "out", run_scene_file) == 0
+    ts = pd.read_csv(tmp_path / "out" / "timeseries.csv")
+    np.testing.assert_allclose(ts["t"], [0, 10, 20, 30, 40])
+    np.testing.assert_allclose(ts["y_com_L"], 1.0)            # lattice planes 0.5, 1.5 above the base
+    np.testing.assert_allclose(ts["solid_depth"], 4 * np.pi / 6, rtol=1e-12)
+    meta = json.loads((tmp_path / "out" / "dem_analysis.json").read_text())
+    assert meta["skipped_runs"] == [] and meta["frames"] == 5
+
+
+@pytest.mark.parametrize("change, field, words", [
+    ({"complete": False, "error": "ERROR: Lost atoms"}, "complete", "did not finish (ERROR: Lost atoms)"),
+    ({"complete": None}, "complete", "missing"),
+    ({"end_step": None}, "end_step", "missing"),
+])
+def test_unfinished_run_is_refused(make_dem_run, tmp_path, capsys, change, field, words):
+    run = make_dem_run(tmp_path / "run")
+    edit_meta(run, **change)
+    err = refused(capsys, [run], tmp_path / "out")
+    assert f"{run / 'dem.json'}: {field}: " in err and words in err
+
+
+def test_missing_middle_dump_is_a_gap(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    (run / "dump" / "flow.2000.gz").unlink()
+    err = refused(capsys, [run], tmp_path / "out")
+    assert f"{run / 'dump'}: timestep 2000: dump missing: a gap in the frame sequence" in err
+
+
+def test_run_cut_short_is_refused(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    for step in (3000, 4000):
+        (run / "dump" / f"flow.{step}.gz").unlink()
+    err = refused(capsys, [run], tmp_path / "out")
+    assert "timestep 3000: dump missing (and 1 more): the run ends early" in err
+
+
+def test_zero_byte_dump_is_refused(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    (run / "dump" / "flow.2000.gz").write_bytes(b"")
+    err = refused(capsys, [run], tmp_path / "out")
+    assert f"{run / 'dump' / 'flow.2000.gz'}: timestep 2000: empty file (0 bytes)" in err
+
+
+def test_plain_and_gzipped_dump_of_one_step_is_a_duplicate(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    frame = read_frame(run / "dump" / "flow.2000.gz")
+    atoms = {c: frame[c] for c in frame.columns}
+    write_dump(run / "dump" / "flow.2000", [format_frame(2000, frame.box, atoms)])
+    err = refused(capsys, [run], tmp_path / "out")
+    assert "timestep 2000: duplicate frame" in err and "flow.2000" in err
+
+
+def test_frame_off_the_dump_interval_is_refused(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    (run / "dump" / "flow.2000.gz").rename(run / "dump" / "flow.2500.gz")
+    err = refused(capsys, [run], tmp_path / "out")
+    assert "flow.2500.gz: timestep 2500: not a dump step of the deck (every 1000 steps" in err
+
+
+def rewrite_frame(path, keep=None, timestep=None):
+    frame = read_frame(path)
+    keep = np.ones(frame.n_atoms, bool) if keep is None else keep(frame)
+    atoms = {c: frame[c][keep] for c in frame.columns}
+    write_dump(path, [format_frame(frame.timestep if timestep is None else timestep, frame.box, atoms)])
+
+
+def test_frame_missing_a_flowing_atom_is_refused(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    path = run / "dump" / "flow.3000.gz"
+    rewrite_frame(path, keep=lambda fr: np.arange(fr.n_atoms) != 5)      # atom 6 is an L sphere
+    err = refused(capsys, [run], tmp_path / "out")
+    assert f"{path}: atoms of type 1: 31 in the frame, 32 in the deck (species L" in err
+    assert "atom set differs from the deck's" in err
+
+
+def test_frame_whose_timestep_is_not_its_name_is_refused(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    rewrite_frame(run / "dump" / "flow.3000.gz", timestep=2000)
+    err = refused(capsys, [run], tmp_path / "out")
+    assert "flow.3000.gz: TIMESTEP: 2000 but the file name says 3000" in err
+
+
+def test_seeds_of_different_decks_are_refused(make_dem_run, tmp_path, capsys):
+    first = make_dem_run(tmp_path / "s1", seed=1)
+    other = make_dem_run(tmp_path / "s2", seed=2, theta=27.0)
+    err = refused(capsys, [first, other], tmp_path / "out")
+    assert f"{other / 'dem.json'}: theta: 27.0 but 25.0 in {first / 'dem.json'}: not seeds of one deck" in err
+    again = make_dem_run(tmp_path / "s1-copy", seed=1)
+    err = refused(capsys, [first, again], tmp_path / "out")
+    assert "seed: 1 is also the seed of" in err
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"theta": 27.0}, "theta"),
+    ({"scene": "another"}, "scene"),
+    ({"contact": {"kn": 2e4, "kt_over_kn": 2 / 7, "friction": 0.5, "restitution": 0.88, "collision_steps": 50}},
+     "contact.kn"),
+])
+def test_run_of_another_scene_is_refused(make_dem_run, run_scene_file, tmp_path, capsys, change, field):
+    run = make_dem_run(tmp_path / "run", **change)
+    err = refused(capsys, [run], tmp_path / "out", scene=run_scene_file)
+    assert f"{run / 'dem.json'}: {field}: " in err and "the run's deck is not this scene's" in err
+
+
+def test_skip_damaged_leaves_the_run_out_and_says_so(make_dem_run, run_scene_file, tmp_path, capsys):
+    good = make_dem_run(tmp_path / "s1", seed=1)
+    bad = make_dem_run(tmp_path / "s2", seed=2)
+    rewrite_frame(bad / "dump" / "flow.1000.gz", keep=lambda fr: np.arange(fr.n_atoms) != 40)
+    assert analyse([good, bad], tmp_path / "out", run_scene_file, ["--skip-damaged"]) == 0
+    assert "warning: skipped damaged run" in capsys.readouterr().err
+    meta = json.loads((tmp_path / "out" / "dem_analysis.json").read_text())
+    assert meta["seeds"] == [1] and meta["runs"] == [str(good)]
+    assert len(meta["skipped_runs"]) == 1 and meta["skipped_runs"][0]["run"] == str(bad)
+    assert "atoms of type 2: 31 in the frame, 32 in the deck" in meta["skipped_runs"][0]["reason"]
+    # the table is the good seed's alone
+    assert analyse([good], tmp_path / "alone", run_scene_file) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(tmp_path / "out" / "timeseries.csv"),
+                                  pd.read_csv(tmp_path / "alone" / "timeseries.csv"))
+    # nothing usable: refused all the same
+    edit_meta(good, complete=False)
+    err = refused(capsys, [good, bad], tmp_path / "none", run_scene_file, ["--skip-damaged"])
+    assert "runs: no usable run" in err and "complete: false" in err
