@@ -21,16 +21,15 @@ deviation from its covariance (scaled by the residuals).
 from __future__ import annotations
 
 import dataclasses
-import datetime
 import math
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
-import yaml
 from scipy.optimize import curve_fit, minimize_scalar
 
 from continuum.closures import mu_of_I, phi_max_of_composition
+from scene.parameter_sets import parameter_set_document
 
 from . import observables as obs
 from .stress import StressFrame
@@ -351,7 +350,7 @@ def fit_phi_composition(phi, I, f, diameters, phi_max: float, beta: float) -> Fi
 # ----------------------------------------------------------------------------------------
 def parameter_set(name: str, fitted: Mapping[str, float], base: Mapping[str, float], provenance: str,
                   fit: Mapping) -> dict:
-    """A parameter-set mapping (the format of ``scene/parameters/*.yaml``) with a ``fit`` block.
+    """A calibrated parameter set (:mod:`scene.parameter_sets`) with a ``fit`` block.
 
     ``base`` supplies what is not fitted (``b`` and the Yennemadi constants, as the paper
     gives them); ``fit`` records scenes, seeds, angles used and rejected, residuals and
@@ -359,9 +358,7 @@ def parameter_set(name: str, fitted: Mapping[str, float], base: Mapping[str, flo
     """
     values = {k: float(v) for k, v in base.items()}
     values.update({k: float(v) for k, v in fitted.items()})
-    return {"name": name, "calibrated": True, "provenance": provenance,
-            "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-            "values": values, "fit": _plain(fit)}
+    return parameter_set_document(name, values, provenance, calibrated=True, fit=_plain(fit))
 
 
 def _plain(obj):
@@ -375,12 +372,6 @@ def _plain(obj):
     if isinstance(obj, (np.integer,)):
         return int(obj)
     return obj
-
-
-def write_parameter_set(path: str | Path, pset: Mapping, header: str = "") -> None:
-    """Write a parameter set as YAML (``header``: comment lines on top)."""
-    text = "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(dict(pset), sort_keys=False)
-    Path(path).write_text(text)
 
 
 def check_conditioning(fit: Fit, angles: Sequence[float], required: Sequence[str] = ("mu_s",)) -> list[str]:

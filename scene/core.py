@@ -318,12 +318,10 @@ def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = N
     candidates.insert(0, path)
     for cand in candidates:
         if cand.is_file():
-            with open(cand) as fh:
-                raw = yaml.safe_load(fh) or {}
-            values = raw.get("values", {})
-            missing = [p for p in PARAMETER_NAMES if p not in values]
-            if missing:
-                raise SceneError(str(cand), "values", f"parameter set lacks {', '.join(missing)}")
+            from .parameter_sets import read_parameter_set_file  # the file format's one owner
+
+            raw = read_parameter_set_file(cand)
+            values = raw["values"]
             return ParameterSet(
                 name=str(raw.get("name", cand.stem)),
                 calibrated=bool(raw.get("calibrated", False)),

@@ -20,6 +20,8 @@ from analysis.figures import save  # noqa: E402
 from continuum import ModelError, run  # noqa: E402
 from continuum.closures import phi_max_of_composition  # noqa: E402
 from scene import PARAMETER_NAMES, load_scene  # noqa: E402
+from scene.parameter_sets import PAPER_PARAMETERS, write_parameter_set  # noqa: E402
+from scene.solids import depth_at_rest  # noqa: E402
 
 inp, out, cfg = snakemake.input, snakemake.output, snakemake.params.settings
 rheology = json.loads(Path(inp.rheology).read_text())
@@ -38,7 +40,7 @@ base = dict(mixtures[0][0].params)
 def model_run(sc, dem, c):
     """The model of a mixture with the fitted rheology and drag c, holding the DEM's material."""
     trial = sc.with_changes(model={**sc.model, **fitted, "c": float(c)})
-    return run(trial, h_min=float(dem["solid_depth"].iloc[0]) / fitted["phi_max"])
+    return run(trial, h_min=depth_at_rest(float(dem["solid_depth"].iloc[0]), fitted["phi_max"]))
 
 
 def sse(c):
@@ -94,10 +96,10 @@ fit_block = {
     "phi_composition": chi.as_dict(),
     "per_angle": rheology["per_angle"],
     "settings": dict(cfg),
-    "not_fitted": {k: base[k] for k in ("b", "lambda1", "lambda2", "R1", "R2")},
+    "not_fitted": {k: base[k] for k in PAPER_PARAMETERS},
 }
 pset = cal.parameter_set("refit", values, base, provenance, fit_block)
-cal.write_parameter_set(out.parameters, pset, header="Model parameters fitted from this run's own DEM "
+write_parameter_set(out.parameters, pset, header="Model parameters fitted from this run's own DEM "
                         "(workflow/rules/calibration.smk). One-sigma uncertainties and residuals under 'fit'.")
 Path(out.drag).write_text(json.dumps({"drag": drag.as_dict(), "phi_composition": chi.as_dict(),
                                       "values": values, "angles_used": steady,
