@@ -42,7 +42,7 @@ import pandas as pd
 
 from scene.defaults import schema_default
 from scene.dump import dump_step, iter_run_frames
-from scene.solids import sphere_volume
+from scene.solids import solid_depth, sphere_volume
 
 from . import observables as obs
 from .binning import Bins, slab_volumes
@@ -199,7 +199,7 @@ def timeseries_table(run: RunBins) -> pd.DataFrame:
         row = {"t": t, "h": h, "v_avg": run.vavg[k],
                "phi_avg": obs.phi_bulk(y, phi[k], h, obs.bulk_band(run.diameters, h), dy=w)}
         row.update({f"y_com_{s}": run.ycom[k, i] for i, s in enumerate(run.species)})
-        row["solid_depth"] = phi[k].sum() * w
+        row["solid_depth"] = solid_depth(run.volume[k].sum(), run.area)
         row["n_flowing"] = run.n_flowing[k]
         rows.append(row)
     table = pd.DataFrame(rows)

@@ -26,6 +26,8 @@ import dataclasses
 import math
 from typing import Mapping, Sequence
 
+from scene.solids import sphere_volume
+
 #: density that makes the smallest sphere (d = 1) weigh 1, so ``m_s = 1`` in LAMMPS units
 DENSITY = 6.0 / math.pi
 
@@ -37,7 +39,7 @@ TANGENTIAL_DAMPING_FRACTION = 0.0
 
 def sphere_mass(d: float, density: float = DENSITY) -> float:
     """Mass of a sphere of diameter ``d`` (d_s) in m_s when ``density`` is 6/pi."""
-    return density * math.pi * d ** 3 / 6.0
+    return density * sphere_volume(d)
 
 
 def effective_mass(m_i: float, m_j: float | None) -> float:

@@ -34,6 +34,7 @@ import numpy as np
 
 from scene import Scene, SceneError
 from scene.dump import DUMP_DIR, dump_columns, dump_pattern
+from scene.solids import solid_depth, sphere_volume
 
 from . import contact as ct
 from .layout import Layout, build_layout, check_scene
@@ -421,8 +422,7 @@ def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -
     (workdir / "in.resume").write_text(_resume_text())
     (workdir / "in.chute").write_text(_chute_text(scene, seed, layout, n_types, info))
 
-    v = ct.sphere_mass(np.asarray(scene.diameters)) / ct.DENSITY
-    placed = np.asarray(layout.counts) * v
+    placed = np.asarray(layout.counts) * sphere_volume(scene.diameters)
     meta = {
         "scene": scene.name,
         "deck_key": deck_key(scene, seed),
@@ -442,7 +442,7 @@ def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -
         "box": list(layout.box),
         "seed": int(seed),
         "n_atoms": {"flowing": int(sum(layout.counts)), "base": None},
-        "solid_volume_per_area": float(placed.sum() / (layout.box[0] * layout.box[2])),
+        "solid_volume_per_area": solid_depth(placed.sum(), layout.box[0] * layout.box[2]),
         "density": ct.DENSITY,
         "contact": {**dict(dem["contact"]), "collision_time_min": t_c,
                     "damping": {f"{p.i}-{p.j}": p.damping for p in pairs}},

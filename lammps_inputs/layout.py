@@ -29,6 +29,7 @@ from typing import Sequence
 import numpy as np
 
 from scene import Scene, SceneError
+from scene.solids import solid_depth_at_rest, sphere_volume
 
 #: lattice spacing of the flowing spheres in largest diameters (gap of 5 %)
 LATTICE_GAP = 1.05
@@ -59,10 +60,6 @@ class Layout:
     solid_volume_per_area: float               # flowing solids / base area (target)
 
 
-def sphere_volume(d):
-    return math.pi * np.asarray(d, dtype=float) ** 3 / 6.0
-
-
 def particle_counts(fractions: Sequence[float], diameters: Sequence[float], volume: float) -> list[int]:
     """Particles per species for a flowing solid volume ``volume`` (d_s^3).
 
@@ -85,7 +82,7 @@ def particle_counts(fractions: Sequence[float], diameters: Sequence[float], volu
 def flowing_counts(scene: Scene) -> list[int]:
     """Flowing particles per species of a DEM scene: solid volume ``depth * phi_max`` per base area."""
     lx, lz = (float(w) for w in scene.dem["base"])
-    return particle_counts(scene.fractions, scene.diameters, scene.depth * scene.params["phi_max"] * lx * lz)
+    return particle_counts(scene.fractions, scene.diameters, solid_depth_at_rest(scene.depth, scene.params["phi_max"]) * lx * lz)
 
 
 def planned_ranks(scene: Scene) -> int:
@@ -149,7 +146,7 @@ def check_scene(scene: Scene) -> None:
     settle = dem["settle"]
     if not settle["max_time"] > 0 or not settle["ke_per_particle"] > 0:
         raise SceneError(origin, "dem.settle", "max_time and ke_per_particle must be positive")
-    volume = scene.depth * scene.params["phi_max"] * lx * lz
+    volume = solid_depth_at_rest(scene.depth, scene.params["phi_max"]) * lx * lz
     counts = particle_counts(f, d, volume)
     for s, n in zip(scene.species, counts):
         if s.fraction > 0 and n < MIN_PER_SPECIES:
@@ -164,7 +161,7 @@ def random_loose_packing(n: int, d: float, base: tuple[float, float], fraction: 
     """``n`` non-overlapping spheres of diameter ``d`` placed at random (sequential insertion)
     in a slab over a periodic ``base = (Lx, Lz)``, filled to solids ``fraction``; (n, 3)."""
     lx, lz = base
-    height = n * math.pi * d ** 3 / 6.0 / (fraction * lx * lz)
+    height = n * sphere_volume(d) / (fraction * lx * lz)
     lo, hi = 0.5 * d + 0.05 * d, 0.5 * d + 0.05 * d + height
     pos = np.empty((n, 3))
     k = 0
@@ -195,7 +192,7 @@ def build_layout(scene: Scene, seed: int) -> Layout:
 
     # flowing spheres: cubic lattice above the base lattice
     d = np.asarray(scene.diameters)
-    volume_per_area = scene.depth * scene.params["phi_max"]
+    volume_per_area = solid_depth_at_rest(scene.depth, scene.params["phi_max"])
     counts = flowing_counts(scene)
     species = np.repeat(np.arange(n_species), counts)
     if scene.init == "mixed":

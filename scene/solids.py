@@ -14,7 +14,7 @@ import numpy as np
 
 def sphere_volume(d):
     """Volume of spheres of diameter ``d`` (d_s^3): ``pi d^3 / 6`` (float or array)."""
-    return math.pi / 6.0 * np.asarray(d, dtype=float) ** 3 if np.ndim(d) else math.pi / 6.0 * float(d) ** 3
+    return math.pi * np.asarray(d, dtype=float) ** 3 / 6.0 if np.ndim(d) else math.pi * float(d) ** 3 / 6.0
 
 
 def solid_depth(solid_volume: float, base_area: float) -> float:
