@@ -21,6 +21,7 @@ deviation from its covariance (scaled by the residuals).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
@@ -163,15 +164,48 @@ def angle_summary(state: BulkState, theta_deg: float) -> dict[str, float]:
     }
 
 
+#: The workflow's config schema: the owner of the calibration settings' defaults (they are user
+#: settings, ``calibration.*`` in ``config/config.yaml``); found relative to the repository.
+CONFIG_SCHEMA = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+@functools.lru_cache(maxsize=None)
+def calibration_default(key: str):
+    """Default of ``calibration.<key>`` in the workflow's config schema (e.g. ``v_arrest`` -> 0.05)."""
+    import yaml
+
+    with open(CONFIG_SCHEMA) as fh:
+        schema = yaml.safe_load(fh)
+    return schema["properties"]["calibration"]["properties"][key]["default"]
+
+
+def _config_default(key: str):
+    return dataclasses.field(default_factory=lambda: calibration_default(key))
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
-    """How calibration runs are judged and averaged (workflow config ``calibration``)."""
+    """How calibration runs are judged and averaged: the workflow config's ``calibration``
+    section (defaults from its schema, :func:`calibration_default`).
 
-    steady_fraction: float = 0.3     # the last fraction of each run: steady test and averages
-    tolerance: float = 0.2           # largest relative change of v_avg between its halves
-    v_arrest: float = 0.05           # below this v_avg (sqrt(g d_s)) a run has stopped
-    bin_width: float = 1.0           # stress bins, d_s
-    min_steady_angles: int = 4
+    ``steady_fraction``: the last fraction of each run (steady test and averages);
+    ``tolerance``: largest relative change of v_avg between the halves of that window;
+    ``v_arrest``: below this v_avg (sqrt(g d_s)) a run has stopped; ``bin_width``: stress
+    bins (d_s); ``min_steady_angles``: fewer steady angles give no parameter set.
+    """
+
+    steady_fraction: float = _config_default("steady_fraction")
+    tolerance: float = _config_default("steady_tolerance")
+    v_arrest: float = _config_default("v_arrest")
+    bin_width: float = _config_default("bin_width")
+    min_steady_angles: int = _config_default("min_steady_angles")
+
+    @classmethod
+    def from_config(cls, calibration: Mapping) -> "Settings":
+        """From the config's ``calibration`` mapping (keys as there: ``steady_tolerance`` ...)."""
+        names = {"steady_fraction": "steady_fraction", "steady_tolerance": "tolerance", "v_arrest": "v_arrest",
+                 "bin_width": "bin_width", "min_steady_angles": "min_steady_angles"}
+        return cls(**{field: calibration[key] for key, field in names.items() if key in calibration})
 
 
 def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, species: Sequence[str],

@@ -207,18 +207,27 @@ def timeseries_errors(model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame, species: 
     return out
 
 
-def flow_state(timeseries: pd.DataFrame, v_arrest: float = 0.05, last_fraction: float = 0.2) -> str:
+def flow_state(timeseries: pd.DataFrame, v_arrest: float | None = None, last_fraction: float = 0.2) -> str:
     """``"arrested"`` if ``v_avg`` over the last ``last_fraction`` of the run stays below
-    ``v_arrest`` (sqrt(g d_s)): a layer below its flow threshold, which no flowing model matches;
+    ``v_arrest`` (sqrt(g d_s); default: the calibration's, ``calibration.v_arrest`` of the
+    workflow config): a layer below its flow threshold, which no flowing model matches;
     else ``"flowing"``."""
+    if v_arrest is None:
+        from .calibration import calibration_default
+
+        v_arrest = float(calibration_default("v_arrest"))
     t = timeseries["t"].to_numpy()
     late = t >= t[0] + (1 - last_fraction) * (t[-1] - t[0])
     return "arrested" if float(np.abs(timeseries["v_avg"].to_numpy()[late]).mean()) < v_arrest else "flowing"
 
 
-def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, name: str | None = None) -> dict:
+def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, name: str | None = None,
+            v_arrest: float | None = None) -> dict:
     """Compare one scene; write ``model_at_dem_timeseries.csv``, ``model_at_dem_profiles.csv``,
-    ``profile_errors.csv``, ``errors.json`` and a one-row ``summary.csv``. Returns the summary."""
+    ``profile_errors.csv``, ``errors.json`` and a one-row ``summary.csv``. Returns the summary.
+
+    Damaged model tables are refused first (:func:`check_model_tables`); ``v_arrest`` is
+    passed to :func:`flow_state` (``dem_flow``)."""
     model_ts, model_prof = read_tables(model_dir)
     dem_ts, dem_prof = read_tables(dem_dir)
     species = species_of(dem_ts, "y_com_")
@@ -229,7 +238,7 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
     check_model_tables(model_dir, model_ts, model_prof, dem_ts, dem_prof, species)
     ts_at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
     perr = profile_errors(prof_at, dem_prof, dem_ts, model_ts, species)
-    summary = {"scene": name or Path(dem_dir).name, "dem_flow": flow_state(dem_ts)}
+    summary = {"scene": name or Path(dem_dir).name, "dem_flow": flow_state(dem_ts, v_arrest)}
     if "n_seeds" in dem_ts:
         summary["n_seeds"] = int(dem_ts["n_seeds"].max())
     later = perr[perr["t"] > 0] if (perr["t"] > 0).any() else perr

@@ -2,7 +2,7 @@
 
 Runs, on this machine in this script:
 1. LAMMPS's chute benchmark set-up (32000 monodisperse spheres, data file
-   /work/shared/anchors/lammps-bench-chute/data.chute, gran/hooke/history k_n = 2e5,
+   ``../shared/anchors/lammps-bench-chute/data.chute`` beside the repository, gran/hooke/history k_n = 2e5,
    gamma_n = 50, friction 0.5, dt = 1e-4) on one and two ranks;
 2. a ``lammps_inputs`` deck of the ternary 1.5:1.25:1 mixture (tern-1.5, small variant:
    8 x 8 base, 15 deep, theta 25), flowed for a while after the tilt, then timed from the
@@ -21,13 +21,15 @@ import shutil
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
 
 import scene  # noqa: E402
 import lammps_inputs as li  # noqa: E402
 from lammps_inputs.run import lammps_command, stream_lammps  # noqa: E402
 
-BENCH_DATA = Path("/work/shared/anchors/lammps-bench-chute/data.chute")
+#: the shared material sits beside the repository root, wherever it is cloned
+BENCH_DATA = REPO.parent / "shared" / "anchors" / "lammps-bench-chute" / "data.chute"
 
 BENCH_DECK = """\
 # LAMMPS bench/in.chute set-up (anchors/lammps-bench-chute/README.md): chute flow of 32000

@@ -10,8 +10,7 @@ from scene import load_scene  # noqa: E402
 
 sc = load_scene(snakemake.input.scene)
 cfg = snakemake.params.settings
-settings = cal.Settings(steady_fraction=cfg["steady_fraction"], tolerance=cfg["steady_tolerance"],
-                        v_arrest=cfg["v_arrest"], bin_width=cfg["bin_width"])
+settings = cal.Settings.from_config(cfg)
 run_dirs = [Path(p).parent for p in snakemake.input.runs]
 summary, profiles, series = cal.analyse_calibration_run(run_dirs, sc.theta_deg, sc.species_names, sc.diameters,
                                                         sc.t_end, settings)

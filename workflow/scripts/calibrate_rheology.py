@@ -16,7 +16,7 @@ from analysis.figures import save  # noqa: E402
 dirs = [Path(p).parent for p in snakemake.input.bulk]
 out = snakemake.output
 try:
-    fit = cal.rheology_from_files(dirs, snakemake.params.settings["min_steady_angles"], out.fit,
+    fit = cal.rheology_from_files(dirs, cal.Settings.from_config(snakemake.params.settings).min_steady_angles, out.fit,
                                   Path(out.fit).parent / "FAILED.txt")
 except cal.CalibrationError as exc:
     print(f"calibration failed: {exc}", file=sys.stderr)

@@ -17,7 +17,8 @@ inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
 out_dir = Path(out.errors).parent
 model_dir, dem_dir = Path(inp.model_timeseries).parent, Path(inp.dem_timeseries).parent
-summary = compare(model_dir, dem_dir, out_dir, name=snakemake.wildcards.case)
+summary = compare(model_dir, dem_dir, out_dir, name=snakemake.wildcards.case,
+                  v_arrest=snakemake.config["calibration"]["v_arrest"])
 
 runs = [json.loads(Path(p).read_text()) for p in inp.dem_runs]
 model_run = json.loads(Path(inp.model_run).read_text())
