@@ -31,8 +31,9 @@ def collision_deck(scene: Scene, workdir: str | Path, v0: float = 1.0) -> list[t
     dem = scene.dem
     d = list(scene.diameters)
     d_b = float(dem["base_roughness"]["d"])
-    pairs = ct.pair_table(d, d_b, dem["contact"])
-    dt = ct.time_step(pairs, dem["contact"]["collision_steps"])
+    law = ct.contact_law(dem["contact"])
+    pairs = law.pairs(d, d_b)
+    dt = law.time_step(pairs)
     n_types = len(d) + 1
     all_pairs = pairs
     diam = d + [d_b]
@@ -53,7 +54,7 @@ def collision_deck(scene: Scene, workdir: str | Path, v0: float = 1.0) -> list[t
                     positions=np.array(pos), velocities=np.array(vel, dtype=float), counts=(), n_base_dropped=0,
                     lattice_top=0.0, base_cut=0.0, solid_volume_per_area=0.0)
     write_data(workdir / "data.collision", layout, n_types, title="head-on collisions")
-    (workdir / "in.contact").write_text(contact_text(all_pairs, dt, dem["contact"]))
+    (workdir / "in.contact").write_text(contact_text(law, all_pairs, dt))
     n_run = int(np.ceil((GAP / v0 + 3 * max(p.collision_time for p in pairs)) / dt))
     flow_types = " ".join(str(t) for t in range(1, n_types))
     (workdir / "in.collision").write_text(f"""\

@@ -18,13 +18,17 @@ restitution is ``e = exp(-pi zeta / sqrt(1 - zeta^2))``; inverting,
 
 Debian's LAMMPS 20220106 has no ``damping coeff_restitution``, so ``eta`` is computed here
 for every type pair from that pair's effective mass.
+
+The deck sees a contact law only through :class:`ContactLaw` (the coefficients of every type
+pair and of a sphere against the frozen wall, the time step, the deck's comment on the law);
+:class:`LinearSpringDashpot` is this one. Another law (say Hertzian) is one more class.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Protocol, Sequence
 
 from scene.solids import sphere_volume
 
@@ -94,11 +98,8 @@ class PairCoeff:
     friction: float
     collision_time: float
 
-    def lammps(self) -> str:
-        """The ``pair_coeff`` line (also the argument list of ``fix wall/gran granular``)."""
-        return f"pair_coeff {self.i} {self.j} {self.granular_args()}"
-
     def granular_args(self) -> str:
+        """``hooke`` arguments of ``pair_coeff i j ...`` and ``fix wall/gran granular ...``."""
         return (f"hooke {self.kn:.10g} {self.damping:.10g} "
                 f"tangential linear_history {self.kt:.10g} {TANGENTIAL_DAMPING_FRACTION:g} "
                 f"{self.friction:.10g} damping mass_velocity")
@@ -153,3 +154,77 @@ def time_step(pairs: Sequence[PairCoeff], collision_steps: float) -> float:
     to ``1 / n`` with ``n`` an integer, so that every whole time unit is a whole number of steps."""
     t_c = min(p.collision_time for p in pairs)
     return 1.0 / math.ceil(collision_steps / t_c)
+
+
+class ContactLaw(Protocol):
+    """What the deck needs of a contact law (LAMMPS ``pair_style granular``)."""
+
+    #: the time step is the shortest pair collision time over this (rounded down to 1/n)
+    collision_steps: float
+
+    def pairs(self, diameters: Sequence[float], base_d: float | None) -> list[PairCoeff]:
+        """Coefficients of every type pair: flowing types 1..N, frozen base type N+1 (last)."""
+
+    def wall(self, d: float) -> PairCoeff:
+        """Coefficients of a sphere of diameter ``d`` against a frozen flat wall (``fix wall/gran``)."""
+
+    def time_step(self, pairs: Sequence[PairCoeff]) -> float:
+        """The integration time step for these pairs."""
+
+    def pair_args(self, pair: PairCoeff) -> str:
+        """The ``pair_coeff`` arguments after the two types (also those of ``fix wall/gran granular``)."""
+
+    def comment(self) -> list[str]:
+        """Lines (without ``#``) saying in the deck what the law is and how it was parametrised."""
+
+    def settings(self) -> dict[str, Any]:
+        """The law's settings as the scene gave them (recorded in ``dem.json``)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class LinearSpringDashpot:
+    """Linear spring-dashpot with tangential history and Coulomb friction, one normal
+    restitution for every pair (module doc); the scene's ``dem.contact``."""
+
+    kn: float
+    kt_over_kn: float
+    friction: float
+    restitution: float
+    collision_steps: float
+
+    @classmethod
+    def from_scene(cls, contact: Mapping[str, float]) -> "LinearSpringDashpot":
+        return cls(**{f.name: float(contact[f.name]) for f in dataclasses.fields(cls)})
+
+    def settings(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def pairs(self, diameters: Sequence[float], base_d: float | None) -> list[PairCoeff]:
+        return pair_table(diameters, base_d, self.settings())
+
+    def wall(self, d: float) -> PairCoeff:
+        m = sphere_mass(d)
+        return PairCoeff(0, 0, m, self.kn, self.kn * self.kt_over_kn, pair_damping(self.kn, m, self.restitution),
+                         self.friction, 0.0)
+
+    def time_step(self, pairs: Sequence[PairCoeff]) -> float:
+        return time_step(pairs, self.collision_steps)
+
+    def pair_args(self, pair: PairCoeff) -> str:
+        return pair.granular_args()
+
+    def comment(self) -> list[str]:
+        return [
+            "Contact law: linear spring-dashpot with tangential history (pair_style granular).",
+            f"  k_n = {self.kn:g} m_s g/d_s, k_t = {self.kt_over_kn:.6g} k_n, friction "
+            f"{self.friction:g}, no tangential damping",
+            f"  restitution e = {self.restitution:g} for EVERY pair: damping = 2 zeta sqrt(k_n/m_eff),",
+            f"  zeta = -ln e / sqrt(pi^2 + ln^2 e) = {damping_ratio(self.restitution):.6f},",
+            "  m_eff = m_i m_j/(m_i + m_j) (frozen base: m of the mover)",
+            "  (this LAMMPS has no 'damping coeff_restitution', so each pair gets its own value)",
+        ]
+
+
+def contact_law(contact: Mapping[str, float]) -> ContactLaw:
+    """The contact law of a scene's ``dem.contact`` (the one law the schema offers today)."""
+    return LinearSpringDashpot.from_scene(contact)

@@ -15,6 +15,11 @@ Files of a run directory (see INTERFACES.md, "DEM run directory"):
 
 The step counter is reset to 0 at the tilt, so ``tilt_step`` is 0 and a frame's time since
 the tilt is ``step * dt``.
+
+Planning is apart from writing: :func:`plan_deck` checks the scene and derives every number
+of the deck into a typed :class:`DeckPlan` (layout, contact law, time step, step counts,
+outputs); :func:`write_deck` turns a plan into the files, one text function per file, each
+reading like the deck it writes. :func:`build_deck` does both.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import math
 import os
 import shutil
 import subprocess
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +55,10 @@ BASE_SETTLE_TIME = 20.0
 #: the base counts as settled below this mean kinetic energy (m_s g d_s); spheres rolling on
 #: the flat wall never come to rest completely, and a little motion frozen in is harmless
 BASE_KE = 1e-4
+#: how often the settling stages test whether they are done (time units)
+SETTLE_CHECK_TIME = 0.1
+#: no comment line of a written deck is wider than this (the deck's commands are about as wide)
+COMMENT_WIDTH = 92
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,10 +102,12 @@ def auto_ranks(n_atoms: int) -> int:
     return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
 
 
+
 STRESS_TEXT = """\
-# per-atom stress x volume of the contacts (pair virial, no kinetic part: the analysis takes
-# the velocity fluctuations about each bin's mean from the dumped velocities), evaluated only
-# on dump steps; columns xx yy zz xy (LAMMPS sign: minus the pressure tensor times volume)
+# per-atom stress x volume of the contacts (pair virial, no kinetic part: the analysis
+# takes the velocity fluctuations about each bin's mean from the dumped velocities),
+# evaluated only on dump steps; columns xx yy zz xy (LAMMPS sign: minus the pressure tensor
+# times volume)
 compute         satom all stress/atom NULL virial
 """
 
@@ -106,10 +118,124 @@ def steps(time: float, dt: float) -> int:
 
 
 # ----------------------------------------------------------------------------------------
-# pieces shared by in.chute, in.resume and the collision check
+# the plan: every number of the deck, derived once
+# ----------------------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class StepCounts:
+    """Step counts of the deck's stages and outputs (time step ``dt`` of the plan)."""
+
+    thermo: int                  # thermo output (and the blow-up check)
+    check: int                   # how often the settling stages test whether they are done
+    dump: int
+    restart: int
+    end: int                     # last step after the tilt (t_end)
+    base_min: int                # the base drop runs at least this long (the time to fall)
+    base_max: int
+    settle_min: int              # the flowing spheres settle at least this long
+    settle_max: int
+
+
+@dataclasses.dataclass(frozen=True)
+class Outputs:
+    """Particle dumps and restart files of the flow stage."""
+
+    dump_style: str              # "custom/gz", or "custom" when this LAMMPS lacks it
+    dump_pattern: str            # relative to the run directory (scene.dump.dump_pattern)
+    columns: tuple[str, ...]
+    stress: bool                 # per-atom contact stress in the dumps
+    dump_interval: float
+    restart_interval: float
+
+
+@dataclasses.dataclass(frozen=True)
+class DeckPlan:
+    """Everything a deck of one scene and seed holds, before anything is written."""
+
+    scene: Scene
+    seed: int
+    layout: Layout
+    law: ct.ContactLaw
+    pairs: tuple[ct.PairCoeff, ...]
+    wall: ct.PairCoeff           # a base sphere against the flat wall at y = 0
+    dt: float
+    steps: StepCounts
+    outputs: Outputs
+    base_d: float
+    base_layers: float
+    settle_ke: float             # the flowing spheres count as settled below this (m_s g d_s)
+    settle_max_time: float
+    settle_min_time: float
+    v_limit: float               # a sphere faster than this (sqrt(g d_s)) is a blow-up
+
+    @property
+    def n_types(self) -> int:
+        return len(self.scene.species) + 1
+
+    @property
+    def base_type(self) -> int:
+        return self.n_types
+
+    @property
+    def flow_types(self) -> str:
+        return " ".join(str(t) for t in range(1, self.n_types))
+
+    @property
+    def collision_time(self) -> float:
+        return min(p.collision_time for p in self.pairs)
+
+
+def plan_deck(scene: Scene, seed: int, lmp: str = "lmp", law: ct.ContactLaw | None = None) -> DeckPlan:
+    """Check ``scene`` and derive the deck of one seed (nothing is written).
+
+    ``law``: the contact law (default: the scene's ``dem.contact``, :func:`contact.contact_law`).
+
+    Raises
+    ------
+    scene.SceneError
+        On bad input, naming the field.
+    """
+    check_scene(scene)
+    dem = scene.dem
+    layout = build_layout(scene, seed)
+    n_types = len(scene.species) + 1
+    d_b = float(dem["base_roughness"]["d"])
+    law = law or ct.contact_law(dem["contact"])
+    pairs = tuple(law.pairs(scene.diameters, d_b))
+    dt = law.time_step(pairs)
+    sampling, settle = dem["sampling"], dem["settle"]
+    # the free fall of the top of the lattice, plus time to bounce and pack
+    settle_min_time = math.sqrt(2.0 * layout.lattice_top) + 2.0
+    if settle_min_time >= settle["max_time"]:
+        raise SceneError(scene.origin, "dem.settle.max_time",
+                         f"{settle['max_time']:g} is too short: the lattice needs about {settle_min_time:.3g} to fall")
+    base_min_time = math.sqrt(2.0 * float(layout.positions[layout.types == n_types, 1].max())) + 1.0
+    styles = lammps_styles(lmp)
+    gz = "custom/gz" in styles or not styles
+    return DeckPlan(
+        scene=scene, seed=int(seed), layout=layout, law=law, pairs=pairs, wall=law.wall(d_b), dt=dt,
+        steps=StepCounts(
+            thermo=steps(sampling["thermo_interval"], dt), check=steps(SETTLE_CHECK_TIME, dt),
+            dump=steps(sampling["dump_interval"], dt), restart=steps(sampling["restart_interval"], dt),
+            end=steps(scene.t_end, dt), base_min=steps(base_min_time, dt),
+            base_max=steps(max(BASE_SETTLE_TIME, 2 * base_min_time), dt),
+            settle_min=steps(settle_min_time, dt), settle_max=steps(settle["max_time"], dt)),
+        outputs=Outputs(dump_style="custom/gz" if gz else "custom", dump_pattern=dump_pattern(gz),
+                        columns=dump_columns(bool(sampling["stress"])), stress=bool(sampling["stress"]),
+                        dump_interval=float(sampling["dump_interval"]),
+                        restart_interval=float(sampling["restart_interval"])),
+        base_d=d_b, base_layers=float(dem["base_roughness"]["layers"]),
+        settle_ke=float(settle["ke_per_particle"]), settle_max_time=float(settle["max_time"]),
+        settle_min_time=settle_min_time,
+        # no particle outruns free sliding down the slope (or the initial fall) by 2x
+        v_limit=max(100.0, 2.0 * scene.t_end * math.sin(scene.theta), 4.0 * math.sqrt(2 * layout.lattice_top)),
+    )
+
+
+# ----------------------------------------------------------------------------------------
+# the files: one text per file, read top to bottom like the deck
 # ----------------------------------------------------------------------------------------
 STYLES = """\
-# -- units and styles: lengths in d_s, masses in m_s (density 6/pi), time in sqrt(d_s/g) ----
+# -- units and styles: lengths in d_s, masses in m_s (density 6/pi), time in sqrt(d_s/g)
 # x streamwise, y normal to the base, z spanwise; periodic in x and z, the floor fixed at
 # y = 0 and the top shrink-wrapped; ghost atoms carry velocities (needed by pair granular).
 # newton on computes each pair with a ghost once: ~1.4x faster than off on one rank in a
@@ -125,24 +251,20 @@ processors      * 1 *
 """
 
 
-def contact_text(pairs, dt: float, contact: dict, restitution_note: str = "") -> str:
+def comment(text: str, indent: str = "", hang: str = "") -> str:
+    """``text`` as deck comment lines no wider than :data:`COMMENT_WIDTH`: ``indent`` after the
+    ``#`` of every line, ``hang`` more on the continuation lines."""
+    return "\n".join(textwrap.wrap(text, COMMENT_WIDTH, initial_indent=f"#{indent} ",
+                                    subsequent_indent=f"#{indent} {hang}", break_on_hyphens=False)) + "\n"
+
+
+def contact_text(law: ct.ContactLaw, pairs, dt: float) -> str:
     """``in.contact``: one ``pair_coeff`` per type pair with its damping, neighbour lists, dt."""
-    zeta = ct.damping_ratio(contact["restitution"])
     t_c = min(p.collision_time for p in pairs)
-    lines = [
-        "# Contact law: linear spring-dashpot with tangential history (pair_style granular).",
-        f"#   k_n = {contact['kn']:g} m_s g/d_s, k_t = {contact['kt_over_kn']:.6g} k_n, friction "
-        f"{contact['friction']:g}, no tangential damping",
-        f"#   restitution e = {contact['restitution']:g} for EVERY pair: damping = 2 zeta sqrt(k_n/m_eff),",
-        f"#   zeta = -ln e / sqrt(pi^2 + ln^2 e) = {zeta:.6f}, m_eff = m_i m_j/(m_i + m_j)"
-        " (frozen base: m of the mover)",
-        "#   (this LAMMPS has no 'damping coeff_restitution', so each pair gets its own value)",
-    ]
-    if restitution_note:
-        lines.append(f"#   {restitution_note}")
+    lines = [f"# {line}" for line in law.comment()]
     for p in pairs:
         lines.append(f"# pair {p.i}-{p.j}: m_eff = {p.m_eff:.6g}, collision time {p.collision_time:.6g}")
-        lines.append(p.lammps())
+        lines.append(f"pair_coeff {p.i} {p.j} {law.pair_args(p)}")
     skin = neighbor_skin(dt)
     lines += [
         "",
@@ -150,7 +272,7 @@ def contact_text(pairs, dt: float, contact: dict, restitution_note: str = "") ->
         f"neighbor        {skin:.3g} bin",
         "neigh_modify    delay 0 every 1 check yes",
         "",
-        f"# Time step = shortest collision time / {contact['collision_steps']:g}, rounded down to 1/n:",
+        f"# Time step = shortest collision time / {law.collision_steps:g}, rounded down to 1/n:",
         f"#   t_c = {t_c:.6g}, dt = {dt:.8g} ({round(1 / dt)} steps per unit time)",
         f"timestep        {dt:.12g}",
         f'print           "contact: shortest collision time {t_c:.6g}, time step {dt:.8g}"',
@@ -174,20 +296,16 @@ def write_data(path: Path, layout: Layout, n_types: int, density: float = ct.DEN
                    fmt=["%d"] + ["%.8g"] * 6)
 
 
-# ----------------------------------------------------------------------------------------
-# the deck
-# ----------------------------------------------------------------------------------------
-def _flow_text(n_types: int, theta_deg: float, info: dict) -> str:
+def flow_text(plan: DeckPlan) -> str:
     """``in.flow``: the tilted stage, shared by ``in.chute`` and ``in.resume``."""
-    base = n_types
-    flow_types = " ".join(str(t) for t in range(1, n_types))
-    th = math.radians(theta_deg)
+    theta_deg, th = plan.scene.theta_deg, plan.scene.theta
+    base, n, out = plan.base_type, plan.steps, plan.outputs
     return f"""\
 # Flow stage at theta = {theta_deg:g} degrees (t = 0 at the tilt = step 0).
 # Included by in.chute after settling and by in.resume after read_restart.
 
 # the base: frozen, its self-pairs never enter the neighbour lists
-group           flow type {flow_types}
+group           flow type {plan.flow_types}
 group           base type {base}
 fix             freeze base freeze
 neigh_modify    exclude none
@@ -195,14 +313,14 @@ neigh_modify    exclude type {base} {base}
 
 # the flat wall under the base: a small sphere that slips through a hole in the one-layer
 # base rests on it inside the base instead of leaving the box (LAMMPS: "Lost atoms")
-fix             floor flow wall/gran granular {info['wall_args']} yplane 0 NULL
+fix             floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane 0 NULL
 
 # the tilt: gravity g = 1 turned by theta (x downhill, y into the base), applied to the flow
 fix             grav flow gravity 1.0 vector {math.sin(th):.15g} {-math.cos(th):.15g} 0
 fix             move flow nve/sphere
 
 # progress: time since the tilt, mean downhill velocity and kinetic energy of the flowing
-# spheres; a blow-up (any speed above {info['v_limit']:g} sqrt(g d_s)) stops the job with an error
+# spheres; a blow-up (any speed above {plan.v_limit:g} sqrt(g d_s)) stops the job with an error
 variable        t equal step*dt
 variable        vx_mean equal vcm(flow,x)
 variable        ke_flow equal ke(flow)/count(flow)
@@ -211,78 +329,78 @@ compute         vmax all reduce max v_speed
 variable        vmax equal c_vmax
 thermo_style    custom step v_t atoms v_vx_mean v_ke_flow v_vmax cpuremain
 thermo_modify   lost error norm no flush yes
-thermo          {info['thermo_steps']}
-fix             blowup all halt {info['thermo_steps']} v_vmax > {info['v_limit']:g} error hard
+thermo          {n.thermo}
+fix             blowup all halt {n.thermo} v_vmax > {plan.v_limit:g} error hard
 
-# output: particle frames every {info['dump_interval']:g} time units ({info['dump_steps']} steps),
-# flowing and base atoms; restart files every {info['restart_interval']:g} ({info['restart_steps']} steps)
-{info['stress_text']}dump            frames all {info['dump_format']} {info['dump_steps']} {info['dump_pattern']} {' '.join(info['dump_columns'])}
+# output: particle frames every {out.dump_interval:g} time units ({n.dump} steps),
+# flowing and base atoms; restart files every {out.restart_interval:g} ({n.restart} steps)
+{STRESS_TEXT if out.stress else ""}dump            frames all {out.dump_style} {n.dump} {out.dump_pattern} {' '.join(out.columns)}
 dump_modify     frames sort id
-restart         {info['restart_steps']} {RESTART_DIR}/chute.*.restart
+restart         {n.restart} {RESTART_DIR}/chute.*.restart
 
-# run to t_end = {info['t_end']:g} (step {info['end_step']}); 'upto' makes a resumed run stop there too
-run             {info['end_step']} upto
+# run to t_end = {plan.scene.t_end:g} (step {n.end}); 'upto' makes a resumed run stop there too
+run             {n.end} upto
 print           "finished step $(step) time $(step*dt)" file {FINISHED_FILE}
 """
 
 
-def _start_shear_text(surface_velocity: float) -> str:
+def start_shear_text(surface_velocity: float) -> str:
     """Commands giving the settled layer a linear downhill velocity profile at the tilt (none for 0)."""
     if surface_velocity <= 0:
         return ""
-    return f"""\
-#    start-up shear (dem.start_shear): downhill velocity {surface_velocity:g} sqrt(g d_s) at the surface,
-#    falling linearly to zero at the base, added to the settled spheres (surface: twice the
-#    centre of mass height, not the highest sphere, which may still bounce)
+    return comment(f"start-up shear (dem.start_shear): downhill velocity {surface_velocity:g} sqrt(g d_s) at "
+                   "the surface, falling linearly to zero at the base, added to the settled spheres (surface: "
+                   "twice the centre of mass height, not the highest sphere, which may still bounce)", "   ") + f"""\
 variable        y_top equal $(2.0*xcm(flow,y)-v_base_surface_y)
 variable        v_start atom {surface_velocity:.10g}*(y>v_base_surface_y)*(y-v_base_surface_y)/(v_y_top-v_base_surface_y)
 velocity        flow set v_v_start NULL NULL sum yes
 """
 
 
-def _chute_text(scene: Scene, seed: int, layout: Layout, n_types: int, info: dict) -> str:
-    dem = scene.dem
-    base = n_types
-    flow_types = " ".join(str(t) for t in range(1, n_types))
-    d_b = float(dem["base_roughness"]["d"])
-    ke_thr = float(dem["settle"]["ke_per_particle"])
-    species = ", ".join(f"type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {layout.counts[k]} spheres)"
-                        for k, s in enumerate(scene.species))
+def chute_text(plan: DeckPlan) -> str:
+    """``in.chute``: styles, atoms, contact law, the rough base, settling, the tilt, the flow."""
+    sc, layout, n = plan.scene, plan.layout, plan.steps
+    base, seed = plan.base_type, plan.seed
+    species = "".join(f"#   type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {layout.counts[k]} spheres)\n"
+                      for k, s in enumerate(sc.species))
     return f"""\
-# LAMMPS deck for scene '{scene.name}' (variant {scene.variant or 'as given'}), seed {seed}.
+# LAMMPS deck for scene '{sc.name}' (variant {sc.variant or 'as given'}), seed {seed}.
 # Written by lammps_inputs; periodic chute of the paper's DEM (MODEL.md, DEM section).
-# Species: {species}; frozen base type {base} (d = {d_b:g}).
+# Species (frozen base: type {base}, d = {plan.base_d:g}):
+{species}\
 # Run by hand:   lmp -in in.chute               (from the start)
 #                lmp -in in.resume -var restart restart/chute.<step>.restart   (resume)
-# Files: in.contact (pair coefficients, time step), in.flow (tilted stage), data.init (atoms).
+# Files: in.contact (pair coefficients, time step), in.flow (tilted stage),
+#        data.init (atoms).
 
 log             log.lammps append
 {STYLES}
 # -- atoms: base particles on a loose lattice just above y = 0, flowing spheres on a cubic
-#    lattice above them without contacts (arrangement: {scene.init}); box {layout.box[0]:g} x {layout.box[2]:g}
+#    lattice above them without contacts (arrangement: {sc.init}); box {layout.box[0]:g} x {layout.box[2]:g}
 read_data       data.init
-group           flow type {flow_types}
+group           flow type {plan.flow_types}
 group           base type {base}
 
 # -- contact law, neighbour lists, time step
 pair_style      granular
 include         in.contact
-thermo          {info['thermo_steps']}
+thermo          {n.thermo}
 
-# -- 1. the rough base: drop the base particles onto a flat frictional wall at y = 0, let
-#    them settle (mean kinetic energy below {BASE_KE:g}: spheres on a flat wall keep rolling), delete those stacked above {dem['base_roughness']['layers']:g} base diameter(s), then freeze them.
+{comment(f"-- 1. the rough base: drop the base particles onto a flat frictional wall at y = 0, let them "
+         f"settle (mean kinetic energy below {BASE_KE:g}: spheres on a flat wall keep rolling), delete those "
+         f"stacked above {plan.base_layers:g} base diameter(s), then freeze them.", hang="   ")}\
 #    (Particles frozen before settling leave gaps that flowing spheres wedge into.)
 velocity        base create 0.5 {seed + 1} dist uniform mom yes
-fix             floor base wall/gran granular {info['wall_args']} yplane 0 NULL
+fix             floor base wall/gran granular {plan.law.pair_args(plan.wall)} yplane 0 NULL
 fix             grav base gravity 1.0 vector 0 -1 0
 fix             move base nve/sphere
 variable        ke_base equal ke(base)/count(base)
 variable        s0 equal $(step)
-variable        base_settled equal (v_ke_base<{BASE_KE:g})&&(step>v_s0+{info['base_min_steps']})
+variable        base_settled equal (v_ke_base<{BASE_KE:g})&&(step>v_s0+{n.base_min})
 thermo_style    custom step atoms v_ke_base cpuremain
 thermo_modify   lost error norm no flush yes
-fix             settled all halt {info['check_steps']} v_base_settled > 0.5 error continue
-run             {info['base_max_steps']}
+fix             settled all halt {n.check} v_base_settled > 0.5 error continue
+run             {n.base_max}
 unfix           settled
 unfix           move
 unfix           grav
@@ -297,21 +415,21 @@ fix             freeze base freeze
 neigh_modify    exclude type {base} {base}
 velocity        base set 0 0 0
 # the model's y = 0: mean top of the base spheres
-variable        base_surface_y equal $(xcm(base,y)+{0.5 * d_b:.10g})
+variable        base_surface_y equal $(xcm(base,y)+{0.5 * plan.base_d:.10g})
 print           "base: $(count(base)) frozen particles, surface at y = ${{base_surface_y}}"
 
 # -- 2. settle the flowing spheres at theta = 0 until their mean kinetic energy is below
-#    {ke_thr:g} m_s g d_s (not before {info['settle_min_time']:.3g}, the time to fall; at most {dem['settle']['max_time']:g})
+#    {plan.settle_ke:g} m_s g d_s (not before {plan.settle_min_time:.3g}, the time to fall; at most {plan.settle_max_time:g})
 fix             grav flow gravity 1.0 vector 0 -1 0
 fix             move flow nve/sphere
-fix             settle_floor flow wall/gran granular {info['wall_args']} yplane 0 NULL
+fix             settle_floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane 0 NULL
 variable        ke_flow equal ke(flow)/count(flow)
 variable        s1 equal $(step)
-variable        flow_settled equal (v_ke_flow<{ke_thr:g})&&(step>v_s1+{info['settle_min_steps']})
-fix             settled all halt {info['check_steps']} v_flow_settled > 0.5 error continue
+variable        flow_settled equal (v_ke_flow<{plan.settle_ke:g})&&(step>v_s1+{n.settle_min})
+fix             settled all halt {n.check} v_flow_settled > 0.5 error continue
 thermo_style    custom step atoms v_ke_flow cpuremain
 thermo_modify   lost error norm no flush yes
-run             {info['settle_max_steps']}
+run             {n.settle_max}
 unfix           settled
 unfix           settle_floor
 print           "base_surface_y ${{base_surface_y}}" file {SETUP_FILE}
@@ -320,16 +438,17 @@ print           "n_flowing $(count(flow))" append {SETUP_FILE}
 print           "settle_steps $(step-v_s1)" append {SETUP_FILE}
 print           "settle_ke_per_particle $(v_ke_flow)" append {SETUP_FILE}
 print           "lowest_flowing_y $(bound(flow,ymin))" append {SETUP_FILE}
-print           "settled $(v_ke_flow<{ke_thr:g})" append {SETUP_FILE}
+print           "settled $(v_ke_flow<{plan.settle_ke:g})" append {SETUP_FILE}
 
 # -- 3. the tilt: t = 0 here; the step counter restarts at 0 and the state is saved
-{_start_shear_text(scene.start_shear)}reset_timestep  0
+{start_shear_text(sc.start_shear)}reset_timestep  0
 write_restart   {RESTART_DIR}/chute.0.restart
 include         in.flow
 """
 
 
-def _resume_text() -> str:
+def resume_text() -> str:
+    """``in.resume``: continue a killed run from a restart file of the flow stage."""
     return f"""\
 # Resume a killed run of in.chute from one of its restart files:
 #   lmp -in in.resume -var restart {RESTART_DIR}/chute.<step>.restart
@@ -345,6 +464,69 @@ comm_modify     vel yes
 include         in.contact
 include         in.flow
 """
+
+
+def deck_meta(plan: DeckPlan) -> dict[str, Any]:
+    """The content of ``dem.json`` of a freshly written deck (INTERFACES.md)."""
+    sc, layout = plan.scene, plan.layout
+    placed = np.asarray(layout.counts) * sphere_volume(sc.diameters)
+    stress = plan.outputs.stress
+    return {
+        "scene": sc.name,
+        "deck_key": deck_key(sc, plan.seed),
+        "variant": sc.variant,
+        "species": [{"name": s.name, "d": s.d, "type": k + 1, "fraction": s.fraction, "count": int(n),
+                     "fraction_placed": float(placed[k] / placed.sum())}
+                    for k, (s, n) in enumerate(zip(sc.species, layout.counts))],
+        "base_type": plan.base_type,
+        "base_d": plan.base_d,
+        "base_surface_y": None,
+        "dt": plan.dt,
+        "tilt_step": 0,
+        "end_step": plan.steps.end,
+        "t_end": sc.t_end,
+        "theta": sc.theta_deg,
+        "init": sc.init,
+        "box": list(layout.box),
+        "seed": plan.seed,
+        "n_atoms": {"flowing": int(sum(layout.counts)), "base": None},
+        "solid_volume_per_area": solid_depth(placed.sum(), layout.box[0] * layout.box[2]),
+        "density": ct.DENSITY,
+        "contact": {**dict(sc.dem["contact"]), "collision_time_min": plan.collision_time,
+                    "damping": {f"{p.i}-{p.j}": p.damping for p in plan.pairs}},
+        "dump": {"pattern": plan.outputs.dump_pattern, "interval_steps": plan.steps.dump,
+                 "columns": list(plan.outputs.columns),
+                 "stress": stress,
+                 "stress_units": "per-atom virial stress x volume (m_s g d_s), contact part only; "
+                                 "kinetic part from the velocities" if stress else None},
+        "restart_interval_steps": plan.steps.restart,
+        "mpi_ranks": sc.dem["mpi_ranks"] or auto_ranks(len(layout.types)),
+        "complete": False,
+    }
+
+
+def write_deck(plan: DeckPlan, workdir: str | Path) -> DeckInfo:
+    """Write a planned deck into ``workdir`` (created if missing; old outputs removed)."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    for name in (DUMP_DIR, RESTART_DIR):
+        shutil.rmtree(workdir / name, ignore_errors=True)
+        (workdir / name).mkdir()
+    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE):
+        (workdir / name).unlink(missing_ok=True)
+    sc, layout = plan.scene, plan.layout
+    write_data(workdir / "data.init", layout, plan.n_types, title=f"{sc.name} seed {plan.seed}")
+    (workdir / "in.contact").write_text(contact_text(plan.law, plan.pairs, plan.dt))
+    (workdir / "in.flow").write_text(flow_text(plan))
+    (workdir / "in.resume").write_text(resume_text())
+    (workdir / "in.chute").write_text(chute_text(plan))
+    meta = deck_meta(plan)
+    write_meta(workdir, meta)
+    return DeckInfo(workdir=workdir, dt=plan.dt, collision_time=plan.collision_time, pairs=plan.pairs,
+                    counts={s.name: int(n) for s, n in zip(sc.species, layout.counts)},
+                    n_flowing=int(sum(layout.counts)), n_base_dropped=layout.n_base_dropped,
+                    end_step=plan.steps.end, dump_steps=plan.steps.dump, restart_steps=plan.steps.restart,
+                    dump_format=plan.outputs.dump_style, meta=meta)
 
 
 def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -> DeckInfo:
@@ -370,97 +552,7 @@ def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -
     scene.SceneError
         On bad input (the message names the field), before anything is written.
     """
-    check_scene(scene)
-    dem = scene.dem
-    layout = build_layout(scene, seed)
-    n_types = len(scene.species) + 1
-    d_b = float(dem["base_roughness"]["d"])
-    pairs = ct.pair_table(scene.diameters, d_b, dem["contact"])
-    dt = ct.time_step(pairs, dem["contact"]["collision_steps"])
-    t_c = min(p.collision_time for p in pairs)
-
-    sampling, settle = dem["sampling"], dem["settle"]
-    # the free fall of the top of the lattice, plus time to bounce and pack
-    settle_min_time = math.sqrt(2.0 * layout.lattice_top) + 2.0
-    if settle_min_time >= settle["max_time"]:
-        raise SceneError(scene.origin, "dem.settle.max_time",
-                         f"{settle['max_time']:g} is too short: the lattice needs about {settle_min_time:.3g} to fall")
-    base_min_time = math.sqrt(2.0 * float(layout.positions[layout.types == n_types, 1].max())) + 1.0
-    dump_format = "custom/gz" if ("custom/gz" in lammps_styles(lmp) or not lammps_styles(lmp)) else "custom"
-    pattern = dump_pattern(gz=dump_format == "custom/gz")
-    info = dict(
-        thermo_steps=steps(sampling["thermo_interval"], dt),
-        check_steps=steps(0.1, dt),
-        dump_steps=steps(sampling["dump_interval"], dt),
-        restart_steps=steps(sampling["restart_interval"], dt),
-        dump_interval=sampling["dump_interval"], restart_interval=sampling["restart_interval"],
-        end_step=steps(scene.t_end, dt), t_end=scene.t_end,
-        base_min_steps=steps(base_min_time, dt), base_max_steps=steps(max(BASE_SETTLE_TIME, 2 * base_min_time), dt),
-        settle_min_time=settle_min_time, settle_min_steps=steps(settle_min_time, dt),
-        settle_max_steps=steps(settle["max_time"], dt),
-        # no particle outruns free sliding down the slope (or the initial fall) by 2x
-        v_limit=max(100.0, 2.0 * scene.t_end * math.sin(scene.theta), 4.0 * math.sqrt(2 * layout.lattice_top)),
-        dump_format=dump_format, dump_pattern=pattern,
-        dump_columns=dump_columns(bool(sampling["stress"])), stress_text=STRESS_TEXT if sampling["stress"] else "",
-        wall_args=ct.PairCoeff(0, 0, ct.sphere_mass(d_b), dem["contact"]["kn"],
-                               dem["contact"]["kn"] * dem["contact"]["kt_over_kn"],
-                               ct.pair_damping(dem["contact"]["kn"], ct.sphere_mass(d_b), dem["contact"]["restitution"]),
-                               dem["contact"]["friction"], 0.0).granular_args(),
-    )
-
-    workdir = Path(workdir)
-    workdir.mkdir(parents=True, exist_ok=True)
-    for name in (DUMP_DIR, RESTART_DIR):
-        shutil.rmtree(workdir / name, ignore_errors=True)
-        (workdir / name).mkdir()
-    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE):
-        (workdir / name).unlink(missing_ok=True)
-
-    write_data(workdir / "data.init", layout, n_types, title=f"{scene.name} seed {seed}")
-    (workdir / "in.contact").write_text(contact_text(pairs, dt, dem["contact"]))
-    (workdir / "in.flow").write_text(_flow_text(n_types, scene.theta_deg, info))
-    (workdir / "in.resume").write_text(_resume_text())
-    (workdir / "in.chute").write_text(_chute_text(scene, seed, layout, n_types, info))
-
-    placed = np.asarray(layout.counts) * sphere_volume(scene.diameters)
-    meta = {
-        "scene": scene.name,
-        "deck_key": deck_key(scene, seed),
-        "variant": scene.variant,
-        "species": [{"name": s.name, "d": s.d, "type": k + 1, "fraction": s.fraction, "count": int(n),
-                     "fraction_placed": float(placed[k] / placed.sum())}
-                    for k, (s, n) in enumerate(zip(scene.species, layout.counts))],
-        "base_type": n_types,
-        "base_d": d_b,
-        "base_surface_y": None,
-        "dt": dt,
-        "tilt_step": 0,
-        "end_step": info["end_step"],
-        "t_end": scene.t_end,
-        "theta": scene.theta_deg,
-        "init": scene.init,
-        "box": list(layout.box),
-        "seed": int(seed),
-        "n_atoms": {"flowing": int(sum(layout.counts)), "base": None},
-        "solid_volume_per_area": solid_depth(placed.sum(), layout.box[0] * layout.box[2]),
-        "density": ct.DENSITY,
-        "contact": {**dict(dem["contact"]), "collision_time_min": t_c,
-                    "damping": {f"{p.i}-{p.j}": p.damping for p in pairs}},
-        "dump": {"pattern": info["dump_pattern"], "interval_steps": info["dump_steps"],
-                 "columns": list(info["dump_columns"]),
-                 "stress": bool(sampling["stress"]),
-                 "stress_units": "per-atom virial stress x volume (m_s g d_s), contact part only; "
-                                 "kinetic part from the velocities" if sampling["stress"] else None},
-        "restart_interval_steps": info["restart_steps"],
-        "mpi_ranks": dem["mpi_ranks"] or auto_ranks(len(layout.types)),
-        "complete": False,
-    }
-    write_meta(workdir, meta)
-    return DeckInfo(workdir=workdir, dt=dt, collision_time=t_c, pairs=tuple(pairs),
-                    counts={s.name: int(n) for s, n in zip(scene.species, layout.counts)},
-                    n_flowing=int(sum(layout.counts)), n_base_dropped=layout.n_base_dropped,
-                    end_step=info["end_step"], dump_steps=info["dump_steps"],
-                    restart_steps=info["restart_steps"], dump_format=dump_format, meta=meta)
+    return write_deck(plan_deck(scene, seed, lmp), workdir)
 
 
 def deck_key(scene: Scene, seed: int) -> str:

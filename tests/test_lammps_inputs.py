@@ -105,7 +105,6 @@ def test_deck_is_commented_and_complete(tmp_path):
                    "neigh_modify    exclude type 4 4", "reset_timestep  0", "include         in.flow",
                    "comm_modify     vel yes", "boundary        p fm p"):
         assert needed in chute
-    assert sum(1 for l in chute.splitlines() if l.startswith("#")) > 15
     flow = (tmp_path / "in.flow").read_text()
     assert "vector 0.406736643075800 -0.913545457642601 0" in flow.replace("0.4067366430758 ", "0.406736643075800 ")
     assert f"run             {info.end_step} upto" in flow
@@ -193,3 +192,67 @@ def test_start_shear_only_in_the_small_variant(tmp_path):
     assert shear < tilt and "variable        v_start atom 0.5*(y>v_base_surface_y)*" in chute   # saved in the t = 0 restart
     with pytest.raises(scene.SceneError, match="start_shear"):
         dem_scene(dem={"start_shear": -1.0})
+
+
+def test_plan_holds_the_deck_numbers_and_writes_nothing(tmp_path, monkeypatch):
+    from lammps_inputs.deck import plan_deck
+
+    monkeypatch.chdir(tmp_path)
+    sc = dem_scene(dem={"sampling": {"dump_interval": 2.5, "stress": True}}).at_variant("small")
+    plan = plan_deck(sc, 3)
+    assert list(tmp_path.iterdir()) == []
+    small_pair = next(p for p in plan.pairs if (p.i, p.j) == (3, 3))
+    assert plan.collision_time == small_pair.collision_time                # the small pair is the fastest
+    assert plan.dt == 1.0 / math.ceil(50 / small_pair.collision_time)
+    assert plan.steps.dump == round(2.5 / plan.dt) and plan.steps.end == round(400 / plan.dt)
+    assert plan.outputs.columns[-4:] == ("c_satom[1]", "c_satom[2]", "c_satom[3]", "c_satom[4]")
+    assert plan.base_type == 4 and plan.flow_types == "1 2 3" and len(plan.pairs) == 10
+    # the wall sees a base sphere alone (frozen wall): its own mass, the law's restitution damping
+    assert plan.wall.m_eff == pytest.approx(1.0) and plan.wall.damping == pytest.approx(li.pair_damping(2e5, 1.0, 0.88))
+
+
+def test_comment_lines_are_no_wider_than_the_deck(tmp_path):
+    from lammps_inputs.deck import COMMENT_WIDTH
+
+    # long names and many species make the longest generated comments
+    species = [{"name": f"species{k}", "d": 1.0 + 0.25 * k, "fraction": 0.2} for k in range(5)]
+    li.build_deck(dem_scene(species=species, dem={"small": {"start_shear": 1.0}}).at_variant("small"), 1, tmp_path)
+    for name in ("in.chute", "in.flow", "in.contact", "in.resume"):
+        widths = [len(line) for line in (tmp_path / name).read_text().splitlines() if line.lstrip().startswith("#")]
+        assert widths and max(widths) <= COMMENT_WIDTH, name
+
+
+class Hertzian:
+    """A stand-in second contact law: only what ``ContactLaw`` asks, with its own pair_coeff words."""
+
+    collision_steps = 40.0
+
+    def pairs(self, diameters, base_d):
+        return li.pair_table(diameters, base_d, {"kn": 1e5, "kt_over_kn": 0.5, "friction": 0.4, "restitution": 0.9})
+
+    def wall(self, d):
+        return li.PairCoeff(0, 0, 1.0, 1e5, 5e4, 1.0, 0.4, 0.0)
+
+    def time_step(self, pairs):
+        return 1e-4
+
+    def pair_args(self, pair):
+        return f"hertz/material {pair.kn:g} 0.9 0.3 tangential mindlin NULL 1.0 {pair.friction:g}"
+
+    def comment(self):
+        return ["Contact law: Hertzian (test stand-in)."]
+
+    def settings(self):
+        return {"kn": 1e5}
+
+
+def test_a_contact_law_is_one_class(tmp_path):
+    from lammps_inputs.deck import plan_deck, write_deck
+
+    info = write_deck(plan_deck(dem_scene().at_variant("small"), 1, law=Hertzian()), tmp_path)
+    contact = (tmp_path / "in.contact").read_text()
+    assert contact.startswith("# Contact law: Hertzian (test stand-in).\n")
+    assert contact.count("hertz/material 100000 0.9 0.3") == 10 and "hooke" not in contact
+    assert "timestep        0.0001" in contact and info.dt == 1e-4
+    flow = (tmp_path / "in.flow").read_text()
+    assert "wall/gran granular hertz/material 100000" in flow and "hooke" not in flow
