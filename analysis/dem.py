@@ -81,15 +81,6 @@ class RunBins:
         return self.volume / (self.area * self.bins.width)
 
 
-def _type_map(info: RunInfo, order: Sequence[str]) -> np.ndarray:
-    """type -> species index (in ``order``); base -> -1; unknown types -> -2."""
-    lut = np.full(max(*info.types, info.base_type) + 1, -2, np.int64)
-    lut[info.base_type] = -1
-    for name, t in zip(info.species, info.types):
-        lut[t] = list(order).index(name)
-    return lut
-
-
 def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None = None,
             spanwise=None) -> RunBins:
     """Bin every frame after the tilt of one run, after checking that the run may be used.
@@ -117,7 +108,7 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
     if sorted(order) != sorted(info.species):
         raise RunError(info.meta_path, "species", f"{list(info.species)} but the scene has {list(order)}")
     diameters = tuple(info.diameters[info.species.index(n)] for n in order)
-    lut = _type_map(info, order)
+    lut = info.type_map(order)
     files = checked_dump_files(info)
     check_frame = FrameChecker(info, files)
     times, volumes, moms, ycoms, vavgs, nflow = [], [], [], [], [], []

@@ -139,6 +139,14 @@ class RunInfo:
         """Time since the tilt of a frame."""
         return (np.asarray(timestep) - self.tilt_step) * self.dt
 
+    def type_map(self, order: Sequence[str]) -> np.ndarray:
+        """Lookup atom type -> species index in ``order``; the base -> -1, other types -> -2."""
+        lut = np.full(max(*self.types, self.base_type) + 1, -2, np.int64)
+        lut[self.base_type] = -1
+        for name, t in zip(self.species, self.types):
+            lut[t] = list(order).index(name)
+        return lut
+
     def expected_steps(self) -> np.ndarray:
         """The timesteps the deck dumps: every interval from the tilt up to the last step."""
         return np.arange(self.tilt_step, self.end_step + 1, self.dump_interval_steps)

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
@@ -28,7 +27,6 @@ from scene.dump import STRESS_COLUMNS, dump_step, iter_run_frames
 from scene.solids import sphere_volume
 
 from .binning import Bins, slab_pieces
-from .dem import _type_map
 from .runs import FrameChecker, RunError, RunInfo, check_complete, checked_dump_files
 #: components of a stress profile, in this order
 COMPONENTS = ("Pxx", "Pyy", "Pzz", "tau")
@@ -129,7 +127,7 @@ def stress_frames(run_dir: str | Path, bin_width: float, t_min: float = 0.0) -> 
         raise RunError(info.meta_path, "dump.stress",
                        "the run has no per-atom stress (build its deck with dem.sampling.stress: true)")
     density = float(info.raw["density"])
-    lut = _type_map(info, info.species)
+    lut = info.type_map(info.species)
     files = checked_dump_files(info)
     # every file is checked by name; only those from t_min on are read
     files = [p for p in files if info.time(dump_step(p)) >= t_min - 0.5 * info.dt]

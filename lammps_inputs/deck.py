@@ -45,7 +45,6 @@ from scene.solids import solid_depth, sphere_volume
 from . import contact as ct
 from .layout import Layout, build_layout, check_scene
 
-DECK_FILES = ("in.chute", "in.contact", "in.flow", "in.resume", "data.init")
 RESTART_DIR = "restart"
 #: deck-side marker that LAMMPS writes after the last step (read by ``run_deck``)
 FINISHED_FILE = "finished.txt"
@@ -100,7 +99,6 @@ def auto_ranks(n_atoms: int) -> int:
     """MPI ranks for ``dem.mpi_ranks = 0``: one below 5000 atoms (communication eats the gain,
     LAMMPS_NOTES.md), else up to two (the cores of the developers' machine)."""
     return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
-
 
 
 STRESS_TEXT = """\
