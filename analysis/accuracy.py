@@ -59,7 +59,8 @@ def dem_scale_differences(reference: tuple[str | Path, Sequence[str | Path]],
     out_dir = Path(out_dir)
     for label, (tables, runs) in variants.items():
         ts, _ = read_tables(tables)
-        summary = compare(tables, ref_dir, out_dir / label.replace(" ", "_"), name=label)
+        # DEM tables in the model's place, maybe shorter: compared over the common time range
+        summary = compare(tables, ref_dir, out_dir / label.replace(" ", "_"), name=label, model_run=False)
         summary.pop("scene", None)
         rows.append({"label": label, **_run_cost(runs), "t_compared": float(min(ts["t"].max(), ref_ts["t"].max())),
                      **summary})

@@ -73,8 +73,10 @@ def _tol(t: float) -> float:
 
 
 def check_model_tables(model_dir: str | Path, model_ts: pd.DataFrame, model_prof: pd.DataFrame,
-                       dem_ts: pd.DataFrame, dem_prof: pd.DataFrame, species: Sequence[str]) -> None:
-    """Refuse model tables that are damaged or do not cover the DEM run.
+                       dem_ts: pd.DataFrame, dem_prof: pd.DataFrame, species: Sequence[str],
+                       model_run: bool = True) -> None:
+    """Refuse model tables that are damaged, and (``model_run``: the tables are a model's, on
+    fixed cells) a profile short of rows or tables that end before the DEM run.
 
     Raises
     ------
@@ -87,7 +89,9 @@ def check_model_tables(model_dir: str | Path, model_ts: pd.DataFrame, model_prof
     for name, table, needed, prefix in (("timeseries.csv", model_ts, MODEL_TIMESERIES_COLUMNS, "y_com_"),
                                         ("profiles.csv", model_prof, MODEL_PROFILE_COLUMNS, "f_")):
         path = model_dir / name
-        for col in (*needed, *[f"{prefix}{s}" for s in species]):
+        # DEM tables in the model's place leave f empty where a bin holds no sphere
+        per_species = [f"{prefix}{s}" for s in species] if (model_run or prefix == "y_com_") else []
+        for col in (*needed, *per_species):
             if col not in table:
                 raise CompareError(path, col, "missing column")
             values = pd.to_numeric(table[col], errors="coerce").to_numpy(dtype=float)
@@ -102,14 +106,16 @@ def check_model_tables(model_dir: str | Path, model_ts: pd.DataFrame, model_prof
     if np.any(np.diff(t) <= 0):
         k = int(np.flatnonzero(np.diff(t) <= 0)[0]) + 1
         raise CompareError(ts_path, "t", f"not increasing at row {k + 1} (t = {t[k]:g} after {t[k - 1]:g})")
-    t_dem = float(dem_ts["t"].max())
-    if t[-1] < t_dem - _tol(t_dem):
-        raise CompareError(ts_path, "t", f"ends at {t[-1]:g}, before the DEM's last time {t_dem:g}: table truncated")
+    if not model_run:
+        return
     rows = model_prof.groupby("t", sort=True).size()
     if rows.nunique() > 1:
         short = rows[rows != rows.max()]
         raise CompareError(prof_path, "y", f"the profile at t = {short.index[0]:g} has {int(short.iloc[0])} rows, "
                            f"the others {int(rows.max())}: table truncated or corrupt")
+    t_dem = float(dem_ts["t"].max())
+    if t[-1] < t_dem - _tol(t_dem):
+        raise CompareError(ts_path, "t", f"ends at {t[-1]:g}, before the DEM's last time {t_dem:g}: table truncated")
     t_prof = float(dem_prof["t"].max()) if len(dem_prof) else 0.0
     if float(rows.index.max()) < t_prof - _tol(t_prof):
         raise CompareError(prof_path, "t", f"last profile at {float(rows.index.max()):g}, before the DEM's last "
@@ -222,12 +228,13 @@ def flow_state(timeseries: pd.DataFrame, v_arrest: float | None = None, last_fra
 
 
 def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, name: str | None = None,
-            v_arrest: float | None = None) -> dict:
+            v_arrest: float | None = None, model_run: bool = True) -> dict:
     """Compare one scene; write ``model_at_dem_timeseries.csv``, ``model_at_dem_profiles.csv``,
     ``profile_errors.csv``, ``errors.json`` and a one-row ``summary.csv``. Returns the summary.
 
-    Damaged model tables are refused first (:func:`check_model_tables`); ``v_arrest`` is
-    passed to :func:`flow_state` (``dem_flow``)."""
+    Damaged model tables are refused first (:func:`check_model_tables`; ``model_run=False``
+    for DEM tables in the model's place, e.g. a shorter DEM variant: compared over the common
+    time range); ``v_arrest`` is passed to :func:`flow_state` (``dem_flow``)."""
     model_ts, model_prof = read_tables(model_dir)
     dem_ts, dem_prof = read_tables(dem_dir)
     species = species_of(dem_ts, "y_com_")
@@ -235,7 +242,7 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
     if missing:
         raise CompareError(Path(model_dir) / "timeseries.csv", f"y_com_{missing[0]}",
                            f"model tables lack species {missing} that the DEM ({dem_dir}) has")
-    check_model_tables(model_dir, model_ts, model_prof, dem_ts, dem_prof, species)
+    check_model_tables(model_dir, model_ts, model_prof, dem_ts, dem_prof, species, model_run)
     ts_at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
     perr = profile_errors(prof_at, dem_prof, dem_ts, model_ts, species)
     summary = {"scene": name or Path(dem_dir).name, "dem_flow": flow_state(dem_ts, v_arrest)}

@@ -1,6 +1,9 @@
 """Shared fixtures. Keep each group together, under a header naming what it is for."""
 
+import types
+
 import numpy as np
+import pandas as pd
 import pytest
 
 
@@ -62,3 +65,55 @@ def make_dem_run(run_scene_file):
                          gz=gz, scene={**fields, **changes})
 
     return make
+
+
+# ----------------------------------------------------------------------------------------
+# model and DEM tables with known differences (analysis compare, figures)
+# ----------------------------------------------------------------------------------------
+# (defined here, used through the fixture below)
+def _model_tables(h=10.0):
+    # non-uniform cells as a finite-volume model writes them, profiles at t = 0 and 100
+    edges = h * (1 - np.cos(np.linspace(0, np.pi / 2, 31)))
+    y = 0.5 * (edges[1:] + edges[:-1])
+    prof = []
+    for t in (0.0, 100.0):
+        fl = 0.5 + (t / 100.0) * 0.04 * (y - 5.0)
+        prof.append(pd.DataFrame({"t": t, "y": y, "phi": 0.58, "v": 0.1 * y, "f_L": fl, "f_S": 1 - fl}))
+    t = np.linspace(0, 100, 101)
+    ts = pd.DataFrame({"t": t, "h": h, "v_avg": 2.2, "phi_avg": 0.58, "y_com_L": 5 + 0.01 * t,
+                       "y_com_S": 5 - 0.01 * t})
+    return ts, pd.concat(prof, ignore_index=True)
+
+
+def _dem_tables(h=10.0, df=0.1, dy=0.2, sd=False):
+    y = (np.arange(24) + 0.5) * 0.5
+    prof = []
+    for t in (0.0, 50.0, 100.0):
+        fl = 0.5 + (t / 100.0) * 0.04 * (y - 5.0) + df
+        inside = y < h
+        prof.append(pd.DataFrame({"t": t, "y": y, "phi": np.where(inside, 0.58, 0.0), "v": 0.1 * y,
+                                  "f_L": np.where(inside, fl, np.nan), "f_S": np.where(inside, 1 - fl, np.nan)}))
+    t = np.arange(0, 101, 10.0)
+    ts = pd.DataFrame({"t": t, "h": h, "v_avg": 2.0, "phi_avg": 0.58, "y_com_L": 5 + 0.01 * t + dy,
+                       "y_com_S": 5 - 0.01 * t - dy})
+    if sd:
+        ts["y_com_L_sd"] = 0.05
+        ts["y_com_S_sd"] = 0.05
+        ts["v_avg_sd"] = 0.1
+        ts["n_seeds"] = 3
+    return ts, pd.concat(prof, ignore_index=True)
+
+
+def _write_tables(d, ts, prof):
+    d.mkdir(parents=True, exist_ok=True)
+    ts.to_csv(d / "timeseries.csv", index=False)
+    prof.to_csv(d / "profiles.csv", index=False)
+    return d
+
+
+@pytest.fixture
+def tables():
+    """``tables.model(h)``, ``tables.dem(h, df, dy, sd)``: (timeseries, profiles) of a model and a
+    DEM layer of species L, S whose f_L differ by ``df`` and y_com by ``dy``;
+    ``tables.write(dir, ts, prof)`` writes them as an output directory."""
+    return types.SimpleNamespace(model=_model_tables, dem=_dem_tables, write=_write_tables)

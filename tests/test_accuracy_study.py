@@ -83,7 +83,9 @@ def test_dem_differences_of_two_model_resolutions(tmp_path):
     direct = np.abs(pd.read_csv(other_dir / "timeseries.csv").set_index("t")["y_com_L"]
                     - pd.read_csv(ref_dir / "timeseries.csv").set_index("t")["y_com_L"]).dropna()
     assert row["ycom_max_L"] == pytest.approx(direct.max(), rel=1e-6) and row["ycom_max_L"] > 0
-    assert np.isfinite(row["rms_f_L"]) and (tmp_path / "out" / "coarse" / "summary.csv").is_file()
+    assert np.isfinite(row["rms_f_L"])
+    written = pd.read_csv(tmp_path / "out" / "coarse" / "summary.csv").iloc[0]       # the comparison it ran
+    assert written["ycom_max_L"] == pytest.approx(row["ycom_max_L"]) and written["rms_f_L"] == pytest.approx(row["rms_f_L"])
 
 
 def test_dem_suite_row_reports_failure_and_bounds(tmp_path):

@@ -9,52 +9,9 @@ import pytest
 from analysis.__main__ import main
 from analysis.compare import compare, model_at_dem, write_summary
 
-SPECIES = ("L", "S")
-
-
-def model_tables(h=10.0):
-    # non-uniform cells as a finite-volume model writes them, profiles at t = 0 and 100
-    edges = h * (1 - np.cos(np.linspace(0, np.pi / 2, 31)))
-    y = 0.5 * (edges[1:] + edges[:-1])
-    prof = []
-    for t in (0.0, 100.0):
-        fl = 0.5 + (t / 100.0) * 0.04 * (y - 5.0)
-        prof.append(pd.DataFrame({"t": t, "y": y, "phi": 0.58, "v": 0.1 * y, "f_L": fl, "f_S": 1 - fl}))
-    t = np.linspace(0, 100, 101)
-    ts = pd.DataFrame({"t": t, "h": h, "v_avg": 2.2, "phi_avg": 0.58, "y_com_L": 5 + 0.01 * t,
-                       "y_com_S": 5 - 0.01 * t})
-    return ts, pd.concat(prof, ignore_index=True)
-
-
-def dem_tables(h=10.0, df=0.1, dy=0.2, sd=False):
-    y = (np.arange(24) + 0.5) * 0.5
-    prof = []
-    for t in (0.0, 50.0, 100.0):
-        fl = 0.5 + (t / 100.0) * 0.04 * (y - 5.0) + df
-        inside = y < h
-        prof.append(pd.DataFrame({"t": t, "y": y, "phi": np.where(inside, 0.58, 0.0), "v": 0.1 * y,
-                                  "f_L": np.where(inside, fl, np.nan), "f_S": np.where(inside, 1 - fl, np.nan)}))
-    t = np.arange(0, 101, 10.0)
-    ts = pd.DataFrame({"t": t, "h": h, "v_avg": 2.0, "phi_avg": 0.58, "y_com_L": 5 + 0.01 * t + dy,
-                       "y_com_S": 5 - 0.01 * t - dy})
-    if sd:
-        ts["y_com_L_sd"] = 0.05
-        ts["y_com_S_sd"] = 0.05
-        ts["v_avg_sd"] = 0.1
-        ts["n_seeds"] = 3
-    return ts, pd.concat(prof, ignore_index=True)
-
-
-def write(d, ts, prof):
-    d.mkdir(parents=True, exist_ok=True)
-    ts.to_csv(d / "timeseries.csv", index=False)
-    prof.to_csv(d / "profiles.csv", index=False)
-    return d
-
-
-def test_model_at_dem_interpolates_in_y_and_time():
-    mts, mprof = model_tables()
-    dts, dprof = dem_tables(df=0.0)
+def test_model_at_dem_interpolates_in_y_and_time(tables):
+    mts, mprof = tables.model()
+    dts, dprof = tables.dem(df=0.0)
     ts_at, prof_at = model_at_dem(mts, mprof, dts, dprof)
     np.testing.assert_allclose(ts_at["y_com_L"], 5 + 0.01 * dts["t"])
     at50 = prof_at[prof_at["t"] == 50.0]
@@ -64,9 +21,9 @@ def test_model_at_dem_interpolates_in_y_and_time():
     np.testing.assert_allclose(at50["f_L"].to_numpy()[ok], 0.5 + 0.5 * 0.04 * (y[ok] - 5.0), rtol=1e-12)
 
 
-def test_errors_of_known_offsets(tmp_path):
-    model = write(tmp_path / "model", *model_tables())
-    dem = write(tmp_path / "dem", *dem_tables(sd=True))
+def test_errors_of_known_offsets(tables, tmp_path):
+    model = tables.write(tmp_path / "model", *tables.model())
+    dem = tables.write(tmp_path / "dem", *tables.dem(sd=True))
     s = compare(model, dem, tmp_path / "cmp", name="case-a")
     assert s["scene"] == "case-a" and s["n_seeds"] == 3
     # f_L offset 0.1 everywhere inside the layer (bins at the very top/bottom edge are NaN)
@@ -79,7 +36,7 @@ def test_errors_of_known_offsets(tmp_path):
     assert list(perr["t"]) == [0.0, 50.0, 100.0]
     assert (perr["n_bins"] == 20).all()
     # the summary over scenes
-    dem2 = write(tmp_path / "dem2", *dem_tables(df=0.0, dy=0.0))
+    dem2 = tables.write(tmp_path / "dem2", *tables.dem(df=0.0, dy=0.0))
     compare(model, dem2, tmp_path / "cmp2", name="case-b")
     table = write_summary([tmp_path / "cmp", tmp_path / "cmp2"], tmp_path / "summary")
     assert list(table["scene"]) == ["case-a", "case-b"]
@@ -87,9 +44,9 @@ def test_errors_of_known_offsets(tmp_path):
     assert (tmp_path / "summary" / "summary.md").read_text().startswith("| scene")
 
 
-def test_cli_compare_and_missing_tables(tmp_path, capsys):
-    model = write(tmp_path / "model", *model_tables())
-    dem = write(tmp_path / "dem", *dem_tables())
+def test_cli_compare_and_missing_tables(tables, tmp_path, capsys):
+    model = tables.write(tmp_path / "model", *tables.model())
+    dem = tables.write(tmp_path / "dem", *tables.dem())
     assert main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(tmp_path / "out")]) == 0
     errors = json.loads((tmp_path / "out" / "errors.json").read_text())
     assert errors["summary"]["rms_f_L"] == pytest.approx(0.1, rel=1e-9) and len(errors["profiles"]) == 3
@@ -97,10 +54,10 @@ def test_cli_compare_and_missing_tables(tmp_path, capsys):
     assert "timeseries.csv: missing" in capsys.readouterr().err
 
 
-def test_formulation_differences_of_a_known_offset_and_interpolation():
+def test_formulation_differences_of_a_known_offset_and_interpolation(tables):
     from analysis.compare import formulation_differences
 
-    first, _ = model_tables()
+    first, _ = tables.model()
     # the second formulation on another time grid, L shifted by a ramp reaching 0.3 at t = 100
     t = np.linspace(0, 100, 7)
     second = pd.DataFrame({"t": t, "y_com_L": 5 + 0.01 * t + 0.003 * t, "y_com_S": 5 - 0.01 * t})
@@ -170,20 +127,20 @@ def _nan_profile(ts, prof):
     (_short_timeseries, "timeseries.csv: t: ends at 80, before the DEM's last time 100: table truncated"),
     (_profiles_end_early, "profiles.csv: t: last profile at 0, before the DEM's last profile time 100"),
 ])
-def test_compare_refuses_damaged_model_tables(tmp_path, capsys, damage, where):
-    model = write(tmp_path / "model", *damage(*model_tables()))
-    dem = write(tmp_path / "dem", *dem_tables())
+def test_compare_refuses_damaged_model_tables(tables, tmp_path, capsys, damage, where):
+    model = tables.write(tmp_path / "model", *damage(*tables.model()))
+    dem = tables.write(tmp_path / "dem", *tables.dem())
     assert main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and f"{model / where.split(':')[0]}:{where.split(':', 1)[1]}" in err
     assert not (tmp_path / "out").exists()
 
 
-def test_compare_refuses_a_table_cut_inside_a_line(tmp_path, capsys):
-    model = write(tmp_path / "model", *model_tables())
+def test_compare_refuses_a_table_cut_inside_a_line(tables, tmp_path, capsys):
+    model = tables.write(tmp_path / "model", *tables.model())
     text = (model / "timeseries.csv").read_text()
     (model / "timeseries.csv").write_text(text[: text.rindex("\n", 0, len(text) - 1) + 5])
-    dem = write(tmp_path / "dem", *dem_tables())
+    dem = tables.write(tmp_path / "dem", *tables.dem())
     assert main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert f"{model / 'timeseries.csv'}: " in err and "not a finite number in row 101 of 101" in err

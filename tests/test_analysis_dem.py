@@ -85,8 +85,9 @@ def test_seeds_give_mean_and_spread(tmp_path):
     assert (ts["n_seeds"] == 2).all()
     prof = pd.read_csv(tmp_path / "out" / "profiles.csv")
     assert "f_L_sd" in prof and "v_sd" in prof
-    for k in (1, 2):
-        assert (tmp_path / "out" / "seeds" / str(k) / "timeseries.csv").is_file()
+    for k, v0 in ((1, 0.0), (2, 1.0)):                                # each seed's own table
+        seed = pd.read_csv(tmp_path / "out" / "seeds" / str(k) / "timeseries.csv")
+        np.testing.assert_allclose(seed["v_avg"], 0.1 * seed["t"] + 0.8 + v0, rtol=1e-12)
     meta = json.loads((tmp_path / "out" / "dem_analysis.json").read_text())
     assert meta["seeds"] == [1, 2] and meta["bin_width"] == 0.5
 
@@ -149,7 +150,10 @@ def test_cli_dem_with_scene(tmp_path, capsys):
     assert code == 0
     prof = pd.read_csv(tmp_path / "out" / "profiles.csv")
     assert sorted(prof["t"].unique()) == [0.0, 50.0, 100.0]
-    assert (tmp_path / "out" / "spanwise_map.csv").is_file()
+    grid = pd.read_csv(tmp_path / "out" / "spanwise_map.csv")          # L below y = 4 in every column
+    assert sorted(grid["t"].unique()) == [0.0, 50.0, 100.0]
+    filled = grid[grid["phi"] > 0]
+    np.testing.assert_allclose(filled["f_L"], np.where(filled["y"] < 4, 1.0, 0.0), atol=1e-12)
     # a truncated dump fails with one line naming the file and frame
     dump = sorted((tmp_path / "run" / "dump").glob("flow.*"))[3]
     dump.write_bytes(dump.read_bytes()[:-200])

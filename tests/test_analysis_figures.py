@@ -1,5 +1,6 @@
 """Figures: the alpha_M map's values and sign pattern, and every figure written as PNG and PDF."""
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
@@ -7,8 +8,6 @@ from analysis import figures as fg
 from analysis.__main__ import main
 from scene import load_parameter_set
 
-from test_analysis_compare import dem_tables, model_tables, write
-from test_analysis_dem import SCENE, make_run
 
 
 def test_species_colours_follow_the_paper():
@@ -31,29 +30,23 @@ def test_alpha_map_sign_pattern_of_the_paper():
     assert abs(at(0.25, 0.25)) < 0.1 and abs(at(0.20, 0.10)) < 0.1  # near the zero contour (6e, h)
 
 
-def test_all_figures_png_and_pdf(tmp_path):
-    model = write(tmp_path / "model", *model_tables())
-    dem = write(tmp_path / "dem", *dem_tables(sd=True))
+def test_all_figures_png_and_pdf(tables, run_scene_file, tmp_path):
+    model = tables.write(tmp_path / "model", *tables.model())
+    dem = tables.write(tmp_path / "dem", *tables.dem(sd=True))
     assert main(["figures", "--dem", str(dem), "--model", str(model), "--model-dashed", str(model),
-                 "--scene", str(_scene(tmp_path)), "-o", str(tmp_path / "fig")]) == 0
+                 "--scene", str(run_scene_file), "-o", str(tmp_path / "fig")]) == 0
     for stem in ("profiles", "phi_profiles", "ycom", "vavg"):
         for ext in ("png", "pdf"):
             assert (tmp_path / "fig" / f"{stem}.{ext}").stat().st_size > 1000
 
 
-def _scene(tmp_path):
-    path = tmp_path / "scene.yaml"
-    path.write_text(SCENE)
-    return path
-
-
-def test_spanwise_and_snapshot_figures(tmp_path):
-    run = make_run(tmp_path / "run", split="z")
-    assert main(["dem", str(run), "--profile-times", "0", "100", "--slices", "2", "-o", str(tmp_path / "dem")]) == 0
-    assert main(["figures", "--dem", str(tmp_path / "dem"), "--run", str(run), "--times", "100",
+def test_spanwise_and_snapshot_figures(make_dem_run, tmp_path):
+    run = make_dem_run(tmp_path / "run")
+    assert main(["dem", str(run), "--profile-times", "0", "40", "--slices", "2", "-o", str(tmp_path / "dem")]) == 0
+    assert main(["figures", "--dem", str(tmp_path / "dem"), "--run", str(run), "--times", "40",
                  "-o", str(tmp_path / "fig")]) == 0
     names = {p.name for p in (tmp_path / "fig").iterdir()}
-    for stem in ("spanwise_profiles_t100", "spanwise_map_t100", "snapshots_side", "snapshots_slices", "ycom"):
+    for stem in ("spanwise_profiles_t40", "spanwise_map_t40", "snapshots_side", "snapshots_slices", "ycom"):
         assert f"{stem}.png" in names and f"{stem}.pdf" in names
 
 
@@ -70,11 +63,13 @@ depth: 20
 t_end: 100
 """)
     assert main(["alpha-map", "--scene", str(scene), "--phi", "0.58", "-o", str(tmp_path / "a")]) == 0
-    assert (tmp_path / "a" / "alpha_M_map.pdf").is_file()
+    assert (tmp_path / "a" / "alpha_M_map.pdf").read_bytes()[:5] == b"%PDF-"
+    image = plt.imread(tmp_path / "a" / "alpha_M_map.png")
+    assert image.shape[0] > 200 and image[..., :3].std() > 0.05          # a drawn map, not a blank page
 
 
-def test_cases_figure_one_panel_per_case_and_overlays(tmp_path):
-    ts, prof = model_tables()
+def test_cases_figure_one_panel_per_case_and_overlays(tables, tmp_path):
+    ts, prof = tables.model()
     cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}
              for k in range(4)]
     cases.append({"name": "one", "species": ["S"], "diameters": [1.0], "timeseries": ts.drop(columns="y_com_L"),
