@@ -92,14 +92,6 @@ def planned_ranks(scene: Scene) -> int:
     return int(scene.dem["mpi_ranks"]) or auto_ranks(sum(flowing_counts(scene)))
 
 
-def fraction_error_in_particles(counts: Sequence[int], fractions: Sequence[float],
-                                diameters: Sequence[float]) -> np.ndarray:
-    """``|N_i - f_i V'/v_i|``: how many particles each species is off the scene's fraction."""
-    v = sphere_volume(diameters)
-    placed = float(np.asarray(counts) @ v)
-    return np.abs(np.asarray(counts) - np.asarray(fractions) * placed / v)
-
-
 def check_scene(scene: Scene) -> None:
     """Every check that must pass before a deck is written; raises :class:`scene.SceneError`.
 

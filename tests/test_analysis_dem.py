@@ -89,7 +89,7 @@ def test_seeds_give_mean_and_spread(tmp_path):
         seed = pd.read_csv(tmp_path / "out" / "seeds" / str(k) / "timeseries.csv")
         np.testing.assert_allclose(seed["v_avg"], 0.1 * seed["t"] + 0.8 + v0, rtol=1e-12)
     meta = json.loads((tmp_path / "out" / "dem_analysis.json").read_text())
-    assert meta["seeds"] == [1, 2] and meta["bin_width"] == 0.5
+    assert meta["seeds"] == [1, 2] and meta["frames"] == 11 and meta["base_area"] == LX * LZ   # from dem.json and the dumps
 
 
 def test_spanwise_bands(tmp_path):

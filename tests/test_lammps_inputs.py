@@ -11,7 +11,8 @@ import pytest
 
 import scene
 import lammps_inputs as li
-from lammps_inputs.layout import build_layout, fraction_error_in_particles
+from lammps_inputs.layout import build_layout
+from scene.solids import sphere_volume
 
 
 def dem_scene(**changes):
@@ -65,8 +66,9 @@ def test_pair_table_covers_every_pair_with_its_own_mass():
 def test_particle_counts_match_fractions_within_one_particle(fractions, sizes):
     for volume in (300.0, 900.0, 5000.0):
         counts = li.particle_counts(fractions, sizes, volume)
-        assert np.all(fraction_error_in_particles(counts, fractions, sizes) <= 1.0)
-        placed = sum(n * math.pi * d ** 3 / 6 for n, d in zip(counts, sizes))
+        placed = float(np.asarray(counts) @ sphere_volume(sizes))
+        # |N_i - f_i V'/v_i|: how many particles each species is off the scene's fraction
+        assert np.all(np.abs(np.asarray(counts) - np.asarray(fractions) * placed / sphere_volume(sizes)) <= 1.0)
         assert placed == pytest.approx(volume, rel=0.05)
 
 
