@@ -4,8 +4,9 @@ The analysis trusts no run blindly (issue #13.3). A run is refused, with a
 :class:`RunError` (a :class:`scene.SceneError`: one line naming the file, the field and the
 reason), when
 
-- ``dem.json`` lacks a field the analysis needs, or does not say ``complete: true``
-  (:meth:`RunInfo.read`, :func:`check_complete`);
+- ``dem.json`` lacks a field the analysis needs, or does not say ``complete: true``, or the
+  end marker LAMMPS writes (``finished.txt``) is missing (:meth:`RunInfo.read`,
+  :func:`check_complete`);
 - its frame sequence has a gap or a duplicate: a missing or zero-byte dump, a plain and a
   gzipped dump of one step, a file whose name and frame disagree, a frame off the dump
   interval or beyond the last step (:func:`checked_dump_files`, :func:`check_frame`);
@@ -28,7 +29,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from scene import SceneError
-from scene.dump import DUMP_DIR, Frame, dump_files, dump_step
+from scene.dump import DUMP_DIR, FINISHED_FILE, Frame, dump_files, dump_step
 
 #: ``dem.json`` fields that define a deck apart from its seed: seeds of one case agree on all.
 DECK_FIELDS = ("scene", "variant", "species", "base_type", "base_d", "dt", "tilt_step", "end_step", "t_end",
@@ -153,11 +154,22 @@ class RunInfo:
 
 
 def check_complete(info: RunInfo) -> None:
-    """Refuse a run whose ``dem.json`` does not say ``complete: true`` (with LAMMPS's error if any)."""
+    """Refuse a run whose ``dem.json`` does not say ``complete: true`` (with LAMMPS's error if
+    any), or whose LAMMPS end marker (``finished.txt``) is missing or names another last step."""
     if not info.complete:
         error = info.raw.get("error")
         raise RunError(info.meta_path, "complete", "false: the run did not finish"
                        + (f" ({error})" if error else "") + "; rerun or resume it")
+    marker = info.path / FINISHED_FILE
+    try:
+        words = marker.read_text().split()
+        step = int(words[2])
+    except OSError:
+        raise RunError(marker, FINISHED_FILE, "missing: LAMMPS did not mark the run finished") from None
+    except (IndexError, ValueError):
+        raise RunError(marker, FINISHED_FILE, "garbled (expected 'finished step <N> time <t>')") from None
+    if step != info.end_step:
+        raise RunError(marker, "step", f"{step}, but the deck's last step is {info.end_step} (dem.json end_step)")
 
 
 def checked_dump_files(info: RunInfo) -> list[Path]:

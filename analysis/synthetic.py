@@ -2,7 +2,7 @@
 
 Writes what ``lammps_inputs`` runs write (INTERFACES.md): ``dump custom`` text frames with
 the deck's columns (:data:`scene.dump.DUMP_COLUMNS`; one space after every value, as LAMMPS
-does), plain or gzipped, named as the deck names them, and a ``dem.json`` of a complete run.
+does), plain or gzipped, named as the deck names them, a ``dem.json`` and (complete runs) the end marker.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Iterable, Mapping, Sequence
 import numpy as np
 
 from scene.dump import DUMP_COLUMNS as COLUMNS
-from scene.dump import DUMP_DIR, DUMP_STEM
+from scene.dump import DUMP_DIR, DUMP_STEM, FINISHED_FILE
 from scene.solids import sphere_volume
 
 
@@ -106,6 +106,8 @@ def write_run(run_dir: str | Path, species: Sequence[Mapping], frames: Iterable[
             "dump": {"interval_steps": interval, "columns": list(COLUMNS)}, "complete": complete,
             **dict(scene or {})}
     (run_dir / "dem.json").write_text(json.dumps(meta, indent=2))
+    if complete:
+        (run_dir / FINISHED_FILE).write_text(f"finished step {end_step} time {(end_step - tilt_step) * dt:g}\n")
     return run_dir
 
 

@@ -39,15 +39,13 @@ from typing import Any
 import numpy as np
 
 from scene import Scene, SceneError
-from scene.dump import DUMP_DIR, dump_columns, dump_pattern
+from scene.dump import DUMP_DIR, FINISHED_FILE, dump_columns, dump_pattern
 from scene.solids import solid_depth, sphere_volume
 
 from . import contact as ct
 from .layout import Layout, build_layout, check_scene
 
 RESTART_DIR = "restart"
-#: deck-side marker that LAMMPS writes after the last step (read by ``run_deck``)
-FINISHED_FILE = "finished.txt"
 SETUP_FILE = "setup.txt"
 #: time (sqrt(d_s/g)) the base drop may take at most; it needs about 3
 BASE_SETTLE_TIME = 20.0

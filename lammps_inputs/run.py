@@ -18,7 +18,9 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-from .deck import FINISHED_FILE, RESTART_DIR, SETUP_FILE, read_meta, write_meta
+from scene.dump import FINISHED_FILE
+
+from .deck import RESTART_DIR, SETUP_FILE, read_meta, write_meta
 
 RESTART_RE = re.compile(r"chute\.(\d+)\.restart$")
 LOOP_RE = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")

@@ -44,6 +44,8 @@ DUMP_DIR = "dump"
 DUMP_STEM = "flow"
 #: Particle columns of every dump, in the order the deck writes them.
 DUMP_COLUMNS = ("id", "type", "radius", "x", "y", "z", "vx", "vy", "vz")
+#: Marker LAMMPS writes after the last step of a run: ``finished step <N> time <t>``.
+FINISHED_FILE = "finished.txt"
 #: Per-atom virial stress x volume (xx, yy, zz, xy) appended with ``dem.sampling.stress``.
 STRESS_COLUMNS = ("c_satom[1]", "c_satom[2]", "c_satom[3]", "c_satom[4]")
 _DUMP_NAME = re.compile(rf"^{DUMP_STEM}\.(\d+)(\.gz)?$")

@@ -123,6 +123,7 @@ def test_unknown_type_and_missing_dumps(tmp_path):
         dem.bin_run(run, 0.5)
     (tmp_path / "empty").mkdir()
     (tmp_path / "empty" / "dem.json").write_text(json.dumps({**meta, "species": species}))
+    (tmp_path / "empty" / "finished.txt").write_text((run / "finished.txt").read_text())
     with pytest.raises(dem.RunError, match="no dump files"):
         dem.bin_run(tmp_path / "empty", 0.5)
 

@@ -61,6 +61,16 @@ def test_unfinished_run_is_refused(make_dem_run, tmp_path, capsys, change, field
     assert f"{run / 'dem.json'}: {field}: " in err and words in err
 
 
+def test_run_without_the_lammps_end_marker_is_refused(make_dem_run, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    (run / "finished.txt").unlink()
+    err = refused(capsys, [run], tmp_path / "out")
+    assert f"{run / 'finished.txt'}: finished.txt: missing: LAMMPS did not mark the run finished" in err
+    (run / "finished.txt").write_text("finished step 3000 time 30\n")
+    err = refused(capsys, [run], tmp_path / "out")
+    assert "finished.txt: step: 3000, but the deck's last step is 4000" in err
+
+
 def test_missing_middle_dump_is_a_gap(make_dem_run, tmp_path, capsys):
     run = make_dem_run(tmp_path / "run")
     (run / "dump" / "flow.2000.gz").unlink()
