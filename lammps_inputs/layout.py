@@ -82,7 +82,8 @@ def particle_counts(fractions: Sequence[float], diameters: Sequence[float], volu
 def flowing_counts(scene: Scene) -> list[int]:
     """Flowing particles per species of a DEM scene: solid volume ``depth * phi_max`` per base area."""
     lx, lz = (float(w) for w in scene.dem["base"])
-    return particle_counts(scene.fractions, scene.diameters, solid_depth_at_rest(scene.depth, scene.params["phi_max"]) * lx * lz)
+    volume = solid_depth_at_rest(scene.depth, scene.params["phi_max"]) * lx * lz
+    return particle_counts(scene.fractions, scene.diameters, volume)
 
 
 def planned_ranks(scene: Scene) -> int:
