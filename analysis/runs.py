@@ -272,6 +272,7 @@ class ExpectedDeck:
     """What the analysed scene says a run's deck must hold (compared with ``dem.json``)."""
 
     scene: str
+    variant: str | None                              # the DEM variant the scene was taken at
     species: tuple[tuple[str, float, float], ...]    # (name, d, fraction)
     theta: float                                     # degrees
     t_end: float
@@ -282,7 +283,7 @@ class ExpectedDeck:
     @classmethod
     def from_scene(cls, scene) -> "ExpectedDeck":
         dem = scene.dem
-        return cls(scene=scene.name, species=tuple((s.name, s.d, s.fraction) for s in scene.species),
+        return cls(scene=scene.name, variant=scene.variant, species=tuple((s.name, s.d, s.fraction) for s in scene.species),
                    theta=scene.theta_deg, t_end=scene.t_end, base=tuple(float(v) for v in dem["base"]),
                    contact=dict(dem["contact"]), dump_interval=float(dem["sampling"]["dump_interval"]))
 
@@ -299,6 +300,9 @@ def check_scene(info: RunInfo, expected: ExpectedDeck) -> None:
                            "the run's deck is not this scene's")
 
     differs("scene", raw.get("scene"), expected.scene)
+    if raw.get("variant") != expected.variant:
+        raise RunError(info.meta_path, "variant", f"{raw.get('variant')!r} but the scene ({expected.scene}) is "
+                       f"taken at {expected.variant!r}: give the variant that ran (--variant)")
     run_species = [(s.get("name"), s.get("d"), s.get("fraction")) for s in raw["species"]]
     if sorted(n for n, _, _ in run_species) != sorted(n for n, _, _ in expected.species):
         differs("species", [n for n, _, _ in run_species], [n for n, _, _ in expected.species])

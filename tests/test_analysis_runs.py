@@ -154,6 +154,14 @@ def test_run_of_another_scene_is_refused(make_dem_run, run_scene_file, tmp_path,
     assert f"{run / 'dem.json'}: {field}: " in err and "the run's deck is not this scene's" in err
 
 
+def test_run_of_another_variant_names_the_variant(make_dem_run, run_scene_file, tmp_path, capsys):
+    run = make_dem_run(tmp_path / "run")
+    assert main(["dem", str(run), "--scene", str(run_scene_file), "-o", str(tmp_path / "out")]) == 2   # no --variant
+    err = capsys.readouterr().err
+    assert f"{run / 'dem.json'}: variant: 'small' but the scene (tiny-run) is taken at None" in err
+    assert not (tmp_path / "out").exists()
+
+
 def test_skip_damaged_leaves_the_run_out_and_says_so(make_dem_run, run_scene_file, tmp_path, capsys):
     good = make_dem_run(tmp_path / "s1", seed=1)
     bad = make_dem_run(tmp_path / "s2", seed=2)
