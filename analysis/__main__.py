@@ -1,13 +1,14 @@
 """Command line of the analysis package.
 
-    python -m analysis dem RUN_DIR... [--scene SCENE.yaml [--case C] [--variant small|paper]] -o OUT
+    python -m analysis dem RUN_DIR... [--scene SCENE.yaml [--case C] [--variant small|paper]] [--skip-damaged] -o OUT
     python -m analysis compare --model DIR --dem DIR -o OUT [--name NAME]
     python -m analysis summary COMPARE_DIR... -o OUT
     python -m analysis figures --dem DIR [--model DIR] [--model-dashed DIR] [--run RUN_DIR] -o OUT
     python -m analysis alpha-map --scene SCENE.yaml [--case C] [--phi PHI] [--species NAME] -o OUT
 
 Errors in inputs (scene, dump, run directory, tables) print one line naming the file and
-exit with status 2.
+exit with status 2; a damaged DEM run (analysis.runs) or model table (analysis.compare) is
+refused the same way, before anything is written.
 """
 
 from __future__ import annotations
