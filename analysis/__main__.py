@@ -1,6 +1,6 @@
 """Command line of the analysis package.
 
-    python -m analysis dem RUN_DIR... [--scene SCENE.yaml [--case C] [--variant small|paper]] -o OUT
+    python -m analysis dem RUN_DIR... [--scene SCENE.yaml [--case C] [--variant small|paper]] [--skip-damaged] -o OUT
     python -m analysis compare --model DIR --dem DIR -o OUT [--name NAME]
     python -m analysis summary COMPARE_DIR... -o OUT
     python -m analysis figures --dem DIR [--model DIR] [--model-dashed DIR] [--run RUN_DIR] -o OUT
@@ -8,8 +8,9 @@
 
 Errors in inputs (scene, dump, run directory, tables, arguments, an output path that is a
 file or an input folder) print one line naming the file and exit with status 2, before any
-output is written; each output folder is written into a temporary sibling and renamed into
-place when complete.
+output is written; a damaged DEM run (analysis.runs) or model table (analysis.compare) is
+refused the same way. Each output folder is written into a temporary sibling and renamed
+into place when complete.
 """
 
 from __future__ import annotations
@@ -41,7 +42,8 @@ def cmd_dem(args) -> int:
 
     spanwise = None if args.no_spanwise else SpanwiseSpec(n_slices=args.slices)
     sc = _scene(args)
-    settings = dem.Settings.from_scene(sc, spanwise) if sc is not None else dem.Settings(spanwise=spanwise)
+    settings = (dem.Settings.from_scene(sc, spanwise, args.skip_damaged) if sc is not None
+                else dem.Settings(spanwise=spanwise, skip_damaged=args.skip_damaged))
     changes = {}
     if args.bin_width:
         changes["bin_width"] = args.bin_width
@@ -54,7 +56,8 @@ def cmd_dem(args) -> int:
 
         settings = dataclasses.replace(settings, **changes)
     meta = dem.analyse_runs(args.runs, settings, args.output)
-    print(f"{len(args.runs)} run(s), {meta['frames']} frames -> {args.output}")
+    skipped = f", {len(meta['skipped_runs'])} damaged run(s) skipped" if meta["skipped_runs"] else ""
+    print(f"{len(meta['runs'])} run(s), {meta['frames']} frames{skipped} -> {args.output}")
     return 0
 
 
@@ -176,6 +179,9 @@ def build_parser(parser_class=argparse.ArgumentParser) -> argparse.ArgumentParse
     q.add_argument("--profile-times", type=float, nargs="+", help="override the scene's profile times")
     q.add_argument("--slices", type=int, default=5, help="spanwise slices for slice profiles (default 5)")
     q.add_argument("--no-spanwise", action="store_true", help="skip spanwise fields")
+    q.add_argument("--skip-damaged", action="store_true",
+                   help="leave out runs that fail the checks (unfinished, frame gaps, lost atoms, another deck) "
+                        "instead of refusing; they are named in dem_analysis.json (skipped_runs)")
     q.add_argument("-o", "--output", required=True)
     q.set_defaults(func=cmd_dem)
 
@@ -246,7 +252,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     from .compare import CompareError
     from .dem import RunError
-    from .dump import DumpError
+    from scene.dump import DumpError
 
     def body() -> int:
         args = build_parser(ArgumentParser).parse_args(argv)

@@ -21,16 +21,16 @@ deviation from its covariance (scaled by the residuals).
 from __future__ import annotations
 
 import dataclasses
-import datetime
+import functools
 import math
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
-import yaml
 from scipy.optimize import curve_fit, minimize_scalar
 
 from continuum.closures import mu_of_I, phi_max_of_composition
+from scene.parameter_sets import parameter_set_document
 
 from . import observables as obs
 from .stress import StressFrame
@@ -164,15 +164,48 @@ def angle_summary(state: BulkState, theta_deg: float) -> dict[str, float]:
     }
 
 
+#: The workflow's config schema: the owner of the calibration settings' defaults (they are user
+#: settings, ``calibration.*`` in ``config/config.yaml``); found relative to the repository.
+CONFIG_SCHEMA = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+@functools.lru_cache(maxsize=None)
+def calibration_default(key: str):
+    """Default of ``calibration.<key>`` in the workflow's config schema (e.g. ``v_arrest`` -> 0.05)."""
+    import yaml
+
+    with open(CONFIG_SCHEMA) as fh:
+        schema = yaml.safe_load(fh)
+    return schema["properties"]["calibration"]["properties"][key]["default"]
+
+
+def _config_default(key: str):
+    return dataclasses.field(default_factory=lambda: calibration_default(key))
+
+
 @dataclasses.dataclass(frozen=True)
 class Settings:
-    """How calibration runs are judged and averaged (workflow config ``calibration``)."""
+    """How calibration runs are judged and averaged: the workflow config's ``calibration``
+    section (defaults from its schema, :func:`calibration_default`).
 
-    steady_fraction: float = 0.3     # the last fraction of each run: steady test and averages
-    tolerance: float = 0.2           # largest relative change of v_avg between its halves
-    v_arrest: float = 0.05           # below this v_avg (sqrt(g d_s)) a run has stopped
-    bin_width: float = 1.0           # stress bins, d_s
-    min_steady_angles: int = 4
+    ``steady_fraction``: the last fraction of each run (steady test and averages);
+    ``tolerance``: largest relative change of v_avg between the halves of that window;
+    ``v_arrest``: below this v_avg (sqrt(g d_s)) a run has stopped; ``bin_width``: stress
+    bins (d_s); ``min_steady_angles``: fewer steady angles give no parameter set.
+    """
+
+    steady_fraction: float = _config_default("steady_fraction")
+    tolerance: float = _config_default("steady_tolerance")
+    v_arrest: float = _config_default("v_arrest")
+    bin_width: float = _config_default("bin_width")
+    min_steady_angles: int = _config_default("min_steady_angles")
+
+    @classmethod
+    def from_config(cls, calibration: Mapping) -> "Settings":
+        """From the config's ``calibration`` mapping (keys as there: ``steady_tolerance`` ...)."""
+        names = {"steady_fraction": "steady_fraction", "steady_tolerance": "tolerance", "v_arrest": "v_arrest",
+                 "bin_width": "bin_width", "min_steady_angles": "min_steady_angles"}
+        return cls(**{field: calibration[key] for key, field in names.items() if key in calibration})
 
 
 def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, species: Sequence[str],
@@ -192,8 +225,12 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
     """
     import pandas as pd
 
+    from .runs import RunInfo, check_same_deck
     from .stress import stress_frames
 
+    infos = [RunInfo.read(r) for r in run_dirs]
+    for other in infos[1:]:
+        check_same_deck(infos[0], other)
     t_start = t_end * (1.0 - settings.steady_fraction)
     window = t_end - t_start
     frames, states, changes, series, ys = [], [], [], [], None
@@ -347,7 +384,7 @@ def fit_phi_composition(phi, I, f, diameters, phi_max: float, beta: float) -> Fi
 # ----------------------------------------------------------------------------------------
 def parameter_set(name: str, fitted: Mapping[str, float], base: Mapping[str, float], provenance: str,
                   fit: Mapping) -> dict:
-    """A parameter-set mapping (the format of ``scene/parameters/*.yaml``) with a ``fit`` block.
+    """A calibrated parameter set (:mod:`scene.parameter_sets`) with a ``fit`` block.
 
     ``base`` supplies what is not fitted (``b`` and the Yennemadi constants, as the paper
     gives them); ``fit`` records scenes, seeds, angles used and rejected, residuals and
@@ -355,9 +392,7 @@ def parameter_set(name: str, fitted: Mapping[str, float], base: Mapping[str, flo
     """
     values = {k: float(v) for k, v in base.items()}
     values.update({k: float(v) for k, v in fitted.items()})
-    return {"name": name, "calibrated": True, "provenance": provenance,
-            "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-            "values": values, "fit": _plain(fit)}
+    return parameter_set_document(name, values, provenance, calibrated=True, fit=_plain(fit))
 
 
 def _plain(obj):
@@ -371,12 +406,6 @@ def _plain(obj):
     if isinstance(obj, (np.integer,)):
         return int(obj)
     return obj
-
-
-def write_parameter_set(path: str | Path, pset: Mapping, header: str = "") -> None:
-    """Write a parameter set as YAML (``header``: comment lines on top)."""
-    text = "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(dict(pset), sort_keys=False)
-    Path(path).write_text(text)
 
 
 def check_conditioning(fit: Fit, angles: Sequence[float], required: Sequence[str] = ("mu_s",)) -> list[str]:

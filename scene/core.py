@@ -399,21 +399,10 @@ def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = N
     candidates.insert(0, path)
     for cand in candidates:
         if cand.is_file():
-            try:
-                raw = read_yaml(cand)
-            except YamlError as exc:
-                raise SceneError(str(cand), "<file>", exc.reason) from None
-            if raw is None:
-                raw = {}
-            if not isinstance(raw, dict):
-                raise SceneError(str(cand), "<top>", f"a parameter set must be a mapping with 'values', "
-                                                     f"got a {type(raw).__name__}")
-            values = raw.get("values", {})
-            if not isinstance(values, dict):
-                raise SceneError(str(cand), "values", f"must map parameter names to numbers, got {values!r}")
-            missing = [p for p in PARAMETER_NAMES if p not in values]
-            if missing:
-                raise SceneError(str(cand), "values", f"parameter set lacks {', '.join(missing)}")
+            from .parameter_sets import read_parameter_set_file  # the file format's one owner
+
+            raw = read_parameter_set_file(cand)
+            values = raw["values"]
             return ParameterSet(
                 name=str(raw.get("name", cand.stem)),
                 calibrated=bool(raw.get("calibrated", False)),

@@ -1,0 +1,102 @@
+"""The parameter-set file format (``scene/parameters/*.yaml``, a calibration's ``parameters.yaml``):
+one module reads and writes it.
+
+A parameter set is a YAML mapping::
+
+    name: calibrated            # how scenes name it (model.parameter_set)
+    calibrated: true            # false: a placeholder, said so in every caption
+    provenance: "..."           # where the values come from
+    date: "2026-12-13 10:00 UTC"   # optional: when it was fitted
+    values: {mu_s: ..., ...}    # every name of scene.PARAMETER_NAMES; optional ones
+                                # (scene.OPTIONAL_PARAMETERS) default when absent
+    fit: {...}                  # optional: scenes, seeds, angles used/rejected, sd, residuals
+
+Parameter names (:data:`scene.PARAMETER_NAMES`): the ones the paper gives
+(:data:`PAPER_PARAMETERS`: ``b`` and the Yennemadi constants) and the ones the workbench fits
+from its own DEM (:data:`FITTED_PARAMETERS`).
+"""
+
+from __future__ import annotations
+
+import datetime
+import math
+import os
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+from .core import OPTIONAL_PARAMETERS, PARAMETER_NAMES, SceneError
+from .yamlio import YamlError, read_yaml
+
+#: Parameters as the paper gives them (never fitted here).
+PAPER_PARAMETERS = ("b", "lambda1", "lambda2", "R1", "R2")
+#: Parameters the calibration fits from the workbench's own DEM.
+FITTED_PARAMETERS = tuple(p for p in PARAMETER_NAMES if p not in PAPER_PARAMETERS)
+#: Top-level fields of a parameter-set file: required, then optional.
+REQUIRED_FIELDS = ("name", "calibrated", "provenance", "values")
+OPTIONAL_FIELDS = ("date", "fit")
+
+
+def check_document(document: Any, origin: str) -> dict:
+    """Refuse a parameter-set mapping that does not hold the format; returns it as a dict.
+
+    Raises
+    ------
+    scene.SceneError
+        Not a mapping, an unknown or (for ``values``) missing field, a value that is no number.
+    """
+    if not isinstance(document, Mapping):
+        raise SceneError(origin, "<top>", f"must be a mapping with 'values' (and {', '.join(REQUIRED_FIELDS[:-1])}), "
+                         f"got a {type(document).__name__}")
+    unknown = [k for k in document if k not in REQUIRED_FIELDS + OPTIONAL_FIELDS]
+    if unknown:
+        raise SceneError(origin, str(unknown[0]), f"unknown field (a parameter set holds "
+                         f"{', '.join(REQUIRED_FIELDS + OPTIONAL_FIELDS)})")
+    values = document.get("values")
+    if not isinstance(values, Mapping):
+        raise SceneError(origin, "values", f"must map parameter names to numbers, got {values!r}")
+    missing = [p for p in PARAMETER_NAMES if p not in values]
+    if missing:
+        raise SceneError(origin, "values", f"parameter set lacks {', '.join(missing)}")
+    for key, value in values.items():
+        if key not in PARAMETER_NAMES and key not in OPTIONAL_PARAMETERS:
+            raise SceneError(origin, f"values.{key}", "unknown parameter")
+        try:
+            number = None if isinstance(value, bool) else float(value)   # "1e-3" as YAML 1.1 reads it too
+        except (TypeError, ValueError):
+            number = None
+        if number is None or not math.isfinite(number):
+            raise SceneError(origin, f"values.{key}", f"must be a finite number, got {value!r}")
+    return dict(document)
+
+
+def read_parameter_set_file(path: str | Path) -> dict:
+    """Read and check one parameter-set file (module doc); :class:`scene.SceneError` naming the field."""
+    path = Path(path)
+    try:
+        document = read_yaml(path)    # the workbench's one YAML reader: 1e-6 is a number
+    except YamlError as exc:
+        raise SceneError(str(path), "<file>", exc.reason) from None
+    return check_document(document if document is not None else {}, str(path))
+
+
+def parameter_set_document(name: str, values: Mapping[str, float], provenance: str, calibrated: bool = True,
+                           fit: Mapping | None = None, date: str | None = None) -> dict:
+    """A parameter-set mapping in the file's field order; ``date`` defaults to now (UTC)."""
+    document = {"name": name, "calibrated": bool(calibrated), "provenance": provenance,
+                "date": date or datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+                "values": {k: float(v) for k, v in values.items()}}
+    if fit is not None:
+        document["fit"] = dict(fit)
+    return document
+
+
+def write_parameter_set(path: str | Path, document: Mapping, header: str = "") -> None:
+    """Check ``document`` and write it as YAML (``header``: comment lines on top), atomically."""
+    path = Path(path)
+    document = check_document(document, str(path))
+    text = "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(document, sort_keys=False)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    tmp.write_text(text)
+    tmp.replace(path)
