@@ -12,6 +12,8 @@ from __future__ import annotations
 import dataclasses
 import os
 import re
+import shlex
+import shutil
 import subprocess
 import sys
 import time
@@ -86,13 +88,59 @@ def read_setup(workdir: str | Path) -> dict[str, float]:
     return out
 
 
-def lammps_command(deck: str, ranks: int, lmp: str, variables: dict[str, str] | None = None) -> list[str]:
+#: launchers whose task-count option is ``-n`` (SLURM's); every other launcher gets ``-np``
+SRUN_LAUNCHERS = ("srun",)
+
+
+def is_open_mpi(launcher: str) -> bool:
+    """True if ``launcher`` (a program name or path) is Open MPI's ``mpirun``/``mpiexec``.
+
+    Debian links ``mpirun`` and ``mpiexec`` through the alternatives system to Open MPI's
+    ``orterun`` (``prterun`` from Open MPI 5); MPICH's ``mpiexec.hydra`` is not Open MPI.
+    """
+    path = shutil.which(launcher)
+    real = os.path.basename(os.path.realpath(path)) if path else os.path.basename(launcher)
+    return real in ("orterun", "prterun") or real.endswith(".openmpi")
+
+
+def mpi_launch_prefix(ranks: int, mpi: str | None = None) -> list[str]:
+    """The command words that start ``ranks`` MPI processes of the program that follows them.
+
+    Parameters
+    ----------
+    ranks : int
+        MPI processes.
+    mpi : str, optional
+        The launcher, as a Snakemake rule's ``resources.mpi`` names it (the SLURM profile sets
+        ``srun``, which inside an allocation starts the job's tasks; the local default is
+        ``mpirun``), possibly with its own options (``"srun --mpi=pmix"``). None or empty: no
+        launcher for one rank, ``mpirun`` for more.
+
+    Returns
+    -------
+    list of str
+        Empty for one rank without a launcher; else the launcher, its task-count option (``-n``
+        for ``srun``, ``-np`` otherwise) and, for Open MPI's ``mpirun`` started by root (as in
+        a container), ``--allow-run-as-root``, which Open MPI demands of root and other MPIs reject.
+    """
+    words = shlex.split(mpi or "")
+    if not words:
+        if ranks <= 1:
+            return []
+        words = ["mpirun"]
+    if os.path.basename(words[0]) in SRUN_LAUNCHERS:
+        return [*words, "-n", str(ranks)]
+    root_flag = ["--allow-run-as-root"] if os.geteuid() == 0 and is_open_mpi(words[0]) else []
+    return [*words, *root_flag, "-np", str(ranks)]
+
+
+def lammps_command(deck: str, ranks: int, lmp: str, variables: dict[str, str] | None = None,
+                   mpi: str | None = None) -> list[str]:
+    """The command line that runs ``deck`` on ``ranks`` MPI processes (see :func:`mpi_launch_prefix`)."""
     cmd = [lmp, "-in", deck, "-log", "none", "-nocite"]
     for k, v in (variables or {}).items():
         cmd += ["-var", k, str(v)]
-    if ranks > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + cmd
-    return cmd
+    return mpi_launch_prefix(ranks, mpi) + cmd
 
 
 def stream_lammps(cmd: list[str], cwd: Path, out: TextIO | None = None,
@@ -120,7 +168,7 @@ def stream_lammps(cmd: list[str], cwd: Path, out: TextIO | None = None,
 
 
 def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
-             out: TextIO | None = None) -> RunResult:
+             out: TextIO | None = None, mpi: str | None = None) -> RunResult:
     """Run (or resume) the deck in ``workdir``.
 
     Parameters
@@ -128,13 +176,16 @@ def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
     workdir : path
         A directory written by :func:`lammps_inputs.build_deck`.
     ranks : int, optional
-        MPI ranks; 1 runs ``lmp`` directly, more go through ``mpirun``. None: the deck's
+        MPI ranks; 1 runs ``lmp`` directly, more go through the launcher ``mpi``. None: the deck's
         choice (``mpi_ranks`` in dem.json: the scene's ``dem.mpi_ranks``, or for 0 one rank
         below 5000 atoms and up to two above, LAMMPS_NOTES.md).
     lmp : str
         LAMMPS executable.
     out : text stream, optional
         Where LAMMPS's screen output is echoed (default: stdout).
+    mpi : str, optional
+        MPI launcher (``srun`` inside a SLURM allocation, ``mpirun`` locally, with options if
+        needed); None: ``mpirun`` for more than one rank. See :func:`mpi_launch_prefix`.
 
     Returns
     -------
@@ -172,7 +223,7 @@ def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
         print(f"lammps_inputs: resuming {workdir.name} from {restarts[step].name} (step {step} of {end_step})",
               file=out or sys.stdout, flush=True)
         rc, error, loops = stream_lammps(
-            lammps_command("in.resume", ranks, lmp, {"restart": f"{RESTART_DIR}/{restarts[step].name}"}),
+            lammps_command("in.resume", ranks, lmp, {"restart": f"{RESTART_DIR}/{restarts[step].name}"}, mpi),
             workdir, out, prune)
         resumed_from = step
         if rc == 0 or not (error and "restart" in error.lower() and not loops):
@@ -180,7 +231,7 @@ def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
     if resumed_from is None:
         (workdir / "log.lammps").unlink(missing_ok=True)
         (workdir / SETUP_FILE).unlink(missing_ok=True)
-        rc, error, loops = stream_lammps(lammps_command("in.chute", ranks, lmp), workdir, out, prune)
+        rc, error, loops = stream_lammps(lammps_command("in.chute", ranks, lmp, mpi=mpi), workdir, out, prune)
     prune_restarts(workdir)
 
     finished = workdir / FINISHED_FILE

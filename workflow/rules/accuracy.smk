@@ -29,6 +29,8 @@ rule accuracy_work_precision:
         facts=lambda wc, output: read_json(output.facts),
     log:
         "logs/accuracy/work_precision_{case}.log",
+    benchmark:
+        "results/benchmarks/accuracy/work_precision_{case}.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -49,6 +51,8 @@ rule accuracy_work_precision_table:
         facts=lambda wc, input: [read_json(p.replace(".csv", ".json")) for p in input],
     log:
         "logs/accuracy/work_precision_table.log",
+    benchmark:
+        "results/benchmarks/accuracy/work_precision_table.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -72,6 +76,8 @@ rule accuracy_model_suite:
         suite="[^./]+",
     log:
         "logs/accuracy/{suite}.log",
+    benchmark:
+        "results/benchmarks/accuracy/{suite}.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -97,6 +103,8 @@ rule accuracy_dem_suite:
         facts=lambda wc, output: read_json(output.facts, default=[]),
     log:
         f"logs/accuracy/{ACCURACY['dem_suite']}.{VARIANT}.log",
+    benchmark:
+        f"results/benchmarks/accuracy/{ACCURACY['dem_suite']}.{VARIANT}.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -125,6 +133,8 @@ rule accuracy_dem_scale:
         facts=lambda wc, output: read_json(output.facts),
     log:
         "logs/accuracy/dem_scale.log",
+    benchmark:
+        "results/benchmarks/accuracy/dem_scale.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1

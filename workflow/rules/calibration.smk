@@ -20,6 +20,8 @@ rule calibration_bulk:
         settings=config["calibration"],
     log:
         "logs/{case}/calibration_bulk.log",
+    benchmark:
+        "results/benchmarks/{case}/calibration_bulk.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -45,6 +47,8 @@ rule calibration_rheology:
         fit=lambda wc, output: read_json(output.fit),
     log:
         "logs/calibration/rheology.log",
+    benchmark:
+        "results/benchmarks/calibration/rheology.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -74,6 +78,8 @@ rule calibration_drag:
         fit=lambda wc, output: read_json(output.drag),
     log:
         "logs/calibration/drag.log",
+    benchmark:
+        "results/benchmarks/calibration/drag.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -102,6 +108,8 @@ rule model_phi_composition:
         model_overrides={"phi_composition": True},
     log:
         "logs/{case}/continuum_phicomp.log",
+    benchmark:
+        "results/benchmarks/{case}/continuum_phicomp.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -133,6 +141,8 @@ rule phi_composition_compare:
         gap=lambda wc, output: read_csv_records(output.gap),
     log:
         "logs/{case}/phi_composition_compare.log",
+    benchmark:
+        "results/benchmarks/{case}/phi_composition_compare.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1

@@ -22,6 +22,8 @@ rule compare:
         facts=lambda wc, output: read_json(output.facts),
     log:
         "logs/{case}/compare.log",
+    benchmark:
+        "results/benchmarks/{case}/compare.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -40,6 +42,8 @@ rule summary:
         markdown="results/summary.md",
     log:
         "logs/summary.log",
+    benchmark:
+        "results/benchmarks/summary.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1

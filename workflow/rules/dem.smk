@@ -8,6 +8,8 @@ rule dem_deck:
         deck="results/{case}/dem/seed{seed}/in.chute",
     log:
         "logs/{case}/dem_deck_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/{case}/dem_deck_seed{seed}.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -28,12 +30,19 @@ rule dem_run:
         lmp=config.get("lmp", "lmp"),
     log:
         "logs/{case}/dem_run_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/{case}/dem_run_seed{seed}.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: dem_ranks
     resources:
         tasks=dem_ranks,
-        mpi="mpirun",
+        # one CPU per MPI rank: the SLURM executor asks for tasks x cpus_per_task CPUs
+        cpus_per_task=1,
+        # how LAMMPS's ranks are started (lammps_inputs.run.mpi_launch_prefix): mpirun here,
+        # srun in the SLURM profile; one rank runs lmp alone (and the SLURM executor refuses
+        # an MPI job of one task)
+        mpi=lambda wildcards, threads: "mpirun" if threads > 1 else "",
         mem_mb_per_cpu=1000,
         runtime=24 * 60,
     script:
@@ -49,6 +58,8 @@ rule dem_bin:
         profiles="results/{case}/dem/profiles.csv",
     log:
         "logs/{case}/dem_bin.log",
+    benchmark:
+        "results/benchmarks/{case}/dem_bin.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1

@@ -1,7 +1,13 @@
-"""Run (or resume) one DEM seed; LAMMPS's thermo output goes to the rule log as it runs."""
+"""Run (or resume) one DEM seed; LAMMPS's thermo output goes to the rule log as it runs.
+
+The rule's resources say how: ``tasks`` MPI ranks started by ``mpi`` (``mpirun`` locally,
+``srun`` inside a SLURM allocation; empty for one rank). Every attempt (a job killed at its
+wall-time limit and retried is several) is recorded in ``attempts.json`` of the run directory
+with its wall time up to its last output line, so ``complete.json`` carries the cost of all.
+"""
 
 import json
-import shutil
+import os
 import sys
 import time
 from pathlib import Path
@@ -9,16 +15,67 @@ from pathlib import Path
 log = open(snakemake.log[0], "a", buffering=1)
 sys.stderr = log
 
-from lammps_inputs import LammpsError, read_meta, run_deck  # noqa: E402
+from lammps_inputs import LammpsError, read_meta, restart_files, run_deck  # noqa: E402
+
+ATTEMPTS_FILE = "attempts.json"
+#: seconds between updates of the running attempt's record
+HEARTBEAT_S = 10.0
+
+
+class AttemptRecord:
+    """Echo of LAMMPS's output that keeps this attempt's entry in ``attempts.json`` current."""
+
+    def __init__(self, workdir: Path, stream, entry: dict):
+        self.path, self.stream, self.entry = workdir / ATTEMPTS_FILE, stream, entry
+        # attempts older than the deck belong to a run directory the deck rule has since rebuilt
+        fresh = self.path.is_file() and self.path.stat().st_mtime >= (workdir / "in.chute").stat().st_mtime
+        previous = json.loads(self.path.read_text()) if fresh else []
+        self.attempts = previous + [entry]
+        self.start = self.last_save = time.time()
+        self.save()
+
+    def save(self):
+        self.entry["wall_time_s"] = round(time.time() - self.start, 3)
+        tmp = self.path.with_suffix(".tmp")
+        tmp.write_text(json.dumps(self.attempts, indent=1))
+        tmp.replace(self.path)
+        self.last_save = time.time()
+
+    def write(self, text):
+        self.stream.write(text)
+        if time.time() - self.last_save > HEARTBEAT_S:
+            self.save()
+
+    def flush(self):
+        self.stream.flush()
+
 
 workdir = Path(snakemake.input.deck).parent
-start = time.time()
+ranks = int(snakemake.resources.tasks)
+mpi = getattr(snakemake.resources, "mpi", "") or None
+restarts = list(restart_files(workdir))
+record = AttemptRecord(workdir, log, {
+    "attempt": int(snakemake.attempt) if hasattr(snakemake, "attempt") else None,
+    "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    "slurm_job_id": os.environ.get("SLURM_JOB_ID"),
+    "ranks": ranks,
+    "mpi": mpi or "",
+    "newest_restart_step": restarts[-1] if restarts else None,
+    "finished": False,
+})
 try:
-    result = run_deck(workdir, ranks=snakemake.threads, lmp=snakemake.params.lmp, out=log)
+    result = run_deck(workdir, ranks=ranks, lmp=snakemake.params.lmp, out=record, mpi=mpi)
 except LammpsError as exc:
+    record.save()
     print(f"LAMMPS failed: {exc}", file=log)
     raise SystemExit(1)
+record.entry["finished"] = True
+record.entry["resumed_from"] = result.resumed_from
+record.save()
 meta = read_meta(workdir)
-meta["wall_time_s_this_attempt"] = time.time() - start
-meta["ranks"] = snakemake.threads
+meta["wall_time_s_this_attempt"] = record.entry["wall_time_s"]
+meta["wall_time_s_all_attempts"] = round(sum(a["wall_time_s"] for a in record.attempts), 3)
+meta["attempts"] = record.attempts
+meta["ranks"] = ranks
+meta["mpi"] = mpi or ""
 Path(snakemake.output.complete).write_text(json.dumps(meta, indent=1))
