@@ -7,6 +7,7 @@
 # MinJobAge long enough to still list finished jobs), and starts munged, slurmctld and slurmd,
 # each only if it is not running. What it started is recorded in $STATE/started, and
 # scripts/slurm_stop.sh stops exactly that. Idempotent: a second call starts nothing.
+# `--record FILE` also lists in FILE what this call started, for `slurm_stop.sh FILE` (test.sh).
 # Runs as root (as in CI's container): cgroup plugins are off (proctrack/linuxproc, task/none).
 #
 # Environment: SEGBENCH_SLURM_STATE (default /var/lib/segbench-slurm): state, logs, spool.
@@ -17,6 +18,8 @@ STATE=${SEGBENCH_SLURM_STATE:-/var/lib/segbench-slurm}
 CONF=/etc/slurm/slurm.conf
 MARKER="# written by segbench scripts/slurm_start.sh"
 PARTITION=segbench
+RECORD=""
+if [ "${1:-}" = --record ]; then RECORD=$2; fi
 
 if [ "$(id -u)" != 0 ]; then
   echo "slurm_start.sh: must run as root (it starts munged, slurmctld and slurmd)" >&2
@@ -37,7 +40,10 @@ fi
 mkdir -p "$STATE"/{ctld,spool,log}
 touch "$STATE/started"
 
-started() { grep -qx "$1 $2" "$STATE/started" 2>/dev/null || echo "$1 $2" >>"$STATE/started"; }
+started() {
+  grep -qx "$1 $2" "$STATE/started" 2>/dev/null || echo "$1 $2" >>"$STATE/started"
+  if [ -n "$RECORD" ]; then echo "$1 $2" >>"$RECORD"; fi
+}
 alive() { [ -n "${1:-}" ] && kill -0 "$1" 2>/dev/null; }
 pid_of() { [ -f "$1" ] && cat "$1" || true; }
 # a daemon writes its pid file just after it forks into the background

@@ -58,6 +58,7 @@ record = AttemptRecord(workdir, log, {
     "attempt": int(snakemake.attempt) if hasattr(snakemake, "attempt") else None,
     "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     "slurm_job_id": os.environ.get("SLURM_JOB_ID"),
+    "slurm_ntasks": os.environ.get("SLURM_NTASKS"),
     "ranks": ranks,
     "mpi": mpi or "",
     "newest_restart_step": restarts[-1] if restarts else None,
