@@ -181,6 +181,7 @@ def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, 
         assert int(lines[3]) == meta["n_atoms"]["flowing"] + meta["n_atoms"]["base"]
     # the log was appended to: the first run's start, then one restart read per resumed attempt
     log = (run_dir / "log.lammps").read_text()
-    assert len(re.findall(r"^read_restart ", log, re.M)) >= len(attempts) - 1
-    assert mpi_grid(log) == [1] * len(re.findall(r"^read_restart ", log, re.M)) + [1]
+    resumed = [int(step) for step in re.findall(r"^read_restart\s+restart/chute\.(\d+)\.restart", log, re.M)]
+    assert resumed == restart_steps[1:]
+    assert mpi_grid(log) == [1] * len(attempts)
     assert log.count("Loop time of") >= 3      # settling, the tilted run's first part, its last

@@ -1,9 +1,10 @@
 # Paper-size scenes on a SLURM cluster (snakemake-executor-plugin-slurm):
 #   export SEGBENCH_SLURM_ACCOUNT=myproject SEGBENCH_SLURM_PARTITION=compute
 #   snakemake --workflow-profile workflow/profiles/slurm --config variant=paper
-# (README, "Cluster"). Each rule states its own runtime (minutes) and memory; a DEM run's
-# runtime is given per scene size below or on the command line (--set-resources replaces the
-# whole set-resources list of this file, so repeat the mpi line there).
+# (README, "Cluster"). Each rule states its own runtime (minutes) and memory; a DEM run asks
+# for twice its cost estimated from the scene's size and ranks (rule dem_run), at most a day.
+# To change it: --set-resources dem_run:runtime=MINUTES "dem_run:mpi='srun' if threads > 1 else ''"
+# (the command line replaces this file's whole set-resources list, so repeat the mpi entry).
 executor: slurm
 jobs: 100
 latency-wait: 60
@@ -22,6 +23,4 @@ set-resources:
     # lmp alone; the executor refuses an MPI job of one task). A cluster whose srun does not
     # default to PMIx for Open MPI: "'srun --mpi=pmix' if threads > 1 else ''"
     mpi: "'srun' if threads > 1 else ''"
-    # minutes per attempt: 2 days covers a 100 x 100 d_s box on 64 ranks (README, "Cluster")
-    runtime: 2880
     mem_mb_per_cpu: 2000
