@@ -1,0 +1,31 @@
+"""Resources of the DEM runs: how long a LAMMPS job asks for (rule dem_run in dem.smk)."""
+
+#: wall time per atom and step of these decks on one idle core (LAMMPS_NOTES.md: 56-62 ns)
+DEM_NS_PER_ATOM_STEP = 62.0
+#: parallel efficiency assumed when sizing a job (LAMMPS_NOTES.md, 2 ranks: 0.9 at 5000-11000
+#: atoms, 0.6 at 1250; more ranks of a fixed box lose more)
+DEM_PARALLEL_EFFICIENCY = 0.5
+#: a DEM attempt asks for this many times its estimated cost, within these bounds (minutes);
+#: a run killed at the limit resumes from its newest restart when retried
+DEM_RUNTIME_MARGIN = 2.0
+DEM_RUNTIME_BOUNDS = (15, 24 * 60)
+
+
+def dem_runtime(wildcards, threads):
+    """Minutes one DEM attempt asks for: the estimated cost of the whole run (settling and
+    the tilted run; flowing spheres only) on ``threads`` ranks, times the margin."""
+    import math
+
+    from lammps_inputs import contact
+    from lammps_inputs.layout import flowing_counts
+
+    facts = CASES[wildcards.case]
+    sc = scenes.load_scene(facts["file"], case=facts["name"]).at_variant(facts["variant"])
+    dem = sc.dem
+    pairs = contact.pair_table(sc.diameters, float(dem["base_roughness"]["d"]), dem["contact"])
+    dt = contact.time_step(pairs, dem["contact"]["collision_steps"])
+    # the base settles for up to 20 time units (lammps_inputs.deck), the layer up to settle.max_time
+    steps = (sc.t_end + dem["settle"]["max_time"] + 20.0) / dt
+    seconds = steps * sum(flowing_counts(sc)) * DEM_NS_PER_ATOM_STEP * 1e-9 / (threads * DEM_PARALLEL_EFFICIENCY)
+    low, high = DEM_RUNTIME_BOUNDS
+    return int(min(high, max(low, math.ceil(DEM_RUNTIME_MARGIN * seconds / 60.0))))
