@@ -164,6 +164,8 @@ def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, 
     attempts = complete["attempts"]
     assert [a["slurm_job_id"] for a in attempts] == [str(i) for i in attempts_ids]
     assert [a["finished"] for a in attempts] == [False] * (len(attempts) - 1) + [True]
+    # SLURM's SIGTERM at the limit reached the rule's script, which recorded the attempt's cost
+    assert all(a.get("ended_by") == "SIGTERM" and a["wall_time_s"] > 20 for a in attempts[:-1])
     # each retry started from a newer restart than the one before (the first from none)
     restart_steps = [a["newest_restart_step"] for a in attempts]
     assert restart_steps[0] is None and all(b > (a or 0) for a, b in zip(restart_steps, restart_steps[1:]))

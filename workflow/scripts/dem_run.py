@@ -3,11 +3,13 @@
 The rule's resources say how: ``tasks`` MPI ranks started by ``mpi`` (``mpirun`` locally,
 ``srun`` inside a SLURM allocation; empty for one rank). Every attempt (a job killed at its
 wall-time limit and retried is several) is recorded in ``attempts.json`` of the run directory
-with its wall time up to its last output line, so ``complete.json`` carries the cost of all.
+with its wall time (to SLURM's SIGTERM at the limit, else to its last output line), so
+``complete.json`` carries the cost of all.
 """
 
 import json
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -63,6 +65,16 @@ record = AttemptRecord(workdir, log, {
     "newest_restart_step": restarts[-1] if restarts else None,
     "finished": False,
 })
+
+
+def on_term(signum, _frame):
+    """SLURM at the time limit (or a cancel): the attempt's record gets its cost, then exit."""
+    record.entry["ended_by"] = signal.Signals(signum).name
+    record.save()
+    raise SystemExit(128 + signum)
+
+
+signal.signal(signal.SIGTERM, on_term)
 try:
     result = run_deck(workdir, ranks=ranks, lmp=snakemake.params.lmp, out=record, mpi=mpi)
 except LammpsError as exc:
