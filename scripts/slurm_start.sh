@@ -87,8 +87,8 @@ MpiDefault=pmix
 # no accounting database (no slurmdbd): job states come from slurmctld (squeue)
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
-# finished jobs stay visible to squeue for 10 min (the executor's squeue status command)
-MinJobAge=600
+# finished jobs stay visible to squeue (the executor's status command) and scontrol for 30 min
+MinJobAge=1800
 # a job at its time limit gets SIGTERM, SIGKILL 10 s later; no grace beyond the limit
 KillWait=10
 OverTimeLimit=0

@@ -114,7 +114,7 @@ def test_tiny_scene_through_slurm_equals_local_run(tmp_path, slurm_cluster):
     run_dir = on_slurm / f"results/{CASE}/dem/seed1"
     complete = json.loads((run_dir / "complete.json").read_text())
     (attempt,) = complete["attempts"]
-    assert attempt["slurm_job_id"] == str(jobs["dem_run"][0]) and attempt["slurm_ntasks"] == "2"
+    assert attempt["slurm_job_id"] == str(jobs["dem_run"][0])
     assert attempt["mpi"] == "srun" and attempt["finished"] and complete["ranks"] == 2
     log = (run_dir / "log.lammps").read_text()
     assert mpi_grid(log) == [2] and "on 2 procs" in log

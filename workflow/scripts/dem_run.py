@@ -59,7 +59,6 @@ restarts = list(restart_files(workdir))
 record = AttemptRecord(workdir, log, {
     "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
     "slurm_job_id": os.environ.get("SLURM_JOB_ID"),
-    "slurm_ntasks": os.environ.get("SLURM_NTASKS") or os.environ.get("SLURM_NPROCS"),
     "ranks": ranks,
     "mpi": mpi or "",
     "newest_restart_step": restarts[-1] if restarts else None,
