@@ -1,5 +1,7 @@
 """DEM: LAMMPS decks for each seed of a DEM case, their runs (resumable), and binning."""
 
+include: "dem_resources.smk"
+
 
 rule dem_deck:
     input:
@@ -8,6 +10,8 @@ rule dem_deck:
         deck="results/{case}/dem/seed{seed}/in.chute",
     log:
         "logs/{case}/dem_deck_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/{case}/dem_deck_seed{seed}.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -28,14 +32,21 @@ rule dem_run:
         lmp=config.get("lmp", "lmp"),
     log:
         "logs/{case}/dem_run_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/{case}/dem_run_seed{seed}.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: dem_ranks
     resources:
         tasks=dem_ranks,
-        mpi="mpirun",
+        # one CPU per MPI rank: the SLURM executor asks for tasks x cpus_per_task CPUs
+        cpus_per_task=1,
+        # how LAMMPS's ranks are started (lammps_inputs.run.mpi_launch_prefix): mpirun here,
+        # srun in the SLURM profile; one rank runs lmp alone (and the SLURM executor refuses
+        # an MPI job of one task)
+        mpi=lambda wildcards, threads: "mpirun" if threads > 1 else "",
         mem_mb_per_cpu=1000,
-        runtime=24 * 60,
+        runtime=dem_runtime,
     script:
         "../scripts/dem_run.py"
 
@@ -49,6 +60,8 @@ rule dem_bin:
         profiles="results/{case}/dem/profiles.csv",
     log:
         "logs/{case}/dem_bin.log",
+    benchmark:
+        "results/benchmarks/{case}/dem_bin.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
