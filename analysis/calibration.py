@@ -48,9 +48,15 @@ class Fit:
     sd: dict[str, float]
     rms_residual: float
     n_points: int
+    # correlation matrix of the parameters in the order of ``values`` (None for one parameter);
+    # mu_m and I0 are strongly correlated, which a band from the sd alone would overstate
+    correlation: list[list[float]] | None = None
 
     def as_dict(self) -> dict:
-        return {"values": self.values, "sd": self.sd, "rms_residual": self.rms_residual, "n_points": self.n_points}
+        out = {"values": self.values, "sd": self.sd, "rms_residual": self.rms_residual, "n_points": self.n_points}
+        if self.correlation is not None:
+            out["correlation"] = self.correlation
+        return out
 
 
 # ----------------------------------------------------------------------------------------
@@ -270,8 +276,11 @@ def _fit(model, x, y, p0, names, bounds=(-np.inf, np.inf), sigma=None) -> Fit:
     popt, pcov = curve_fit(model, x, y, p0=p0, bounds=bounds, sigma=sigma, absolute_sigma=False, maxfev=20000)
     resid = y - model(x, *popt)
     sd = np.sqrt(np.clip(np.diag(pcov), 0, np.inf))
+    correlation = None
+    if len(names) > 1 and np.all(sd > 0) and np.all(np.isfinite(pcov)):
+        correlation = [[float(v) for v in row] for row in pcov / np.outer(sd, sd)]
     return Fit({n: float(v) for n, v in zip(names, popt)}, {n: float(s) for n, s in zip(names, sd)},
-               float(np.sqrt(np.mean(resid ** 2))), int(x.size))
+               float(np.sqrt(np.mean(resid ** 2))), int(x.size), correlation)
 
 
 def fit_mu_of_I(I, mu, p0=(0.35, 0.6, 0.3)) -> Fit:

@@ -1,0 +1,195 @@
+"""Verdicts: a model-minus-DEM difference read against its error budget.
+
+Each compared observable ``q(t)`` (``y_com`` of a species, ``v_avg``, ``phi_avg``, ``h``) gets
+
+- the difference ``d(t) = q_model(t) - q_DEM(t)`` at the DEM's times (RMS and maximum of |d|);
+- the budget: one-sigma terms at the same times, each named, e.g.
+  ``dem_seeds`` (standard error of the DEM seed mean, ``sd / sqrt(n_seeds)``),
+  ``calibration`` (the model's one-sigma band from the parameter covariance) and
+  ``small_scale`` (a measured systematic of the small DEM variant); the combined sigma is
+  their root sum of squares, ``sigma(t) = sqrt(sum_k s_k(t)^2)`` (terms taken as independent);
+- ``z = RMS_t d / RMS_t sigma``: about 1 for a model that differs from the DEM by noise of
+  the stated size, growing with a real discrepancy. RMS over the run, not the maximum, so that
+  a long run of correlated frames is not a multiple-comparison trap; and the sigma pooled over
+  time rather than ``d/sigma`` per frame, since a seed sd from a few seeds is itself noisy and
+  ``1/sigma`` of it is biased high (3x in the mean square for 4 seeds);
+- the verdict: ``inconclusive`` when the DEM signal is not significant, i.e. not larger than
+  twice its own uncertainty (for ``y_com`` the RMS over time of the change since ``t = 0``;
+  for a level such as ``v_avg`` its RMS), or no term of the budget is known; else ``agrees``
+  when ``z <= 2`` and ``deviates`` beyond, naming the largest term (the one whose reduction
+  would sharpen the verdict most).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+AGREES, DEVIATES, INCONCLUSIVE = "agrees", "deviates", "inconclusive"
+Z_THRESHOLD = 2.0   # "within 2 sigma"
+
+
+@dataclasses.dataclass(frozen=True)
+class Verdict:
+    """The verdict on one observable of one case; sigmas and differences in the observable's units."""
+
+    observable: str
+    difference_rms: float
+    difference_max: float
+    terms: dict[str, float]      # RMS over time of each one-sigma term (NaN: not measured)
+    sigma: float                 # RMS over time of the combined one-sigma
+    z: float
+    signal: float
+    signal_sigma: float
+    verdict: str
+    largest_term: str
+    note: str
+
+    def as_row(self) -> dict:
+        row = {"observable": self.observable, "difference_rms": self.difference_rms,
+               "difference_max": self.difference_max}
+        row.update({f"sigma_{name}": value for name, value in self.terms.items()})
+        row.update({"sigma": self.sigma, "z": self.z, "signal": self.signal, "signal_sigma": self.signal_sigma,
+                    "verdict": self.verdict, "largest_term": self.largest_term, "note": self.note})
+        return row
+
+
+def _rms(x: np.ndarray) -> float:
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    return float(np.sqrt(np.mean(x ** 2))) if x.size else float("nan")
+
+
+def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequence[float] | float],
+          signal: float, signal_sigma: float, threshold: float = Z_THRESHOLD) -> Verdict:
+    """The verdict on one observable (module docstring).
+
+    Parameters
+    ----------
+    observable : str
+        Name of the observable (``y_com_L``, ``v_avg``, ...).
+    difference : array (T,)
+        ``q_model - q_DEM`` at the DEM times.
+    terms : mapping name -> array (T,) or scalar
+        One-sigma budget terms at the same times; a NaN (or all-NaN) term is one that was
+        not measured: it is reported as such and left out of the combined sigma.
+    signal, signal_sigma : float
+        The DEM signal and its one-sigma; ``signal <= threshold * signal_sigma`` gives
+        ``inconclusive``.
+        ``signal_sigma`` NaN: not measured (the check is not made, and the note says so).
+    threshold : float
+        ``z`` up to which the model agrees (default 2).
+    """
+    d = np.asarray(difference, dtype=float)
+    if d.ndim != 1 or d.size == 0 or not np.all(np.isfinite(d)):
+        raise ValueError(f"{observable}: the difference must be a non-empty finite 1D array")
+    sq = np.zeros_like(d)
+    rms_terms, known, notes = {}, [], []
+    for name, value in terms.items():
+        s = np.broadcast_to(np.asarray(value, dtype=float), d.shape)
+        if np.any(s < 0):
+            raise ValueError(f"{observable}: budget term {name} is negative")
+        if not np.any(np.isfinite(s)):
+            rms_terms[name] = float("nan")
+            notes.append(f"{name} not measured")
+            continue
+        s = np.where(np.isfinite(s), s, 0.0)
+        sq += s ** 2
+        rms_terms[name] = _rms(s)
+        known.append(name)
+    sigma = np.sqrt(sq)
+    largest = max(known, key=lambda k: rms_terms[k]) if known else ""
+    diff_rms, diff_max = _rms(d), float(np.max(np.abs(d)))
+    if not math.isfinite(signal_sigma):
+        notes.append("DEM signal uncertainty not measured")
+    if math.isfinite(signal_sigma) and not abs(signal) > threshold * signal_sigma:
+        verdict, z = INCONCLUSIVE, float("nan")
+        notes.insert(0, f"DEM signal {abs(signal):.3g} not above its uncertainty ({threshold:g} x {signal_sigma:.3g})")
+    elif not known or not _rms(sigma) > 0:
+        verdict, z = INCONCLUSIVE, float("nan")
+        notes.insert(0, "no uncertainty measured")
+    else:
+        z = diff_rms / _rms(sigma)
+        verdict = AGREES if z <= threshold else DEVIATES
+    return Verdict(observable, diff_rms, diff_max, rms_terms, _rms(sigma), z, float(signal), float(signal_sigma),
+                   verdict, largest, "; ".join(notes))
+
+
+def dem_standard_error(dem_ts: pd.DataFrame, column: str) -> np.ndarray:
+    """Standard error of the DEM seed mean of ``column`` per time: ``<column>_sd / sqrt(n_seeds)``.
+
+    All NaN when fewer than two seeds ran (no seed spread measured).
+    """
+    n = dem_ts["n_seeds"].to_numpy(dtype=float) if "n_seeds" in dem_ts else np.ones(len(dem_ts))
+    if f"{column}_sd" not in dem_ts or not np.any(n >= 2):
+        return np.full(len(dem_ts), np.nan)
+    sd = dem_ts[f"{column}_sd"].to_numpy(dtype=float)
+    return np.where(n >= 2, sd / np.sqrt(np.maximum(n, 1)), np.nan)
+
+
+def dem_signal(values: np.ndarray, standard_error: np.ndarray, change: bool) -> tuple[float, float]:
+    """The DEM signal of an observable and its one-sigma.
+
+    ``change``: the RMS over time of ``q(t) - q(0)`` (a drifting observable such as ``y_com``),
+    against the RMS of ``sqrt(se(t)^2 + se(0)^2)``; otherwise the RMS of ``q`` itself against
+    the RMS of its standard error (a level such as ``v_avg``). NaN sigma: not measured.
+    """
+    q = np.asarray(values, dtype=float)
+    se = np.asarray(standard_error, dtype=float)
+    if not np.any(np.isfinite(se)):
+        return (_rms(q - q[0]) if change else _rms(q)), float("nan")
+    if change:
+        return _rms(q - q[0]), _rms(np.hypot(se, se[0]))
+    return _rms(q), _rms(se)
+
+
+def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
+                  model_band_at: pd.DataFrame | None = None,
+                  systematic: Mapping[str, float] | None = None,
+                  observables: Sequence[str] | None = None) -> pd.DataFrame:
+    """Verdicts on every compared observable of one case, one row each.
+
+    Parameters
+    ----------
+    case : str
+        Case name (first column of the table).
+    model_ts_at : DataFrame
+        The model's timeseries at the DEM times (``analysis.compare.model_at_dem``).
+    dem_ts : DataFrame
+        The DEM timeseries (seed means, ``<col>_sd``, ``n_seeds``).
+    model_band_at : DataFrame, optional
+        The model's one-sigma calibration band at the same times (same column names).
+    systematic : mapping observable -> float, optional
+        A measured one-sigma systematic per observable (the small-scale effect).
+    observables : sequence of str, optional
+        Default: every ``y_com_<sp>`` and ``v_avg``, ``phi_avg``, ``h`` both tables hold.
+    """
+    times = model_ts_at["t"].round(9)
+    dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[times].reset_index(drop=True)
+    band = None
+    if model_band_at is not None:
+        band = model_band_at.set_index(model_band_at["t"].round(9)).loc[times].reset_index(drop=True)
+    if observables is None:
+        observables = [c for c in model_ts_at.columns
+                       if (c.startswith("y_com_") or c in ("v_avg", "phi_avg", "h"))
+                       and not c.endswith("_sd") and c in dem]
+    systematic = systematic or {}
+    rows = []
+    for obs in observables:
+        d = model_ts_at[obs].to_numpy(dtype=float) - dem[obs].to_numpy(dtype=float)
+        se = dem_standard_error(dem, obs)
+        terms = {"dem_seeds": se,
+                 "calibration": band[obs].to_numpy(dtype=float) if band is not None and obs in band else np.nan,
+                 "small_scale": float(systematic.get(obs, np.nan))}
+        signal, signal_sigma = dem_signal(dem[obs].to_numpy(dtype=float), se, change=obs.startswith("y_com_"))
+        verdict = judge(obs, d, terms, signal, signal_sigma)
+        n_seeds = int(dem["n_seeds"].max()) if "n_seeds" in dem else 1
+        row = {"case": case, "n_seeds": n_seeds, **verdict.as_row()}
+        if n_seeds < 2:
+            row["note"] = "; ".join(filter(None, [f"one DEM seed: no seed spread", row["note"]]))
+        rows.append(row)
+    return pd.DataFrame(rows)

@@ -1,0 +1,143 @@
+"""Verdicts and the calibration band: synthetic DEM with known noise, and the linear propagation
+of the parameter covariance against a brute-force ensemble."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import calibration as cal
+from analysis import verdicts as vd
+from continuum import uncertainty as unc
+from continuum.closures import mu_of_I
+from scene import load_scene
+
+
+def _dem_table(rng, truth, seed_sd, n_seeds, t):
+    """Seed mean and sample sd of n_seeds noisy realisations of ``truth``, as the DEM tables hold them."""
+    runs = truth[None, :] + rng.normal(0, seed_sd, (n_seeds, t.size))
+    return pd.DataFrame({"t": t, "y_com_L": runs.mean(0), "y_com_L_sd": runs.std(0, ddof=1), "n_seeds": n_seeds})
+
+
+@pytest.fixture
+def rising_layer():
+    t = np.linspace(0, 400, 81)
+    return t, 7.0 + 3.0 * (1 - np.exp(-t / 150))          # y_com of a rising species, d_s
+
+
+def test_a_model_equal_to_the_dem_within_its_noise_agrees(rising_layer):
+    t, truth = rising_layer
+    rng = np.random.default_rng(4)
+    dem = _dem_table(rng, truth, seed_sd=0.3, n_seeds=4, t=t)
+    model = pd.DataFrame({"t": t, "y_com_L": truth})
+    row = vd.case_verdicts("synthetic", model, dem).iloc[0]
+    assert row["verdict"] == vd.AGREES
+    # z of pure noise is about 1 (the standard error itself is estimated from 4 seeds)
+    assert 0.5 < row["z"] < 1.6
+    assert row["sigma_dem_seeds"] == pytest.approx(0.3 / 2, rel=0.25)
+    assert np.isnan(row["sigma_calibration"]) and "calibration not measured" in row["note"]
+
+
+def test_a_model_shifted_by_several_sigma_deviates_and_names_the_largest_term(rising_layer):
+    t, truth = rising_layer
+    rng = np.random.default_rng(5)
+    dem = _dem_table(rng, truth, seed_sd=0.3, n_seeds=4, t=t)
+    band = pd.DataFrame({"t": t, "y_com_L": np.full(t.size, 0.05)})
+    model = pd.DataFrame({"t": t, "y_com_L": truth + 1.0})           # ~6 standard errors
+    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band, systematic={"y_com_L": 0.02}).iloc[0]
+    assert row["verdict"] == vd.DEVIATES
+    assert row["largest_term"] == "dem_seeds"
+    expected_sigma = np.sqrt((0.3 / 2) ** 2 + 0.05 ** 2 + 0.02 ** 2)
+    assert row["z"] == pytest.approx(1.0 / expected_sigma, rel=0.3)
+    assert row["difference_rms"] == pytest.approx(1.0, abs=0.1)
+    # the same shift inside a wide systematic term agrees, and that term is then the largest
+    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band, systematic={"y_com_L": 1.0}).iloc[0]
+    assert row["verdict"] == vd.AGREES and row["largest_term"] == "small_scale"
+
+
+def test_a_flat_dem_signal_is_inconclusive(rising_layer):
+    t, _ = rising_layer
+    rng = np.random.default_rng(6)
+    dem = _dem_table(rng, np.full(t.size, 7.0), seed_sd=0.5, n_seeds=3, t=t)
+    model = pd.DataFrame({"t": t, "y_com_L": np.full(t.size, 9.0)})   # however far the model is
+    row = vd.case_verdicts("synthetic", model, dem).iloc[0]
+    assert row["verdict"] == vd.INCONCLUSIVE
+    assert row["signal"] <= row["signal_sigma"]
+    assert "not above its uncertainty" in row["note"]
+
+
+def test_one_seed_without_any_other_term_is_inconclusive_and_says_so(rising_layer):
+    t, truth = rising_layer
+    dem = pd.DataFrame({"t": t, "y_com_L": truth})
+    model = pd.DataFrame({"t": t, "y_com_L": truth + 0.1})
+    row = vd.case_verdicts("synthetic", model, dem).iloc[0]
+    assert row["verdict"] == vd.INCONCLUSIVE
+    assert "one DEM seed" in row["note"] and "no uncertainty measured" in row["note"]
+
+
+def test_judge_refuses_a_non_finite_difference():
+    with pytest.raises(ValueError, match="finite"):
+        vd.judge("v_avg", [0.1, np.nan], {"dem_seeds": 0.1}, 1.0, 0.1)
+
+
+def test_the_mu_of_I_fit_records_the_correlation_a_refit_ensemble_shows():
+    """The fit's correlation matrix equals the sample correlation of refits to fresh noise."""
+    rng = np.random.default_rng(7)
+    I = np.linspace(0.03, 0.3, 50)            # the chutes' range: mu_m and I0 strongly correlated
+    true = (0.36, 0.8, 0.5)
+    fit = cal.fit_mu_of_I(I, mu_of_I(I, *true) + rng.normal(0, 0.004, I.size))
+    corr = np.array(fit.correlation)
+    assert corr.shape == (3, 3) and np.allclose(np.diag(corr), 1) and np.allclose(corr, corr.T)
+    refits = np.array([list(cal.fit_mu_of_I(I, mu_of_I(I, *true) + rng.normal(0, 0.004, I.size)).values.values())
+                       for _ in range(150)])
+    sample = np.corrcoef(refits.T)
+    assert corr[1, 2] > 0.8                   # mu_m and I0 move together
+    assert np.abs(corr - sample).max() < 0.15
+    assert "correlation" in fit.as_dict()
+
+
+@pytest.fixture(scope="module")
+def cheap_case():
+    sc = load_scene("config/scenes/tern-1.5.yaml")
+    return sc.with_changes(depth=10, t_end=100, dem=None,
+                           model={**sc.model, "velocity": "steady", "numerics": {"cells": 24}})
+
+
+@pytest.mark.slow
+def test_linear_band_matches_a_brute_force_ensemble(cheap_case):
+    """Small, strongly correlated uncertainties (linear regime): the sensitivity band equals the
+    ensemble sd to its sampling error, and ignoring the correlation gives a different band."""
+    names = ("mu_s", "mu_m", "I0", "c")
+    sd = np.array([0.004, 0.03, 0.05, 0.05])
+    corr = np.eye(4)
+    corr[1, 2] = corr[2, 1] = 0.95
+    mean = np.array([cheap_case.params[n] for n in names])
+    cov = unc.ParameterCovariance(names, mean, corr * np.outer(sd, sd))
+    t = np.linspace(0, 100, 11)
+    linear = unc.linear_band(cheap_case, cov, t)
+    members = 80
+    ensemble = unc.ensemble_band(cheap_case, cov, t, members=members, seed=3)
+    late = t >= 50
+    for col in ("y_com_L", "y_com_S", "v_avg"):
+        lin, ens = linear[col].to_numpy()[late], ensemble[col].to_numpy()[late]
+        assert np.all(lin > 0), col
+        # sd of a sample sd: sd / sqrt(2 (n - 1)), about 8 % at 80 members; allow 3 of those
+        np.testing.assert_allclose(lin, ens, rtol=3 / np.sqrt(2 * (members - 1)), err_msg=col)
+    uncorrelated = unc.linear_band(cheap_case, unc.ParameterCovariance(names, mean, np.diag(sd ** 2)), t)
+    assert abs(uncorrelated["v_avg"].iloc[-1] / linear["v_avg"].iloc[-1] - 1) > 0.2
+
+
+def test_covariance_from_a_parameter_set_fit_block(cheap_case):
+    fit = {"mu_of_I": {"sd": {"mu_s": 0.02, "mu_m": 0.3, "I0": 0.5},
+                       "correlation": [[1, -0.5, -0.4], [-0.5, 1, 0.97], [-0.4, 0.97, 1]]},
+           "drag": {"sd": {"c": 0.05}}}
+    cov = unc.covariance_from_fit(fit, cheap_case.params)
+    assert cov.names == ("mu_s", "mu_m", "I0", "c")
+    assert cov.covariance[1, 2] == pytest.approx(0.97 * 0.3 * 0.5)
+    assert cov.covariance[0, 3] == 0 and cov.sd[3] == pytest.approx(0.05)
+    assert cov.note == ""
+    bad = {"mu_of_I": {"sd": {"mu_s": 0.02, "mu_m": 0.3, "I0": 0.5}, "correlation": [[1, 0.2], [0.2, 1]]}}
+    with pytest.raises(ValueError, match="symmetric 3x3"):
+        unc.covariance_from_fit(bad, cheap_case.params)
+    # the committed set records no correlations yet: they are taken as zero, and said so
+    no_corr = unc.covariance_from_fit({"mu_of_I": {"sd": fit["mu_of_I"]["sd"]}}, cheap_case.params)
+    assert "mu_of_I" in no_corr.note and no_corr.covariance[1, 2] == 0
