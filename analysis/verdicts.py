@@ -150,7 +150,7 @@ def dem_signal(values: np.ndarray, standard_error: np.ndarray, change: bool) -> 
 def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
                   model_band_at: pd.DataFrame | None = None,
                   systematic: Mapping[str, float] | None = None,
-                  observables: Sequence[str] | None = None) -> pd.DataFrame:
+                  observables: Sequence[str] | None = None, threshold: float = Z_THRESHOLD) -> pd.DataFrame:
     """Verdicts on every compared observable of one case, one row each.
 
     Parameters
@@ -167,6 +167,8 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
         A measured one-sigma systematic per observable (the small-scale effect).
     observables : sequence of str, optional
         Default: every ``y_com_<sp>`` and ``v_avg``, ``phi_avg``, ``h`` both tables hold.
+    threshold : float
+        ``z`` up to which the model agrees (:func:`judge`).
     """
     times = model_ts_at["t"].round(9)
     dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[times].reset_index(drop=True)
@@ -186,7 +188,7 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
                  "calibration": band[obs].to_numpy(dtype=float) if band is not None and obs in band else np.nan,
                  "small_scale": float(systematic.get(obs, np.nan))}
         signal, signal_sigma = dem_signal(dem[obs].to_numpy(dtype=float), se, change=obs.startswith("y_com_"))
-        verdict = judge(obs, d, terms, signal, signal_sigma)
+        verdict = judge(obs, d, terms, signal, signal_sigma, threshold)
         n_seeds = int(dem["n_seeds"].max()) if "n_seeds" in dem else 1
         row = {"case": case, "n_seeds": n_seeds, **verdict.as_row()}
         if n_seeds < 2:

@@ -19,6 +19,7 @@ from .core import (
     default_parameter_set,
     load_case,
     load_parameter_set,
+    parameter_set_file,
     load_scene,
     parse_overrides,
     read_scene_file,
@@ -28,6 +29,6 @@ from .core import (
 
 __all__ = [
     "ALL_PARAMETERS", "BAND_DIAMETERS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
-    "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "load_scene", "parse_overrides", "read_scene_file",
+    "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
     "resolve_mapping", "write_scene",
 ]

@@ -309,27 +309,33 @@ def parse_overrides(items: Iterable[str]) -> dict[str, Any]:
     return result
 
 
+def parameter_set_file(name_or_path: str, base_dir: Path | None = None) -> Path | None:
+    """The file of a parameter set named (``scene/parameters/NAME.yaml``) or given by path
+    (as is, or relative to ``base_dir``); None if there is none."""
+    path = Path(name_or_path)
+    candidates = [path]
+    if base_dir is not None and not path.is_absolute():
+        candidates.append(Path(base_dir) / path)
+    candidates.append(PARAMETER_DIR / f"{name_or_path}.yaml")
+    return next((c for c in candidates if c.is_file()), None)
+
+
 def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = None) -> ParameterSet:
     """Read a parameter set by name (``scene/parameters/NAME.yaml``) or by path."""
-    candidates = [PARAMETER_DIR / f"{name_or_path}.yaml"]
-    path = Path(name_or_path)
-    if base_dir is not None and not path.is_absolute():
-        candidates.insert(0, base_dir / path)
-    candidates.insert(0, path)
-    for cand in candidates:
-        if cand.is_file():
-            with open(cand) as fh:
-                raw = yaml.safe_load(fh) or {}
-            values = raw.get("values", {})
-            missing = [p for p in PARAMETER_NAMES if p not in values]
-            if missing:
-                raise SceneError(str(cand), "values", f"parameter set lacks {', '.join(missing)}")
-            return ParameterSet(
-                name=str(raw.get("name", cand.stem)),
-                calibrated=bool(raw.get("calibrated", False)),
-                provenance=str(raw.get("provenance", "")).strip(),
-                values=_parameter_values(values),
-            )
+    cand = parameter_set_file(name_or_path, base_dir)
+    if cand is not None:
+        with open(cand) as fh:
+            raw = yaml.safe_load(fh) or {}
+        values = raw.get("values", {})
+        missing = [p for p in PARAMETER_NAMES if p not in values]
+        if missing:
+            raise SceneError(str(cand), "values", f"parameter set lacks {', '.join(missing)}")
+        return ParameterSet(
+            name=str(raw.get("name", cand.stem)),
+            calibrated=bool(raw.get("calibrated", False)),
+            provenance=str(raw.get("provenance", "")).strip(),
+            values=_parameter_values(values),
+        )
     raise SceneError(origin, "model.parameter_set", f"no parameter set '{name_or_path}' (looked in {PARAMETER_DIR})")
 
 

@@ -59,11 +59,9 @@ def test_invalid_scene_stops_before_any_job(tmp_path):
     assert "broken.yaml" in msg and "species" in msg and "sum to 1" in msg
 
 
-def open_report_in_chromium(report):
-    """Load the report in headless Chromium; return the page text and each embedded PNG's decoded size."""
+def _chromium():
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
-    from selenium.webdriver.support.ui import WebDriverWait
 
     opts = webdriver.ChromeOptions()
     for flag in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -71,7 +69,14 @@ def open_report_in_chromium(report):
                  "--disable-dev-shm-usage"):
         opts.add_argument(flag)
     opts.binary_location = shutil.which("chromium") or "/usr/bin/chromium"
-    driver = webdriver.Chrome(service=Service(shutil.which("chromedriver") or "/usr/bin/chromedriver"), options=opts)
+    return webdriver.Chrome(service=Service(shutil.which("chromedriver") or "/usr/bin/chromedriver"), options=opts)
+
+
+def open_report_in_chromium(report):
+    """Load the report in headless Chromium; return the page text and each embedded PNG's decoded size."""
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    driver = _chromium()
     try:
         driver.get(Path(report).resolve().as_uri())
         WebDriverWait(driver, 30).until(lambda d: "DEM vs model" in d.find_element("tag name", "body").text)
@@ -88,6 +93,25 @@ def open_report_in_chromium(report):
     finally:
         driver.quit()
     return text, {k: (w, h) for k, w, h in sizes}
+
+
+def verdict_rows_in_chromium(page):
+    """(case, seeds, verdict, row colour) of each row of the verdict table, as Chromium renders it."""
+    driver = _chromium()
+    try:
+        driver.get(Path(page).resolve().as_uri())
+        rows = driver.find_elements("css selector", "table#verdicts tr")[1:]
+        out = []
+        for row in rows:
+            cells = row.find_elements("tag name", "td")
+            out.append((cells[0].text, cells[1].text, cells[2].text, row.value_of_css_property("background-color")
+                        .replace("rgba", "rgb").replace(", 1)", ")")))
+            # the case links to its figure, embedded further down the page
+            target = cells[0].find_element("tag name", "a").get_attribute("href").split("#")[1]
+            assert driver.find_element("id", target).find_elements("xpath", "following-sibling::img[1]")
+    finally:
+        driver.quit()
+    return out
 
 
 @pytest.mark.lammps
@@ -116,6 +140,19 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     summary = pd.read_csv(res / "summary.csv")
     assert summary["scene"].tolist() == ["tiny-dem.small"] and summary["ycom_max_L"].iloc[0] < 1.0
     assert not (res / "tiny-model.small").exists()          # a model-only scene has no DEM case
+    # verdicts: both seeds in the DEM mean, every observable judged against a measured budget
+    assert dem_ts["n_seeds"].eq(2).all()
+    verdicts = pd.read_csv(res / "verdicts.csv")
+    assert set(verdicts["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h"}
+    assert set(verdicts["verdict"]) <= {"agrees", "deviates", "inconclusive"}
+    assert (verdicts["sigma_dem_seeds"] > 0).all() and (verdicts["sigma_calibration"] > 0).all()
+    judged = verdicts[verdicts["verdict"] != "inconclusive"]
+    assert (judged["z"] == judged["difference_rms"] / judged["sigma"]).all() or \
+        ((judged["z"] - judged["difference_rms"] / judged["sigma"]).abs() < 1e-4 * judged["z"]).all()
+    band = pd.read_csv(res / "tiny-dem.small/model/band.csv")
+    assert band["t"].tolist() == model_ts["t"].tolist() and (band.drop(columns="t") >= 0).all().all()
+    # from the dilation alone at the start, growing as the layer accelerates and segregates
+    assert band["y_com_L"].iloc[-1] > 5 * band["y_com_L"].iloc[0] > 0 and band["v_avg"].iloc[-1] > 0
 
     snakemake(*common, "--report", "report.html", cwd=tmp_path)
     text, sizes = open_report_in_chromium(tmp_path / "report.html")
@@ -124,3 +161,10 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     assert {"results/tiny-dem.small/compare/ycom.png", "results/tiny-dem.small/compare/profiles.png",
             "results/figures/tiny-model/ycom.png"} <= figures
     assert all(w > 100 and h > 100 for w, h in sizes.values()), sizes
+    assert "1. Verdicts" in text
+    rows = verdict_rows_in_chromium(res / "verdicts.html")
+    assert [r[0] for r in rows] == ["tiny-dem.small"]
+    case, seeds, worst, colour = rows[0]
+    assert seeds == "2" and worst in {"agrees", "deviates", "inconclusive"}
+    assert colour == {"agrees": "rgb(200, 230, 201)", "deviates": "rgb(255, 205, 210)",
+                      "inconclusive": "rgb(255, 243, 196)"}[worst]

@@ -235,7 +235,7 @@ def continuum_targets():
 def dem_targets():
     return (
         expand("results/{case}/compare/ycom.png", case=DEM_CASES)
-        + (["results/summary.csv"] if DEM_CASES else [])
+        + (["results/summary.csv", "results/verdicts.csv"] if DEM_CASES else [])
     )
 
 
@@ -272,3 +272,21 @@ def phi_composition_targets():
 
 def all_targets(wildcards=None):
     return continuum_targets() + calibration_targets() + dem_targets() + phi_composition_targets() + accuracy_targets()   # accuracy.smk
+
+
+def parameter_set_of_model(wildcards):
+    """The parameter-set file whose fit block (sd, correlations) the model's band is drawn from:
+    the refit of this run where the model uses it, else the file of the scene's own set."""
+    facts = CASES[wildcards.case]
+    sc = scenes.load_scene(facts["file"], case=facts["name"])
+    if REFIT and sc.model["parameter_set"] == scenes.default_parameter_set():
+        return REFIT
+    return str(scenes.parameter_set_file(sc.model["parameter_set"], Path(facts["file"]).parent))
+
+
+def small_scale_input(wildcards):
+    """The DEM scale study's table, when it ran and covers this case (config verdicts)."""
+    covers = config["verdicts"]["small_scale_covers"]
+    if DEM_SCALE_CASES and (not covers or CASES[wildcards.case]["figure"] in covers):
+        return {"scale": "results/accuracy/dem_scale/dem_scale.csv"}
+    return {}

@@ -93,4 +93,16 @@ properties:
           t_end: {type: number, default: 150, description: "duration of the two extra runs (compared over the times both cover)"}
           larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16]}
           second_seed: {type: integer, default: 2}
+  verdicts:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "verdicts of the DEM comparisons against their error budget (workflow/rules/verdicts.smk)"
+    properties:
+      z_threshold: {type: number, exclusiveMinimum: 0, default: 2.0, description: "z up to which a model agrees (2: within 2 sigma)"}
+      small_scale_covers:
+        type: array
+        items: {type: string}
+        default: []
+        description: "scenes (figure ids) the DEM scale study's larger-box difference is carried for as the small-scale systematic; empty: every DEM case"
 required: [scenes_dir, variant]

@@ -1,0 +1,32 @@
+"""The one-sigma calibration band of the model matched to a DEM case (continuum.uncertainty)."""
+
+import json
+import sys
+import time
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+from continuum import uncertainty  # noqa: E402
+from continuum.solver import output_times  # noqa: E402
+from scene import load_scene  # noqa: E402
+
+inp, out = snakemake.input, snakemake.output
+sc = load_scene(inp.scene)
+fit = (yaml.safe_load(open(inp.parameter_set)) or {}).get("fit", {})
+# the same material as the DEM layer, as the matched model itself (run_continuum.py)
+dem_ts = pd.read_csv(inp.dem_timeseries)
+h_min = float(dem_ts["solid_depth"].iloc[0]) / sc.params["phi_max"]
+cov = uncertainty.fitted_covariance(sc, fit)
+start = time.perf_counter()
+band = uncertainty.linear_band(sc, cov, output_times(sc), h_min=h_min)
+wall = time.perf_counter() - start
+band.to_csv(out.band, index=False, float_format="%.6g")
+facts = {"parameters": list(cov.names), "sd": [float(s) for s in cov.sd],
+         "correlation": cov.correlation().tolist() if len(cov.names) else [],
+         "note": cov.note, "steps": band.attrs["steps"], "solves": len(cov.names) + 1, "wall_time_s": wall,
+         "parameter_set": str(inp.parameter_set)}
+open(out.facts, "w").write(json.dumps(facts, indent=1))
+print(f"{sc.name}: band from {len(cov.names)} parameters in {wall:.1f} s; {cov.note}", file=sys.stderr)

@@ -1,0 +1,16 @@
+"""All verdicts in one table (results/verdicts.csv) and one page (results/verdicts.html)."""
+
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import pandas as pd  # noqa: E402
+
+from analysis.verdict_report import verdict_html  # noqa: E402
+
+inp, out = snakemake.input, snakemake.output
+table = pd.concat([pd.read_csv(p) for p in inp.tables], ignore_index=True)
+table.to_csv(out.table, index=False, float_format="%.6g")
+figures = {case: [fig] for case, fig in zip(snakemake.params.cases, inp.figures)}
+open(out.page, "w").write(verdict_html(table, figures))
+print(table.groupby("verdict").size().to_string(), file=sys.stderr)
