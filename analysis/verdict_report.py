@@ -86,8 +86,12 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
             for r in block.itertuples())
         anchor = "case-" + "".join(ch if ch.isalnum() else "-" for ch in case)
         seeds = int(block["n_seeds"].max()) if "n_seeds" in block else 1
+        slip = ""
+        if "base_slip_fraction" in block and np.isfinite(block["base_slip_fraction"].iloc[0]):
+            slip = (f'{100 * block["base_slip_fraction"].iloc[0]:.0f} % '
+                    f'(+{100 * block["base_slip_excess"].iloc[0]:.0f} % over no slip)')
         rows.append(f'<tr style="background:{COLOURS[worst]}"><td><a href="#{anchor}">{html.escape(case)}</a></td>'
-                    f"<td>{seeds}</td><td><b>{worst}</b></td><td>{cells}</td></tr>")
+                    f"<td>{seeds}</td><td><b>{worst}</b></td><td>{cells}</td><td>{slip}</td></tr>")
         images = "".join(
             f'<img style="max-width:100%" src="data:image/png;base64,{base64.b64encode(Path(p).read_bytes()).decode()}">'
             for p in figures.get(case, []))
@@ -104,7 +108,8 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
             "calibration band, small-scale systematic): <b>agrees</b> z &le; 2, <b>deviates</b> z &gt; 2 "
             "(largest term named), <b>inconclusive</b> where the DEM signal is not above twice its "
             "uncertainty or no uncertainty was measured. Hover a cell for its note.</p>"
-            "<table id='verdicts'><tr><th>case</th><th>DEM seeds</th><th>verdict</th><th>observables</th></tr>"
+            "<table id='verdicts'><tr><th>case</th><th>DEM seeds</th><th>verdict</th><th>observables</th>"
+            "<th>base slip: DEM v next to the base / v_avg (max over t)</th></tr>"
             + "".join(rows) + "</table>"
             + "<h2>Figures</h2>" + "".join(sections)
             + "<h2>Every term</h2><table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in columns) + "</tr>"

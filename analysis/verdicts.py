@@ -195,3 +195,29 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
             row["note"] = "; ".join(filter(None, [f"one DEM seed: no seed spread", row["note"]]))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def base_slip(dem_prof: pd.DataFrame, dem_ts: pd.DataFrame, model_prof_at: pd.DataFrame | None = None) -> pd.DataFrame:
+    """The velocity next to the base, DEM and model, at each DEM profile time after ``t = 0``.
+
+    The model has no slip at ``y = 0``; a DEM layer sliding on its base does not satisfy that.
+    Per profile time: the lowest bin above the base (``y > 0``), the DEM velocity there and,
+    as fractions of the DEM's mass-averaged ``v_avg``, ``slip_fraction`` (DEM) and
+    ``model_fraction`` (the no-slip model at the same bin: what shear alone gives there). The
+    excess ``slip_fraction - model_fraction`` is what the no-slip assumption leaves out.
+    """
+    rows = []
+    for t, block in dem_prof[dem_prof["t"] > 0].groupby("t", sort=True):
+        block = block[block["y"] > 0].sort_values("y")
+        if block.empty:
+            continue
+        first = block.iloc[0]
+        v_avg = float(np.interp(t, dem_ts["t"], dem_ts["v_avg"]))
+        row = {"t": float(t), "y_first": float(first["y"]), "v_first_dem": float(first["v"]), "v_avg_dem": v_avg,
+               "slip_fraction": float(first["v"]) / v_avg if v_avg > 0 else float("nan")}
+        if model_prof_at is not None:
+            m = model_prof_at[np.isclose(model_prof_at["t"], t) & np.isclose(model_prof_at["y"], first["y"])]
+            v_model = float(m["v"].iloc[0]) if len(m) else float("nan")
+            row.update(v_first_model=v_model, model_fraction=v_model / v_avg if v_avg > 0 else float("nan"))
+        rows.append(row)
+    return pd.DataFrame(rows)

@@ -74,6 +74,23 @@ def test_one_seed_without_any_other_term_is_inconclusive_and_says_so(rising_laye
     assert "one DEM seed" in row["note"] and "no uncertainty measured" in row["note"]
 
 
+def test_base_slip_is_the_first_bin_velocity_over_v_avg_beside_the_no_slip_model():
+    y = np.arange(0.25, 10, 0.5)
+    h = 10.0
+    v_model = 2.0 * (1 - (1 - y / h) ** 1.5)                 # Bagnold shape, no slip
+    v_dem = 0.3 + v_model                                    # the same, sliding at 0.3
+    prof = pd.concat([pd.DataFrame({"t": t, "y": y, "v": v_dem}) for t in (0.0, 50.0, 100.0)])
+    model = pd.concat([pd.DataFrame({"t": t, "y": y, "v": v_model}) for t in (50.0, 100.0)])
+    v_avg = float(np.mean(v_dem))
+    ts = pd.DataFrame({"t": [0.0, 100.0], "v_avg": [v_avg, v_avg]})
+    slip = vd.base_slip(prof, ts, model)
+    assert slip["t"].tolist() == [50.0, 100.0]                # t = 0 (the start) left out
+    assert slip["y_first"].iloc[0] == 0.25
+    expected_model = 2.0 * (1 - (1 - 0.025) ** 1.5) / v_avg
+    np.testing.assert_allclose(slip["model_fraction"], expected_model, rtol=1e-12)
+    np.testing.assert_allclose(slip["slip_fraction"] - slip["model_fraction"], 0.3 / v_avg, rtol=1e-12)
+
+
 def test_judge_refuses_a_non_finite_difference():
     with pytest.raises(ValueError, match="finite"):
         vd.judge("v_avg", [0.1, np.nan], {"dem_seeds": 0.1}, 1.0, 0.1)

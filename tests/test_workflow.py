@@ -149,6 +149,9 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     judged = verdicts[verdicts["verdict"] != "inconclusive"]
     assert (judged["z"] == judged["difference_rms"] / judged["sigma"]).all() or \
         ((judged["z"] - judged["difference_rms"] / judged["sigma"]).abs() < 1e-4 * judged["z"]).all()
+    slip = pd.read_csv(res / "tiny-dem.small/compare/base_slip.csv")
+    assert (slip["t"] > 0).all() and (slip["v_first_dem"] >= 0).all()
+    assert verdicts["base_slip_fraction"].iloc[0] == pytest.approx(slip["slip_fraction"].max())
     band = pd.read_csv(res / "tiny-dem.small/model/band.csv")
     assert band["t"].tolist() == model_ts["t"].tolist() and (band.drop(columns="t") >= 0).all().all()
     # from the dilation alone at the start, growing as the layer accelerates and segregates

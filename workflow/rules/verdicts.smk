@@ -39,11 +39,14 @@ rule verdicts_case:
         unpack(small_scale_input),
         scene=model_scene,
         model_timeseries="results/{case}/model/timeseries.csv",
+        model_profiles="results/{case}/model/profiles.csv",
         band="results/{case}/model/band.csv",
         band_facts="results/{case}/model/band.json",
         dem_timeseries="results/{case}/dem/timeseries.csv",
+        dem_profiles="results/{case}/dem/profiles.csv",
     output:
         table="results/{case}/compare/verdicts.csv",
+        slip="results/{case}/compare/base_slip.csv",
         figure="results/{case}/compare/verdict_bands.png",
     params:
         threshold=config["verdicts"]["z_threshold"],

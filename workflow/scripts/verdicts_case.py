@@ -10,20 +10,18 @@ import pandas as pd  # noqa: E402
 
 from analysis import figures as fg  # noqa: E402
 from analysis import verdicts as vd  # noqa: E402
+from analysis.compare import model_at_dem  # noqa: E402
 from analysis.verdict_report import band_figure  # noqa: E402
 from scene import load_scene  # noqa: E402
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
-model_ts, band, dem_ts = (pd.read_csv(p) for p in (inp.model_timeseries, inp.band, inp.dem_timeseries))
-inside = (dem_ts["t"] >= model_ts["t"].min() - 1e-9) & (dem_ts["t"] <= model_ts["t"].max() + 1e-9)
-dem_ts = dem_ts[inside].reset_index(drop=True)
-at_dem = {"t": dem_ts["t"].to_numpy()}
-band_at = {"t": dem_ts["t"].to_numpy()}
-for col in model_ts.columns.drop("t"):
-    at_dem[col] = np.interp(dem_ts["t"], model_ts["t"], model_ts[col])
-    if col in band:
-        band_at[col] = np.interp(dem_ts["t"], band["t"], band[col])
+model_ts, model_prof, band, dem_ts, dem_prof = (pd.read_csv(p) for p in (
+    inp.model_timeseries, inp.model_profiles, inp.band, inp.dem_timeseries, inp.dem_profiles))
+at_dem, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+dem_ts = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
+band_at = pd.DataFrame({"t": at_dem["t"], **{c: np.interp(at_dem["t"], band["t"], band[c])
+                                              for c in band.columns if c != "t"}})
 systematic = {}
 if "scale" in inp.keys():
     scale = pd.read_csv(inp.scale)
@@ -37,8 +35,14 @@ if "scale" in inp.keys():
             if f"{col}_rel" in row and np.isfinite(row[f"{col}_rel"]):
                 # relative RMS of the box difference times this case's own DEM level
                 systematic[col] = float(row[f"{col}_rel"]) * float(np.sqrt(np.mean(dem_ts[col] ** 2)))
-table = vd.case_verdicts(snakemake.wildcards.case, pd.DataFrame(at_dem), dem_ts, pd.DataFrame(band_at), systematic,
+table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, systematic,
                          threshold=snakemake.params.threshold)
+# the model's no-slip base against the DEM's: the largest excess over the run, per case
+slip = vd.base_slip(dem_prof, dem_ts, prof_at)
+slip.to_csv(out.slip, index=False, float_format="%.6g")
+excess = (slip["slip_fraction"] - slip["model_fraction"]).to_numpy() if len(slip) else np.array([np.nan])
+table["base_slip_fraction"] = float(np.nanmax(slip["slip_fraction"])) if len(slip) else float("nan")
+table["base_slip_excess"] = float(np.nanmax(excess))
 band_note = json.loads(open(inp.band_facts).read())["note"]
 if band_note:
     table["note"] = [f"{n}; calibration band: {band_note}" if n else f"calibration band: {band_note}" for n in table["note"]]
