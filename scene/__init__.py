@@ -19,6 +19,7 @@ from .core import (
     default_parameter_set,
     load_case,
     load_parameter_set,
+    parameter_set_file,
     load_scene,
     parse_overrides,
     read_scene_file,
@@ -32,7 +33,7 @@ from .yamlio import YamlError, parse_yaml, read_yaml
 
 __all__ = [
     "ALL_PARAMETERS", "BAND_DIAMETERS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
-    "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "load_scene", "parse_overrides", "read_scene_file",
+    "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
     "resolve_mapping", "write_scene",
     "check_model_run", "flow_window_refusal", "steady_flow_window", "stress_ratio",
     "InitTable", "read_init_table", "atomic_output_dir", "atomic_output_file", "check_output_dir",

@@ -1,0 +1,52 @@
+"""Verdicts of one DEM case per observable, and its band figure (analysis.verdicts)."""
+
+import json
+import sys
+
+sys.stderr = open(snakemake.log[0], "w")
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from analysis import figures as fg  # noqa: E402
+from analysis import verdicts as vd  # noqa: E402
+from analysis.compare import model_at_dem  # noqa: E402
+from analysis.verdict_report import band_figure  # noqa: E402
+from scene import load_scene  # noqa: E402
+
+inp, out = snakemake.input, snakemake.output
+sc = load_scene(inp.scene)
+model_ts, model_prof, band, dem_ts, dem_prof = (pd.read_csv(p) for p in (
+    inp.model_timeseries, inp.model_profiles, inp.band, inp.dem_timeseries, inp.dem_profiles))
+at_dem, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+dem_ts = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
+band_at = pd.DataFrame({"t": at_dem["t"], **{c: np.interp(at_dem["t"], band["t"], band[c])
+                                              for c in band.columns if c != "t"}})
+systematic = {}
+if "scale" in inp.keys():
+    scale = pd.read_csv(inp.scale)
+    box = scale[scale["label"].str.startswith("larger box")]
+    if len(box):
+        row = box.iloc[0]
+        for s in sc.species_names:
+            if f"ycom_rms_{s}" in row and np.isfinite(row[f"ycom_rms_{s}"]):
+                systematic[f"y_com_{s}"] = float(row[f"ycom_rms_{s}"])
+        for col in ("v_avg", "phi_avg", "h"):
+            if f"{col}_rel" in row and np.isfinite(row[f"{col}_rel"]):
+                # relative RMS of the box difference times this case's own DEM level
+                systematic[col] = float(row[f"{col}_rel"]) * float(np.sqrt(np.mean(dem_ts[col] ** 2)))
+table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, systematic,
+                         threshold=snakemake.params.threshold)
+# the model's no-slip base against the DEM's: the largest excess over the run, per case
+slip = vd.base_slip(dem_prof, dem_ts, prof_at)
+slip.to_csv(out.slip, index=False, float_format="%.6g")
+excess = (slip["slip_fraction"] - slip["model_fraction"]).to_numpy() if len(slip) else np.array([np.nan])
+table["base_slip_fraction"] = float(np.nanmax(slip["slip_fraction"])) if len(slip) else float("nan")
+table["base_slip_excess"] = float(np.nanmax(excess))
+band_note = json.loads(open(inp.band_facts).read())["note"]
+if band_note:
+    table["note"] = [f"{n}; calibration band: {band_note}" if n else f"calibration band: {band_note}" for n in table["note"]]
+table.to_csv(out.table, index=False, float_format="%.6g")
+fig = band_figure(sc.species_names, sc.diameters, dem_ts, model_ts, band, title=snakemake.wildcards.case)
+fg.save(fig, out.figure[:-4], ["png"])
+print(table[["observable", "difference_rms", "sigma", "z", "verdict"]].to_string(), file=sys.stderr)
