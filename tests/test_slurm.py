@@ -98,7 +98,7 @@ def frames(run_dir: Path) -> dict[int, str]:
 
 
 def test_tiny_scene_through_slurm_equals_local_run(tmp_path, slurm_cluster):
-    scenes = write_scene(tmp_path / "scenes", mpi_ranks=2, t_end=2.0).parent
+    scenes = write_scene(tmp_path / "scenes", mpi_ranks=2, t_end=2.0, seeds=[1]).parent
     target = f"results/{CASE}/compare/summary.csv"
     on_slurm, local = tmp_path / "slurm", tmp_path / "local"
     on_slurm.mkdir(), local.mkdir()
@@ -140,7 +140,7 @@ def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, 
     # one rank, long enough to outlast a 1-minute limit (about 2 min of LAMMPS on one
     # core: 1.6e6 steps of 166 spheres), restarts every 5 time units (settling, which is
     # not resumable, takes about 15 s)
-    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=150.0).parent
+    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=150.0, seeds=[1]).parent
     scene_file = scenes / "tiny-dem.yaml"
     scene = yaml.safe_load(scene_file.read_text())
     scene["dem"]["sampling"].update(dump_interval=10.0, restart_interval=5.0, thermo_interval=5.0)
