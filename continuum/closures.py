@@ -23,8 +23,9 @@ diameters have ``alpha0 = 0``. The flux of species i is
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -41,8 +42,19 @@ def alpha0_yennemadi(r, phi, lambda1=20.3, lambda2=2.11, R1=0.25, R2=4.17):
     ``F(r) - 1`` with one subtraction (MODEL.md open point 1): about 0 at r = 1 for
     phi ~ 0.6, +0.36 at r = 1.5 for phi = 0.58.
     """
+    return phi * yennemadi_shape(r, lambda1, lambda2, R1, R2) - 1.0
+
+
+def yennemadi_shape(r, lambda1=20.3, lambda2=2.11, R1=0.25, R2=4.17):
+    """Shape factor ``C(r) = (1 - l1 exp(-r/R1)) (1 + l2 exp(-r/R2))``, so that ``alpha0 = phi C(r) - 1``."""
     r = np.asarray(r, dtype=float)
-    return phi * (1.0 - lambda1 * np.exp(-r / R1)) * (1.0 + lambda2 * np.exp(-r / R2)) - 1.0
+    return (1.0 - lambda1 * np.exp(-r / R1)) * (1.0 + lambda2 * np.exp(-r / R2))
+
+
+#: Dilute-limit segregation force models: name -> (alpha0(r, phi, *args), parameter names of
+#: args). Another force model is one function here plus its name in the scene schema
+#: (``model.segregation_force``).
+DILUTE_FORCES = {"yennemadi": (alpha0_yennemadi, ("lambda1", "lambda2", "R1", "R2"))}
 
 
 def lift_factor(r, theta, A, B):
@@ -69,21 +81,22 @@ def asymmetry_k(diameters: Sequence[float]) -> np.ndarray:
 
 
 def alpha0_matrix(diameters, phi, params: Mapping[str, float], theta: float = 0.0,
-                  lift: Mapping[str, float] | None = None) -> np.ndarray:
+                  lift: Mapping[str, float] | None = None, model: str = "yennemadi") -> np.ndarray:
     """Dilute-limit forces ``alpha0_ij`` for every ordered pair, shape ``(N, N) + shape(phi)``.
 
-    Larger member from :func:`alpha0_yennemadi` (times the lift factor when ``lift`` gives
+    Larger member from the dilute-limit force ``model`` (:data:`DILUTE_FORCES`; times the lift factor when ``lift`` gives
     ``A`` and ``B``), smaller member from the flux balance, zero for equal diameters.
     """
     d = np.asarray(diameters, dtype=float)
     n = d.size
     phi = np.asarray(phi, dtype=float)
     out = np.zeros((n, n) + phi.shape)
+    force, names = DILUTE_FORCES[model]
     for i in range(n):
         for j in range(n):
             if d[i] > d[j] * (1 + 1e-12):
                 r = d[i] / d[j]
-                a0 = alpha0_yennemadi(r, phi, params["lambda1"], params["lambda2"], params["R1"], params["R2"])
+                a0 = force(r, phi, *(params[k] for k in names))
                 if lift is not None:
                     a0 = a0 * lift_factor(r, theta, lift["A"], lift["B"])
                 out[i, j] = a0
@@ -94,7 +107,8 @@ def alpha0_matrix(diameters, phi, params: Mapping[str, float], theta: float = 0.
 
 
 def alpha_matrix(f, diameters, phi, params: Mapping[str, float], theta: float = 0.0,
-                 lift: Mapping[str, float] | None = None, groups: np.ndarray | None = None) -> np.ndarray:
+                 lift: Mapping[str, float] | None = None, groups: np.ndarray | None = None,
+                 model: str = "yennemadi") -> np.ndarray:
     """Concentration-dependent ``alpha_ij``, shape ``(N, N, ...)``.
 
     Parameters
@@ -114,7 +128,7 @@ def alpha_matrix(f, diameters, phi, params: Mapping[str, float], theta: float = 
     if groups is None:
         groups = size_groups(d)
     F = np.tensordot(groups, f, axes=1)  # concentration of each species' size group
-    a0 = alpha0_matrix(d, np.broadcast_to(phi, f.shape[1:]), params, theta, lift)
+    a0 = alpha0_matrix(d, np.broadcast_to(phi, f.shape[1:]), params, theta, lift, model)
     k = asymmetry_k(d)
     ratio = d[:, None] / d[None, :]
     extra = (slice(None), slice(None)) + (None,) * (f.ndim - 1)
@@ -125,14 +139,102 @@ def alpha_matrix(f, diameters, phi, params: Mapping[str, float], theta: float = 
     return a0 * np.where(larger, factor_large, factor_small)
 
 
+@dataclasses.dataclass(frozen=True)
+class SegregationPairs:
+    """Constants of the ordered pairs ``(a, b)`` whose exchange a solver assembles.
+
+    ``alpha_ab = sign lift alpha0(r, phi) (k0 + k1 X)`` with ``X = F_a`` (a the larger: ``k0 = 1,
+    k1 = k_ab``) or ``X = F_b`` (a the smaller: ``k0 = 1 + k_ab, k1 = -k_ab``, i.e.
+    ``1 + k_ab (1 - F_b)``); ``sign`` is 1 (a larger), ``-r^2 (1 + r)`` (a smaller, the flux
+    balance with one drag coefficient) or 0 (equal sizes). Built by :func:`segregation_pairs`;
+    :func:`pair_alpha` evaluates it, and equals :func:`alpha_matrix` entry by entry.
+    """
+
+    a: np.ndarray            # (P,) species index of the first member
+    b: np.ndarray            # (P,) species index of the second member
+    ratio: np.ndarray        # (P,) r = d_large/d_small
+    force: Callable          # dilute-limit force alpha0(r, phi, *force_args) (DILUTE_FORCES)
+    force_args: tuple        # its parameters
+    lift: np.ndarray         # (P,) lift factor (1 where lift is off)
+    sign: np.ndarray         # (P,)
+    kappa: np.ndarray        # (P,) k_ab
+    a_larger: np.ndarray     # (P,) bool
+    x_index: np.ndarray      # (P,) species whose size-group concentration X is
+    k0: np.ndarray           # (P,)
+    k1: np.ndarray           # (P,)
+    antisymmetric: bool      # True: each unordered pair once, q_ba = -q_ab
+
+
+def segregation_pairs(diameters, params: Mapping[str, float], theta: float = 0.0,
+                      lift: Mapping[str, float] | None = None, rows=None,
+                      model: str = "yennemadi") -> SegregationPairs:
+    """The pairs of a segregation-force assembly and their constants.
+
+    Parameters
+    ----------
+    diameters : sequence of N floats
+    params : mapping with ``lambda1, lambda2, R1, R2``
+    theta : float
+        Inclination (rad), for the lift factor.
+    lift : mapping with ``A``, ``B``, optional
+    rows : sequence of int, optional
+        None: every unordered pair once, larger member first (``sum_i J_i = 0`` by
+        antisymmetry); else each listed species with every other (its own flux row, the
+        N-1 formulations).
+    model : str
+        Dilute-limit force model, a key of :data:`DILUTE_FORCES`.
+    """
+    d = np.asarray(diameters, dtype=float)
+    n = d.size
+    if rows is None:
+        order = np.argsort(-d, kind="stable")
+        rank = np.empty(n, int)
+        rank[order] = np.arange(n)
+        pairs = [(i, j) for i in range(n) for j in range(n) if rank[i] < rank[j]]
+    else:
+        pairs = [(int(i), j) for i in rows for j in range(n) if j != i]
+    a = np.array([q[0] for q in pairs], dtype=int)
+    b = np.array([q[1] for q in pairs], dtype=int)
+    r = np.maximum(d[a], d[b]) / np.minimum(d[a], d[b])
+    equal = np.abs(r - 1.0) <= 1e-12
+    a_larger = d[a] > d[b] * (1 + 1e-12)
+    force, names = DILUTE_FORCES[model]
+    lift_f = lift_factor(r, theta, lift["A"], lift["B"]) if lift else np.ones_like(r)
+    sign = np.where(equal, 0.0, np.where(a_larger, 1.0, -(r**2) * (1.0 + r)))
+    kappa = np.where(equal, 0.0, np.where(a_larger, r, -r / (1.0 + r)))
+    return SegregationPairs(a=a, b=b, ratio=r, force=force, force_args=tuple(float(params[k]) for k in names),
+                            lift=lift_f, sign=sign, kappa=kappa, a_larger=a_larger,
+                            x_index=np.where(a_larger, a, b), k0=1.0 + np.where(a_larger, 0.0, kappa),
+                            k1=np.where(a_larger, kappa, -kappa), antisymmetric=rows is None)
+
+
+def pair_alpha(pairs: SegregationPairs, phi, F) -> np.ndarray:
+    """``alpha_ab`` of every pair, shape ``(..., P, M)``.
+
+    Parameters
+    ----------
+    pairs : SegregationPairs
+    phi : array (..., M)
+        Solids fraction at the M points (faces).
+    F : array (..., N, M)
+        Size-group concentrations at the points (``groups @ f``).
+    """
+    phi = np.asarray(phi, dtype=float)[..., None, :]
+    alpha = pairs.force(pairs.ratio[:, None], phi, *pairs.force_args)
+    alpha *= pairs.k0[:, None] + pairs.k1[:, None] * F[..., pairs.x_index, :]
+    alpha *= (pairs.sign * pairs.lift)[:, None]
+    return alpha
+
+
 def net_upward_force(f, diameters, phi, params: Mapping[str, float], theta: float = 0.0,
-                     lift: Mapping[str, float] | None = None) -> np.ndarray:
+                     lift: Mapping[str, float] | None = None, groups: np.ndarray | None = None,
+                     model: str = "yennemadi") -> np.ndarray:
     """``alpha_i = sum_j alpha_ij f_j`` for every species (the paper's alpha_L, alpha_M, alpha_S).
 
     Its sign is the direction species i moves (up where positive); shape ``(N, ...)``.
     """
     f = np.asarray(f, dtype=float)
-    alpha = alpha_matrix(f, diameters, phi, params, theta, lift)
+    alpha = alpha_matrix(f, diameters, phi, params, theta, lift, groups, model)
     return np.einsum("ij...,j...->i...", alpha, f)
 
 
@@ -142,13 +244,13 @@ def segregation_prefactor(diameters, theta: float, c: float, shear_rate, mu, pre
     Written with ``|gammadot| / (mu P)`` so that it is finite (zero) at rest. Shape
     ``(N,) + broadcast shape``; units of velocity.
     """
-    d = np.asarray(diameters, dtype=float)
     rate = np.abs(shear_rate) / (mu * pressure)
-    return math.cos(theta) * d.reshape((-1,) + (1,) * np.ndim(rate)) ** 2 * rate / (6.0 * c)
+    return segregation_velocity_scale(diameters, theta, c).reshape((-1,) + (1,) * np.ndim(rate)) * rate
 
 
 def segregation_flux(f, diameters, phi, theta: float, params: Mapping[str, float], shear_rate, mu, pressure,
-                     lift: Mapping[str, float] | None = None) -> np.ndarray:
+                     lift: Mapping[str, float] | None = None, groups: np.ndarray | None = None,
+                     model: str = "yennemadi") -> np.ndarray:
     """Literal per-species segregation flux ``J_i = A_i f_i sum_j alpha_ij f_j`` (volume fraction x velocity).
 
     ``sum_i J_i = 0`` holds pairwise (MODEL.md open point 4).
@@ -157,7 +259,15 @@ def segregation_flux(f, diameters, phi, theta: float, params: Mapping[str, float
     shape = f.shape[1:]
     A = segregation_prefactor(diameters, theta, params["c"], np.broadcast_to(shear_rate, shape),
                               np.broadcast_to(mu, shape), np.broadcast_to(pressure, shape))
-    return A * f * net_upward_force(f, diameters, phi, params, theta, lift)
+    return A * f * net_upward_force(f, diameters, phi, params, theta, lift, groups, model)
+
+
+def segregation_velocity_scale(diameters, theta: float, c: float) -> np.ndarray:
+    """``cos(theta) d_i^2 / (6 c)``: :func:`segregation_prefactor` times ``mu P / |gammadot|``.
+
+    The part of ``A_i`` fixed by the scene (d_s^2; with ``rho_p = g = 1``), computed once.
+    """
+    return math.cos(theta) * np.asarray(diameters, dtype=float) ** 2 / (6.0 * c)
 
 
 def diffusivity(shear_rate, d_mix, b: float):
@@ -198,9 +308,32 @@ def inertial_number(shear_rate, d_mix, pressure):
         return np.abs(shear_rate) * d_mix / np.sqrt(pressure)
 
 
+def shear_rate_of_inertial_number(I, d_mix, pressure):
+    """Inverse of :func:`inertial_number`: ``|gammadot| = I sqrt(P/rho_p) / d_mix``."""
+    return I * np.sqrt(pressure) / d_mix
+
+
 def phi_of_I(I, phi_max: float, beta: float, phi_min: float):
     """Dilatancy law ``phi = phi_max - beta I``, bounded below by ``phi_min`` (reached only at large I, the top cells)."""
     return np.maximum(phi_min, phi_max - beta * np.asarray(I, dtype=float))
+
+
+def pressure(theta: float, a: float, overburden):
+    """Normal pressure ``P = g cos(theta) (1 - a tan(theta)) int_y^h phi dy'`` (rho_p g d_s).
+
+    ``overburden`` is the solid volume per area above the point (d_s); see :func:`pressure_factor`.
+    """
+    return pressure_factor(theta, a) * np.asarray(overburden, dtype=float)
+
+
+def shear_stress(mu, pressure, shear_rate, regularised_rate):
+    """``tau = mu(I) P gammadot / |gammadot|_eps``: the mu(I) shear stress, regularised at rest."""
+    return mu * pressure * shear_rate / regularised_rate
+
+
+def regularised_shear_rate(shear_rate, eps: float):
+    """``|gammadot|_eps = sqrt(gammadot^2 + eps^2)``: the yield jump smoothed over ``eps``."""
+    return np.sqrt(shear_rate * shear_rate + eps * eps)
 
 
 def pressure_factor(theta: float, a: float) -> float:

@@ -19,6 +19,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from scene import bulk_band
+from scene import observables
 
 from . import closures
 from .grid import Grid
@@ -57,25 +58,24 @@ class Result:
     def y(self) -> np.ndarray:
         return self.h[:, None] * self.xi[None, :]
 
+    @property
+    def dy(self) -> np.ndarray:
+        """Cell widths in d_s, (T, nc)."""
+        return self.h[:, None] * self.widths[None, :]
+
     def y_com(self) -> np.ndarray:
-        """``int y phi f_i dy / int phi f_i dy`` per time and species, (T, N)."""
-        wphi = self.phi * self.widths                      # h cancels in the ratio
-        num = np.einsum("tk,tik->ti", wphi * self.y, self.f)
-        den = np.einsum("tk,tik->ti", wphi, self.f)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(den > 0, num / np.where(den > 0, den, 1), np.nan)
+        """``int y phi f_i dy / int phi f_i dy`` per time and species, (T, N) (:mod:`scene.observables`)."""
+        phi_i = self.phi[:, None, :] * self.f
+        return observables.y_com_profiles(self.y[:, None, :], phi_i, self.dy[:, None, :])
 
     def v_avg(self) -> np.ndarray:
-        """Mass-weighted depth average of v."""
-        wphi = self.phi * self.widths
-        return (wphi * self.v).sum(axis=1) / wphi.sum(axis=1)
+        """Mass-weighted depth average of v (:mod:`scene.observables`)."""
+        return observables.v_avg_profiles(self.phi, self.v, self.dy)
 
     def phi_avg(self) -> np.ndarray:
         """Mean phi in the bulk, leaving out :func:`scene.bulk_band` next to base and surface (as the DEM side)."""
-        band = np.array([bulk_band(self.diameters, h) for h in self.h])[:, None]
-        keep = (self.y > band) & (self.y < self.h[:, None] - band)
-        w = self.widths * keep
-        return (self.phi * w).sum(axis=1) / w.sum(axis=1)
+        band = np.array([bulk_band(self.diameters, h) for h in self.h])
+        return observables.phi_bulk_profiles(self.y, self.phi, self.h, band, self.dy)
 
     def timeseries(self) -> pd.DataFrame:
         data = {"t": self.t, "h": self.h, "v_avg": self.v_avg(), "phi_avg": self.phi_avg()}
@@ -120,7 +120,30 @@ def output_times(scene, t0: float = 0.0) -> np.ndarray:
     return np.union1d(times, [scene.t_end])
 
 
-def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None) -> Result:
+@dataclasses.dataclass(frozen=True)
+class BandedBDF:
+    """Integration strategy (the default): scipy's variable-order BDF with the system's
+    banded Jacobian, coloured columns from one batched RHS (:class:`continuum.system.ColouredJacobian`)."""
+
+    name = "BDF, banded coloured Jacobian"
+
+    def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
+        return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
+                         max_step=max_step)
+
+
+@dataclasses.dataclass(frozen=True)
+class DenseBDF:
+    """Integration strategy of a pdepe-style method of lines: scipy's BDF with its own dense
+    finite-difference Jacobian (one RHS call per column, dense LU); same system, same tolerances."""
+
+    name = "BDF, dense finite-difference Jacobian"
+
+    def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
+        return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step)
+
+
+def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None, integrator=None) -> Result:
     """Integrate a scene's model from its initial state to ``t_end``.
 
     Parameters
@@ -134,6 +157,10 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
         flowing solid volume per base area over phi_max).
     t_eval : array, optional
         Output times; default from ``scene.output``.
+    integrator : callable, optional
+        Integration strategy ``(fun, jac, t_span, y0, t_eval, rtol, atol, max_step) -> OdeResult``
+        (scipy's ``solve_ivp`` result: ``t, y, status, message, nfev, njev, nlu``); default
+        :class:`BandedBDF`, :class:`DenseBDF` is the pdepe-style baseline.
     """
     check_flow_window(scene)
     system = build_system(scene, grid=grid, h_min=h_min)
@@ -147,6 +174,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     times = output_times(scene, t0) if t_eval is None else np.asarray(t_eval, dtype=float)
     num = scene.model["numerics"]
     counter = {"rhs": 0, "jac": 0, "t": t0, "steps": 0}
+    integrator = integrator or BandedBDF()
 
     def fun(t, y):
         counter["rhs"] += 1
@@ -163,9 +191,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
 
     start = time.perf_counter()
     try:
-        sol = solve_ivp(fun, (t0, scene.t_end), y0, method="BDF", t_eval=times, jac=jac,
-                        rtol=num["rtol"], atol=num["atol"],
-                        max_step=num["max_step"] if num["max_step"] > 0 else np.inf)
+        sol = integrator(fun, jac, (t0, scene.t_end), y0, times, num["rtol"], num["atol"],
+                         num["max_step"] if num["max_step"] > 0 else np.inf)
     except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
         raise IntegrationError(counter["t"], f"{type(exc).__name__}: {exc}") from exc
     wall = time.perf_counter() - start
@@ -175,10 +202,10 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     if not np.all(np.isfinite(sol.y)):
         bad = int(np.argmax(~np.all(np.isfinite(sol.y), axis=0)))
         raise IntegrationError(float(sol.t[bad]), "the solution became non-finite")
-    return _assemble(scene, system, sol, wall, counter)
+    return assemble(scene, system, sol, wall, counter)
 
 
-def _assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
+def assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
     Y = sol.y.T                                   # (T, n)
     f, v = system.unpack(Y)
     fl = system.fields(f, v)
@@ -194,14 +221,17 @@ def _assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
     stats = {
         "wall_time_s": wall,
         "steps": int(counter.get("steps", 0)),
-        "rhs_evaluations": int(sol.nfev),
+        "rhs_evaluations": int(counter.get("rhs", sol.nfev)),
         "jacobian_evaluations": int(sol.njev),
         "lu_decompositions": int(sol.nlu),
         "cells": int(system.grid.cells),
         # the material the layer holds: solid volume per base area (d_s), h_min phi_max
         "solid_depth": float(system.h_min * system.params["phi_max"]),
         "sum_f_error": float(np.max(np.abs(f.sum(axis=1) - 1.0))),
-        "inventory_error": float(np.max(np.abs(inventory - inventory[0]))),
+        # against the scene's overall fractions (a start that does not hold them shows here),
+        # and the drift from the start alone (the scheme's conservation)
+        "inventory_error": float(np.max(np.abs(inventory - np.asarray(scene.fractions, dtype=float)))),
+        "inventory_drift": float(np.max(np.abs(inventory - inventory[0]))),
         "f_min": [float(x) for x in f.min(axis=(0, 2))],
         "f_max": [float(x) for x in f.max(axis=(0, 2))],
         "t_end": float(sol.t[-1]),

@@ -6,6 +6,17 @@ State per cell: the evolved species fractions ``f_i`` and, unless the velocity i
 prescribed, the streamwise velocity ``v``; variables are interleaved cell by cell so that
 the Jacobian is block-tridiagonal (banded).
 
+Every physical quantity comes from :mod:`continuum.closures` (segregation pairs and their
+force, prefactor, diffusivity, mixture diameter, inertial number, mu(I), phi(I), pressure,
+shear stress); this module only places them on faces and cells. It is split by concern:
+
+- a **field model** (:class:`PrescribedVelocity`, :class:`FixedPhi`, :class:`Dilatant`), chosen
+  once by :func:`build_system`, turns a state into the algebraic fields (phi, P, h, shear
+  rates, I, mu) on faces and cells;
+- :class:`SpeciesTransport`: the face fluxes of the species and their rates of change;
+- :func:`momentum_rate`: the velocity's rate of change;
+- :class:`ColouredJacobian`: the banded finite-difference Jacobian.
+
 Species (``df_i/dt = -(1/h) d/dxi (J_i^seg + J_i^diff)``, zero flux at base and surface).
 With ``sum_j f_j = 1`` the flux of species i is a sum of pair exchanges,
 
@@ -20,7 +31,9 @@ Scharfetter-Gummel (exponentially fitted) form of the exchange,
 which is second order where the cell Peclet number is small, reduces to upwinding where it
 is large (the top cells, where u/D ~ 1/P), takes from a cell only what the cell holds
 (so f_i >= 0), and is antisymmetric in (i, j): ``sum_i J_i = 0`` exactly, so ``sum_i f_i``
-and every inventory are kept to round-off.
+and every inventory are kept to round-off. At uniform f it is the closure flux
+``closures.segregation_flux`` exactly (``B(-x) - B(x) = x``); at vanishing Pe it tends to
+that flux plus ``-D df_i/dy``.
 
 Momentum (``phi dv/dt = phi sin(theta) + (1/h) dtau/dxi``): ``tau = mu(I) P gd/|gd|_eps`` at
 faces, ``v = 0`` at the base, ``tau = 0`` at the surface. ``|gd|_eps = sqrt(gd^2 + eps^2)``
@@ -62,74 +75,330 @@ def sg_exchange(pe, d_over_dy, up, down):
     return d_over_dy * (bs * (up - down) + pe * np.where(pe > 0.0, up, down))
 
 
+# --------------------------------------------------------------------------------------
+# geometry
+# --------------------------------------------------------------------------------------
 @dataclasses.dataclass(frozen=True)
-class Pairs:
-    """Ordered species pairs (a, b) whose exchange ``q_ab`` is assembled.
+class Geometry:
+    """Grid factors of the finite volumes, computed once."""
 
-    ``alpha_ab = sign (phi C - 1) L (1 + kappa X)`` with ``X = F_a`` when a is the larger
-    and ``X = 1 - F_b`` when a is the smaller; see :mod:`continuum.closures`.
+    grid: Grid
+
+    @functools.cached_property
+    def widths(self) -> np.ndarray:
+        return self.grid.widths
+
+    @functools.cached_property
+    def inv_widths(self) -> np.ndarray:
+        return 1.0 / self.widths
+
+    @functools.cached_property
+    def widths_reversed(self) -> np.ndarray:
+        return np.ascontiguousarray(self.widths[::-1])
+
+    @functools.cached_property
+    def tail(self) -> np.ndarray:
+        """``int_xi^1 dxi`` at faces 0..nc-1."""
+        return np.cumsum(self.widths[::-1])[::-1]
+
+    @functools.cached_property
+    def inv_spacing(self) -> np.ndarray:
+        """Inverse centre spacing at faces 0..nc-1 (face 0: base to centre 0)."""
+        return 1.0 / self.grid.spacing
+
+    @functools.cached_property
+    def spacing_interior(self) -> np.ndarray:
+        """Centre spacing at the interior faces 1..nc-1."""
+        return self.grid.spacing[1:]
+
+
+def face_average(values, out=None):
+    """Mean of neighbouring cells at faces 0..nc (the end faces copy the end cells), last axis."""
+    nc = values.shape[-1]
+    out = np.empty(values.shape[:-1] + (nc + 1,)) if out is None else out
+    np.add(values[..., 1:], values[..., :-1], out=out[..., 1:-1])
+    out[..., 1:-1] *= 0.5
+    out[..., 0] = values[..., 0]
+    out[..., -1] = values[..., -1]
+    return out
+
+
+def _velocity_gradient(v, geometry: Geometry):
+    """``dv/dxi`` at faces 0..nc-1 (v = 0 at the base)."""
+    dvs = np.empty(v.shape)
+    dvs[..., 0] = v[..., 0]
+    np.subtract(v[..., 1:], v[..., :-1], out=dvs[..., 1:])
+    dvs *= geometry.inv_spacing
+    return dvs
+
+
+# --------------------------------------------------------------------------------------
+# field models: state -> algebraic fields
+# --------------------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class FieldModel:
+    """Common part of the field models; see :meth:`fields` for what they return.
+
+    ``fields(f, v, frozen)`` returns a dict with ``phi_c`` (cells), ``phi_f``, ``P_f``, ``gd``
+    (all nc+1 faces, base first, surface last), ``h``, ``dmix_c``, ``dmix_f`` (faces; ends
+    copy the end cells), and ``rate``, ``I``, ``mu`` (regularised shear rate, inertial
+    number and friction on faces 0..nc-1; the surface face, P = 0, is left out).
     """
 
-    a: np.ndarray
-    b: np.ndarray
-    c_shape: np.ndarray      # (1 - l1 e^{-r/R1})(1 + l2 e^{-r/R2}) with r = d_large/d_small
-    lift: np.ndarray         # lift factor (1 where lift is off)
-    sign: np.ndarray         # 1 (a larger), -r^2 (1 + r) (a smaller), 0 (equal sizes)
-    kappa: np.ndarray        # k_ab
-    a_larger: np.ndarray     # bool
-    antisymmetric: bool      # True: also J_b -= q_ab
+    geometry: Geometry
+    diameters: np.ndarray
+    theta: float
+    params: Mapping[str, float]
+    h_min: float
+    phi_min: float
+    eps: float
 
+    solves_momentum = True
+    #: True when the fields of one cell depend on the whole state (h, P): the Jacobian
+    #: then freezes them (:meth:`freeze`)
+    nonlocal_fields = False
 
-def make_pairs(diameters, params, theta, lift, evolved: np.ndarray | None) -> Pairs:
-    """Pairs for all-N antisymmetric assembly (``evolved`` None) or each evolved species' own row."""
-    d = np.asarray(diameters, dtype=float)
-    n = d.size
-    if evolved is None:
-        order = np.argsort(-d, kind="stable")
-        rank = np.empty(n, int)
-        rank[order] = np.arange(n)
-        pairs = [(i, j) for i in range(n) for j in range(n) if rank[i] < rank[j]]
-    else:
-        pairs = [(i, j) for i in evolved for j in range(n) if j != i]
-    a = np.array([p[0] for p in pairs], dtype=int)
-    b = np.array([p[1] for p in pairs], dtype=int)
-    big = np.maximum(d[a], d[b])
-    small = np.minimum(d[a], d[b])
-    r = big / small
-    equal = np.abs(r - 1.0) <= 1e-12
-    c_shape = (1.0 - params["lambda1"] * np.exp(-r / params["R1"])) * (1.0 + params["lambda2"] * np.exp(-r / params["R2"]))
-    lift_f = closures.lift_factor(r, theta, lift["A"], lift["B"]) if lift else np.ones_like(r)
-    a_larger = d[a] > d[b] * (1 + 1e-12)
-    sign = np.where(equal, 0.0, np.where(a_larger, 1.0, -(r**2) * (1.0 + r)))
-    kappa = np.where(equal, 0.0, np.where(a_larger, r, -r / (1.0 + r)))
-    return Pairs(a, b, c_shape, lift_f, sign, kappa, a_larger, evolved is None)
+    def mixture_diameters(self, f):
+        dmix_c = closures.mixture_diameter(np.moveaxis(f, -2, 0), self.diameters)
+        return dmix_c, face_average(dmix_c)
+
+    def friction(self, I):
+        p = self.params
+        return closures.mu_of_I(I, p["mu_s"], p["mu_m"], p["I0"])
+
+    def freeze(self, fl, copies: int):
+        """What :meth:`fields` may hold fixed for ``copies`` perturbed states (None: nothing)."""
+        return None
+
+    @functools.cached_property
+    def uniform_pressure_constants(self):
+        """(phi, h, P_f) of a layer of one phi that never changes (not for :class:`Dilatant`)."""
+        phi_val = self.uniform_phi
+        h = self.h_min * self.params["phi_max"] / phi_val
+        P_f = np.zeros(self.geometry.grid.cells + 1)
+        P_f[:-1] = closures.pressure(self.theta, self.params["a"], h * phi_val * self.geometry.tail)
+        return phi_val, h, P_f
 
 
 @dataclasses.dataclass(frozen=True)
+class PrescribedVelocity(FieldModel):
+    """``model.velocity: steady``: the quasi-steady mu(I) velocity, I = I_ss everywhere, no momentum.
+
+    phi is that of I_ss (dilatancy on) or ``phi_fixed``, so h and P never change.
+    """
+
+    dilatancy: bool = False
+    phi_fixed: float = 0.6
+
+    solves_momentum = False
+
+    @functools.cached_property
+    def steady_inertial_number(self) -> float:
+        return closures.steady_inertial_number(self.theta, self.params)
+
+    @property
+    def uniform_phi(self) -> float:
+        p = self.params
+        if self.dilatancy:
+            return float(closures.phi_of_I(self.steady_inertial_number, p["phi_max"], p["beta"], self.phi_min))
+        return self.phi_fixed
+
+    def fields(self, f, v=None, frozen=None):
+        phi_val, h0, P_f = self.uniform_pressure_constants
+        batch = f.shape[:-2]
+        nc = self.geometry.grid.cells
+        dmix_c, dmix_f = self.mixture_diameters(f)
+        gd = closures.shear_rate_of_inertial_number(self.steady_inertial_number, dmix_f, P_f)
+        rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
+        I = closures.inertial_number(rate, dmix_f[..., :-1], P_f[:-1])
+        return {"phi_c": np.full(batch + (nc,), phi_val), "phi_f": np.full(batch + (nc + 1,), phi_val),
+                "P_f": np.broadcast_to(P_f, batch + (nc + 1,)), "gd": gd, "h": np.full(batch, h0),
+                "dmix_c": dmix_c, "dmix_f": dmix_f, "rate": rate, "I": I, "mu": self.friction(I)}
+
+
+@dataclasses.dataclass(frozen=True)
+class FixedPhi(FieldModel):
+    """``model.dilatancy: false``: momentum solved at one ``phi_fixed``, so h and P never change."""
+
+    phi_fixed: float = 0.6
+
+    @property
+    def uniform_phi(self) -> float:
+        return self.phi_fixed
+
+    def fields(self, f, v, frozen=None):
+        phi_val, h, P_f = self.uniform_pressure_constants
+        batch = f.shape[:-2]
+        nc = self.geometry.grid.cells
+        dmix_c, dmix_f = self.mixture_diameters(f)
+        gd = np.empty(batch + (nc + 1,))
+        np.multiply(_velocity_gradient(v, self.geometry), 1.0 / h, out=gd[..., :-1])
+        gd[..., -1] = gd[..., -2]
+        rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
+        I = closures.inertial_number(rate, dmix_f[..., :-1], P_f[:-1])
+        return {"phi_c": np.full(batch + (nc,), phi_val), "phi_f": np.full(batch + (nc + 1,), phi_val),
+                "P_f": np.broadcast_to(P_f, batch + (nc + 1,)), "gd": gd, "h": np.full(batch, h),
+                "dmix_c": dmix_c, "dmix_f": dmix_f, "rate": rate, "I": I, "mu": self.friction(I)}
+
+
+@dataclasses.dataclass(frozen=True)
+class Dilatant(FieldModel):
+    """Momentum with ``phi(I)`` (default): phi, P and h follow the state, by fixed-point sweeps.
+
+    ``chi_phi`` > 0 (``model.phi_composition``, beyond the paper) makes phi_max that of the
+    local composition (:func:`closures.phi_max_of_composition`) at faces 0..nc-1, face values
+    of f as for d_mix.
+    """
+
+    chi_phi: float = 0.0
+    fixed_point_sweeps: int = 4
+
+    nonlocal_fields = True
+
+    def freeze(self, fl, copies: int):
+        return {"h": np.full(copies, float(fl["h"])), "P_f": np.repeat(fl["P_f"][None], copies, 0)}
+
+    def fields(self, f, v, frozen=None):
+        p = self.params
+        geo = self.geometry
+        nc = geo.grid.cells
+        batch = f.shape[:-2]
+        dmix_c, dmix_f = self.mixture_diameters(f)
+        dmix_lo = dmix_f[..., :-1]
+        dvs = _velocity_gradient(v, geo)
+        gd = np.empty(batch + (nc + 1,))
+        if self.chi_phi:
+            f_lo = face_average(f)[..., :-1]
+            phimax_lo = closures.phi_max_of_composition(np.moveaxis(f_lo, -2, 0), self.diameters, p["phi_max"],
+                                                        self.chi_phi)
+        else:
+            phimax_lo = p["phi_max"]
+
+        def phi_from(h, P_lo):
+            """Face shear rates, inertial numbers and phi for a height and pressure (faces 0..nc-1)."""
+            np.divide(dvs, h[..., None], out=gd[..., :-1])
+            rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
+            I = closures.inertial_number(rate, dmix_lo, P_lo)
+            phi_f = np.empty(batch + (nc + 1,))
+            phi_f[..., :-1] = closures.phi_of_I(I, phimax_lo, p["beta"], self.phi_min)
+            phi_f[..., -1] = phi_f[..., -2]
+            phi_c = phi_f[..., 1:] + phi_f[..., :-1]
+            phi_c *= 0.5
+            return rate, I, phi_f, phi_c
+
+        if frozen is not None:
+            h, P_f = frozen["h"], frozen["P_f"]
+            rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
+        else:
+            K = self.h_min * p["phi_max"]
+            phi_c = np.full(batch + (nc,), p["phi_max"])
+            P_f = np.zeros(batch + (nc + 1,))
+            for _ in range(self.fixed_point_sweeps):
+                S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
+                h = K / S[..., 0]
+                P_f[..., :-1] = closures.pressure(self.theta, p["a"], h[..., None] * S)
+                rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
+            h = K / (phi_c @ geo.widths)
+        gd[..., -1] = gd[..., -2]
+        return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
+                "rate": rate, "I": I, "mu": self.friction(I)}
+
+
+# --------------------------------------------------------------------------------------
+# transport and momentum
+# --------------------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class SpeciesTransport:
+    """Species face fluxes from the closures' pair forces, prefactor and diffusivity."""
+
+    geometry: Geometry
+    diameters: np.ndarray
+    theta: float
+    c: float                      # drag coefficient of the segregation prefactor
+    b: float                      # diffusivity coefficient
+    pairs: closures.SegregationPairs
+    groups: np.ndarray
+
+    @functools.cached_property
+    def scatter(self) -> np.ndarray:
+        """(N, P) matrix adding each pair exchange to species a (and subtracting from b)."""
+        pr = self.pairs
+        S = np.zeros((self.diameters.size, pr.a.size))
+        S[pr.a, np.arange(pr.a.size)] = 1.0
+        if pr.antisymmetric:
+            S[pr.b, np.arange(pr.a.size)] = -1.0
+        return S
+
+    @functools.cached_property
+    def groups_trivial(self) -> bool:
+        return bool(np.array_equal(self.groups, np.eye(self.diameters.size)))
+
+    def face_fluxes(self, f, fl) -> np.ndarray:
+        """Species fluxes ``J_i`` (volume fraction x velocity, up positive) at faces 0..nc, ``(..., N, nc+1)``."""
+        pr = self.pairs
+        h = fl["h"][..., None]
+        rate, mu, P = fl["rate"][..., 1:], fl["mu"][..., 1:], fl["P_f"][..., 1:-1]   # interior faces
+        D = closures.diffusivity(rate, fl["dmix_f"][..., 1:-1], self.b)
+        dy = h * self.geometry.spacing_interior
+        d_over_dy = D / dy
+        f_face = f[..., 1:] + f[..., :-1]
+        f_face *= 0.5
+        F = f_face if self.groups_trivial else np.matmul(self.groups, f_face)
+        # the pair's relative segregation velocity u_ab = A_a alpha_ab, Pe = u dy / D
+        A = np.moveaxis(closures.segregation_prefactor(self.diameters[pr.a], self.theta, self.c, rate, mu, P), 0, -2)
+        pe = closures.pair_alpha(pr, fl["phi_f"][..., 1:-1], F)
+        pe *= A
+        pe *= (dy / D)[..., None, :]
+        fa, fb = f[..., pr.a, :], f[..., pr.b, :]
+        q = sg_exchange(pe, d_over_dy[..., None, :], fa[..., :-1] * fb[..., 1:], fa[..., 1:] * fb[..., :-1])
+        J = np.zeros(f.shape[:-1] + (f.shape[-1] + 1,))
+        np.matmul(self.scatter, q, out=J[..., 1:-1])
+        return J
+
+    def rates(self, f, fl) -> np.ndarray:
+        """``df_i/dt`` per cell, ``(..., N, nc)``."""
+        J = self.face_fluxes(f, fl)
+        dfdt = J[..., :-1] - J[..., 1:]
+        dfdt *= (self.geometry.inv_widths / fl["h"][..., None])[..., None, :]
+        return dfdt
+
+
+def momentum_rate(fl, geometry: Geometry, theta: float) -> np.ndarray:
+    """``dv/dt = sin(theta) + (1/(h phi)) dtau/dxi`` per cell; ``tau = 0`` at the surface face."""
+    tau = closures.shear_stress(fl["mu"], fl["P_f"][..., :-1], fl["gd"][..., :-1], fl["rate"])
+    dtau = np.empty(tau.shape)
+    np.subtract(tau[..., 1:], tau[..., :-1], out=dtau[..., :-1])
+    np.negative(tau[..., -1], out=dtau[..., -1])
+    dtau *= geometry.inv_widths
+    dtau /= fl["h"][..., None] * fl["phi_c"]
+    dtau += math.sin(theta)
+    return dtau
+
+
+# --------------------------------------------------------------------------------------
+# the system
+# --------------------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
 class System:
-    """Everything the right-hand side needs; built once per run by :func:`build_system`."""
+    """State layout, right-hand side and Jacobian of one run; built once by :func:`build_system`."""
 
     grid: Grid
     diameters: np.ndarray
     theta: float
     params: Mapping[str, float]
-    G: float                      # g cos(theta)(1 - a tan(theta))
     h_min: float
-    dilatancy: bool
-    phi_fixed: float
-    phi_min: float
-    solve_momentum: bool
-    eps: float
-    pairs: Pairs
-    groups: np.ndarray
+    field_model: FieldModel
+    transport: SpeciesTransport
     evolved: np.ndarray           # indices of the species in the state
     left_out: int | None          # species reconstructed as 1 - sum (N-1 mode)
-    fixed_point_sweeps: int = 4
-    chi_phi: float = 0.0          # model.phi_composition: phi_max(f) (closures.phi_max_of_composition); 0: one phi_max
 
     @property
     def n_species(self) -> int:
         return self.diameters.size
+
+    @property
+    def solve_momentum(self) -> bool:
+        return self.field_model.solves_momentum
 
     @property
     def n_vars(self) -> int:
@@ -138,6 +407,10 @@ class System:
     @property
     def size(self) -> int:
         return self.n_vars * self.grid.cells
+
+    @functools.cached_property
+    def all_evolved(self) -> bool:
+        return self.left_out is None and np.array_equal(self.evolved, np.arange(self.n_species))
 
     # -- state layout -------------------------------------------------------------
     def pack(self, f: np.ndarray, v: np.ndarray | None) -> np.ndarray:
@@ -161,262 +434,93 @@ class System:
         v = Y[..., ne, :] if self.solve_momentum else None
         return f, v
 
-    # -- constant arrays (built once per system) --------------------------------------------
-    @functools.cached_property
-    def _const(self) -> dict:
-        """Grid factors, pressure at fixed phi and the pair coefficients, computed once."""
-        g, p, pr = self.grid, self.params, self.pairs
-        nc = g.cells
-        w = g.widths
-        tail = np.cumsum(w[::-1])[::-1]                     # int_xi^1 dxi at faces 0..nc-1
-        d_a = self.diameters[pr.a]
-        x_larger = pr.a_larger
-        const = {
-            "w_rev": np.ascontiguousarray(w[::-1]),
-            "inv_w": 1.0 / w,
-            "inv_spacing": 1.0 / g.spacing,                 # faces 0..nc-1 (face 0: base to centre 0)
-            "spacing_in": g.spacing[1:],                    # interior faces 1..nc-1
-            # pairs: alpha = sign lift (phi C - 1)(1 + kappa X), X = F[x_index] or 1 - F[x_index]
-            "x_index": np.where(x_larger, pr.a, pr.b),
-            "k0": (1.0 + np.where(x_larger, 0.0, pr.kappa))[:, None],
-            "k1": np.where(x_larger, pr.kappa, -pr.kappa)[:, None],
-            "c_shape": pr.c_shape[:, None],
-            # Pe = u dy / D with u = cos(theta) d_a^2 |gd| alpha / (6 c mu P): |gd| cancels
-            "pe_coef": (pr.sign * pr.lift * math.cos(self.theta) * d_a**2 / (6.0 * self.params["c"]))[:, None],
-            "groups_trivial": bool(np.array_equal(self.groups, np.eye(self.n_species))),
-            "all_evolved": self.left_out is None and np.array_equal(self.evolved, np.arange(self.n_species)),
-        }
-        if not (self.solve_momentum and self.dilatancy):
-            # phi and h fixed in time: the pressure never changes
-            if self.solve_momentum:
-                phi_val = self.phi_fixed
-            else:
-                I_ss = closures.steady_inertial_number(self.theta, p)
-                const["I_ss"] = I_ss
-                phi_val = float(closures.phi_of_I(I_ss, p["phi_max"], p["beta"], self.phi_min)) if self.dilatancy else self.phi_fixed
-            h = self.h_min * p["phi_max"] / phi_val
-            P_f = np.zeros(nc + 1)
-            P_f[:-1] = self.G * h * phi_val * tail
-            const.update(phi_val=phi_val, h=h, P_f=P_f, sqrt_P=np.sqrt(P_f[:-1]))
-        return const
-
-    # -- algebraic fields -----------------------------------------------------------
     def fields(self, f, v, frozen=None):
-        """Solids fraction, pressure, layer height and face shear rates for a state.
-
-        Returns a dict with ``phi_c`` (cells), ``phi_f``, ``P_f``, ``gd`` (all nc+1 faces,
-        base first, surface last), ``h``, ``dmix_c``, ``dmix_f`` (faces; ends copy the end
-        cells), and ``rate``, ``I`` (regularised shear rate and inertial number on faces
-        0..nc-1; the surface face, P = 0, is left out). ``frozen`` (``h``, ``P_f`` of another
-        state) skips the nonlocal coupling, as used for the banded Jacobian.
-
-        At the surface face, where ``P = 0``, the inertial number is taken from the face below
-        (``phi_f`` at the surface = ``phi_f`` one face down): the continuum ``I`` stays finite
-        at a free surface (uniform ``I_ss`` in steady flow), and ``I = inf`` there would make
-        the top half cell ``phi_min`` and put a first-order error in ``h``.
-        """
-        c = self._const
-        p = self.params
-        nc = self.grid.cells
-        batch = f.shape[:-2]
-        dmix_c = np.matmul(self.diameters, f)
-        dmix_f = np.empty(batch + (nc + 1,))
-        np.add(dmix_c[..., 1:], dmix_c[..., :-1], out=dmix_f[..., 1:-1])
-        dmix_f[..., 1:-1] *= 0.5
-        dmix_f[..., 0] = dmix_c[..., 0]
-        dmix_f[..., -1] = dmix_c[..., -1]
-        dmix_lo = dmix_f[..., :-1]
-        eps2 = self.eps * self.eps
-        gd = np.empty(batch + (nc + 1,))
-
-        if not self.solve_momentum:
-            # prescribed quasi-steady mu(I) velocity: I = I_ss everywhere, no momentum solve
-            P_f = c["P_f"] if frozen is None else frozen["P_f"]
-            h = np.full(batch, c["h"])
-            phi_c = np.full(batch + (nc,), c["phi_val"])
-            phi_f = np.full(batch + (nc + 1,), c["phi_val"])
-            gd[...] = c["I_ss"] * np.sqrt(P_f) / dmix_f
-            rate = np.sqrt(gd[..., :-1] ** 2 + eps2)
-            I = rate * dmix_lo / np.sqrt(P_f[..., :-1])
-            return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c,
-                    "dmix_f": dmix_f, "rate": rate, "I": I}
-
-        # velocity differences over the centre spacing at faces 0..nc-1 (v = 0 at the base)
-        dvs = np.empty(batch + (nc,))
-        dvs[..., 0] = v[..., 0]
-        np.subtract(v[..., 1:], v[..., :-1], out=dvs[..., 1:])
-        dvs *= c["inv_spacing"]
-
-        if frozen is None and not self.dilatancy:
-            h = np.full(batch, c["h"])
-            P_f = np.broadcast_to(c["P_f"], batch + (nc + 1,))
-            np.multiply(dvs, 1.0 / c["h"], out=gd[..., :-1])
-            gd[..., -1] = gd[..., -2]
-            rate = np.sqrt(gd[..., :-1] ** 2 + eps2)
-            I = rate * dmix_lo / c["sqrt_P"]
-            phi_c = np.full(batch + (nc,), self.phi_fixed)
-            phi_f = np.full(batch + (nc + 1,), self.phi_fixed)
-            return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c,
-                    "dmix_f": dmix_f, "rate": rate, "I": I}
-
-        if self.chi_phi:
-            # beyond the paper: phi_max of the local composition at faces 0..nc-1 (face values of f
-            # as for d_mix: mean of the neighbouring cells, the base face takes the first cell)
-            f_lo = np.empty(f.shape)
-            f_lo[..., 0] = f[..., 0]
-            np.add(f[..., 1:], f[..., :-1], out=f_lo[..., 1:])
-            f_lo[..., 1:] *= 0.5
-            phimax_lo = closures.phi_max_of_composition(np.moveaxis(f_lo, -2, 0), self.diameters, p["phi_max"],
-                                                        self.chi_phi)
-        else:
-            phimax_lo = p["phi_max"]
-
-        def phi_from(h, P_lo):
-            """Face shear rates, inertial numbers and phi for a height and pressure (faces 0..nc-1)."""
-            np.divide(dvs, h[..., None], out=gd[..., :-1])
-            rate = np.sqrt(gd[..., :-1] ** 2 + eps2)
-            I = rate * dmix_lo / np.sqrt(P_lo)
-            if not self.dilatancy:
-                return rate, I, np.full(batch + (nc + 1,), self.phi_fixed), np.full(batch + (nc,), self.phi_fixed)
-            phi_f = np.empty(batch + (nc + 1,))
-            np.maximum(self.phi_min, phimax_lo - p["beta"] * I, out=phi_f[..., :-1])
-            phi_f[..., -1] = phi_f[..., -2]
-            phi_c = phi_f[..., 1:] + phi_f[..., :-1]
-            phi_c *= 0.5
-            return rate, I, phi_f, phi_c
-
-        if frozen is not None:
-            h, P_f = frozen["h"], frozen["P_f"]
-            rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
-        else:
-            K = self.h_min * p["phi_max"]
-            phi_c = np.full(batch + (nc,), p["phi_max"])
-            P_f = np.zeros(batch + (nc + 1,))
-            for _ in range(self.fixed_point_sweeps):
-                S = np.cumsum(phi_c[..., ::-1] * c["w_rev"], axis=-1)[..., ::-1]   # int_xi^1 phi dxi
-                h = K / S[..., 0]
-                np.multiply((self.G * h)[..., None], S, out=P_f[..., :-1])
-                rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
-            h = K / (phi_c @ self.grid.widths)
-        gd[..., -1] = gd[..., -2]
-        return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
-                "rate": rate, "I": I}
+        """The algebraic fields of a state (see :class:`FieldModel`)."""
+        return self.field_model.fields(f, v, frozen)
 
     # -- right-hand side --------------------------------------------------------------
     def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False):
         """Time derivative of the state (any leading batch shape)."""
-        c = self._const
-        p = self.params
-        pr = self.pairs
-        nc = self.grid.cells
         f, v = self.unpack(y)
         fl = self.fields(f, v, frozen)
-        h, P_f, gd, rate, I = fl["h"], fl["P_f"], fl["gd"], fl["rate"], fl["I"]
-        P = P_f[..., :-1]
-        hh = h[..., None]
-        mu = closures.mu_of_I(I, p["mu_s"], p["mu_m"], p["I0"])        # faces 0..nc-1
-
-        # --- species: pair exchanges at the interior faces 1..nc-1
-        bd2 = fl["dmix_f"][..., 1:-1] ** 2
-        bd2 *= p["b"]
-        dy = hh * c["spacing_in"]
-        d_over_dy = rate[..., 1:] * bd2 / dy                               # D/dy
-        pe_face = dy / (mu[..., 1:] * P[..., 1:] * bd2)                    # Pe / (pe_coef alpha')
-        f_face = f[..., 1:] + f[..., :-1]
-        f_face *= 0.5
-        F = f_face if c["groups_trivial"] else np.matmul(self.groups, f_face)
-        phi_in = fl["phi_f"][..., None, 1:-1]
-        pe = (phi_in * c["c_shape"] - 1.0) * (c["k0"] + c["k1"] * F[..., c["x_index"], :])
-        pe *= c["pe_coef"]
-        pe *= pe_face[..., None, :]
-        fa, fb = f[..., pr.a, :], f[..., pr.b, :]
-        q = sg_exchange(pe, d_over_dy[..., None, :], fa[..., :-1] * fb[..., 1:], fa[..., 1:] * fb[..., :-1])
-        J = np.zeros(f.shape[:-1] + (nc + 1,))
-        np.matmul(self._scatter, q, out=J[..., 1:-1])
-        dfdt = J[..., :-1] - J[..., 1:]
-        dfdt *= (c["inv_w"] / hh)[..., None, :]
-
-        out = np.empty(y.shape[:-1] + (nc, self.n_vars))
+        dfdt = self.transport.rates(f, fl)
+        out = np.empty(y.shape[:-1] + (self.grid.cells, self.n_vars))
         ne = self.evolved.size
-        out[..., :ne] = np.swapaxes(dfdt if c["all_evolved"] else dfdt[..., self.evolved, :], -1, -2)
+        out[..., :ne] = np.swapaxes(dfdt if self.all_evolved else dfdt[..., self.evolved, :], -1, -2)
         if self.solve_momentum:
-            tau = mu * P * gd[..., :-1] / rate                             # tau = 0 at the surface face
-            dtau = np.empty(tau.shape)
-            np.subtract(tau[..., 1:], tau[..., :-1], out=dtau[..., :-1])
-            np.negative(tau[..., -1], out=dtau[..., -1])
-            dtau *= c["inv_w"]
-            dtau /= hh * fl["phi_c"]
-            dtau += math.sin(self.theta)
-            out[..., ne] = dtau
+            out[..., ne] = momentum_rate(fl, self.transport.geometry, self.theta)
         out = out.reshape(y.shape)
         return (out, fl) if return_fields else out
 
-    # -- banded Jacobian -----------------------------------------------------------------
-    def _jacobian_values(self, y: np.ndarray) -> np.ndarray:
-        """Entries of the Jacobian on :attr:`_pattern`, from one batched RHS evaluation.
-
-        Columns are coloured by (cell mod 3, variable), so ``3 n_vars`` perturbed states
-        give every entry; the unperturbed state rides in the same batch. Pressure and layer
-        height are frozen at ``y``'s values: the weak nonlocal coupling through dilatancy is
-        left out, which changes Newton's convergence rate, not the solution.
-
-        The difference step is ``1e-7 max(|y|, 1e-3)``: small next to the yield kink of
-        ``tau`` (``gd ~ eps``, i.e. velocity differences ``eps h dxi``, ~1e-7 on a thin layer
-        or a fine grid). A step of 1e-7 spanned the kink, Newton failed on the start from
-        rest, and a 5 d layer at 144 cells took 18000 RHS evaluations instead of 1000.
-        """
-        f, v = self.unpack(y)
-        fl = self.fields(f, v)
-        rows, cols, color, ncolor = self._pattern
-        step = 1e-7 * np.maximum(1e-3, np.abs(y))
-        Y = np.repeat(y[None, :], ncolor + 1, axis=0)
-        Y[self._column_color, np.arange(self.size)] += step
-        F = self.rhs(Y, frozen={"h": np.full(ncolor + 1, float(fl["h"])), "P_f": np.repeat(fl["P_f"][None], ncolor + 1, 0)})
-        return (F[color, rows] - F[ncolor, rows]) / step[cols]
-
     def jacobian(self, y: np.ndarray) -> sparse.csc_matrix:
-        """Block-tridiagonal finite-difference Jacobian as a sparse matrix (see :meth:`_jacobian_values`)."""
-        rows, cols, _, _ = self._pattern
-        n = self.size
-        return sparse.csc_matrix((self._jacobian_values(y), (rows, cols)), shape=(n, n))
+        """Block-tridiagonal finite-difference Jacobian (see :class:`ColouredJacobian`)."""
+        return self.colouring.matrix(y)
 
     @functools.cached_property
-    def _column_color(self) -> np.ndarray:
-        cols = np.arange(self.size)
-        return (cols // self.n_vars % 3) * self.n_vars + cols % self.n_vars
+    def colouring(self) -> "ColouredJacobian":
+        return ColouredJacobian(self)
 
-    @functools.cached_property
-    def _pattern(self):
-        nv, nc = self.n_vars, self.grid.cells
+
+class ColouredJacobian:
+    """Banded finite-difference Jacobian of a :class:`System` from one batched RHS evaluation.
+
+    Columns are coloured by (cell mod 3, variable), so ``3 n_vars`` perturbed states give
+    every entry; the unperturbed state rides in the same batch. Nonlocal fields (pressure and
+    layer height of :class:`Dilatant`) are frozen at ``y``'s values: the weak nonlocal
+    coupling through dilatancy is left out, which changes Newton's convergence rate, not the
+    solution.
+
+    The difference step is ``1e-7 max(|y|, 1e-3)``: small next to the yield kink of ``tau``
+    (``gd ~ eps``, i.e. velocity differences ``eps h dxi``, ~1e-7 on a thin layer or a fine
+    grid). A step of 1e-7 spanned the kink, Newton failed on the start from rest, and a 5 d
+    layer at 144 cells took 18000 RHS evaluations instead of 1000.
+    """
+
+    def __init__(self, system: System):
+        self.system = system
+        nv, nc = system.n_vars, system.grid.cells
+        n = nv * nc
+        cols_all = np.arange(n)
+        self.column_color = (cols_all // nv % 3) * nv + cols_all % nv
         rows, cols = [], []
-        for j in range(nv * nc):
+        for j in range(n):
             cell = j // nv
             lo, hi = max(cell - 1, 0), min(cell + 1, nc - 1)
             r = np.arange(lo * nv, (hi + 1) * nv)
             rows.append(r)
             cols.append(np.full(r.size, j))
-        rows = np.concatenate(rows)
-        cols = np.concatenate(cols)
-        return rows, cols, self._column_color[cols], 3 * nv
+        self.rows = np.concatenate(rows)
+        self.cols = np.concatenate(cols)
+        self.row_color = self.column_color[self.cols]
+        self.colors = 3 * nv
+        self.shape = (n, n)
 
-    @functools.cached_property
-    def _scatter(self) -> np.ndarray:
-        """(N, P) matrix adding each pair exchange to species a (and subtracting from b)."""
-        pr = self.pairs
-        S = np.zeros((self.n_species, pr.a.size))
-        S[pr.a, np.arange(pr.a.size)] = 1.0
-        if pr.antisymmetric:
-            S[pr.b, np.arange(pr.a.size)] = -1.0
-        return S
+    def values(self, y: np.ndarray) -> np.ndarray:
+        """Entries on the pattern ``(rows, cols)``."""
+        system = self.system
+        model = system.field_model
+        frozen = None
+        if model.nonlocal_fields:
+            f, v = system.unpack(y)
+            frozen = model.freeze(system.fields(f, v), self.colors + 1)
+        step = 1e-7 * np.maximum(1e-3, np.abs(y))
+        Y = np.repeat(y[None, :], self.colors + 1, axis=0)
+        Y[self.column_color, np.arange(system.size)] += step
+        F = system.rhs(Y, frozen=frozen)
+        return (F[self.row_color, self.rows] - F[self.colors, self.rows]) / step[self.cols]
+
+    def matrix(self, y: np.ndarray) -> sparse.csc_matrix:
+        return sparse.csc_matrix((self.values(y), (self.rows, self.cols)), shape=self.shape)
 
 
 def build_system(scene, grid: Grid | None = None, h_min: float | None = None) -> System:
-    """Turn a resolved :class:`scene.Scene` into a :class:`System`."""
+    """Turn a resolved :class:`scene.Scene` into a :class:`System`; the field model is chosen here."""
     from .grid import stretched_grid
 
     model = scene.model
     num = model["numerics"]
     grid = grid or stretched_grid(num["cells"], num["surface_refinement"])
+    geometry = Geometry(grid)
     d = np.asarray(scene.diameters, dtype=float)
     params = dict(scene.params)
     lift = model["lift"] if model["lift"]["enabled"] else None
@@ -430,22 +534,19 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
         left_out = int(next(i for i in range(d.size) if i not in evolved))
         pair_rows = evolved
     groups = closures.size_groups(d) if model["same_size_is_one_material"] else np.eye(d.size)
-    phi_fixed = model["phi_fixed"] if model["phi_fixed"] is not None else params["phi_max"]
-    return System(
-        grid=grid,
-        diameters=d,
-        theta=scene.theta,
-        params=params,
-        G=closures.pressure_factor(scene.theta, params["a"]),
-        h_min=float(h_min if h_min is not None else scene.depth),
-        dilatancy=bool(model["dilatancy"]),
-        phi_fixed=float(phi_fixed),
-        phi_min=float(model["phi_min"]),
-        solve_momentum=model["velocity"] == "solve",
-        eps=float(model["shear_rate_regularisation"]),
-        pairs=make_pairs(d, params, scene.theta, lift, pair_rows),
-        groups=groups,
-        evolved=evolved,
-        left_out=left_out,
-        chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0,
-    )
+    phi_fixed = float(model["phi_fixed"] if model["phi_fixed"] is not None else params["phi_max"])
+    h_min = float(h_min if h_min is not None else scene.depth)
+    common = dict(geometry=geometry, diameters=d, theta=scene.theta, params=params, h_min=h_min,
+                  phi_min=float(model["phi_min"]), eps=float(model["shear_rate_regularisation"]))
+    if model["velocity"] != "solve":
+        field_model = PrescribedVelocity(**common, dilatancy=bool(model["dilatancy"]), phi_fixed=phi_fixed)
+    elif not model["dilatancy"]:
+        field_model = FixedPhi(**common, phi_fixed=phi_fixed)
+    else:
+        field_model = Dilatant(**common, chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0)
+    pairs = closures.segregation_pairs(d, params, scene.theta, lift, pair_rows,
+                                       model=model.get("segregation_force", "yennemadi"))
+    transport = SpeciesTransport(geometry=geometry, diameters=d, theta=scene.theta, c=float(params["c"]),
+                                 b=float(params["b"]), pairs=pairs, groups=groups)
+    return System(grid=grid, diameters=d, theta=scene.theta, params=params, h_min=h_min, field_model=field_model,
+                  transport=transport, evolved=evolved, left_out=left_out)
