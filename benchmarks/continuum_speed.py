@@ -28,14 +28,12 @@ import timeit
 from pathlib import Path
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from continuum import run  # noqa: E402
-from continuum.initial import initial_fractions  # noqa: E402
-from continuum.solver import _assemble, output_times  # noqa: E402
+from continuum.solver import DenseBDF  # noqa: E402
 from continuum.system import build_system  # noqa: E402
 from scene import read_scene_file  # noqa: E402
 
@@ -65,23 +63,9 @@ def timed(fn, repeats: int):
 
 def dense_fd_run(sc):
     """pdepe-style: method of lines on the same finite volumes, scipy BDF with a dense FD Jacobian."""
-    system = build_system(sc)
-    f0, v0 = initial_fractions(sc.init, system.grid, system.diameters, sc.fractions, sc.species_names)
-    y0 = system.pack(f0, np.zeros(system.grid.cells) if v0 is None else v0)
-    num = sc.model["numerics"]
-    calls = [0]
-
-    def fun(t, y):
-        calls[0] += 1
-        return system.rhs(y)
-
-    start = time.perf_counter()
-    sol = solve_ivp(fun, (0.0, sc.t_end), y0, method="BDF", t_eval=output_times(sc), rtol=num["rtol"], atol=num["atol"])
-    if sol.status != 0:
-        raise RuntimeError(f"dense baseline failed: {sol.message}")
-    result = _assemble(sc, system, sol, time.perf_counter() - start, {})
-    result.stats["jacobian_column_calls"] = calls[0] - sol.nfev
-    result.stats["rhs_evaluations"] = calls[0]
+    result = run(sc, integrator=DenseBDF())
+    # scipy's dense difference Jacobian calls the RHS once per column
+    result.stats["jacobian_column_calls"] = result.stats["jacobian_evaluations"] * build_system(sc).size
     return result
 
 
@@ -136,7 +120,7 @@ def main(argv=None) -> int:
     print(f"ours:      wall {wall:.3f} s (min of {repeats}), {s['rhs_evaluations']} RHS + {s['jacobian_evaluations']} "
           f"banded Jacobians, {s['lu_decompositions']} LU; one RHS {rhs_us:.0f} us, one Jacobian {jac_ms:.2f} ms")
     print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, err)) + " d")
-    print(f"           sum f - 1: {s['sum_f_error']:.1e}, inventory drift: {s['inventory_error']:.1e}, "
+    print(f"           sum f - 1: {s['sum_f_error']:.1e}, inventory drift: {s['inventory_drift']:.1e}, "
           f"f in [{min(s['f_min']):.2e}, {max(s['f_max']):.6f}]")
     ok_time, ok_err = wall < 0.5, float(err.max()) < 1e-3
     print(f"target 1:  wall < 0.5 s: {'PASS' if ok_time else 'FAIL'}; error < 1e-3 d: {'PASS' if ok_err else 'FAIL'}")

@@ -244,8 +244,13 @@ def segregation_prefactor(diameters, theta: float, c: float, shear_rate, mu, pre
     Written with ``|gammadot| / (mu P)`` so that it is finite (zero) at rest. Shape
     ``(N,) + broadcast shape``; units of velocity.
     """
-    rate = np.abs(shear_rate) / (mu * pressure)
+    rate = segregation_mobility(shear_rate, mu, pressure)
     return segregation_velocity_scale(diameters, theta, c).reshape((-1,) + (1,) * np.ndim(rate)) * rate
+
+
+def segregation_mobility(shear_rate, mu, pressure):
+    """``|gammadot| / (mu P) = 1/eta``: the flow-dependent factor of :func:`segregation_prefactor`."""
+    return np.abs(shear_rate) / (mu * pressure)
 
 
 def segregation_flux(f, diameters, phi, theta: float, params: Mapping[str, float], shear_rate, mu, pressure,
@@ -275,9 +280,14 @@ def diffusivity(shear_rate, d_mix, b: float):
     return b * np.abs(shear_rate) * d_mix**2
 
 
-def mixture_diameter(f, diameters) -> np.ndarray:
-    """Volume-fraction weighted diameter ``d_mix = sum_i f_i d_i``."""
+def mixture_diameter(f, diameters, species_axis: int = 0) -> np.ndarray:
+    """Volume-fraction weighted diameter ``d_mix = sum_i f_i d_i``.
+
+    ``species_axis``: 0 (the module's convention) or -2 (a solver's ``(..., N, cells)`` arrays).
+    """
     d = np.asarray(diameters, dtype=float)
+    if species_axis == -2:
+        return np.matmul(d, f)
     return np.tensordot(d, np.asarray(f, dtype=float), axes=1)
 
 
@@ -303,9 +313,12 @@ def inertial_number_of_mu(mu, mu_s: float, mu_m: float, I0: float):
 
 
 def inertial_number(shear_rate, d_mix, pressure):
-    """``I = |gammadot| d_mix / sqrt(P/rho_p)``; infinite where P = 0 and the material shears."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.abs(shear_rate) * d_mix / np.sqrt(pressure)
+    """``I = |gammadot| d_mix / sqrt(P/rho_p)``; infinite where P = 0 and the material shears.
+
+    No ``np.errstate`` here (it costs more than the arithmetic on the solver's hot path): at
+    P = 0 numpy warns of the division.
+    """
+    return np.abs(shear_rate) * d_mix / np.sqrt(pressure)
 
 
 def shear_rate_of_inertial_number(I, d_mix, pressure):

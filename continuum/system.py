@@ -159,7 +159,7 @@ class FieldModel:
     nonlocal_fields = False
 
     def mixture_diameters(self, f):
-        dmix_c = closures.mixture_diameter(np.moveaxis(f, -2, 0), self.diameters)
+        dmix_c = closures.mixture_diameter(f, self.diameters, species_axis=-2)
         return dmix_c, face_average(dmix_c)
 
     def friction(self, I):
@@ -330,6 +330,11 @@ class SpeciesTransport:
         return S
 
     @functools.cached_property
+    def velocity_scale(self) -> np.ndarray:
+        """``cos(theta) d_a^2 / (6 c)`` of each pair's first member, ``(P, 1)`` (closures.segregation_velocity_scale)."""
+        return closures.segregation_velocity_scale(self.diameters[self.pairs.a], self.theta, self.c)[:, None]
+
+    @functools.cached_property
     def groups_trivial(self) -> bool:
         return bool(np.array_equal(self.groups, np.eye(self.diameters.size)))
 
@@ -344,11 +349,11 @@ class SpeciesTransport:
         f_face = f[..., 1:] + f[..., :-1]
         f_face *= 0.5
         F = f_face if self.groups_trivial else np.matmul(self.groups, f_face)
-        # the pair's relative segregation velocity u_ab = A_a alpha_ab, Pe = u dy / D
-        A = np.moveaxis(closures.segregation_prefactor(self.diameters[pr.a], self.theta, self.c, rate, mu, P), 0, -2)
+        # the pair's relative segregation velocity u_ab = A_a alpha_ab (A_a = closures.segregation_prefactor:
+        # scale_a x mobility), Pe = u dy / D
         pe = closures.pair_alpha(pr, fl["phi_f"][..., 1:-1], F)
-        pe *= A
-        pe *= (dy / D)[..., None, :]
+        pe *= self.velocity_scale
+        pe *= (closures.segregation_mobility(rate, mu, P) * dy / D)[..., None, :]
         fa, fb = f[..., pr.a, :], f[..., pr.b, :]
         q = sg_exchange(pe, d_over_dy[..., None, :], fa[..., :-1] * fb[..., 1:], fa[..., 1:] * fb[..., :-1])
         J = np.zeros(f.shape[:-1] + (f.shape[-1] + 1,))
@@ -494,6 +499,9 @@ class ColouredJacobian:
         self.row_color = self.column_color[self.cols]
         self.colors = 3 * nv
         self.shape = (n, n)
+        # the CSC structure once (the pattern is column-major already: sorted by column, then row)
+        self.indices = self.rows.astype(np.int32)
+        self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n))]).astype(np.int32)
 
     def values(self, y: np.ndarray) -> np.ndarray:
         """Entries on the pattern ``(rows, cols)``."""
@@ -510,7 +518,7 @@ class ColouredJacobian:
         return (F[self.row_color, self.rows] - F[self.colors, self.rows]) / step[self.cols]
 
     def matrix(self, y: np.ndarray) -> sparse.csc_matrix:
-        return sparse.csc_matrix((self.values(y), (self.rows, self.cols)), shape=self.shape)
+        return sparse.csc_matrix((self.values(y), self.indices, self.indptr), shape=self.shape)
 
 
 def build_system(scene, grid: Grid | None = None, h_min: float | None = None) -> System:

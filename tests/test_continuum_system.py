@@ -1,0 +1,123 @@
+"""The integrated system uses the tested closures: face fluxes, fields and strategies."""
+
+import numpy as np
+import pytest
+
+from continuum import closures, run
+from continuum.solver import DenseBDF
+from continuum.system import Dilatant, FixedPhi, PrescribedVelocity, build_system
+from scene import load_scene
+
+TERN2 = [{"name": n, "d": d, "fraction": x} for n, d, x in (("L", 2.0, 0.3), ("M", 1.5, 0.3), ("S", 1.0, 0.4))]
+QUAT = [{"name": n, "d": d, "fraction": x}
+        for n, d, x in (("L", 2.0, 0.1), ("Ma", 1.5, 0.05), ("Mb", 1.5, 0.15), ("S", 1.0, 0.7))]
+
+
+def scene(sp=TERN2, cells=32, t_end=10, **model):
+    return load_scene({"name": "t", "species": sp, "theta": 25, "depth": 20, "t_end": t_end,
+                       "model": {"parameter_set": "default", "numerics": {"cells": cells}, **model}})
+
+
+def state(system, profile):
+    """A sheared state whose fractions follow ``profile(xi) -> (N, nc)``."""
+    xi = system.grid.centres
+    f = profile(xi)
+    v = 2.0 * (1.0 - (1.0 - xi) ** 1.5)                     # Bagnold-like shear, faster at the top
+    return f, v
+
+
+def closure_fluxes(system, f, fl, sc, with_diffusion=True):
+    """Segregation flux of the closures (plus ``-D df/dy``) at the interior faces, (N, nc-1)."""
+    f_face = 0.5 * (f[:, 1:] + f[:, :-1])
+    rate, mu, P = fl["rate"][1:], fl["mu"][1:], fl["P_f"][1:-1]
+    lift = sc.model["lift"] if sc.model["lift"]["enabled"] else None
+    J = closures.segregation_flux(f_face, system.diameters, fl["phi_f"][1:-1], sc.theta, sc.params, rate, mu, P,
+                                  lift=lift, groups=system.transport.groups)
+    if with_diffusion:
+        D = closures.diffusivity(rate, closures.mixture_diameter(f_face, system.diameters), sc.params["b"])
+        dy = fl["h"] * system.grid.spacing[1:]
+        J = J - D * (f[:, 1:] - f[:, :-1]) / dy
+    return J
+
+
+@pytest.mark.parametrize("sp, model", [(TERN2, {}), (QUAT, {}), (TERN2, {"evolve": ["L", "S"]}),
+                                       (TERN2, {"lift": {"enabled": True, "A": 0.6, "B": 0.3}}),
+                                       (TERN2, {"dilatancy": False}), (TERN2, {"velocity": "steady"})])
+def test_uniform_composition_face_flux_is_the_closure_segregation_flux(sp, model):
+    # at uniform f the Scharfetter-Gummel exchange is the closure flux for any Peclet number
+    # (B(-x) - B(x) = x) and diffusion vanishes: the integrated flux is segregation_flux itself
+    sc = scene(sp=sp, **model)
+    system = build_system(sc)
+    fractions = np.array(sc.fractions)
+    f, v = state(system, lambda xi: np.repeat(fractions[:, None], xi.size, axis=1))
+    fl = system.fields(f, v if system.solve_momentum else None)
+    J = system.transport.face_fluxes(f, fl)
+    expected = closure_fluxes(system, f, fl, sc, with_diffusion=False)
+    rows = system.evolved
+    assert np.max(np.abs(expected[rows])) > 1e-4                        # segregating
+    np.testing.assert_allclose(J[rows, 1:-1], expected[rows], rtol=1e-11, atol=1e-15)
+    assert np.all(J[:, 0] == 0) and np.all(J[:, -1] == 0)               # closed base and surface
+
+
+@pytest.mark.parametrize("sp", [TERN2, QUAT])
+def test_face_flux_at_vanishing_peclet_is_segregation_plus_diffusion(sp):
+    # smooth composition: as the cells shrink (cell Peclet number -> 0), the integrated face
+    # flux converges to segregation_flux - D df/dy of the closures, at second order
+    n = len(sp)
+
+    def profile(xi):
+        weights = np.array([1.0 + 0.5 * np.cos(np.pi * (k + 1) * xi) for k in range(n)])
+        return weights / weights.sum(axis=0)
+
+    errors, peclet = [], []
+    for cells in (50, 200):
+        sc = scene(sp=sp, cells=cells)
+        system = build_system(sc)
+        f, v = state(system, profile)
+        fl = system.fields(f, v)
+        J = system.transport.face_fluxes(f, fl)[:, 1:-1]
+        expected = closure_fluxes(system, f, fl, sc)
+        interior = slice(2, -2)     # the top faces, where P -> 0 and Pe grows, converge last
+        errors.append(np.max(np.abs(J[:, interior] - expected[:, interior])) / np.max(np.abs(expected)))
+        D = closures.diffusivity(fl["rate"][1:], fl["dmix_f"][1:-1], sc.params["b"])
+        A = closures.segregation_prefactor(system.diameters, sc.theta, sc.params["c"], fl["rate"][1:], fl["mu"][1:],
+                                           fl["P_f"][1:-1])
+        peclet.append(np.median(A.max(axis=0) * fl["h"] * system.grid.spacing[1:] / D))
+    assert peclet[1] < peclet[0] / 3.5
+    assert errors[1] < 2e-4
+    assert errors[0] / errors[1] > 8.0                                 # second order: 16
+
+
+def test_field_model_is_chosen_once_at_build():
+    assert isinstance(build_system(scene()).field_model, Dilatant)
+    assert isinstance(build_system(scene(dilatancy=False)).field_model, FixedPhi)
+    steady = build_system(scene(velocity="steady"))
+    assert isinstance(steady.field_model, PrescribedVelocity) and not steady.solve_momentum
+
+
+def test_dilatant_fields_satisfy_the_closures():
+    # phi = phi(I) of the closures at the faces, P = pressure of the overburden, h holds the material
+    sc = scene(cells=40)
+    system = build_system(sc)
+    f, v = state(system, lambda xi: np.vstack([0.3 + 0.2 * xi, 0.3 + 0 * xi, 0.4 - 0.2 * xi]))
+    system = build_system(sc.with_changes(model={**sc.model}))
+    fl = system.fields(f, v)
+    p = sc.params
+    # a fixed point: recomputing phi from the returned I and P changes nothing beyond the sweeps' contraction
+    phi_f = closures.phi_of_I(fl["I"], p["phi_max"], p["beta"], sc.model["phi_min"])
+    np.testing.assert_allclose(fl["phi_f"][:-1], phi_f, rtol=1e-14)
+    solid = fl["h"] * (fl["phi_c"] @ system.grid.widths)
+    assert solid == pytest.approx(sc.depth * p["phi_max"], rel=1e-13)
+    overburden = fl["h"] * np.cumsum((fl["phi_c"] * system.grid.widths)[::-1])[::-1]
+    np.testing.assert_allclose(fl["P_f"][:-1], closures.pressure(sc.theta, p["a"], overburden), rtol=1e-5)
+    I = closures.inertial_number(fl["rate"], fl["dmix_f"][:-1], fl["P_f"][:-1])
+    np.testing.assert_allclose(fl["I"], I, rtol=1e-14)
+    np.testing.assert_allclose(fl["mu"], closures.mu_of_I(I, p["mu_s"], p["mu_m"], p["I0"]), rtol=1e-14)
+
+
+def test_dense_integration_strategy_solves_the_same_system():
+    # the pdepe-style strategy (dense finite-difference Jacobian) reaches the same solution
+    sc = scene(cells=16, t_end=100, numerics={"cells": 16, "rtol": 1e-8, "atol": 1e-11})
+    banded, dense = run(sc), run(sc, integrator=DenseBDF())
+    assert np.max(np.abs(banded.y_com() - dense.y_com())) < 1e-5
+    assert dense.stats["rhs_evaluations"] > 2 * banded.stats["rhs_evaluations"]   # its Jacobian columns count
