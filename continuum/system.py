@@ -42,7 +42,9 @@ regularises the yield jump at rest (eps from the scene, default 1e-5).
 Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
 ``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by a few fixed-point
-sweeps (contraction ~ beta I / phi, a few per cent; 4 sweeps leave ~3e-7 d in y_com). At the
+sweeps (contraction ~ beta I / phi, a few per cent) from phi of the steady inertial number:
+on tern-1.5 to t = 5000 three sweeps leave 2e-5 d in y_com, four 8e-7 (from phi_max: 1e-4 and
+6e-6, measured against six sweeps). At the
 surface face (P = 0) the inertial number is that of the face below: the continuum I stays
 finite at a free surface, and ``I = inf`` there (``phi_min`` in the top half cell) was a
 first-order error in h that dominated the y_com error (0.012 d at 80 cells on tern-1.5).
@@ -251,12 +253,21 @@ class Dilatant(FieldModel):
     """
 
     chi_phi: float = 0.0
-    fixed_point_sweeps: int = 4
+    fixed_point_sweeps: int = 3
 
     nonlocal_fields = True
 
     def freeze(self, fl, copies: int):
         return {"h": np.full(copies, float(fl["h"])), "P_f": np.repeat(fl["P_f"][None], copies, 0)}
+
+    @functools.cached_property
+    def initial_phi(self) -> float:
+        """Start of the sweeps: phi of the steady inertial number (the bulk of a flowing layer), else phi_max."""
+        p = self.params
+        if closures.steady_flow_window(self.theta, p)[0] != "steady":
+            return float(p["phi_max"])
+        return float(closures.phi_of_I(closures.steady_inertial_number(self.theta, p), p["phi_max"], p["beta"],
+                                       self.phi_min))
 
     def fields(self, f, v, frozen=None):
         p = self.params
@@ -291,7 +302,7 @@ class Dilatant(FieldModel):
             rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
         else:
             K = self.h_min * p["phi_max"]
-            phi_c = np.full(batch + (nc,), p["phi_max"])
+            phi_c = np.full(batch + (nc,), self.initial_phi)
             P_f = np.zeros(batch + (nc + 1,))
             for _ in range(self.fixed_point_sweeps):
                 S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
