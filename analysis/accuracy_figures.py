@@ -36,6 +36,10 @@ def work_precision_figure(table: pd.DataFrame, default: Mapping, orders: Mapping
             ax.plot(rows["wall_time_s"], rows[col], marker=MARKERS[k % len(MARKERS)], color=colour,
                     label=f"{n} cells (rtol {rows['rtol'].max():g} to {rows['rtol'].min():g})")
     marked = ok[ok["is_default"].astype(bool)]
+    if "on_front" in ok:
+        # the work-precision front (continuum.studies.work_precision_front): where the default should sit
+        front = ok[ok["on_front"].astype(bool)].sort_values("wall_time_s")
+        axes[0].plot(front["wall_time_s"], front["err_ycom"], "k--", lw=1.0, zorder=0, label="front (wall time, y_com)")
     for ax, col, label in zip(axes[:2], ("err_ycom", "err_f"), (LABEL_ERR_YCOM, LABEL_ERR_F)):
         if not marked.empty:
             ax.plot(marked["wall_time_s"], marked[col], "o", ms=16, mfc="none", mec="black", mew=1.8,

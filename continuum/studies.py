@@ -89,6 +89,18 @@ def observed_order(resolution: Sequence[float], errors: Sequence[float]) -> floa
     return float(-np.polyfit(np.log(x[ok]), np.log(e[ok]), 1)[0])
 
 
+def work_precision_front(table: pd.DataFrame, cost: str = "wall_time_s", error: str = "err_ycom") -> np.ndarray:
+    """Rows on the work-precision front: no other run is both cheaper and more accurate (ties kept)."""
+    c = table[cost].to_numpy(float) if cost in table else np.full(len(table), np.nan)
+    e = table[error].to_numpy(float) if error in table else np.full(len(table), np.nan)
+    ok = np.isfinite(c) & np.isfinite(e)
+    front = np.zeros(len(table), dtype=bool)
+    for k in np.flatnonzero(ok):
+        dominated = ok & (c <= c[k]) & (e <= e[k]) & ((c < c[k]) | (e < e[k]))
+        front[k] = not dominated.any()
+    return front
+
+
 @dataclasses.dataclass
 class WorkPrecision:
     """A work-precision study of one scene; ``table`` has one row per (cells, rtol) run."""
@@ -134,7 +146,8 @@ def work_precision(scene, cells: Sequence[int] = (36, 72, 144, 288), rtols: Sequ
     -------
     WorkPrecision
         ``table`` columns: ``cells, rtol, atol, wall_time_s, rhs_evaluations, steps,
-        err_ycom, err_f, err_f_max, err_ycom_time, sum_f_error, is_default``.
+        err_ycom, err_f, err_f_max, err_ycom_time, sum_f_error, is_default, on_front`` (no
+        other run both cheaper in wall time and more accurate in y_com: :func:`work_precision_front`).
     """
     num = scene.model["numerics"]
     refine = float(num["surface_refinement"])
@@ -172,6 +185,7 @@ def work_precision(scene, cells: Sequence[int] = (36, 72, 144, 288), rtols: Sequ
             # the time-integration error alone: against the same grid at the tightest tolerance
             rows[k]["err_ycom_time"] = float(np.nanmax(np.abs(r.y_com() - tightest.y_com()))) if r is not tightest else float("nan")
     table = pd.DataFrame(rows)
+    table["on_front"] = work_precision_front(table)
     tight = table[np.isclose(table["rtol"], min(rtols))]
     fine = table[table["cells"] == max(cells)]
     order_space = {k: observed_order(tight["cells"], tight[k]) for k in ("err_ycom", "err_f")}

@@ -564,7 +564,7 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
     else:
         field_model = Dilatant(**common, chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0)
     pairs = closures.segregation_pairs(d, params, scene.theta, lift, pair_rows,
-                                       model=model.get("segregation_force", "yennemadi"))
+                                       model=model["segregation_force"])
     transport = SpeciesTransport(geometry=geometry, diameters=d, theta=scene.theta, c=float(params["c"]),
                                  b=float(params["b"]), pairs=pairs, groups=groups)
     return System(grid=grid, diameters=d, theta=scene.theta, params=params, h_min=h_min, field_model=field_model,

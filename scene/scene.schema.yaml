@@ -138,6 +138,11 @@ properties:
         items: {type: string}
         default: null
         description: "species whose equations are solved (N-1 of them); the one left out is 1 - sum. null: all N with pairwise fluxes"
+      segregation_force:
+        type: string
+        enum: [yennemadi]
+        default: yennemadi
+        description: "dilute-limit segregation force alpha0(r, phi) (continuum.closures.DILUTE_FORCES: another model is one function there plus its name here)"
       same_size_is_one_material:
         type: boolean
         default: true

@@ -11,7 +11,7 @@ import pytest
 from analysis.accuracy import dem_scale_differences, dem_suite_row
 from continuum import run, write_outputs
 from continuum.grid import stretched_grid
-from continuum.studies import observed_order, project_cells, work_precision
+from continuum.studies import observed_order, project_cells, work_precision, work_precision_front
 from scene import load_scene
 
 TERN = [{"name": "L", "d": 2.0, "fraction": 1 / 3}, {"name": "M", "d": 1.5, "fraction": 1 / 3},
@@ -20,7 +20,7 @@ TERN = [{"name": "L", "d": 2.0, "fraction": 1 / 3}, {"name": "M", "d": 1.5, "fra
 
 def tern(**changes):
     data = {"name": "wp", "species": TERN, "theta": 25, "depth": 20, "t_end": 300,
-            "output": {"profile_times": [0, 150, 300], "timeseries_dt": 10}, "model": {"numerics": {"cells": 24}}}
+            "output": {"profile_times": [0, 150, 300], "timeseries_dt": 10}, "model": {"numerics": {"cells": 24, "rtol": 1e-5, "atol": 1e-8}}}
     return load_scene({**data, **changes})
 
 
@@ -59,7 +59,15 @@ def test_work_precision_shows_second_order_in_space_and_marks_the_default():
     loose = t[(t["cells"] == 48) & np.isclose(t["rtol"], 1e-4)].iloc[0]
     assert 0 < loose["err_ycom_time"] < loose["err_ycom"]
     assert (t["sum_f_error"] < 1e-12).all() and (t["wall_time_s"] > 0).all()
+    assert t["on_front"].any() and t["on_front"].dtype == bool
     json.dumps(wp.to_dict())                     # the facts the report caption reads
+
+
+def test_work_precision_front_keeps_the_undominated_runs():
+    table = pd.DataFrame({"wall_time_s": [1.0, 2.0, 3.0, 2.5, 4.0, np.nan],
+                          "err_ycom": [1e-2, 1e-3, 1e-4, 2e-3, 1e-4, 1e-9]})
+    # 2.5 s / 2e-3 is beaten by 2 s / 1e-3; 4 s / 1e-4 by 3 s / 1e-4; a failed run (NaN) is off the front
+    assert work_precision_front(table).tolist() == [True, True, True, False, False, False]
 
 
 def fake_run(path, seed, box, steps, wall):
