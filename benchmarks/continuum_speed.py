@@ -1,22 +1,26 @@
 """Speed of the continuum solver on tern-1.5, against a 4x refined run and a pdepe-style baseline.
 
-Targets (the continuum speed issue):
+Targets (the continuum speed issue, #16):
 1. tern-1.5 (config/scenes/tern-1.5.yaml: ternary 1.5:1.25:1, 1/3 each, 25 deg, 28 d deep,
-   well mixed) to t = 5000 in under 0.5 s on one core, at a y_com error below 1e-3 d against
-   a 4x refined run (4x the cells, rtol 1e-7, atol 1e-10);
+   well mixed) to t = 5000 in at most 0.15 s on one core, at a y_com error of at most 1e-3 d
+   against a 4x refined run (4x the cells, rtol 1e-7, atol 1e-10). The scene defaults aim at
+   5e-4 d on every paper scene (``--cells 128 --refinement 2 --rtol 3e-4`` is the cheaper point
+   at 1e-3 d: 8e-4 d with half the RHS evaluations of the old default);
 2. the same problem solved the way a pdepe user would: method of lines, scipy's BDF with a
-   dense finite-difference Jacobian (no ``jac``, no ``jac_sparsity``), at equal error; ours
-   at least 10x faster.
+   dense finite-difference Jacobian (``continuum.solver.DenseBDF``: no ``jac``, no
+   ``jac_sparsity``), at equal error; ours at least 10x faster. ``benchmarks/pdepe_peer.py``
+   runs the real peer (pde1dm under Octave) on its own problem.
 
 The baseline integrates the *same* semi-discrete system (``System.rhs``: same grid, same
 finite volumes, same closures), called one state at a time, so its error equals ours by
 construction (the script prints it to show this); what differs is only how the Jacobian is
 formed and factorised: ``n`` RHS calls and a dense LU per Jacobian, against one batched RHS
 call over ``3 n_vars`` coloured perturbations and a sparse LU. Wall times are the minimum of
-several repeats after a warm-up; each covers the whole ``continuum.run`` (set-up, integration,
-output assembly). Pin to one core for the target: ``taskset -c 0 python3 ...``.
+several repeats after a warm-up; each covers the integration (``Result.stats["wall_time_s"]``
+is not used: the whole ``continuum.run`` call is timed, set-up and output assembly included).
+Pin to one core for the target: ``taskset -c 0 python3 ...``; on a shared machine say so.
 
-    python3 benchmarks/continuum_speed.py [--quick] [--repeats 5] [--cells N] [--rtol R]
+    python3 benchmarks/continuum_speed.py [--quick] [--repeats 5] [--cells N] [--rtol R] [--refinement X]
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ sys.path.insert(0, str(ROOT))
 
 from continuum import run  # noqa: E402
 from continuum.solver import DenseBDF  # noqa: E402
+from continuum.studies import ATOL_PER_RTOL  # noqa: E402
 from continuum.system import build_system  # noqa: E402
 from scene import read_scene_file  # noqa: E402
 
@@ -98,6 +103,8 @@ def main(argv=None) -> int:
     repeats = 1 if args.quick else max(1, args.repeats)
     numerics = {k: v for k, v in (("cells", args.cells), ("rtol", args.rtol),
                                   ("surface_refinement", args.refinement)) if v is not None}
+    if args.rtol is not None:
+        numerics["atol"] = args.rtol * ATOL_PER_RTOL      # as the scene defaults and the study
     sc = load(t_end, numerics)
     num = sc.model["numerics"]
     factor = 2 if args.quick else 4
@@ -122,8 +129,8 @@ def main(argv=None) -> int:
     print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, err)) + " d")
     print(f"           sum f - 1: {s['sum_f_error']:.1e}, inventory drift: {s['inventory_drift']:.1e}, "
           f"f in [{min(s['f_min']):.2e}, {max(s['f_max']):.6f}]")
-    ok_time, ok_err = wall < 0.5, float(err.max()) < 1e-3
-    print(f"target 1:  wall < 0.5 s: {'PASS' if ok_time else 'FAIL'}; error < 1e-3 d: {'PASS' if ok_err else 'FAIL'}")
+    ok_time, ok_err = wall <= 0.15, float(err.max()) <= 1e-3
+    print(f"target 1:  wall <= 0.15 s: {'PASS' if ok_time else 'FAIL'}; error <= 1e-3 d: {'PASS' if ok_err else 'FAIL'}")
 
     ok_ratio = True
     if not args.no_baseline:

@@ -40,6 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from continuum import run  # noqa: E402
+from continuum.studies import ATOL_PER_RTOL  # noqa: E402
 from scene import load_scene  # noqa: E402
 
 #: ../shared beside the repo root, wherever the repo is cloned
@@ -87,7 +88,7 @@ def main(argv=None) -> int:
     p.add_argument("--points", type=int, default=81, help="pde1dm mesh points (81: about 5e-4 d_s at its default RelTol)")
     p.add_argument("--peer-reltol", type=float, default=None, help="pde1dm RelTol (default: its own, 1e-3)")
     p.add_argument("--cells", type=int, default=48, help="our finite volumes")
-    p.add_argument("--rtol", type=float, default=1e-4, help="our rtol (atol = rtol/1000)")
+    p.add_argument("--rtol", type=float, default=1e-4, help="our rtol (atol = rtol x continuum.studies.ATOL_PER_RTOL)")
     p.add_argument("--reference-cells", type=int, default=576, help="cells of the tight reference (rtol 1e-8)")
     p.add_argument("--install-octave", action="store_true", help=f"run `{' '.join(INSTALL)}` first (root)")
     args = p.parse_args(argv)
@@ -109,7 +110,7 @@ def main(argv=None) -> int:
     print(f"reference: ours at {args.reference_cells} cells, rtol 1e-8: {time.perf_counter() - start:.1f} s; "
           f"y_com(3000) = " + ", ".join(f"{n} {y:.5f}" for n, y in zip("LMS", ref["ycom"][-1])), flush=True)
 
-    atol = args.rtol * 1e-3
+    atol = args.rtol * ATOL_PER_RTOL
     walls = {"peer": [], "ours": []}
     last = {}
     with tempfile.TemporaryDirectory() as tmp:

@@ -526,7 +526,15 @@ class ColouredJacobian:
         Y = np.repeat(y[None, :], self.colors + 1, axis=0)
         Y[self.column_color, np.arange(system.size)] += step
         F = system.rhs(Y, frozen=frozen)
-        return (F[self.row_color, self.rows] - F[self.colors, self.rows]) / step[self.cols]
+        D = F[:-1] - F[-1]
+        if system.all_evolved and system.n_species > 1:
+            # every column's species rows sum to zero exactly (sum_i df_i/dt = 0 for any state),
+            # so that Newton's corrections keep sum_i f_i = 1 to round-off: the difference noise
+            # (~1e-9 relative) would otherwise leak into sum f at the size of each correction
+            cells = D.reshape(self.colors, system.grid.cells, system.n_vars)
+            ns = system.n_species
+            cells[..., ns - 1] = -cells[..., : ns - 1].sum(axis=-1)
+        return D[self.row_color, self.rows] / step[self.cols]
 
     def matrix(self, y: np.ndarray) -> sparse.csc_matrix:
         return sparse.csc_matrix((self.values(y), self.indices, self.indptr), shape=self.shape)

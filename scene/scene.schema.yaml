@@ -160,10 +160,10 @@ properties:
         default: {}
         additionalProperties: false
         properties:
-          cells: {type: integer, default: 144, description: "finite volumes across the layer; 144 keeps y_com within 1e-3 d of a 4x refined run on tern-1.5 to t = 5000 (7e-4; 128 cells: 9e-4; benchmarks/continuum_speed.py)"}
-          surface_refinement: {type: number, default: 4.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base)"}
-          rtol: {type: number, default: 1.0e-5}
-          atol: {type: number, default: 1.0e-8}
+          cells: {type: integer, default: 224, description: "finite volumes across the layer; with the defaults below y_com stays within 5e-4 d of a 576-cell rtol 1e-7 run on every paper scene (tern-1.5 to t = 5000: 2.3e-4; was 144 cells, refinement 4, rtol 1e-5: 8e-4 at 1.5x the RHS evaluations; the work-precision study, results/accuracy/continuum)"}
+          surface_refinement: {type: number, default: 2.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base); 2 beats 4 at equal cells (tern-1.5, 144 cells: 6.1e-4 against 8.1e-4)"}
+          rtol: {type: number, default: 1.0e-4, description: "relative tolerance of the time integration; at 1e-4 the time error stays below the space error (1e-5 bought nothing at 144 cells)"}
+          atol: {type: number, default: 1.0e-7}
           max_step: {type: number, default: 0, description: "0: no limit"}
   dem:
     description: "DEM set-up; absent (null) for a model-only scene"
