@@ -172,6 +172,19 @@ class FieldModel:
         """What :meth:`fields` may hold fixed for ``copies`` perturbed states (None: nothing)."""
         return None
 
+    def uniform_fields(self, f, v):
+        """Fields of a layer whose phi, h and P never change (:class:`PrescribedVelocity`, :class:`FixedPhi`)."""
+        phi_val, h, P_f = self.uniform_pressure_constants
+        batch = f.shape[:-2]
+        nc = self.geometry.grid.cells
+        dmix_c, dmix_f = self.mixture_diameters(f)
+        gd = self.face_shear_rates(v, dmix_f, P_f, h)
+        rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
+        I = closures.inertial_number(rate, dmix_f[..., :-1], P_f[:-1])
+        return {"phi_c": np.full(batch + (nc,), phi_val), "phi_f": np.full(batch + (nc + 1,), phi_val),
+                "P_f": np.broadcast_to(P_f, batch + (nc + 1,)), "gd": gd, "h": np.full(batch, h),
+                "dmix_c": dmix_c, "dmix_f": dmix_f, "rate": rate, "I": I, "mu": self.friction(I)}
+
     @functools.cached_property
     def uniform_pressure_constants(self):
         """(phi, h, P_f) of a layer of one phi that never changes (not for :class:`Dilatant`)."""
@@ -206,16 +219,11 @@ class PrescribedVelocity(FieldModel):
         return self.phi_fixed
 
     def fields(self, f, v=None, frozen=None):
-        phi_val, h0, P_f = self.uniform_pressure_constants
-        batch = f.shape[:-2]
-        nc = self.geometry.grid.cells
-        dmix_c, dmix_f = self.mixture_diameters(f)
-        gd = closures.shear_rate_of_inertial_number(self.steady_inertial_number, dmix_f, P_f)
-        rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
-        I = closures.inertial_number(rate, dmix_f[..., :-1], P_f[:-1])
-        return {"phi_c": np.full(batch + (nc,), phi_val), "phi_f": np.full(batch + (nc + 1,), phi_val),
-                "P_f": np.broadcast_to(P_f, batch + (nc + 1,)), "gd": gd, "h": np.full(batch, h0),
-                "dmix_c": dmix_c, "dmix_f": dmix_f, "rate": rate, "I": I, "mu": self.friction(I)}
+        return self.uniform_fields(f, v)
+
+    def face_shear_rates(self, v, dmix_f, P_f, h):
+        """The inverted mu(I) law at I = I_ss: ``gammadot = I_ss sqrt(P) / d_mix`` at every face."""
+        return closures.shear_rate_of_inertial_number(self.steady_inertial_number, dmix_f, P_f)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -229,18 +237,14 @@ class FixedPhi(FieldModel):
         return self.phi_fixed
 
     def fields(self, f, v, frozen=None):
-        phi_val, h, P_f = self.uniform_pressure_constants
-        batch = f.shape[:-2]
-        nc = self.geometry.grid.cells
-        dmix_c, dmix_f = self.mixture_diameters(f)
-        gd = np.empty(batch + (nc + 1,))
+        return self.uniform_fields(f, v)
+
+    def face_shear_rates(self, v, dmix_f, P_f, h):
+        """``dv/dy`` at faces 0..nc-1 from the velocity; the surface face copies the one below."""
+        gd = np.empty(v.shape[:-1] + (v.shape[-1] + 1,))
         np.multiply(_velocity_gradient(v, self.geometry), 1.0 / h, out=gd[..., :-1])
         gd[..., -1] = gd[..., -2]
-        rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
-        I = closures.inertial_number(rate, dmix_f[..., :-1], P_f[:-1])
-        return {"phi_c": np.full(batch + (nc,), phi_val), "phi_f": np.full(batch + (nc + 1,), phi_val),
-                "P_f": np.broadcast_to(P_f, batch + (nc + 1,)), "gd": gd, "h": np.full(batch, h),
-                "dmix_c": dmix_c, "dmix_f": dmix_f, "rate": rate, "I": I, "mu": self.friction(I)}
+        return gd
 
 
 @dataclasses.dataclass(frozen=True)

@@ -54,11 +54,14 @@ def test_exact_conservation_and_bounds(init):
 
 def test_no_diffusion_sharp_fronts_stay_bounded():
     # b -> 0: pure segregation, fronts steepen to the grid scale; f must stay in [0, 1]
-    r = run(scene(sp=TERN2, b=1e-6, cells=40, t_end=800))
+    # the grid this was measured on (the front reaches the grid scale near the surface, so how
+    # much further it gets depends on the surface cells, not on the default grid)
+    grid = {"surface_refinement": 4.0, "rtol": 1e-5, "atol": 1e-8}
+    r = run(scene(sp=TERN2, b=1e-6, cells=40, t_end=800, numerics=grid))
     # the scheme takes from a cell only what it holds; the implicit integrator adds at most
     # a few times its absolute tolerance (1e-8)
     assert r.f.min() > -1e-7 and r.f.max() < 1 + 1e-7
-    with_diffusion = run(scene(sp=TERN2, cells=40, t_end=800))
+    with_diffusion = run(scene(sp=TERN2, cells=40, t_end=800, numerics=grid))
     assert ycom(r)[-1, 0] > ycom(with_diffusion)[-1, 0] + 0.2   # sharper, further segregated
 
 
