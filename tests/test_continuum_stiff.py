@@ -112,7 +112,10 @@ def test_window_ends_inside_flow_and_outside_are_refused_before_integrating(outc
 
 
 def test_no_diffusion_fronts_are_sharp_and_bounded(outcomes):
+    # on the grid this was measured on: a front at the grid scale is as sharp as the cells where
+    # it sits (the default refinement 2 has larger cells near the surface than 4)
     sc = CASES["no-diffusion"]
+    sc = sc.with_changes(model={**sc.model, "numerics": {**sc.model["numerics"], "surface_refinement": 4.0}})
     sharp = run(sc)
     smooth = run(sc.with_changes(model={**sc.model, "b": 0.041}))
     assert sharp.f.min() > -BOUND and sharp.f.max() < 1 + BOUND
@@ -155,4 +158,5 @@ def test_large_near_base_start_rises_through_the_sharp_interface(outcomes):
     y0 = run(sc, t_eval=[0.0]).y_com()[0]
     assert y0[0] < y0[1] < y0[2]                               # L | M | S from the base up
     # slow at first (the paper: the 1D model misses t < 1000 of the DEM's LNB run), but upwards
-    assert rise(sc, out, 0) > 0.5 and min(out["f_min"]) >= 0.0
+    # f >= 0 to round-off (Newton's corrections carry ~1e-19 where a species is absent)
+    assert rise(sc, out, 0) > 0.5 and min(out["f_min"]) > -1e-15

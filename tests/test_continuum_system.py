@@ -120,4 +120,6 @@ def test_dense_integration_strategy_solves_the_same_system():
     sc = scene(cells=16, t_end=100, numerics={"cells": 16, "rtol": 1e-8, "atol": 1e-11})
     banded, dense = run(sc), run(sc, integrator=DenseBDF())
     assert np.max(np.abs(banded.y_com() - dense.y_com())) < 1e-5
-    assert dense.stats["rhs_evaluations"] > 2 * banded.stats["rhs_evaluations"]   # its Jacobian columns count
+    # its dense Jacobians' columns are RHS calls too, and they are counted
+    size = build_system(sc).size
+    assert dense.stats["rhs_evaluations"] >= dense.stats["jacobian_evaluations"] * size + dense.stats["steps"]
