@@ -41,10 +41,10 @@ regularises the yield jump at rest (eps from the scene, default 1e-5).
 
 Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
-``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by a few fixed-point
-sweeps (contraction ~ beta I / phi, a few per cent) from phi of the steady inertial number:
-on tern-1.5 to t = 5000 three sweeps leave 2e-5 d in y_com, four 8e-7 (from phi_max: 1e-4 and
-6e-6, measured against six sweeps). At the
+``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by fixed-point sweeps
+(contraction ~ beta I / (2 phi): a few per cent at 25 deg, more in faster flows) from phi of the
+steady inertial number, until h moves by less than 1e-9 of itself (tern-1.5: 3-4 sweeps; a
+fixed count of three left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). At the
 surface face (P = 0) the inertial number is that of the face below: the continuum I stays
 finite at a free surface, and ``I = inf`` there (``phi_min`` in the top half cell) was a
 first-order error in h that dominated the y_com error (0.012 d at 80 cells on tern-1.5).
@@ -257,7 +257,9 @@ class Dilatant(FieldModel):
     """
 
     chi_phi: float = 0.0
-    fixed_point_sweeps: int = 3
+    #: sweeps until h moves by less than this fraction between two (at most max_sweeps)
+    sweep_tolerance: float = 1e-9
+    max_sweeps: int = 30
 
     nonlocal_fields = True
 
@@ -308,12 +310,15 @@ class Dilatant(FieldModel):
             K = self.h_min * p["phi_max"]
             phi_c = np.full(batch + (nc,), self.initial_phi)
             P_f = np.zeros(batch + (nc + 1,))
-            for _ in range(self.fixed_point_sweeps):
+            for _ in range(self.max_sweeps):
                 S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
                 h = K / S[..., 0]
                 P_f[..., :-1] = closures.pressure(self.theta, p["a"], h[..., None] * S)
                 rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
-            h = K / (phi_c @ geo.widths)
+                h_next = K / (phi_c @ geo.widths)
+                if np.max(np.abs(h_next - h)) <= self.sweep_tolerance * np.max(h):
+                    break
+            h = h_next
         gd[..., -1] = gd[..., -2]
         return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
                 "rate": rate, "I": I, "mu": self.friction(I)}
