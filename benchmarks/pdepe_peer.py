@@ -19,7 +19,7 @@ Set-up (Octave from Debian; this script does it with ``--install-octave``)::
 
 Without Octave the script says so and stops (exit code 0, nothing measured).
 
-    python3 benchmarks/pdepe_peer.py [--repeats 3] [--points 81] [--cells 48] [--rtol 1e-4]
+    python3 benchmarks/pdepe_peer.py [--repeats 3] [--points 81] [--cells 160] [--rtol 1e-4]
 """
 
 from __future__ import annotations
@@ -87,7 +87,7 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=3, help="alternating pairs of runs (medians are printed)")
     p.add_argument("--points", type=int, default=81, help="pde1dm mesh points (81: about 5e-4 d_s at its default RelTol)")
     p.add_argument("--peer-reltol", type=float, default=None, help="pde1dm RelTol (default: its own, 1e-3)")
-    p.add_argument("--cells", type=int, default=48, help="our finite volumes")
+    p.add_argument("--cells", type=int, default=160, help="our finite volumes (160: about 4e-4 d_s, below pde1dm at 81 points)")
     p.add_argument("--rtol", type=float, default=1e-4, help="our rtol (atol = rtol x continuum.studies.ATOL_PER_RTOL)")
     p.add_argument("--reference-cells", type=int, default=576, help="cells of the tight reference (rtol 1e-8)")
     p.add_argument("--install-octave", action="store_true", help=f"run `{' '.join(INSTALL)}` first (root)")
