@@ -43,7 +43,7 @@ Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inert
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
 ``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by fixed-point sweeps
 (contraction ~ beta I / (2 phi): a few per cent at 25 deg, more in faster flows) from phi of the
-steady inertial number, until h moves by less than 1e-9 of itself (tern-1.5: 3-4 sweeps; a
+steady inertial number, until h moves by less than 1e-7 of itself (1.3e-7 d in y_com against 1e-9 on tern-1.5; a
 fixed count of three left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). At the
 surface face (P = 0) the inertial number is that of the face below: the continuum I stays
 finite at a free surface, and ``I = inf`` there (``phi_min`` in the top half cell) was a
@@ -258,7 +258,7 @@ class Dilatant(FieldModel):
 
     chi_phi: float = 0.0
     #: sweeps until h moves by less than this fraction between two (at most max_sweeps)
-    sweep_tolerance: float = 1e-9
+    sweep_tolerance: float = 1e-7
     max_sweeps: int = 30
 
     nonlocal_fields = True
