@@ -1,7 +1,10 @@
 """Time integration of the 1D model and its output tables.
 
-The semi-discrete system (:mod:`continuum.system`) is integrated by scipy's variable-order
-BDF with a banded Jacobian that one batched right-hand side evaluation provides. Outputs:
+The semi-discrete system (:mod:`continuum.system`) is integrated by an integration strategy
+passed to :func:`run`: by default (:class:`BandedBDF`) scipy's variable-order BDF with a banded
+Jacobian that one batched right-hand side evaluation provides; :class:`DenseBDF` is the
+pdepe-style baseline (scipy's dense difference Jacobian). The observables of the tables come
+from :mod:`scene.observables`, the implementation the DEM analysis uses too. Outputs:
 ``timeseries.csv`` (t, h, v_avg, phi_avg, y_com_<species>) and ``profiles.csv``
 (t, y, phi, v, f_<species>), the layout the DEM analysis writes too, and ``run.json``
 (wall time, steps, conservation error, bounds).
