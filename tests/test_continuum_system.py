@@ -123,3 +123,22 @@ def test_dense_integration_strategy_solves_the_same_system():
     # its dense Jacobians' columns are RHS calls too, and they are counted
     size = build_system(sc).size
     assert dense.stats["rhs_evaluations"] >= dense.stats["jacobian_evaluations"] * size + dense.stats["steps"]
+
+
+def test_inventory_error_is_measured_against_the_scene_fractions():
+    # a state holding 0.5/0.2/0.3 of a scene of 0.3/0.3/0.4: run.json's inventory_error says 0.2
+    # (against the scene), inventory_drift 0 (the state does not change in time)
+    from types import SimpleNamespace
+
+    from continuum.solver import assemble
+
+    sc = scene(cells=12)
+    system = build_system(sc)
+    f = np.repeat(np.array([[0.5], [0.2], [0.3]]), 12, axis=1)
+    y = system.pack(f, np.zeros(12))
+    sol = SimpleNamespace(t=np.array([0.0, 1.0]), y=np.stack([y, y], axis=1), nfev=0, njev=0, nlu=0)
+    stats = assemble(sc, system, sol, 0.0, {"rhs": 0, "steps": 0}).stats
+    assert stats["inventory_error"] == pytest.approx(0.2, abs=1e-12)
+    assert stats["inventory_drift"] == 0.0
+    # a run from the scene's own mixed start holds its fractions to round-off
+    assert run(scene(cells=12, t_end=50)).stats["inventory_error"] < 1e-13
