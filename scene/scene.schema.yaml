@@ -145,6 +145,11 @@ properties:
         items: {type: string}
         default: null
         description: "species whose equations are solved (N-1 of them); the one left out is 1 - sum. null: all N with pairwise fluxes"
+      segregation_force:
+        type: string
+        enum: [yennemadi]
+        default: yennemadi
+        description: "dilute-limit segregation force alpha0(r, phi) (continuum.closures.DILUTE_FORCES: another model is one function there plus its name here)"
       same_size_is_one_material:
         type: boolean
         default: true
@@ -162,10 +167,10 @@ properties:
         default: {}
         additionalProperties: false
         properties:
-          cells: {type: integer, default: 144, description: "finite volumes across the layer; 144 keeps y_com within 1e-3 d of a 4x refined run on tern-1.5 to t = 5000 (7e-4; 128 cells: 9e-4; benchmarks/continuum_speed.py)"}
-          surface_refinement: {type: number, default: 4.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base)"}
-          rtol: {type: number, default: 1.0e-5}
-          atol: {type: number, default: 1.0e-8}
+          cells: {type: integer, default: 224, description: "finite volumes across the layer; with the defaults below y_com is within 2.3e-4 d of a 576-cell rtol 1e-7 run on tern-1.5 to t = 5000 and 3.4e-4 to 5.3e-4 on the binary, lift, pair-choice, quat-2, reduced-quat and tern-2-comp scenes, but 6.8e-4 on tern-3 and 1.15e-3 on tern-1.5-30 (was 144 cells, refinement 4, rtol 1e-5: 8e-4 to 2.5e-3, with 1.6x the RHS evaluations; README, results/accuracy/continuum)"}
+          surface_refinement: {type: number, default: 2.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base); 2 beats 4 at equal cells (tern-1.5, 144 cells: 6.1e-4 against 8.1e-4)"}
+          rtol: {type: number, default: 1.0e-4, description: "relative tolerance of the time integration; at 1e-4 the time error stays below the space error (1e-5 bought nothing at 144 cells)"}
+          atol: {type: number, default: 1.0e-7}
           max_step: {type: number, default: 0, description: "0: no limit"}
   dem:
     description: "DEM set-up; absent (null) for a model-only scene"
