@@ -252,6 +252,9 @@ def deck_facts(info: RunInfo) -> dict[str, Any]:
             out[name] = _field(info.raw, name)
         except KeyError:
             out[name] = None
+    if out["box"] is not None:
+        # the base (Lx, Lz) is the deck's; the initial height Ly is where a seed's packing ends
+        out["box"] = [out["box"][0], out["box"][2]]
     return out
 
 

@@ -15,7 +15,8 @@ Each compared observable ``q(t)`` (``y_com`` of a species, ``v_avg``, ``phi_avg`
   ``1/sigma`` of it is biased high (3x in the mean square for 4 seeds);
 - the verdict: ``inconclusive`` when the DEM signal is not significant, i.e. not larger than
   twice its own uncertainty (for ``y_com`` the RMS over time of the change since ``t = 0``;
-  for a level such as ``v_avg`` its RMS), or no term of the budget is known; else ``agrees``
+  for a level such as ``v_avg`` its RMS), or the DEM's own uncertainty is not measured (one
+  seed: a difference could then be the reference's noise); else ``agrees``
   when ``z <= 2`` and ``deviates`` beyond, naming the largest term (the one whose reduction
   would sharpen the verdict most).
 """
@@ -65,7 +66,8 @@ def _rms(x: np.ndarray) -> float:
 
 
 def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequence[float] | float],
-          signal: float, signal_sigma: float, threshold: float = Z_THRESHOLD) -> Verdict:
+          signal: float, signal_sigma: float, threshold: float = Z_THRESHOLD,
+          required: Sequence[str] = ()) -> Verdict:
     """The verdict on one observable (module docstring).
 
     Parameters
@@ -83,6 +85,9 @@ def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequ
         ``signal_sigma`` NaN: not measured (the check is not made, and the note says so).
     threshold : float
         ``z`` up to which the model agrees (default 2).
+    required : sequence of str
+        Terms without which no verdict is given (``inconclusive``): the reference's own
+        uncertainty, without which a "deviates" could be the reference's noise.
     """
     d = np.asarray(difference, dtype=float)
     if d.ndim != 1 or d.size == 0 or not np.all(np.isfinite(d)):
@@ -109,6 +114,10 @@ def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequ
     if math.isfinite(signal_sigma) and not abs(signal) > threshold * signal_sigma:
         verdict, z = INCONCLUSIVE, float("nan")
         notes.insert(0, f"DEM signal {abs(signal):.3g} not above its uncertainty ({threshold:g} x {signal_sigma:.3g})")
+    elif any(name not in known for name in required):
+        verdict, z = INCONCLUSIVE, float("nan")
+        missing = ", ".join(name for name in required if name not in known)
+        notes.insert(0, f"no verdict without {missing}")
     elif not known or not _rms(sigma) > 0:
         verdict, z = INCONCLUSIVE, float("nan")
         notes.insert(0, "no uncertainty measured")
@@ -188,7 +197,7 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
                  "calibration": band[obs].to_numpy(dtype=float) if band is not None and obs in band else np.nan,
                  "small_scale": float(systematic.get(obs, np.nan))}
         signal, signal_sigma = dem_signal(dem[obs].to_numpy(dtype=float), se, change=obs.startswith("y_com_"))
-        verdict = judge(obs, d, terms, signal, signal_sigma, threshold)
+        verdict = judge(obs, d, terms, signal, signal_sigma, threshold, required=("dem_seeds",))
         n_seeds = int(dem["n_seeds"].max()) if "n_seeds" in dem else 1
         row = {"case": case, "n_seeds": n_seeds, **verdict.as_row()}
         if n_seeds < 2:

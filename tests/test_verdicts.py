@@ -65,13 +65,16 @@ def test_a_flat_dem_signal_is_inconclusive(rising_layer):
     assert "not above its uncertainty" in row["note"]
 
 
-def test_one_seed_without_any_other_term_is_inconclusive_and_says_so(rising_layer):
+def test_one_seed_is_inconclusive_and_says_so_whatever_the_other_terms(rising_layer):
     t, truth = rising_layer
     dem = pd.DataFrame({"t": t, "y_com_L": truth})
-    model = pd.DataFrame({"t": t, "y_com_L": truth + 0.1})
-    row = vd.case_verdicts("synthetic", model, dem).iloc[0]
-    assert row["verdict"] == vd.INCONCLUSIVE
-    assert "one DEM seed" in row["note"] and "no uncertainty measured" in row["note"]
+    band = pd.DataFrame({"t": t, "y_com_L": np.full(t.size, 0.01)})
+    for shift in (0.0, 2.0):          # agreeing or far off: without the DEM's own noise, no verdict
+        model = pd.DataFrame({"t": t, "y_com_L": truth + shift})
+        row = vd.case_verdicts("synthetic", model, dem, model_band_at=band).iloc[0]
+        assert row["verdict"] == vd.INCONCLUSIVE
+        assert "one DEM seed" in row["note"] and "no verdict without dem_seeds" in row["note"]
+        assert row["sigma_calibration"] == pytest.approx(0.01) and np.isnan(row["sigma_dem_seeds"])
 
 
 def test_base_slip_is_the_first_bin_velocity_over_v_avg_beside_the_no_slip_model():

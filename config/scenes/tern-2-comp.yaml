@@ -13,7 +13,9 @@ depth: 28
 t_end: 5000
 dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, small: {t_end: 300}}
 cases:
-  a: {species: [{name: L, d: 2.0, fraction: 0.25}, {name: M, d: 1.5, fraction: 0.25}, {name: S, d: 1.0, fraction: 0.50}]}
+  # a: the medium species rises clearly; 3 small seeds for the verdicts' DEM uncertainty
+  a: {species: [{name: L, d: 2.0, fraction: 0.25}, {name: M, d: 1.5, fraction: 0.25}, {name: S, d: 1.0, fraction: 0.50}],
+     dem: {small: {seeds: [1, 2, 3]}}}
   b: {species: [{name: L, d: 2.0, fraction: 0.25}, {name: M, d: 1.5, fraction: 0.50}, {name: S, d: 1.0, fraction: 0.25}]}
   c: {species: [{name: L, d: 2.0, fraction: 0.50}, {name: M, d: 1.5, fraction: 0.25}, {name: S, d: 1.0, fraction: 0.25}]}
   d: {species: [{name: L, d: 2.0, fraction: 0.20}, {name: M, d: 1.5, fraction: 0.10}, {name: S, d: 1.0, fraction: 0.70}]}

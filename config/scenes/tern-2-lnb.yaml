@@ -12,4 +12,4 @@ init: lnb
 depth: 28
 t_end: 5000
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000, small: {restart_model_at: 200}}
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000, small: {restart_model_at: 200, seeds: [1, 2, 3]}}   # 3 small seeds: the verdicts' DEM uncertainty

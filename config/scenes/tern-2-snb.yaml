@@ -11,4 +11,4 @@ init: snb
 depth: 28
 t_end: 5000
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-dem: {base: [20, 20], seeds: [1], mpi_ranks: 4}
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, small: {seeds: [1, 2, 3]}}   # 3 small seeds: the verdicts' DEM uncertainty
