@@ -25,6 +25,13 @@ def test_lint_is_clean():
     assert "Congratulations, your workflow is in a good condition!" in out.stdout + out.stderr
 
 
+def test_rule_files_are_snakefmt_formatted():
+    """Snakemake's formatter leaves the Snakefile and every rule file as they are."""
+    proc = subprocess.run([sys.executable, "-m", "snakefmt", "--check", "Snakefile", "workflow/"], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
 @pytest.mark.parametrize("variant", ["small", "paper"])
 def test_whole_dag_dry_run(variant):
     out = snakemake("-n", "--config", f"variant={variant}")

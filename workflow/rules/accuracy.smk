@@ -1,18 +1,17 @@
-"""Accuracy and robustness: how accurate each number is and what it cost.
-
-- Continuum work-precision (``config accuracy.scenes``, model cases at paper size): grids
-  x tolerances against a 4x finer reference, error of y_com(t) and of the f_i profiles
-  against wall time, observed orders, the default settings marked
-  (results/accuracy/continuum/).
-- DEM scale (``accuracy.dem_scale``, small variant only): the small run of one scene against
-  the same scene in a larger box and with a second seed, both to a short t_end, with their
-  DEM cost (results/accuracy/dem_scale/).
-- Stiff/extreme suites (config/suites/): the model cases (also asserted by
-  tests/test_continuum_stiff.py) and the DEM cases, one table row per case
-  (results/accuracy/suites/).
-
-``accuracy.enabled: false`` leaves all of it out of the default run.
-"""
+# Accuracy and robustness: how accurate each number is and what it cost.
+#
+# - Continuum work-precision (``config accuracy.scenes``, model cases at paper size): grids
+#   x tolerances against a 4x finer reference, error of y_com(t) and of the f_i profiles
+#   against wall time, observed orders, the default settings marked
+#   (results/accuracy/continuum/).
+# - DEM scale (``accuracy.dem_scale``, small variant only): the small run of one scene against
+#   the same scene in a larger box and with a second seed, both to a short t_end, with their
+#   DEM cost (results/accuracy/dem_scale/).
+# - Stiff/extreme suites (config/suites/): the model cases (also asserted by
+#   tests/test_continuum_stiff.py) and the DEM cases, one table row per case
+#   (results/accuracy/suites/).
+#
+# ``accuracy.enabled: false`` leaves all of it out of the default run.
 
 
 rule accuracy_work_precision:
@@ -22,11 +21,13 @@ rule accuracy_work_precision:
     output:
         table="results/accuracy/continuum/{case}/work_precision.csv",
         facts="results/accuracy/continuum/{case}/work_precision.json",
-        figure=report("results/accuracy/continuum/{case}/work_precision.png", caption="../report/accuracy_work_precision.rst",
-                      category="Accuracy", subcategory="Continuum: error against run time", labels={"case": "{case}"}),
-    params:
-        settings=ACCURACY,
-        facts=lambda wc, output: read_json(output.facts),
+        figure=report(
+            "results/accuracy/continuum/{case}/work_precision.png",
+            caption="../report/accuracy_work_precision.rst",
+            category="Accuracy",
+            subcategory="Continuum: error against run time",
+            labels={"case": "{case}"},
+        ),
     log:
         "logs/accuracy/work_precision_{case}.log",
     benchmark:
@@ -37,6 +38,9 @@ rule accuracy_work_precision:
     resources:
         mem_mb=2000,
         runtime=30,
+    params:
+        settings=ACCURACY,
+        facts=lambda wc, output: read_json(output.facts),
     script:
         "../scripts/accuracy_work_precision.py"
 
@@ -45,10 +49,13 @@ rule accuracy_work_precision_table:
     input:
         expand("results/accuracy/continuum/{case}/work_precision.csv", case=WP_CASES),
     output:
-        report("results/accuracy/continuum/work_precision.csv", caption="../report/accuracy_work_precision_table.rst",
-               category="Accuracy", subcategory="Continuum: error against run time", labels={"case": "all", "figure": "table"}),
-    params:
-        facts=lambda wc, input: [read_json(p.replace(".csv", ".json")) for p in input],
+        report(
+            "results/accuracy/continuum/work_precision.csv",
+            caption="../report/accuracy_work_precision_table.rst",
+            category="Accuracy",
+            subcategory="Continuum: error against run time",
+            labels={"case": "all", "figure": "table"},
+        ),
     log:
         "logs/accuracy/work_precision_table.log",
     benchmark:
@@ -58,6 +65,8 @@ rule accuracy_work_precision_table:
     threads: 1
     resources:
         runtime=2,
+    params:
+        facts=lambda wc, input: [read_json(p.replace(".csv", ".json")) for p in input],
     script:
         "../scripts/accuracy_table.py"
 
@@ -67,22 +76,27 @@ rule accuracy_model_suite:
     input:
         suite=f"{SUITES_DIR}/{{suite}}.yaml",
     output:
-        table=report("results/accuracy/suites/{suite}.csv", caption="../report/accuracy_model_suite.rst",
-                     category="Accuracy", subcategory="Stiff and extreme cases", labels={"suite": "{suite}"}),
+        table=report(
+            "results/accuracy/suites/{suite}.csv",
+            caption="../report/accuracy_model_suite.rst",
+            category="Accuracy",
+            subcategory="Stiff and extreme cases",
+            labels={"suite": "{suite}"},
+        ),
         facts="results/accuracy/suites/{suite}.json",
-    params:
-        facts=lambda wc, output: read_json(output.facts, default=[]),
-    wildcard_constraints:
-        suite="[^./]+",
     log:
         "logs/accuracy/{suite}.log",
     benchmark:
         "results/benchmarks/accuracy/{suite}.tsv"
+    wildcard_constraints:
+        suite="[^./]+",
     conda:
         "../envs/segbench.yaml"
     threads: 1
     resources:
         runtime=20,
+    params:
+        facts=lambda wc, output: read_json(output.facts, default=[]),
     script:
         "../scripts/accuracy_model_suite.py"
 
@@ -94,13 +108,14 @@ rule accuracy_dem_suite:
         tables=expand("results/{case}/dem/timeseries.csv", case=DEM_SUITE_CASES),
         scenes=expand("results/{case}/scene.yaml", case=DEM_SUITE_CASES),
     output:
-        table=report(f"results/accuracy/suites/{ACCURACY['dem_suite']}.{VARIANT}.csv", caption="../report/accuracy_dem_suite.rst",
-                     category="Accuracy", subcategory="Stiff and extreme cases", labels={"suite": ACCURACY["dem_suite"]}),
+        table=report(
+            f"results/accuracy/suites/{ACCURACY['dem_suite']}.{VARIANT}.csv",
+            caption="../report/accuracy_dem_suite.rst",
+            category="Accuracy",
+            subcategory="Stiff and extreme cases",
+            labels={"suite": ACCURACY["dem_suite"]},
+        ),
         facts=f"results/accuracy/suites/{ACCURACY['dem_suite']}.{VARIANT}.json",
-    params:
-        cases=DEM_SUITE_CASES,
-        lmp=config.get("lmp", "lmp"),
-        facts=lambda wc, output: read_json(output.facts, default=[]),
     log:
         f"logs/accuracy/{ACCURACY['dem_suite']}.{VARIANT}.log",
     benchmark:
@@ -110,6 +125,10 @@ rule accuracy_dem_suite:
     threads: 1
     resources:
         runtime=5,
+    params:
+        cases=DEM_SUITE_CASES,
+        lmp=config.get("lmp", "lmp"),
+        facts=lambda wc, output: read_json(output.facts, default=[]),
     script:
         "../scripts/accuracy_dem_suite.py"
 
@@ -123,14 +142,14 @@ rule accuracy_dem_scale:
         timeseries=expand("results/{case}/dem/timeseries.csv", case=DEM_SCALE_CASES),
         runs=[_case_runs(c)[0] for c in DEM_SCALE_CASES],
     output:
-        figure=report("results/accuracy/dem_scale/dem_scale.png", caption="../report/accuracy_dem_scale.rst",
-                      category="Accuracy", subcategory="DEM: small scale against larger box and second seed"),
+        figure=report(
+            "results/accuracy/dem_scale/dem_scale.png",
+            caption="../report/accuracy_dem_scale.rst",
+            category="Accuracy",
+            subcategory="DEM: small scale against larger box and second seed",
+        ),
         table="results/accuracy/dem_scale/dem_scale.csv",
         facts="results/accuracy/dem_scale/dem_scale.json",
-    params:
-        labels=[CASES[c]["label"] for c in DEM_SCALE_CASES],
-        reference=f"{ACCURACY['dem_scale']['scene']}.{VARIANT}",
-        facts=lambda wc, output: read_json(output.facts),
     log:
         "logs/accuracy/dem_scale.log",
     benchmark:
@@ -140,6 +159,10 @@ rule accuracy_dem_scale:
     threads: 1
     resources:
         runtime=5,
+    params:
+        labels=[CASES[c]["label"] for c in DEM_SCALE_CASES],
+        reference=f"{ACCURACY['dem_scale']['scene']}.{VARIANT}",
+        facts=lambda wc, output: read_json(output.facts),
     script:
         "../scripts/accuracy_dem_scale.py"
 

@@ -1,4 +1,4 @@
-"""Case table and inputs of the accuracy rules (accuracy.smk); included after common.smk."""
+# Case table and inputs of the accuracy rules (accuracy.smk); included after common.smk.
 
 
 ACCURACY = config["accuracy"]
@@ -23,30 +23,56 @@ def _accuracy_cases():
     try:
         for sc in scenes.read_scene_file(suite) if SUITES else []:
             scv = sc.at_variant(VARIANT)
-            table[f"{sc.name}.{VARIANT}"] = {"file": str(suite), "name": sc.name, "figure": "stiff-dem", "kind": "accuracy",
-                                            "variant": VARIANT, "dem": False, "seeds": list(scv.dem["seeds"]),
-                                            "restart": None, "suite": True}
+            table[f"{sc.name}.{VARIANT}"] = {
+                "file": str(suite),
+                "name": sc.name,
+                "figure": "stiff-dem",
+                "kind": "accuracy",
+                "variant": VARIANT,
+                "dem": False,
+                "seeds": list(scv.dem["seeds"]),
+                "restart": None,
+                "suite": True,
+            }
     except scenes.SceneError as exc:
         raise WorkflowError(f"invalid DEM suite scene: {exc}")
     scale = ACCURACY["dem_scale"]
     reference = f"{scale['scene']}.{VARIANT}"
     if scale["enabled"] and VARIANT == "small" and reference in DEM_CASES:
         facts = CASES[reference]
-        base = {"file": facts["file"], "name": facts["name"], "figure": "dem-scale", "kind": "accuracy",
-                "variant": VARIANT, "dem": False, "restart": None, "suite": False, "reference": reference}
+        base = {
+            "file": facts["file"],
+            "name": facts["name"],
+            "figure": "dem-scale",
+            "kind": "accuracy",
+            "variant": VARIANT,
+            "dem": False,
+            "restart": None,
+            "suite": False,
+            "reference": reference,
+        }
         seed = int(scale["second_seed"])
         box = [float(x) for x in scale["larger_base"]]
-        table[f"{reference}-seed{seed}"] = dict(base, seeds=[seed], label=f"second seed ({seed})",
-                                                changes={"t_end": scale["t_end"], "dem": {"seeds": [seed]}})
+        table[f"{reference}-seed{seed}"] = dict(
+            base,
+            seeds=[seed],
+            label=f"second seed ({seed})",
+            changes={"t_end": scale["t_end"], "dem": {"seeds": [seed]}},
+        )
         table[f"{reference}-box{box[0]:g}x{box[1]:g}"] = dict(
-            base, seeds=[facts["seeds"][0]], label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
-            changes={"t_end": scale["t_end"], "dem": {"base": box}})
+            base,
+            seeds=[facts["seeds"][0]],
+            label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
+            changes={"t_end": scale["t_end"], "dem": {"base": box}},
+        )
     return table
 
 
 ACCURACY_CASES = _accuracy_cases()
 if set(CASES) & set(ACCURACY_CASES):
-    raise WorkflowError(f"accuracy case names clash with scene cases: {sorted(set(CASES) & set(ACCURACY_CASES))}")
+    raise WorkflowError(
+        f"accuracy case names clash with scene cases: {sorted(set(CASES) & set(ACCURACY_CASES))}"
+    )
 CASES.update(ACCURACY_CASES)
 WP_CASES = [c for c in ACCURACY["scenes"] if ACCURACY["enabled"] and c in CHUTE_CASES]
 DEM_SUITE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f["suite"])
@@ -56,10 +82,18 @@ DEM_SCALE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if not f["suite"])
 def accuracy_targets():
     if not ACCURACY["enabled"]:
         return []
-    targets = expand("results/accuracy/continuum/{case}/work_precision.png", case=WP_CASES)
+    targets = expand(
+        "results/accuracy/continuum/{case}/work_precision.png", case=WP_CASES
+    )
     targets += ["results/accuracy/continuum/work_precision.csv"] if WP_CASES else []
-    targets += [f"results/accuracy/suites/{ACCURACY['model_suite']}.csv"] if SUITES else []
-    targets += [f"results/accuracy/suites/{ACCURACY['dem_suite']}.{VARIANT}.csv"] if DEM_SUITE_CASES else []
+    targets += (
+        [f"results/accuracy/suites/{ACCURACY['model_suite']}.csv"] if SUITES else []
+    )
+    targets += (
+        [f"results/accuracy/suites/{ACCURACY['dem_suite']}.{VARIANT}.csv"]
+        if DEM_SUITE_CASES
+        else []
+    )
     targets += ["results/accuracy/dem_scale/dem_scale.png"] if DEM_SCALE_CASES else []
     return targets
 

@@ -1,10 +1,9 @@
-"""Calibration: mu(I), phi(I), a, c (and chi_phi) fitted from this run's own DEM.
-
-The calibration cases (config/calibration/, at the configured variant) run through the DEM
-rules of dem.smk with per-atom stress output. Their steady states are binned here, fitted,
-and written to results/calibration/parameters.yaml, which the DEM comparisons of this run
-use (resolve_scene); model-only cases keep the committed set (scene/parameters/).
-"""
+# Calibration: mu(I), phi(I), a, c (and chi_phi) fitted from this run's own DEM.
+#
+# The calibration cases (config/calibration/, at the configured variant) run through the DEM
+# rules of dem.smk with per-atom stress output. Their steady states are binned here, fitted,
+# and written to results/calibration/parameters.yaml, which the DEM comparisons of this run
+# use (resolve_scene); model-only cases keep the committed set (scene/parameters/).
 
 
 rule calibration_bulk:
@@ -16,8 +15,6 @@ rule calibration_bulk:
         bulk="results/{case}/calibration/bulk.json",
         profiles="results/{case}/calibration/profiles.csv",
         vavg="results/{case}/calibration/vavg.csv",
-    params:
-        settings=config["calibration"],
     log:
         "logs/{case}/calibration_bulk.log",
     benchmark:
@@ -28,6 +25,8 @@ rule calibration_bulk:
     resources:
         mem_mb=2000,
         runtime=20,
+    params:
+        settings=config["calibration"],
     script:
         "../scripts/calibrate_bulk.py"
 
@@ -38,13 +37,18 @@ rule calibration_rheology:
         bulk=expand("results/{case}/calibration/bulk.json", case=CALIBRATION_RHEOLOGY),
     output:
         fit="results/calibration/rheology.json",
-        mu=report("results/calibration/mu_I.png", caption="../report/calibration_mu.rst",
-                  category="Calibration", labels={"figure": "mu(I)"}),
-        phi=report("results/calibration/phi_I.png", caption="../report/calibration_phi.rst",
-                   category="Calibration", labels={"figure": "phi(I) and P/sigma_yy"}),
-    params:
-        settings=config["calibration"],
-        fit=lambda wc, output: read_json(output.fit),
+        mu=report(
+            "results/calibration/mu_I.png",
+            caption="../report/calibration_mu.rst",
+            category="Calibration",
+            labels={"figure": "mu(I)"},
+        ),
+        phi=report(
+            "results/calibration/phi_I.png",
+            caption="../report/calibration_phi.rst",
+            category="Calibration",
+            labels={"figure": "phi(I) and P/sigma_yy"},
+        ),
     log:
         "logs/calibration/rheology.log",
     benchmark:
@@ -54,28 +58,34 @@ rule calibration_rheology:
     threads: 1
     resources:
         runtime=5,
+    params:
+        settings=config["calibration"],
+        fit=lambda wc, output: read_json(output.fit),
     script:
         "../scripts/calibrate_rheology.py"
 
 
 rule calibration_drag:
     """c from the binary mixture's y_com(t) (the model with the fitted rheology matched to the
-    DEM), chi_phi from its bulk phi; writes the fitted parameter set with its provenance."""
+    DEM), chi_phi from its bulk phi; writes the fitted parameter set with its provenance.
+    """
     input:
         rheology="results/calibration/rheology.json",
         bulk=expand("results/{case}/calibration/bulk.json", case=CALIBRATION_MIXTURES),
         scenes=expand("results/{case}/scene.yaml", case=CALIBRATION_MIXTURES),
-        dem_timeseries=expand("results/{case}/dem/timeseries.csv", case=CALIBRATION_MIXTURES),
+        dem_timeseries=expand(
+            "results/{case}/dem/timeseries.csv", case=CALIBRATION_MIXTURES
+        ),
         runs=calibration_mixture_runs(),
     output:
         parameters="results/calibration/parameters.yaml",
         drag="results/calibration/drag.json",
-        figure=report("results/calibration/binary_fit.png", caption="../report/calibration_binary.rst",
-                      category="Calibration", labels={"figure": "binary y_com(t), c and chi_phi"}),
-    params:
-        settings=config["calibration"],
-        cases=CALIBRATION_MIXTURES,
-        fit=lambda wc, output: read_json(output.drag),
+        figure=report(
+            "results/calibration/binary_fit.png",
+            caption="../report/calibration_binary.rst",
+            category="Calibration",
+            labels={"figure": "binary y_com(t), c and chi_phi"},
+        ),
     log:
         "logs/calibration/drag.log",
     benchmark:
@@ -85,6 +95,10 @@ rule calibration_drag:
     threads: 1
     resources:
         runtime=30,
+    params:
+        settings=config["calibration"],
+        cases=CALIBRATION_MIXTURES,
+        fit=lambda wc, output: read_json(output.drag),
     script:
         "../scripts/calibrate_drag.py"
 
@@ -104,8 +118,6 @@ rule model_phi_composition:
         timeseries="results/{case}/model_phicomp/timeseries.csv",
         profiles="results/{case}/model_phicomp/profiles.csv",
         run="results/{case}/model_phicomp/run.json",
-    params:
-        model_overrides={"phi_composition": True},
     log:
         "logs/{case}/continuum_phicomp.log",
     benchmark:
@@ -116,6 +128,8 @@ rule model_phi_composition:
     resources:
         mem_mb=1000,
         runtime=20,
+    params:
+        model_overrides={"phi_composition": True},
     script:
         "../scripts/run_continuum.py"
 
@@ -133,12 +147,13 @@ rule phi_composition_compare:
     output:
         table="results/{case}/compare_phicomp/errors.csv",
         gap="results/{case}/compare_phicomp/gap_change.csv",
-        figure=report("results/{case}/compare_phicomp/phi_composition.png", caption="../report/phi_composition.rst",
-                      category="DEM vs model", subcategory="{case}",
-                      labels={"case": "{case}", "figure": "phi_max(f) option"}),
-    params:
-        table=lambda wc, output: read_csv_records(output.table),
-        gap=lambda wc, output: read_csv_records(output.gap),
+        figure=report(
+            "results/{case}/compare_phicomp/phi_composition.png",
+            caption="../report/phi_composition.rst",
+            category="DEM vs model",
+            subcategory="{case}",
+            labels={"case": "{case}", "figure": "phi_max(f) option"},
+        ),
     log:
         "logs/{case}/phi_composition_compare.log",
     benchmark:
@@ -148,5 +163,8 @@ rule phi_composition_compare:
     threads: 1
     resources:
         runtime=5,
+    params:
+        table=lambda wc, output: read_csv_records(output.table),
+        gap=lambda wc, output: read_csv_records(output.gap),
     script:
         "../scripts/calibrate_phi_composition.py"

@@ -1,10 +1,9 @@
-"""Config validation, the case table and the functions rules use to find their inputs.
-
-A *case* is one resolved scene the workflow runs, and one folder under results/:
-- ``results/<name>/``: the model at the paper's size (every chute scene case);
-- ``results/<name>.<variant>/``: a DEM case at the configured variant (DEM scenes only), with
-  its DEM runs, the model matched to them, and their comparison.
-"""
+# Config validation, the case table and the functions rules use to find their inputs.
+#
+# A *case* is one resolved scene the workflow runs, and one folder under results/:
+# - ``results/<name>/``: the model at the paper's size (every chute scene case);
+# - ``results/<name>.<variant>/``: a DEM case at the configured variant (DEM scenes only), with
+#   its DEM runs, the model matched to them, and their comparison.
 
 import json
 import re
@@ -28,7 +27,13 @@ def _scene_files():
         wanted = set(config["scenes"])
         unknown = wanted - {f.stem for f in files}
         if unknown:
-            refuse_scene(scenes.SceneError("config", "scenes", f"no scene file for {sorted(unknown)} in {folder}"))
+            refuse_scene(
+                scenes.SceneError(
+                    "config",
+                    "scenes",
+                    f"no scene file for {sorted(unknown)} in {folder}",
+                )
+            )
         files = [f for f in files if f.stem in wanted]
     return files
 
@@ -53,7 +58,11 @@ def checked_scene_file(path):
             if sc.kind == "chute":
                 scenes.check_model_run(sc)
             scv = None
-            if sc.has_dem and config["dem"] and not (VARIANT == "small" and sc.dem["small"]["skip"]):
+            if (
+                sc.has_dem
+                and config["dem"]
+                and not (VARIANT == "small" and sc.dem["small"]["skip"])
+            ):
                 scv = sc.at_variant(VARIANT)
                 check_scene(scv)
             checked.append((sc, scv))
@@ -67,14 +76,24 @@ def _case_table():
     table = {}
     for path in _scene_files():
         for sc, scv in checked_scene_file(path):
-            base = {"file": str(path), "name": sc.name, "figure": sc.data["figure"] or path.stem, "kind": sc.kind}
+            base = {
+                "file": str(path),
+                "name": sc.name,
+                "figure": sc.data["figure"] or path.stem,
+                "kind": sc.kind,
+            }
             if sc.name in table:
                 raise WorkflowError(f"{path}: case name {sc.name} is used twice")
             table[sc.name] = dict(base, variant=None, dem=False)
             if scv is not None:
                 restart = scv.dem["restart_model_at"]
-                table[f"{sc.name}.{VARIANT}"] = dict(base, variant=VARIANT, dem=True, seeds=list(scv.dem["seeds"]),
-                                                     restart=restart)
+                table[f"{sc.name}.{VARIANT}"] = dict(
+                    base,
+                    variant=VARIANT,
+                    dem=True,
+                    seeds=list(scv.dem["seeds"]),
+                    restart=restart,
+                )
     return table
 
 
@@ -82,7 +101,11 @@ def _calibration_table():
     """Calibration cases (config/calibration): DEM runs with per-atom stress, at the variant."""
     table = {}
     # the refit serves only the DEM comparisons: none selected, no calibration
-    if not (config["dem"] and config["calibration"]["enabled"] and any(f["dem"] for f in CASES.values())):
+    if not (
+        config["dem"]
+        and config["calibration"]["enabled"]
+        and any(f["dem"] for f in CASES.values())
+    ):
         return table
     from lammps_inputs.layout import check_scene
 
@@ -93,11 +116,23 @@ def _calibration_table():
                 scv = sc.at_variant(VARIANT)
                 check_scene(scv)
                 if not scv.dem["sampling"]["stress"]:
-                    raise scenes.SceneError(str(path), "dem.sampling.stress", "a calibration scene needs the stress output")
+                    raise scenes.SceneError(
+                        str(path),
+                        "dem.sampling.stress",
+                        "a calibration scene needs the stress output",
+                    )
                 table[f"{sc.name}.{VARIANT}"] = {
-                    "file": str(path), "name": sc.name, "figure": "calibration", "kind": "calibration",
-                    "variant": VARIANT, "dem": False, "calibration": True, "seeds": list(scv.dem["seeds"]),
-                    "restart": None, "mixture": len(sc.species) > 1}
+                    "file": str(path),
+                    "name": sc.name,
+                    "figure": "calibration",
+                    "kind": "calibration",
+                    "variant": VARIANT,
+                    "dem": False,
+                    "calibration": True,
+                    "seeds": list(scv.dem["seeds"]),
+                    "restart": None,
+                    "mixture": len(sc.species) > 1,
+                }
         except scenes.SceneError as exc:
             refuse_scene(exc)
     return table
@@ -106,13 +141,19 @@ def _calibration_table():
 CASES = _case_table()
 CALIBRATION_CASES = _calibration_table()
 if set(CASES) & set(CALIBRATION_CASES):
-    raise WorkflowError(f"calibration case names clash with scene cases: {sorted(set(CASES) & set(CALIBRATION_CASES))}")
+    raise WorkflowError(
+        f"calibration case names clash with scene cases: {sorted(set(CASES) & set(CALIBRATION_CASES))}"
+    )
 CASES.update(CALIBRATION_CASES)
-CALIBRATION_RHEOLOGY = sorted(c for c, f in CALIBRATION_CASES.items() if not f["mixture"])
+CALIBRATION_RHEOLOGY = sorted(
+    c for c, f in CALIBRATION_CASES.items() if not f["mixture"]
+)
 CALIBRATION_MIXTURES = sorted(c for c, f in CALIBRATION_CASES.items() if f["mixture"])
 #: the parameter set the DEM comparisons use: refitted from this run's DEM, or the committed one
 REFIT = "results/calibration/parameters.yaml" if CALIBRATION_CASES else None
-CHUTE_CASES = sorted(c for c, f in CASES.items() if f["kind"] == "chute" and not f["dem"])
+CHUTE_CASES = sorted(
+    c for c, f in CASES.items() if f["kind"] == "chute" and not f["dem"]
+)
 MAP_CASES = sorted(c for c, f in CASES.items() if f["kind"] == "alpha_map")
 DEM_CASES = sorted(c for c, f in CASES.items() if f["dem"])
 RESTART_CASES = sorted(c for c in DEM_CASES if CASES[c]["restart"] is not None)
@@ -152,8 +193,11 @@ def case_facts(wildcards):
 
 
 def dem_seed_runs(wildcards):
-    return expand("results/{case}/dem/seed{seed}/complete.json", case=wildcards.case,
-                  seed=CASES[wildcards.case]["seeds"])
+    return expand(
+        "results/{case}/dem/seed{seed}/complete.json",
+        case=wildcards.case,
+        seed=CASES[wildcards.case]["seeds"],
+    )
 
 
 def overlay_groups():
@@ -164,7 +208,9 @@ def overlay_groups():
         if facts["figure"] in config["overlay_figures"]:
             stem, _, _ = case.rpartition("-")
             groups.setdefault(stem, []).append(case)
-    return {stem: sorted(members) for stem, members in groups.items() if len(members) == 2}
+    return {
+        stem: sorted(members) for stem, members in groups.items() if len(members) == 2
+    }
 
 
 def model_scene_files():
@@ -173,7 +219,9 @@ def model_scene_files():
     files = {}
     for case in CHUTE_CASES:
         stem = Path(CASES[case]["file"]).stem
-        entry = files.setdefault(stem, {"file": CASES[case]["file"], "cases": [], "overlays": {}})
+        entry = files.setdefault(
+            stem, {"file": CASES[case]["file"], "cases": [], "overlays": {}}
+        )
         entry["cases"].append(case)
     for pair, members in OVERLAYS.items():
         files[Path(CASES[members[0]]["file"]).stem]["overlays"][pair] = members
@@ -183,7 +231,10 @@ def model_scene_files():
 def model_file_outputs(stem):
     """Where a scene file's model-only cases and figures go (results/figures/<stem>/)."""
     entry = MODEL_FILES[stem]
-    figures = {kind: f"results/figures/{stem}/{kind}.png" for kind in ("ycom", "profiles", "vavg")}
+    figures = {
+        kind: f"results/figures/{stem}/{kind}.png"
+        for kind in ("ycom", "profiles", "vavg")
+    }
     if entry["overlays"]:
         figures["overlays"] = f"results/figures/{stem}/overlays.png"
     return figures
@@ -213,7 +264,11 @@ def dem_ranks(wildcards):
     from lammps_inputs.layout import planned_ranks
 
     facts = CASES[wildcards.case]
-    return planned_ranks(scenes.load_scene(facts["file"], case=facts["name"]).at_variant(facts["variant"]))
+    return planned_ranks(
+        scenes.load_scene(facts["file"], case=facts["name"]).at_variant(
+            facts["variant"]
+        )
+    )
 
 
 def compare_inputs(wildcards):
@@ -235,7 +290,9 @@ def compare_inputs(wildcards):
 def scene_targets(wildcards):
     members = [c for c, f in CASES.items() if f["figure"] == wildcards.figure]
     if not members:
-        raise WorkflowError(f"no scene '{wildcards.figure}'; scenes are {sorted({f['figure'] for f in CASES.values()})}")
+        raise WorkflowError(
+            f"no scene '{wildcards.figure}'; scenes are {sorted({f['figure'] for f in CASES.values()})}"
+        )
     targets = []
     for case in members:
         facts = CASES[case]
@@ -251,21 +308,25 @@ def scene_targets(wildcards):
 
 
 def continuum_targets():
-    return (
-        [path for stem in sorted(MODEL_FILES) for path in model_file_outputs(stem).values()]
-        + expand("results/{case}/figures/alpha_map.png", case=MAP_CASES)
-    )
+    return [
+        path
+        for stem in sorted(MODEL_FILES)
+        for path in model_file_outputs(stem).values()
+    ] + expand("results/{case}/figures/alpha_map.png", case=MAP_CASES)
 
 
 def dem_targets():
-    return (
-        expand("results/{case}/compare/ycom.png", case=DEM_CASES)
-        + (["results/summary.csv", "results/verdicts.csv"] if DEM_CASES else [])
+    return expand("results/{case}/compare/ycom.png", case=DEM_CASES) + (
+        ["results/summary.csv", "results/verdicts.csv"] if DEM_CASES else []
     )
 
 
 def calibration_mixture_runs():
-    return [f"results/{c}/dem/seed{s}/complete.json" for c in CALIBRATION_MIXTURES for s in CASES[c]["seeds"]]
+    return [
+        f"results/{c}/dem/seed{s}/complete.json"
+        for c in CALIBRATION_MIXTURES
+        for s in CASES[c]["seeds"]
+    ]
 
 
 def read_csv_records(path):
@@ -279,7 +340,9 @@ def read_csv_records(path):
         return []
 
 
-PHI_COMPOSITION_CASES = sorted(c for c in DEM_CASES if CASES[c]["figure"] in config["phi_composition_figures"])
+PHI_COMPOSITION_CASES = sorted(
+    c for c in DEM_CASES if CASES[c]["figure"] in config["phi_composition_figures"]
+)
 
 
 def calibration_targets():
@@ -292,21 +355,32 @@ def phi_composition_targets():
     """Beyond the paper: both models against the DEM of these cases (needs the calibration's chi_phi)."""
     if not CALIBRATION_CASES:
         return []
-    return expand("results/{case}/compare_phicomp/phi_composition.png", case=PHI_COMPOSITION_CASES)
+    return expand(
+        "results/{case}/compare_phicomp/phi_composition.png", case=PHI_COMPOSITION_CASES
+    )
 
 
 def all_targets(wildcards=None):
-    return continuum_targets() + calibration_targets() + dem_targets() + phi_composition_targets() + accuracy_targets()   # accuracy.smk
+    return (
+        continuum_targets()
+        + calibration_targets()
+        + dem_targets()
+        + phi_composition_targets()
+        + accuracy_targets()
+    )  # accuracy.smk
 
 
 def parameter_set_of_model(wildcards):
     """The parameter-set file whose fit block (sd, correlations) the model's band is drawn from:
-    the refit of this run where the model uses it, else the file of the scene's own set."""
+    the refit of this run where the model uses it, else the file of the scene's own set.
+    """
     facts = CASES[wildcards.case]
     sc = scenes.load_scene(facts["file"], case=facts["name"])
     if REFIT and sc.model["parameter_set"] == scenes.default_parameter_set():
         return REFIT
-    return str(scenes.parameter_set_file(sc.model["parameter_set"], Path(facts["file"]).parent))
+    return str(
+        scenes.parameter_set_file(sc.model["parameter_set"], Path(facts["file"]).parent)
+    )
 
 
 def small_scale_input(wildcards):

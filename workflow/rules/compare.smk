@@ -1,4 +1,4 @@
-"""DEM against the model: errors per case, paper-style figures, the summary table over cases."""
+# DEM against the model: errors per case, paper-style figures, the summary table over cases.
 
 
 rule compare:
@@ -8,18 +8,41 @@ rule compare:
         errors="results/{case}/compare/errors.json",
         summary="results/{case}/compare/summary.csv",
         facts="results/{case}/compare/facts.json",
-        ycom=report("results/{case}/compare/ycom.png", caption="../report/compare_ycom.rst",
-                    category="DEM vs model", subcategory="{case}", labels={"case": "{case}", "figure": "y_com(t)"}),
-        profiles=report("results/{case}/compare/profiles.png", caption="../report/compare_profiles.rst",
-                        category="DEM vs model", subcategory="{case}", labels={"case": "{case}", "figure": "profiles"}),
-        vavg=report("results/{case}/compare/vavg.png", caption="../report/compare_vavg.rst",
-                    category="DEM vs model", subcategory="{case}", labels={"case": "{case}", "figure": "v_avg(t)"}),
-        phi=report("results/{case}/compare/phi_profiles.png", caption="../report/compare_phi.rst",
-                   category="DEM vs model", subcategory="{case}", labels={"case": "{case}", "figure": "phi(y)"}),
-        snapshots=report("results/{case}/compare/snapshots_side.png", caption="../report/snapshots.rst",
-                         category="DEM vs model", subcategory="{case}", labels={"case": "{case}", "figure": "snapshots"}),
-    params:
-        facts=lambda wc, output: read_json(output.facts),
+        ycom=report(
+            "results/{case}/compare/ycom.png",
+            caption="../report/compare_ycom.rst",
+            category="DEM vs model",
+            subcategory="{case}",
+            labels={"case": "{case}", "figure": "y_com(t)"},
+        ),
+        profiles=report(
+            "results/{case}/compare/profiles.png",
+            caption="../report/compare_profiles.rst",
+            category="DEM vs model",
+            subcategory="{case}",
+            labels={"case": "{case}", "figure": "profiles"},
+        ),
+        vavg=report(
+            "results/{case}/compare/vavg.png",
+            caption="../report/compare_vavg.rst",
+            category="DEM vs model",
+            subcategory="{case}",
+            labels={"case": "{case}", "figure": "v_avg(t)"},
+        ),
+        phi=report(
+            "results/{case}/compare/phi_profiles.png",
+            caption="../report/compare_phi.rst",
+            category="DEM vs model",
+            subcategory="{case}",
+            labels={"case": "{case}", "figure": "phi(y)"},
+        ),
+        snapshots=report(
+            "results/{case}/compare/snapshots_side.png",
+            caption="../report/snapshots.rst",
+            category="DEM vs model",
+            subcategory="{case}",
+            labels={"case": "{case}", "figure": "snapshots"},
+        ),
     log:
         "logs/{case}/compare.log",
     benchmark:
@@ -30,6 +53,8 @@ rule compare:
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        facts=lambda wc, output: read_json(output.facts),
     script:
         "../scripts/compare_case.py"
 
@@ -38,7 +63,11 @@ rule summary:
     input:
         expand("results/{case}/compare/summary.csv", case=DEM_CASES),
     output:
-        table=report("results/summary.csv", caption="../report/summary.rst", category="DEM vs model"),
+        table=report(
+            "results/summary.csv",
+            caption="../report/summary.rst",
+            category="DEM vs model",
+        ),
         markdown="results/summary.md",
     log:
         "logs/summary.log",

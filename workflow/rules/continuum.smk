@@ -1,38 +1,37 @@
-"""Continuum model runs: every chute case at paper size, and the model matched to each DEM case."""
+# Continuum model runs: every chute case at paper size, and the model matched to each DEM case.
 
 
 rule resolve_scene:
     """The resolved scene of a DEM, calibration, accuracy or map case (rule model writes
     that of a model-only case itself)."""
-    wildcard_constraints:
-        case=case_pattern_except(CHUTE_CASES),
     input:
         scene=case_scene_file,
     output:
         "results/{case}/scene.yaml",
-    params:
-        facts=case_facts,
     log:
         "logs/{case}/resolve_scene.log",
+    wildcard_constraints:
+        case=case_pattern_except(CHUTE_CASES),
     conda:
         "../envs/segbench.yaml"
     threads: 1
     resources:
         runtime=2,
+    params:
+        facts=case_facts,
     script:
         "../scripts/resolve_scene.py"
 
 
 rule refit_scene:
     """A DEM case's scene with the parameter set refitted from this run's DEM (the model and
-    the comparison use it; a scene naming another set, and a scene's own values, still win)."""
+    the comparison use it; a scene naming another set, and a scene's own values, still win).
+    """
     input:
         scene="results/{case}/scene.yaml",
         parameters="results/calibration/parameters.yaml",
     output:
         "results/{case}/model/scene.yaml",
-    params:
-        facts=case_facts,
     log:
         "logs/{case}/refit_scene.log",
     conda:
@@ -40,6 +39,8 @@ rule refit_scene:
     threads: 1
     resources:
         runtime=2,
+    params:
+        facts=case_facts,
     script:
         "../scripts/resolve_scene.py"
 
@@ -58,25 +59,49 @@ for _stem, _entry in MODEL_FILES.items():
             scene_file=_entry["file"],
         output:
             scenes=expand("results/{case}/scene.yaml", case=_entry["cases"]),
-            timeseries=expand("results/{case}/model/timeseries.csv", case=_entry["cases"]),
+            timeseries=expand(
+                "results/{case}/model/timeseries.csv", case=_entry["cases"]
+            ),
             profiles=expand("results/{case}/model/profiles.csv", case=_entry["cases"]),
             runs=expand("results/{case}/model/run.json", case=_entry["cases"]),
-            ycom=report(_figures["ycom"], caption="../report/model_ycom.rst", category="Model (paper size)",
-                        subcategory=_stem, labels={"scene": _stem, "figure": "y_com(t)"}),
-            profiles_figure=report(_figures["profiles"], caption="../report/model_profiles.rst",
-                                   category="Model (paper size)", subcategory=_stem,
-                                   labels={"scene": _stem, "figure": "profiles"}),
-            vavg=report(_figures["vavg"], caption="../report/model_vavg.rst", category="Model (paper size)",
-                        subcategory=_stem, labels={"scene": _stem, "figure": "v_avg(t)"}),
-            overlays=[report(_figures["overlays"], caption="../report/overlay.rst", category="Model consistency checks",
-                             labels={"scene": _stem})] if "overlays" in _figures else [],
-            overlay_table=[f"results/figures/{_stem}/overlays.csv"] if "overlays" in _figures else [],
-        params:
-            stem=_stem,
-            cases=_entry["cases"],
-            overlays=_entry["overlays"],
-            facts=lambda wc, output: [read_json(path) for path in output.runs],
-            overlay_rows=lambda wc, output: read_csv_records(output.overlay_table[0]) if output.overlay_table else [],
+            ycom=report(
+                _figures["ycom"],
+                caption="../report/model_ycom.rst",
+                category="Model (paper size)",
+                subcategory=_stem,
+                labels={"scene": _stem, "figure": "y_com(t)"},
+            ),
+            profiles_figure=report(
+                _figures["profiles"],
+                caption="../report/model_profiles.rst",
+                category="Model (paper size)",
+                subcategory=_stem,
+                labels={"scene": _stem, "figure": "profiles"},
+            ),
+            vavg=report(
+                _figures["vavg"],
+                caption="../report/model_vavg.rst",
+                category="Model (paper size)",
+                subcategory=_stem,
+                labels={"scene": _stem, "figure": "v_avg(t)"},
+            ),
+            overlays=(
+                [
+                    report(
+                        _figures["overlays"],
+                        caption="../report/overlay.rst",
+                        category="Model consistency checks",
+                        labels={"scene": _stem},
+                    )
+                ]
+                if "overlays" in _figures
+                else []
+            ),
+            overlay_table=(
+                [f"results/figures/{_stem}/overlays.csv"]
+                if "overlays" in _figures
+                else []
+            ),
         log:
             f"logs/figures/{_stem}/model.log",
         conda:
@@ -85,14 +110,22 @@ for _stem, _entry in MODEL_FILES.items():
         resources:
             mem_mb=1000,
             runtime=30,
+        params:
+            stem=_stem,
+            cases=_entry["cases"],
+            overlays=_entry["overlays"],
+            facts=lambda wc, output: [read_json(path) for path in output.runs],
+            overlay_rows=lambda wc, output: (
+                read_csv_records(output.overlay_table[0])
+                if output.overlay_table
+                else []
+            ),
         script:
             "../scripts/model_scene_file.py"
 
 
 rule model_matched:
     """The model of a DEM case, holding as much material as the DEM layer (compared, no figures of its own)."""
-    wildcard_constraints:
-        case=case_pattern(DEM_CASES),
     input:
         unpack(model_inputs),
     output:
@@ -101,6 +134,8 @@ rule model_matched:
         run="results/{case}/model/run.json",
     log:
         "logs/{case}/continuum.log",
+    wildcard_constraints:
+        case=case_pattern(DEM_CASES),
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -121,8 +156,6 @@ rule model_restart:
         profiles="results/{case}/model_restart/profiles.csv",
         run="results/{case}/model_restart/run.json",
         init="results/{case}/model_restart/initial_state.csv",
-    params:
-        restart_time=lambda wc: CASES[wc.case]["restart"],
     log:
         "logs/{case}/continuum_restart.log",
     conda:
@@ -131,6 +164,8 @@ rule model_restart:
     resources:
         mem_mb=1000,
         runtime=20,
+    params:
+        restart_time=lambda wc: CASES[wc.case]["restart"],
     script:
         "../scripts/run_continuum.py"
 
@@ -139,8 +174,13 @@ rule alpha_map:
     input:
         scene="results/{case}/scene.yaml",
     output:
-        report("results/{case}/figures/alpha_map.png", caption="../report/alpha_map.rst",
-               category="Model (paper size)", subcategory="{case}", labels={"case": "{case}", "figure": "alpha map"}),
+        report(
+            "results/{case}/figures/alpha_map.png",
+            caption="../report/alpha_map.rst",
+            category="Model (paper size)",
+            subcategory="{case}",
+            labels={"case": "{case}", "figure": "alpha map"},
+        ),
     log:
         "logs/{case}/alpha_map.log",
     conda:

@@ -1,4 +1,5 @@
-"""DEM: LAMMPS decks for each seed of a DEM case, their runs (resumable), and binning."""
+# DEM: LAMMPS decks for each seed of a DEM case, their runs (resumable), and binning.
+
 
 include: "dem_resources.smk"
 
@@ -28,8 +29,6 @@ rule dem_run:
     output:
         # written only when LAMMPS finished cleanly: nothing looks complete after a failure
         complete="results/{case}/dem/seed{seed}/complete.json",
-    params:
-        lmp=config.get("lmp", "lmp"),
     log:
         "logs/{case}/dem_run_seed{seed}.log",
     benchmark:
@@ -47,6 +46,8 @@ rule dem_run:
         mpi=lambda wildcards, threads: "mpirun" if threads > 1 else "",
         mem_mb_per_cpu=1000,
         runtime=dem_runtime,
+    params:
+        lmp=config.get("lmp", "lmp"),
     script:
         "../scripts/dem_run.py"
 

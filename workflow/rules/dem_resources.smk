@@ -1,4 +1,4 @@
-"""Resources of the DEM runs: how long a LAMMPS job asks for (rule dem_run in dem.smk)."""
+# Resources of the DEM runs: how long a LAMMPS job asks for (rule dem_run in dem.smk).
 
 #: wall time per atom and step of these decks on one idle core (LAMMPS_NOTES.md: 56-62 ns)
 DEM_NS_PER_ATOM_STEP = 62.0
@@ -20,12 +20,22 @@ def dem_runtime(wildcards, threads):
     from lammps_inputs.layout import flowing_counts
 
     facts = CASES[wildcards.case]
-    sc = scenes.load_scene(facts["file"], case=facts["name"]).at_variant(facts["variant"])
+    sc = scenes.load_scene(facts["file"], case=facts["name"]).at_variant(
+        facts["variant"]
+    )
     dem = sc.dem
-    pairs = contact.pair_table(sc.diameters, float(dem["base_roughness"]["d"]), dem["contact"])
+    pairs = contact.pair_table(
+        sc.diameters, float(dem["base_roughness"]["d"]), dem["contact"]
+    )
     dt = contact.time_step(pairs, dem["contact"]["collision_steps"])
     # the base settles for up to 20 time units (lammps_inputs.deck), the layer up to settle.max_time
     steps = (sc.t_end + dem["settle"]["max_time"] + 20.0) / dt
-    seconds = steps * sum(flowing_counts(sc)) * DEM_NS_PER_ATOM_STEP * 1e-9 / (threads * DEM_PARALLEL_EFFICIENCY)
+    seconds = (
+        steps
+        * sum(flowing_counts(sc))
+        * DEM_NS_PER_ATOM_STEP
+        * 1e-9
+        / (threads * DEM_PARALLEL_EFFICIENCY)
+    )
     low, high = DEM_RUNTIME_BOUNDS
     return int(min(high, max(low, math.ceil(DEM_RUNTIME_MARGIN * seconds / 60.0))))

@@ -1,4 +1,4 @@
-"""One target per paper scene: `snakemake results/scenes/<figure>.done` builds everything of it."""
+# One target per paper scene: `snakemake results/scenes/<figure>.done` builds everything of it.
 
 
 rule scene:

@@ -1,17 +1,14 @@
-"""Verdicts: every DEM-vs-model comparison read against its error budget (analysis.verdicts).
-
-Per DEM case: the model's one-sigma calibration band (linear sensitivities to the fitted
-parameters, continuum.uncertainty; one extra solve per parameter), then the verdict per
-observable against the DEM seed standard error, that band and the small-scale systematic
-measured by the DEM scale study. Over all cases: results/verdicts.csv and its page in the
-report (category "1. Verdicts", first).
-"""
+# Verdicts: every DEM-vs-model comparison read against its error budget (analysis.verdicts).
+#
+# Per DEM case: the model's one-sigma calibration band (linear sensitivities to the fitted
+# parameters, continuum.uncertainty; one extra solve per parameter), then the verdict per
+# observable against the DEM seed standard error, that band and the small-scale systematic
+# measured by the DEM scale study. Over all cases: results/verdicts.csv and its page in the
+# report (category "1. Verdicts", first).
 
 
 rule model_band:
     """One-sigma calibration band of the model matched to a DEM case."""
-    wildcard_constraints:
-        case=case_pattern(DEM_CASES),
     input:
         unpack(model_inputs),
         parameter_set=parameter_set_of_model,
@@ -22,6 +19,8 @@ rule model_band:
         "logs/{case}/model_band.log",
     benchmark:
         "benchmarks/{case}/model_band.tsv"
+    wildcard_constraints:
+        case=case_pattern(DEM_CASES),
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -33,8 +32,6 @@ rule model_band:
 
 
 rule verdicts_case:
-    wildcard_constraints:
-        case=case_pattern(DEM_CASES),
     input:
         unpack(small_scale_input),
         scene=model_scene,
@@ -48,15 +45,17 @@ rule verdicts_case:
         table="results/{case}/compare/verdicts.csv",
         slip="results/{case}/compare/base_slip.csv",
         figure="results/{case}/compare/verdict_bands.png",
-    params:
-        threshold=config["verdicts"]["z_threshold"],
     log:
         "logs/{case}/verdicts.log",
+    wildcard_constraints:
+        case=case_pattern(DEM_CASES),
     conda:
         "../envs/segbench.yaml"
     threads: 1
     resources:
         runtime=5,
+    params:
+        threshold=config["verdicts"]["z_threshold"],
     script:
         "../scripts/verdicts_case.py"
 
@@ -66,10 +65,16 @@ rule verdicts:
         tables=expand("results/{case}/compare/verdicts.csv", case=DEM_CASES),
         figures=expand("results/{case}/compare/verdict_bands.png", case=DEM_CASES),
     output:
-        table=report("results/verdicts.csv", caption="../report/verdicts_table.rst", category="1. Verdicts"),
-        page=report("results/verdicts.html", caption="../report/verdicts.rst", category="1. Verdicts"),
-    params:
-        cases=DEM_CASES,
+        table=report(
+            "results/verdicts.csv",
+            caption="../report/verdicts_table.rst",
+            category="1. Verdicts",
+        ),
+        page=report(
+            "results/verdicts.html",
+            caption="../report/verdicts.rst",
+            category="1. Verdicts",
+        ),
     log:
         "logs/verdicts.log",
     conda:
@@ -77,5 +82,7 @@ rule verdicts:
     threads: 1
     resources:
         runtime=5,
+    params:
+        cases=DEM_CASES,
     script:
         "../scripts/verdicts.py"
