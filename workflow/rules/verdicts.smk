@@ -18,7 +18,7 @@ rule model_band:
     log:
         "logs/{case}/model_band.log",
     benchmark:
-        "benchmarks/{case}/model_band.tsv"
+        "results/benchmarks/{case}/model_band.tsv"
     wildcard_constraints:
         case=case_pattern(DEM_CASES),
     conda:
