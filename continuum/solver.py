@@ -24,6 +24,7 @@ from scipy.integrate import solve_ivp
 from scene import bulk_band
 from scene import observables
 from scene.flow import flow_window_refusal
+from scene.solids import solid_depth_at_rest
 
 from . import closures
 from .grid import Grid
@@ -221,8 +222,8 @@ def assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
         "jacobian_evaluations": int(sol.njev),
         "lu_decompositions": int(sol.nlu),
         "cells": int(system.grid.cells),
-        # the material the layer holds: solid volume per base area (d_s), h_min phi_max
-        "solid_depth": float(system.h_min * system.params["phi_max"]),
+        # the material the layer holds: solid volume per base area (d_s)
+        "solid_depth": solid_depth_at_rest(system.h_min, system.params["phi_max"]),
         "sum_f_error": float(np.max(np.abs(f.sum(axis=1) - 1.0))),
         # against the scene's overall fractions (a start that does not hold them shows here),
         # and the drift from the start alone (the scheme's conservation)

@@ -17,7 +17,7 @@ Two ways to carry it into an observable ``q`` (a column of ``timeseries.csv``):
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Mapping
 
 import numpy as np
 import pandas as pd
@@ -182,9 +182,3 @@ def fitted_covariance(scene, fit: Mapping) -> ParameterCovariance:
     return ParameterCovariance(tuple(cov.names[i] for i in keep), cov.mean[keep],
                                cov.covariance[np.ix_(keep, keep)], cov.note)
 
-
-def names_in(cov: ParameterCovariance, wanted: Sequence[str]) -> ParameterCovariance:
-    """The covariance restricted to ``wanted`` parameters (in ``cov``'s order)."""
-    keep = [i for i, n in enumerate(cov.names) if n in wanted]
-    return ParameterCovariance(tuple(cov.names[i] for i in keep), cov.mean[keep],
-                               cov.covariance[np.ix_(keep, keep)], cov.note)

@@ -11,6 +11,7 @@ import pandas as pd  # noqa: E402
 from continuum import uncertainty  # noqa: E402
 from continuum.solver import output_times  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.solids import depth_at_rest  # noqa: E402
 from scene.parameter_sets import read_parameter_set_file  # noqa: E402
 
 inp, out = snakemake.input, snakemake.output
@@ -18,7 +19,7 @@ sc = load_scene(inp.scene)
 fit = read_parameter_set_file(inp.parameter_set).get("fit", {})
 # the same material as the DEM layer, as the matched model itself (run_continuum.py)
 dem_ts = pd.read_csv(inp.dem_timeseries)
-h_min = float(dem_ts["solid_depth"].iloc[0]) / sc.params["phi_max"]
+h_min = depth_at_rest(float(dem_ts["solid_depth"].iloc[0]), sc.params["phi_max"])
 cov = uncertainty.fitted_covariance(sc, fit)
 start = time.perf_counter()
 band = uncertainty.linear_band(sc, cov, output_times(sc), h_min=h_min)
