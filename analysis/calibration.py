@@ -170,19 +170,17 @@ def angle_summary(state: BulkState, theta_deg: float) -> dict[str, float]:
     }
 
 
-#: The workflow's config schema: the owner of the calibration settings' defaults (they are user
-#: settings, ``calibration.*`` in ``config/config.yaml``); found relative to the repository.
-CONFIG_SCHEMA = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+#: The calibration settings' schema: the owner of their defaults and meanings (user settings,
+#: ``calibration.*`` in ``config/config.yaml``, whose schema takes them from here by ``$ref``).
+SETTINGS_SCHEMA = Path(__file__).with_name("calibration.schema.yaml")
 
 
 @functools.lru_cache(maxsize=None)
 def calibration_default(key: str):
-    """Default of ``calibration.<key>`` in the workflow's config schema (e.g. ``v_arrest`` -> 0.05)."""
-    import yaml
+    """Default of the calibration setting ``key`` (e.g. ``v_arrest`` -> 0.05), from :data:`SETTINGS_SCHEMA`."""
+    from scene import read_yaml
 
-    with open(CONFIG_SCHEMA) as fh:
-        schema = yaml.safe_load(fh)
-    return schema["properties"]["calibration"]["properties"][key]["default"]
+    return read_yaml(SETTINGS_SCHEMA)["$defs"]["settings"]["properties"][key]["default"]
 
 
 def _config_default(key: str):

@@ -220,15 +220,15 @@ def cases_figure(kind: str, cases: Sequence[Mapping]):
 def overlays_figure(pairs: Sequence[Mapping]):
     """Consistency checks: per pair, y_com(t) of two formulations (lines: first, symbols: second).
 
-    Each pair: ``label`` (its title), ``names`` (two case names), ``species``, ``diameters``
-    (those in both), ``first``, ``second`` (timeseries), ``worst`` (largest |dy_com| over time
-    and species).
+    Each pair: ``label`` (its title), ``names`` (two case names), ``legend`` (their labels:
+    the scene file's ``overlays[].legend``), ``species``, ``diameters`` (those in both),
+    ``first``, ``second`` (timeseries), ``worst`` (largest |dy_com| over time and species).
     """
     fig, axes = _panel_grid(len(pairs))
     for ax, pair in zip(axes, pairs):
-        a, b = pair["names"]
+        line_label, symbol_label = pair["legend"]
         draw_ycom(ax, pair["species"], pair["diameters"], dem=pair["second"], model=pair["first"],
-                  symbol_label=b.rpartition("-")[2], line_label=a.rpartition("-")[2],
+                  symbol_label=symbol_label, line_label=line_label,
                   title=f"{pair['label']}: max $|\\Delta y_{{com}}|$ = {pair['worst']:.1e}")
     fig.tight_layout()
     return fig

@@ -7,6 +7,7 @@ scenes through this package and nothing else; it imports none of them.
 from .core import (
     ALL_PARAMETERS,
     BAND_DIAMETERS,
+    FILE_FIELDS,
     OPTIONAL_PARAMETERS,
     PARAMETER_NAMES,
     VARIANTS,
@@ -22,6 +23,9 @@ from .core import (
     parameter_set_file,
     load_scene,
     parse_overrides,
+    Overlay,
+    SceneFile,
+    read_scene_document,
     read_scene_file,
     resolve_mapping,
     write_scene,
@@ -32,8 +36,9 @@ from .outputs import atomic_output_dir, atomic_output_file, check_output_dir
 from .yamlio import YamlError, parse_yaml, read_yaml
 
 __all__ = [
-    "ALL_PARAMETERS", "BAND_DIAMETERS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
+    "ALL_PARAMETERS", "BAND_DIAMETERS", "FILE_FIELDS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
     "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
+    "Overlay", "SceneFile", "read_scene_document",
     "resolve_mapping", "write_scene",
     "check_model_run", "flow_window_refusal", "steady_flow_window", "stress_ratio",
     "InitTable", "read_init_table", "atomic_output_dir", "atomic_output_file", "check_output_dir",

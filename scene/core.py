@@ -46,6 +46,9 @@ MAX_PROFILE_TIMES = 1000
 MAX_DEM_OUTPUTS = 100_000
 #: phi_avg leaves out this many largest diameters next to base and surface (at most h/4)
 BAND_DIAMETERS = 2.0
+#: fields of a scene file that relate its cases (overlays, extra comparisons): validated by
+#: :func:`read_scene_document` against their part of the schema, never part of one case
+FILE_FIELDS = ("overlays", "compare")
 
 
 def bulk_band(diameters, h: float) -> float:
@@ -254,6 +257,21 @@ def _schema() -> dict:
     return read_yaml(SCHEMA_PATH)
 
 
+@functools.lru_cache(maxsize=1)
+def _case_schema() -> dict:
+    """The schema of one case: the scene schema without the file's own fields (:data:`FILE_FIELDS`)."""
+    schema = copy.deepcopy(_schema())
+    for key in FILE_FIELDS:
+        schema["properties"].pop(key)
+    return schema
+
+
+@functools.lru_cache(maxsize=1)
+def _file_fields_schema() -> dict:
+    """The schema of a scene file's own fields (:data:`FILE_FIELDS`), defaults included."""
+    return {"type": "object", "properties": {key: _schema()["properties"][key] for key in FILE_FIELDS}}
+
+
 def default_parameter_set() -> str:
     """The parameter set a scene uses when it names none (the schema's ``model.parameter_set`` default)."""
     return _schema()["properties"]["model"]["properties"]["parameter_set"]["default"]
@@ -323,9 +341,9 @@ def _describe(error: jsonschema.ValidationError) -> tuple[str, str]:
     return _error_field(error), error.message
 
 
-def validate_with_defaults(mapping: dict, origin: str) -> dict:
-    """Validate ``mapping`` against the scene schema, filling defaults in place."""
-    validator = _validator_with_defaults()(_schema())
+def validate_with_defaults(mapping: dict, origin: str, schema: Mapping[str, Any] | None = None) -> dict:
+    """Validate ``mapping`` against the schema of one case (or ``schema``), filling defaults in place."""
+    validator = _validator_with_defaults()(_case_schema() if schema is None else schema)
     for _ in range(2):
         # the second pass fills defaults inside branches the first pass created
         errors = list(validator.iter_errors(mapping))
@@ -445,6 +463,9 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
     data = copy.deepcopy(dict(mapping))
     if "cases" in data:
         raise SceneError(origin, "cases", "expand cases first (use read_scene_file)")
+    for key in FILE_FIELDS:
+        if key in data:
+            raise SceneError(origin, key, "a field of the scene file (it relates the file's cases), not of one case")
     # a resolved scene (results/<case>/scene.yaml) carries its variant and the parameter
     # values it ran with: reading it back gives the same scene
     variant = data.pop("variant", None) or variant
@@ -488,11 +509,44 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
     return scene
 
 
-def read_scene_file(path: str | Path, overrides: Mapping[str, Any] | None = None) -> list[Scene]:
-    """All cases of a scene file, resolved. ``overrides`` apply to every case.
+@dataclasses.dataclass(frozen=True)
+class Overlay:
+    """Two cases of a scene file drawn together (``overlays`` in the scene schema).
 
-    A refusal inside a case names the case's field (``cases.<key>.<field>``) when the case
-    sets it, else the file's own field.
+    ``name`` is ``<file name>-<overlay name>`` (as a case's), ``cases`` the two case names
+    (first: lines, second: symbols), ``legend`` their labels.
+    """
+
+    name: str
+    cases: tuple[str, str]
+    legend: tuple[str, str]
+
+
+@dataclasses.dataclass(frozen=True)
+class SceneFile:
+    """A scene file resolved: its cases, and what it asks to be drawn and compared beyond them.
+
+    ``overlays``: the :class:`Overlay` pairs (in the file's order); ``compare``: the file's
+    ``compare`` mapping, defaults filled (``phi_composition``: bool).
+    """
+
+    path: Path
+    scenes: tuple[Scene, ...]
+    overlays: tuple[Overlay, ...] = ()
+    compare: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+
+
+def read_scene_file(path: str | Path, overrides: Mapping[str, Any] | None = None) -> list[Scene]:
+    """All cases of a scene file, resolved (:func:`read_scene_document` without its file fields)."""
+    return list(read_scene_document(path, overrides).scenes)
+
+
+def read_scene_document(path: str | Path, overrides: Mapping[str, Any] | None = None) -> SceneFile:
+    """A scene file: all its cases, resolved, and its own fields (overlays, comparisons), checked.
+
+    ``overrides`` apply to every case. A refusal inside a case names the case's field
+    (``cases.<key>.<field>``) when the case sets it, else the file's own field; a refusal of
+    an overlay names it by position (``overlays[0].cases[1]``).
     """
     path = Path(path)
     origin = str(path)
@@ -505,6 +559,8 @@ def read_scene_file(path: str | Path, overrides: Mapping[str, Any] | None = None
     if not isinstance(raw, dict):
         raise SceneError(origin, "<top>", f"a scene file must be a mapping, got {type(raw).__name__}"
                                           + (" (the file is empty)" if raw is None else ""))
+    own = validate_with_defaults({key: raw.pop(key) for key in FILE_FIELDS if key in raw}, origin,
+                                 _file_fields_schema())
     cases = raw.pop("cases", None)
     if cases is not None and not isinstance(cases, dict):
         raise SceneError(origin, "cases", "must map a case key to its overrides")
@@ -514,19 +570,69 @@ def read_scene_file(path: str | Path, overrides: Mapping[str, Any] | None = None
         if "name" in case or "cases" in case:
             raise SceneError(origin, f"cases.{key}.{'name' if 'name' in case else 'cases'}",
                              "a case takes its name from the file's name and its key, and holds no cases")
+        for field in FILE_FIELDS:
+            if field in case:
+                raise SceneError(origin, f"cases.{key}.{field}",
+                                 "a field of the scene file (it relates the file's cases), not of one case")
     if not cases:
-        return [resolve_mapping(deep_merge(raw, overrides or {}), origin, base_dir=path.parent)]
-    scenes = []
-    for key, case in cases.items():
-        merged = deep_merge(deep_merge(raw, {**case, "name": f"{raw.get('name', path.stem)}-{key}"}), overrides or {})
+        scenes = [resolve_mapping(deep_merge(raw, overrides or {}), origin, base_dir=path.parent)]
+    else:
+        scenes = []
+        for key, case in cases.items():
+            merged = deep_merge(deep_merge(raw, {**case, "name": f"{raw.get('name', path.stem)}-{key}"}),
+                                overrides or {})
+            try:
+                scenes.append(resolve_mapping(merged, origin, base_dir=path.parent))
+            except SceneError as exc:
+                top = exc.field.split(".")[0].split("[")[0]
+                if top in case and not (overrides and top in overrides):
+                    raise SceneError(origin, f"cases.{key}.{exc.field}", exc.reason) from None
+                raise SceneError(origin, exc.field, f"{exc.reason} (in case {key})") from None
+    prefix = raw.get("name", path.stem)
+    by_key = {key: sc for key, sc in zip(cases or {}, scenes)}
+    overlays = _check_overlays(own["overlays"], by_key, prefix, origin)
+    _check_compare(own["compare"], scenes, origin)
+    return SceneFile(path=path, scenes=tuple(scenes), overlays=overlays, compare=own["compare"])
+
+
+def _check_overlays(items: list, by_key: Mapping[str, Scene], prefix: str, origin: str) -> tuple[Overlay, ...]:
+    """The file's overlays as :class:`Overlay` pairs; refuses an overlay the file cannot draw."""
+    if items and not by_key:
+        raise SceneError(origin, "overlays", "a file without cases has no two cases to overlay")
+    overlays, names = [], set()
+    for k, item in enumerate(items):
+        where = f"overlays[{k}]"
+        if item["name"] in names:
+            raise SceneError(origin, f"{where}.name", f"'{item['name']}' names another overlay of this file too")
+        names.add(item["name"])
+        for j, key in enumerate(item["cases"]):
+            if key not in by_key:
+                raise SceneError(origin, f"{where}.cases[{j}]",
+                                 f"no case '{key}' in this file (its cases: {', '.join(by_key)})")
+            if by_key[key].kind != "chute":
+                raise SceneError(origin, f"{where}.cases[{j}]",
+                                 f"case '{key}' is an {by_key[key].kind} case: an overlay draws two chute runs")
+        first, second = (by_key[key] for key in item["cases"])
+        if first is second:
+            raise SceneError(origin, f"{where}.cases[1]", "the same case as cases[0]: an overlay draws two cases")
+        overlays.append(Overlay(name=f"{prefix}-{item['name']}", cases=(first.name, second.name),
+                                legend=tuple(item.get("legend", item["cases"]))))
+    return tuple(overlays)
+
+
+def _check_compare(compare: Mapping[str, Any], scenes: list[Scene], origin: str) -> None:
+    """Refuses a comparison the file's cases cannot have (the composition model of a DEM case)."""
+    if not compare["phi_composition"]:
+        return
+    dem = [sc for sc in scenes if sc.has_dem]
+    if not dem:
+        raise SceneError(origin, "compare.phi_composition", "the file has no DEM case to compare with the model")
+    for sc in dem:
         try:
-            scenes.append(resolve_mapping(merged, origin, base_dir=path.parent))
+            sc.with_changes(model={**sc.model, "phi_composition": True})
         except SceneError as exc:
-            top = exc.field.split(".")[0].split("[")[0]
-            if top in case and not (overrides and top in overrides):
-                raise SceneError(origin, f"cases.{key}.{exc.field}", exc.reason) from None
-            raise SceneError(origin, exc.field, f"{exc.reason} (in case {key})") from None
-    return scenes
+            raise SceneError(origin, "compare.phi_composition",
+                             f"case {sc.name} cannot run with model.phi_composition: {exc.reason}") from None
 
 
 def load_scene(source: str | Path | Mapping[str, Any], case: str | None = None,

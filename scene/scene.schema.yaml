@@ -274,3 +274,47 @@ properties:
     type: object
     description: "several cases in one file: key -> overrides of the fields above; case name = name-key"
     additionalProperties: {type: object}
+
+  # -- fields of a scene FILE (they relate its cases; read by scene.read_scene_document, not part of
+  #    any one case: a resolved case, results/<case>/scene.yaml, does not carry them)
+  overlays:
+    type: array
+    default: []
+    description: >
+      model-only consistency checks: pairs of this file's cases (two formulations of one
+      mixture) drawn in one panel, y_com(t) of the first as lines and of the second as symbols,
+      with the largest |dy_com| (results/figures/<file>/overlays.{png,csv}); empty: none
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, cases]
+      properties:
+        name:
+          type: string
+          pattern: "^[A-Za-z0-9][A-Za-z0-9._+-]*$"
+          description: "the pair's id, <file name>-<name> as a case's (panel title, `pair` column)"
+        cases:
+          type: array
+          items: {type: string}
+          minItems: 2
+          maxItems: 2
+          description: "two case keys of this file's `cases`: [lines, symbols]"
+        legend:
+          type: array
+          items: {type: string}
+          minItems: 2
+          maxItems: 2
+          description: "legend labels of the two; default: the two case keys"
+  compare:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "comparisons of this file's DEM cases beyond the DEM-vs-model one every DEM case gets"
+    properties:
+      phi_composition:
+        type: boolean
+        default: false
+        description: >
+          beyond the paper: also run the model with the composition-dependent phi_max
+          (model.phi_composition, chi_phi from the calibration) against the DEM of every DEM case of the file
+          (results/<case>/compare_phicomp/; only with the calibration on)

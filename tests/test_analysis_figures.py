@@ -81,6 +81,9 @@ def test_cases_figure_one_panel_per_case_and_overlays(tables, tmp_path):
     assert fg.save(fig, tmp_path / "p", ["png"])[0].stat().st_size > 1000
     with pytest.raises(ValueError, match="unknown kind"):
         fg.cases_figure("snapshots", cases)
-    pair = {"label": "c", "names": ("c-a", "c-b"), "species": ["L", "S"], "diameters": [2.0, 1.0],
-            "first": ts, "second": ts, "worst": 0.0}
-    assert "c: max" in fg.overlays_figure([pair]).axes[0].get_title()
+    pair = {"label": "c", "names": ("c-a", "c-b"), "legend": ("lines", "symbols"), "species": ["L", "S"],
+            "diameters": [2.0, 1.0], "first": ts, "second": ts, "worst": 0.0}
+    ax = fg.overlays_figure([pair]).axes[0]
+    assert "c: max" in ax.get_title()
+    labels = [t.get_text() for t in ax.get_legend().get_texts()] if ax.get_legend() else []
+    assert any("lines" in t for t in labels) and any("symbols" in t for t in labels), labels

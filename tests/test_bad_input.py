@@ -52,6 +52,10 @@ OFF_ROWS = [(y + 0.5, 0.6, 0.4) for y in range(20)]
 LAYERED = [(y + 0.5, 1.0 if y >= 10 else 0.0, 0.0 if y >= 10 else 1.0) for y in range(20)]
 
 
+#: a file of two cases (b solved for S), for the file's own fields
+TWO_CASES = {"cases": {"a": {}, "b": {"model": {"evolve": ["S"]}}}}
+
+
 def init(csv_text, **more):
     return {"init": {"table": "init.csv", **more}, "_table": csv_text}
 
@@ -232,6 +236,43 @@ SCENE_CASES = [
     ("cases-inherit-bad", MODEL, {"depth": 0, "cases": {"a": {"theta": 26}}}, ["--case", "a"], "depth",
      "(in case a)"),
     ("case-unknown", MODEL, {"cases": {"a": {}, "b": {}}}, ["--case", "z"], "cases", "no case 'z'"),
+    # -- the file's own fields: overlays (two of its cases drawn together) and extra comparisons
+    ("overlay-unknown-case", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", "z"]}]}, ["--case", "a"],
+     "overlays[0].cases[1]", "no case 'z' in this file (its cases: a, b)"),
+    ("overlay-one-case", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a"]}]}, ["--case", "a"],
+     "overlays[0].cases", "is too short"),
+    ("overlay-three-cases", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", "b", "a"]}]},
+     ["--case", "a"], "overlays[0].cases", "is too long"),
+    ("overlay-same-case-twice", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", "a"]}]},
+     ["--case", "a"], "overlays[0].cases[1]", "the same case as cases[0]"),
+    ("overlay-case-number", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", 3]}]}, ["--case", "a"],
+     "overlays[0].cases[1]", "not of type 'string'"),
+    ("overlay-name-missing", MODEL, {**TWO_CASES, "overlays": [{"cases": ["a", "b"]}]}, ["--case", "a"],
+     "overlays[0].name", "required field is missing"),
+    ("overlay-names-repeated", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", "b"]},
+                                                                 {"name": "p", "cases": ["b", "a"]}]},
+     ["--case", "a"], "overlays[1].name", "names another overlay"),
+    ("overlay-unknown-field", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", "b"], "colour": "red"}]},
+     ["--case", "a"], "overlays[0].colour", "unknown field"),
+    ("overlay-legend-one", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", "b"], "legend": ["x"]}]},
+     ["--case", "a"], "overlays[0].legend", "is too short"),
+    ("overlays-mapping", MODEL, {**TWO_CASES, "overlays": {"p": ["a", "b"]}}, ["--case", "a"], "overlays",
+     "not of type 'array'"),
+    ("overlay-without-cases", MODEL, {"overlays": [{"name": "p", "cases": ["a", "b"]}]}, [], "overlays",
+     "a file without cases"),
+    ("overlay-alpha-map-case", MODEL, {"cases": {"a": {}, "m": {"kind": "alpha_map"}},
+                                       "overlays": [{"name": "p", "cases": ["a", "m"]}]}, ["--case", "a"],
+     "overlays[0].cases[1]", "an alpha_map case"),
+    ("overlays-in-a-case", MODEL, {"cases": {"a": {"overlays": []}, "b": {}}}, ["--case", "a"], "cases.a.overlays",
+     "a field of the scene file"),
+    ("compare-model-only", MODEL, {"compare": {"phi_composition": True}}, [], "compare.phi_composition",
+     "no DEM case"),
+    ("compare-unknown-field", MODEL, {"compare": {"phi_comp": True}}, [], "compare.phi_comp", "unknown field"),
+    ("compare-string", MODEL, {"compare": {"phi_composition": "yes"}}, [], "compare.phi_composition",
+     "not of type 'boolean'"),
+    ("compare-without-dilatancy", MODEL, {"dem": {}, "model": {"dilatancy": False}, "compare": {"phi_composition": True}},
+     [], "compare.phi_composition",
+     "case t cannot run with model.phi_composition: the composition-dependent phi_max needs dilatancy: true"),
     ("case-not-named", MODEL, {"cases": {"a": {}, "b": {}}}, [], "cases", "several cases"),
     # -- initial tables
     ("init-unknown", MODEL, {"init": "mixd"}, [], "init", "none of: 'mixed', 'snb', 'lnb', object"),
@@ -296,6 +337,7 @@ CONTINUUM_ARGS = [
     ("set-theta-string", ["--set", "theta=abc"], "SCENE", "theta", "not of type 'number'"),
     ("set-timeseries-hang", ["--set", "output.timeseries_dt=1e-7"], "SCENE", "output.timeseries_dt", "rows"),
     ("set-unknown-field", ["--set", "model.mu_ss=0.3"], "SCENE", "model.mu_ss", "unknown field"),
+    ("set-file-field", ["--set", "compare.phi_composition=true"], "SCENE", "compare", "a field of the scene file"),
     ("set-fraction-zero", ["--set", "species=[{name: L, d: 2, fraction: 0}, {name: S, d: 1, fraction: 1}]"], "SCENE",
      "species[0].fraction", "is 0"),
     ("variant-model-only", ["--variant", "small"], "SCENE", "dem", "model-only scene has no DEM variant"),
@@ -575,6 +617,10 @@ SNAKEMAKE_CASES = [
     ("fraction-zero", MODEL, {"species": [{"name": "L", "d": 2.0, "fraction": 0.0}, {"name": "S", "d": 1.0, "fraction": 1.0}]},
      "species[0].fraction", "is 0"),
     ("cases-number", MODEL, {"cases": {"a": 3}}, "cases.a", "must be a mapping of overrides"),
+    ("overlay-unknown-case", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["a", "z"]}]},
+     "overlays[0].cases[1]", "no case 'z'"),
+    ("overlay-one-case", MODEL, {**TWO_CASES, "overlays": [{"name": "p", "cases": ["b"]}]}, "overlays[0].cases",
+     "is too short"),
     ("dump-below-dt", DEM, {"dem": {"contact": {"kn": 2e4}, "sampling": {"dump_interval": 2.5e-4}}},
      "dem.sampling.dump_interval",
      "shorter than the time step"),

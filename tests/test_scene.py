@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from scene import SceneError, bulk_band, load_scene, parse_overrides, read_scene_file, write_scene
+from scene import SceneError, bulk_band, load_scene, parse_overrides, read_scene_document, read_scene_file, write_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = {"name": "t", "species": [{"name": "L", "d": 2.0, "fraction": 0.5}, {"name": "S", "d": 1.0, "fraction": 0.5}],
@@ -21,6 +21,31 @@ def test_every_paper_scene_resolves():
     comp = read_scene_file(ROOT / "config/scenes/tern-2-comp.yaml")
     assert [s.name for s in comp] == [f"tern-2-comp-{k}" for k in "abcdef"]
     assert comp[3].fractions == [0.2, 0.1, 0.7]
+
+
+def test_scene_files_declare_their_overlays_and_comparisons(tmp_path):
+    """The overlays and extra comparisons are the file's own fields: the four overlay scenes pair
+    their formulations as declared (first drawn as lines), the 3:2:1 DEM scenes ask for the
+    composition model; no other file declares either, and no resolved case carries them."""
+    docs = {Path(f).stem: read_scene_document(f) for f in sorted(glob.glob(str(ROOT / "config/scenes/*.yaml")))}
+    assert {stem for stem, d in docs.items() if d.overlays} == {"binary-r2", "lift", "pair-choice", "reduced-quat"}
+    assert {stem for stem, d in docs.items() if d.compare["phi_composition"]} == {"tern-3", "tern-3-lnb"}
+    binary = docs["binary-r2"].overlays
+    assert [o.name for o in binary] == [f"binary-r2-fL{f}" for f in ("0.05", "0.25", "0.50", "0.75", "0.95")]
+    assert binary[0].cases == ("binary-r2-fL0.05-solveL", "binary-r2-fL0.05-solveS")
+    assert binary[0].legend == ("solveL", "solveS")
+    assert docs["lift"].overlays[1].legend == ("off", "on")                 # strings, not YAML booleans
+    names = {sc.name for d in docs.values() for sc in d.scenes}
+    assert all(set(o.cases) <= names for d in docs.values() for o in d.overlays)
+    assert all("overlays" not in sc.to_dict() and "compare" not in sc.to_dict() for d in docs.values() for sc in d.scenes)
+    # the legend defaults to the case keys
+    path = tmp_path / "pair.yaml"
+    path.write_text("name: p\nspecies: [{name: L, d: 2.0, fraction: 0.5}, {name: S, d: 1.0, fraction: 0.5}]\n"
+                    "theta: 25\ndepth: 20\nt_end: 100\ncases: {x: {}, y: {model: {evolve: [S]}}}\n"
+                    "overlays: [{name: q, cases: [y, x]}]\n")
+    doc = read_scene_document(path)
+    assert [(o.name, o.cases, o.legend) for o in doc.overlays] == [("p-q", ("p-y", "p-x"), ("y", "x"))]
+    assert doc.compare == {"phi_composition": False} and len(doc.scenes) == 2
 
 
 def test_defaults_are_filled():

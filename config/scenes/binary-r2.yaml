@@ -21,3 +21,10 @@ cases:
   fL0.75-solveS: {species: [{name: L, d: 2.0, fraction: 0.75}, {name: S, d: 1.0, fraction: 0.25}], model: {evolve: [S]}}
   fL0.95-solveL: {species: [{name: L, d: 2.0, fraction: 0.95}, {name: S, d: 1.0, fraction: 0.05}], model: {evolve: [L]}}
   fL0.95-solveS: {species: [{name: L, d: 2.0, fraction: 0.95}, {name: S, d: 1.0, fraction: 0.05}], model: {evolve: [S]}}
+# drawn together (results/figures/binary-r2/overlays.png): L solved as lines, S as symbols
+overlays:
+  - {name: fL0.05, cases: [fL0.05-solveL, fL0.05-solveS], legend: [solveL, solveS]}
+  - {name: fL0.25, cases: [fL0.25-solveL, fL0.25-solveS], legend: [solveL, solveS]}
+  - {name: fL0.50, cases: [fL0.50-solveL, fL0.50-solveS], legend: [solveL, solveS]}
+  - {name: fL0.75, cases: [fL0.75-solveL, fL0.75-solveS], legend: [solveL, solveS]}
+  - {name: fL0.95, cases: [fL0.95-solveL, fL0.95-solveS], legend: [solveL, solveS]}

@@ -16,3 +16,7 @@ cases:
   r1.5-LM: {model: {evolve: [L, M]}}
   r2-LS: {species: [{name: L, d: 2.0, fraction: 0.3333333333333333}, {name: M, d: 1.5, fraction: 0.3333333333333333}, {name: S, d: 1.0, fraction: 0.3333333333333334}], model: {evolve: [L, S]}}
   r2-LM: {species: [{name: L, d: 2.0, fraction: 0.3333333333333333}, {name: M, d: 1.5, fraction: 0.3333333333333333}, {name: S, d: 1.0, fraction: 0.3333333333333334}], model: {evolve: [L, M]}}
+# drawn together: the LM pair solved as lines, the LS pair as symbols
+overlays:
+  - {name: r1.5, cases: [r1.5-LM, r1.5-LS], legend: [LM, LS]}
+  - {name: r2, cases: [r2-LM, r2-LS], legend: [LM, LS]}

@@ -75,3 +75,11 @@ cases:
     - {name: Ma, d: 1.5, fraction: 0.125}
     - {name: Mb, d: 1.5, fraction: 0.125}
     - {name: S, d: 1.0, fraction: 0.5}
+# drawn together: the quaternary as lines, the ternary as symbols (size classes matched by diameter)
+overlays:
+  - {name: r1.5-c1, cases: [r1.5-c1-quat, r1.5-c1-tern], legend: [quat, tern]}
+  - {name: r1.5-c2, cases: [r1.5-c2-quat, r1.5-c2-tern], legend: [quat, tern]}
+  - {name: r1.5-eq, cases: [r1.5-eq-quat, r1.5-eq-tern], legend: [quat, tern]}
+  - {name: r2-c1, cases: [r2-c1-quat, r2-c1-tern], legend: [quat, tern]}
+  - {name: r2-c2, cases: [r2-c2-quat, r2-c2-tern], legend: [quat, tern]}
+  - {name: r2-eq, cases: [r2-eq-quat, r2-eq-tern], legend: [quat, tern]}

@@ -16,3 +16,5 @@ output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
 # small variant: 12 x 12 base (4 large diameters), 30 d_s deep (at 15-22 d_s the settled 3:2:1
 # layer does not flow at 25 deg), to t = 300
 dem: {base: [100, 100], seeds: [1], mpi_ranks: 64, small: {base: [12, 12], depth: 30, t_end: 300}}
+# beyond the paper: the DEM also against the model with the composition-dependent phi_max
+compare: {phi_composition: true}

@@ -20,3 +20,5 @@ dem:
   seeds: [1]
   mpi_ranks: 64
   small: {skip: "the well-mixed 3:2:1 layer arrests at 25 deg in small boxes (15-30 d_s deep); see tern-3-lnb"}
+# beyond the paper: the DEM also against the model with the composition-dependent phi_max
+compare: {phi_composition: true}

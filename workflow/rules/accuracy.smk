@@ -127,7 +127,7 @@ rule accuracy_dem_suite:
         runtime=5,
     params:
         cases=DEM_SUITE_CASES,
-        lmp=config.get("lmp", "lmp"),
+        lmp=config["lmp"],
         facts=lambda wc, output: read_json(output.facts, default=[]),
     script:
         "../scripts/accuracy_dem_suite.py"

@@ -47,14 +47,16 @@ def refuse_scene(exc):
 
 def checked_scene_file(path):
     """The cases of a scene file, each through the validation every command line runs: the
-    scene (scene.read_scene_file), the model's steady-flow window (scene.check_model_run) and,
-    for a DEM case at the configured variant, the deck's checks (lammps_inputs check_scene).
-    Returns [(scene, scene at the variant or None)]."""
+    scene and the file's own fields (scene.read_scene_document: overlays, comparisons), the
+    model's steady-flow window (scene.check_model_run) and, for a DEM case at the configured
+    variant, the deck's checks (lammps_inputs check_scene).
+    Returns the scene.SceneFile and [(scene, scene at the variant or None)]."""
     from lammps_inputs.layout import check_scene
 
     checked = []
     try:
-        for sc in scenes.read_scene_file(path):
+        document = scenes.read_scene_document(path)
+        for sc in document.scenes:
             if sc.kind == "chute":
                 scenes.check_model_run(sc)
             scv = None
@@ -68,14 +70,17 @@ def checked_scene_file(path):
             checked.append((sc, scv))
     except scenes.SceneError as exc:
         refuse_scene(exc)
-    return checked
+    return document, checked
 
 
 def _case_table():
-    """case id -> facts; every scene is validated here, before any job runs."""
-    table = {}
+    """case id -> facts, and scene file stem -> its overlays (scene.Overlay, as the file
+    declares them); every scene is validated here, before any job runs."""
+    table, overlays = {}, {}
     for path in _scene_files():
-        for sc, scv in checked_scene_file(path):
+        document, checked = checked_scene_file(path)
+        overlays[path.stem] = document.overlays
+        for sc, scv in checked:
             base = {
                 "file": str(path),
                 "name": sc.name,
@@ -93,8 +98,9 @@ def _case_table():
                     dem=True,
                     seeds=list(scv.dem["seeds"]),
                     restart=restart,
+                    phi_composition=document.compare["phi_composition"],
                 )
-    return table
+    return table, overlays
 
 
 def _calibration_table():
@@ -138,7 +144,7 @@ def _calibration_table():
     return table
 
 
-CASES = _case_table()
+CASES, FILE_OVERLAYS = _case_table()
 CALIBRATION_CASES = _calibration_table()
 if set(CASES) & set(CALIBRATION_CASES):
     raise WorkflowError(
@@ -200,31 +206,22 @@ def dem_seed_runs(wildcards):
     )
 
 
-def overlay_groups():
-    """Model-only cases of the overlay figures paired by the name before their last '-' token."""
-    groups = {}
-    for case in CHUTE_CASES:
-        facts = CASES[case]
-        if facts["figure"] in config["overlay_figures"]:
-            stem, _, _ = case.rpartition("-")
-            groups.setdefault(stem, []).append(case)
-    return {
-        stem: sorted(members) for stem, members in groups.items() if len(members) == 2
-    }
-
-
 def model_scene_files():
     """Scene file stem -> its model-only cases (one job runs them all: Python start-up, not
-    the solve, dominates a single case) and the overlay pairs among them."""
+    the solve, dominates a single case) and the overlays the file declares (``overlays`` of
+    the scene file: name, the two cases, their legend labels)."""
     files = {}
     for case in CHUTE_CASES:
         stem = Path(CASES[case]["file"]).stem
         entry = files.setdefault(
-            stem, {"file": CASES[case]["file"], "cases": [], "overlays": {}}
+            stem, {"file": CASES[case]["file"], "cases": [], "overlays": []}
         )
         entry["cases"].append(case)
-    for pair, members in OVERLAYS.items():
-        files[Path(CASES[members[0]]["file"]).stem]["overlays"][pair] = members
+    for stem, entry in files.items():
+        entry["overlays"] = [
+            {"name": o.name, "cases": list(o.cases), "legend": list(o.legend)}
+            for o in FILE_OVERLAYS[stem]
+        ]
     return files
 
 
@@ -240,7 +237,6 @@ def model_file_outputs(stem):
     return figures
 
 
-OVERLAYS = overlay_groups()
 MODEL_FILES = model_scene_files()
 
 
@@ -340,9 +336,8 @@ def read_csv_records(path):
         return []
 
 
-PHI_COMPOSITION_CASES = sorted(
-    c for c in DEM_CASES if CASES[c]["figure"] in config["phi_composition_figures"]
-)
+#: DEM cases whose scene file asks for the composition-dependent model too (compare.phi_composition)
+PHI_COMPOSITION_CASES = sorted(c for c in DEM_CASES if CASES[c]["phi_composition"])
 
 
 def calibration_targets():

@@ -10,6 +10,8 @@ rule resolve_scene:
         "results/{case}/scene.yaml",
     log:
         "logs/{case}/resolve_scene.log",
+    benchmark:
+        "results/benchmarks/{case}/resolve_scene.tsv"
     wildcard_constraints:
         case=case_pattern_except(CHUTE_CASES),
     conda:
@@ -34,6 +36,8 @@ rule refit_scene:
         "results/{case}/model/scene.yaml",
     log:
         "logs/{case}/refit_scene.log",
+    benchmark:
+        "results/benchmarks/{case}/refit_scene.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -104,6 +108,8 @@ for _stem, _entry in MODEL_FILES.items():
             ),
         log:
             f"logs/figures/{_stem}/model.log",
+        benchmark:
+            f"results/benchmarks/figures/{_stem}/model.tsv"
         conda:
             "../envs/segbench.yaml"
         threads: 1
@@ -134,6 +140,8 @@ rule model_matched:
         run="results/{case}/model/run.json",
     log:
         "logs/{case}/continuum.log",
+    benchmark:
+        "results/benchmarks/{case}/continuum.tsv"
     wildcard_constraints:
         case=case_pattern(DEM_CASES),
     conda:
@@ -158,6 +166,8 @@ rule model_restart:
         init="results/{case}/model_restart/initial_state.csv",
     log:
         "logs/{case}/continuum_restart.log",
+    benchmark:
+        "results/benchmarks/{case}/continuum_restart.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1
@@ -183,6 +193,8 @@ rule alpha_map:
         ),
     log:
         "logs/{case}/alpha_map.log",
+    benchmark:
+        "results/benchmarks/{case}/alpha_map.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1

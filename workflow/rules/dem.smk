@@ -47,7 +47,7 @@ rule dem_run:
         mem_mb_per_cpu=1000,
         runtime=dem_runtime,
     params:
-        lmp=config.get("lmp", "lmp"),
+        lmp=config["lmp"],
     script:
         "../scripts/dem_run.py"
 

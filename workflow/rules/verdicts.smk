@@ -47,6 +47,8 @@ rule verdicts_case:
         figure="results/{case}/compare/verdict_bands.png",
     log:
         "logs/{case}/verdicts.log",
+    benchmark:
+        "results/benchmarks/{case}/verdicts.tsv"
     wildcard_constraints:
         case=case_pattern(DEM_CASES),
     conda:
@@ -77,6 +79,8 @@ rule verdicts:
         ),
     log:
         "logs/verdicts.log",
+    benchmark:
+        "results/benchmarks/verdicts.tsv"
     conda:
         "../envs/segbench.yaml"
     threads: 1

@@ -34,7 +34,8 @@ fg.save(fg.cases_figure("vavg", cases), out.vavg[:-4], formats)
 
 if snakemake.params.overlays:
     pairs, tables = [], []
-    for pair, (a, b) in sorted(snakemake.params.overlays.items()):
+    for overlay in snakemake.params.overlays:           # as the scene file declares them, in its order
+        pair, (a, b) = overlay["name"], overlay["cases"]
         first, second = panels[a], panels[b]
         # size classes (species of one diameter together: a quaternary that splits the medium
         # species in two compares with the ternary), matched by diameter, named by an unsplit one
@@ -46,7 +47,7 @@ if snakemake.params.overlays:
                                for ts, names in ((first_ts, first_names), (second_ts, second_names)))
         table = formulation_differences(first_ts, second_ts, common)
         tables.append(table.assign(pair=pair, first=a, second=b))
-        pairs.append({"label": pair, "names": (a, b), "species": common, "diameters": diameters, "first": first_ts,
+        pairs.append({"label": pair, "names": (a, b), "legend": overlay["legend"], "species": common, "diameters": diameters, "first": first_ts,
                       "second": second_ts, "worst": float(table["max_abs_diff_y_com"].max())})
     pd.concat(tables)[["pair", "first", "second", "species", "max_abs_diff_y_com"]].to_csv(out.overlay_table[0], index=False)
     fg.save(fg.overlays_figure(pairs), out.overlays[0][:-4], formats)
