@@ -30,7 +30,7 @@ import numpy as np
 from scipy.optimize import curve_fit, minimize_scalar
 
 from continuum.closures import mu_of_I, phi_max_of_composition
-from scene.parameter_sets import parameter_set_document
+from scene.parameter_sets import FIT_BLOCKS, parameter_set_document
 
 from . import observables as obs
 from .stress import StressFrame
@@ -320,18 +320,18 @@ def _fit(model, x, y, p0, names, bounds=(-np.inf, np.inf), sigma=None) -> Fit:
 
 def fit_mu_of_I(I, mu, p0=(0.35, 0.6, 0.3)) -> Fit:
     """Fit ``mu_s, mu_m, I0`` of ``mu(I) = mu_s + (mu_m - mu_s)/(1 + I0/I)``."""
-    return _fit(lambda x, ms, mm, i0: mu_of_I(x, ms, mm, i0), I, mu, list(p0), ("mu_s", "mu_m", "I0"),
+    return _fit(lambda x, ms, mm, i0: mu_of_I(x, ms, mm, i0), I, mu, list(p0), FIT_BLOCKS["mu_of_I"],
                 bounds=([0.0, 0.0, 1e-4], [2.0, 3.0, 10.0]))
 
 
 def fit_phi_of_I(I, phi) -> Fit:
     """Fit ``phi_max, beta`` of ``phi = phi_max - beta I``."""
-    return _fit(lambda x, pm, b: pm - b * x, I, phi, [0.6, 0.2], ("phi_max", "beta"))
+    return _fit(lambda x, pm, b: pm - b * x, I, phi, [0.6, 0.2], FIT_BLOCKS["phi_of_I"])
 
 
 def fit_pressure_ratio(tan_theta, ratio, sigma=None) -> Fit:
     """Fit ``a`` of ``P/sigma_yy = 1 - a tan(theta)``."""
-    return _fit(lambda x, a: 1.0 - a * x, tan_theta, ratio, [0.0], ("a",), sigma=sigma)
+    return _fit(lambda x, a: 1.0 - a * x, tan_theta, ratio, [0.0], FIT_BLOCKS["pressure_ratio"], sigma=sigma)
 
 
 def fit_scalar(misfit: Callable[[float], float], bounds: tuple[float, float], n_points: int,

@@ -26,6 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from analysis import dem  # noqa: E402
 from analysis.synthetic import write_run  # noqa: E402
+from scene.dump import dump_files  # noqa: E402
 
 
 def synthetic_run(directory: Path, frames: int, atoms: int, seed: int = 0) -> Path:
@@ -70,7 +71,7 @@ def main(argv=None) -> int:
     run = root / "run"
     if not (run / "dem.json").is_file():
         synthetic_run(run, args.frames, args.atoms)
-    files = sorted((run / "dump").glob("flow.*"))
+    files = [path for _, path in dump_files(run)]
     size = sum(f.stat().st_size for f in files)
     best_wall = best_cpu = 0.0
     for _ in range(args.repeat):

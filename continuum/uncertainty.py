@@ -22,11 +22,10 @@ from typing import Callable, Mapping
 import numpy as np
 import pandas as pd
 
+from scene.parameter_sets import FIT_BLOCKS  # the parameter-set format's owner
+
 from .solver import ModelError, run
 
-# fit blocks of a parameter set and the parameters each one determines
-FIT_BLOCKS = {"mu_of_I": ("mu_s", "mu_m", "I0"), "phi_of_I": ("phi_max", "beta"),
-              "pressure_ratio": ("a",), "drag": ("c",)}
 
 
 @dataclasses.dataclass(frozen=True)

@@ -28,7 +28,7 @@ from typing import Sequence
 
 import numpy as np
 
-from scene import Scene, SceneError
+from scene import Scene, SceneError, check_dem_run
 from scene.solids import solid_depth_at_rest, sphere_volume
 
 #: lattice spacing of the flowing spheres in largest diameters (gap of 5 %)
@@ -96,49 +96,21 @@ def planned_ranks(scene: Scene) -> int:
 def check_scene(scene: Scene) -> None:
     """Every check that must pass before a deck is written; raises :class:`scene.SceneError`.
 
-    The scene package already validates the schema and most physics; these checks are
-    repeated (scenes may be altered after loading) and extended by the DEM-only ones.
+    The scene package owns the scene's checks (every :class:`~scene.Scene` is resolved through
+    them: species, angle, contact, sampling, box and depth); this adds the variant's DEM timing
+    (:func:`scene.check_dem_run`, also for a resolved scene read back) and what only a deck
+    knows: the start (mixed, snb or lnb), the intervals against the time step, particle counts.
     """
     origin = scene.origin
     if not scene.has_dem:
         raise SceneError(origin, "dem", "this is a model-only scene (no dem section); add `dem: {}`")
-    d, f = scene.diameters, scene.fractions
-    if any(x <= 0 for x in d):
-        raise SceneError(origin, "species", f"diameters must be positive, got {d}")
-    if any(x < 0 for x in f) or abs(sum(f) - 1.0) > 1e-6:
-        raise SceneError(origin, "species", f"fractions must be >= 0 and sum to 1, they sum to {sum(f):.6g}")
-    if not 0.0 < scene.theta_deg <= 45.0:
-        raise SceneError(origin, "theta", f"a DEM scene needs 0 < theta <= 45 degrees, got {scene.theta_deg}")
     if isinstance(scene.init, dict) or scene.init not in ("mixed", "snb", "lnb"):
         raise SceneError(origin, "init", f"the DEM starts from mixed, snb or lnb, not {scene.init!r}")
+    check_dem_run(scene)
+    d, f = scene.diameters, scene.fractions
     dem = scene.dem
-    dmax = max(d)
     lx, lz = (float(w) for w in dem["base"])
-    for axis, width in (("x", lx), ("z", lz)):
-        if width < 4 * dmax:
-            raise SceneError(origin, "dem.base",
-                             f"box {axis} width {width} is narrower than 4 largest diameters ({4 * dmax})")
-    if scene.depth < 2 * dmax:
-        raise SceneError(origin, "depth", f"depth {scene.depth} is less than two largest diameters ({2 * dmax})")
-    contact = dem["contact"]
-    if not 0.0 < contact["restitution"] < 1.0:
-        raise SceneError(origin, "dem.contact.restitution", f"must lie in (0, 1), got {contact['restitution']}")
-    for key in ("kn", "kt_over_kn", "friction", "collision_steps"):
-        if not contact[key] > 0:
-            raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
-    rough = dem["base_roughness"]
-    for key in ("d", "layers"):
-        if not rough[key] > 0:
-            raise SceneError(origin, f"dem.base_roughness.{key}", f"must be positive, got {rough[key]}")
-    sampling = dem["sampling"]
-    for key in ("dump_interval", "restart_interval", "thermo_interval"):
-        if not sampling[key] > 0:
-            raise SceneError(origin, f"dem.sampling.{key}", f"must be positive, got {sampling[key]}")
-        if sampling[key] > scene.t_end:
-            raise SceneError(origin, f"dem.sampling.{key}", f"{sampling[key]} exceeds t_end = {scene.t_end}")
-    settle = dem["settle"]
-    if not settle["max_time"] > 0 or not settle["ke_per_particle"] > 0:
-        raise SceneError(origin, "dem.settle", "max_time and ke_per_particle must be positive")
+    contact, rough, sampling = dem["contact"], dem["base_roughness"], dem["sampling"]
     # every interval a whole number of time steps at least (a shorter one would round to 0 steps)
     from . import contact as ct
 

@@ -12,6 +12,7 @@ from .core import (
     PARAMETER_NAMES,
     VARIANTS,
     bulk_band,
+    check_dem_run,
     ParameterSet,
     Scene,
     SceneError,
@@ -36,7 +37,7 @@ from .outputs import atomic_output_dir, atomic_output_file, check_output_dir
 from .yamlio import YamlError, parse_yaml, read_yaml
 
 __all__ = [
-    "ALL_PARAMETERS", "BAND_DIAMETERS", "FILE_FIELDS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
+    "ALL_PARAMETERS", "BAND_DIAMETERS", "FILE_FIELDS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "check_dem_run", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
     "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
     "Overlay", "SceneFile", "read_scene_document",
     "resolve_mapping", "write_scene",

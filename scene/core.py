@@ -212,7 +212,7 @@ class Scene:
             if data["output"]["timeseries_dt"] > small["t_end"] / 10:
                 data["output"]["timeseries_dt"] = 0
         scene = dataclasses.replace(self, data=data, variant=variant)
-        _check_dem_geometry(scene.data, scene.origin, prefix="dem.small." if variant == "small" else "dem.", timing=True)
+        check_dem_run(scene)
         return scene
 
     def with_changes(self, **fields: Any) -> "Scene":
@@ -829,6 +829,13 @@ def _check_dem_settings(data: dict, origin: str) -> None:
     for key in ("max_time", "ke_per_particle"):
         if not settle[key] > 0:
             raise SceneError(origin, f"dem.settle.{key}", f"must be positive, got {settle[key]}")
+
+
+def check_dem_run(scene: Scene) -> None:
+    """The DEM run of a scene at its variant (box, depth, and sampling against its duration);
+    :meth:`Scene.at_variant` and the deck (``lammps_inputs.layout.check_scene``) call it."""
+    _check_dem_geometry(scene.data, scene.origin, prefix="dem.small." if scene.variant == "small" else "dem.",
+                        timing=True)
 
 
 def _check_dem_geometry(data: Mapping[str, Any], origin: str, prefix: str = "dem.", timing: bool = False) -> None:

@@ -6,18 +6,9 @@ command run on a DEM directory without ``--scene``.
 
 from __future__ import annotations
 
-import functools
 from typing import Any
 
-import yaml
-
-from .core import SCHEMA_PATH
-
-
-@functools.lru_cache(maxsize=1)
-def _schema() -> dict:
-    with open(SCHEMA_PATH) as fh:
-        return yaml.safe_load(fh)
+from .core import _schema  # the one reader of scene.schema.yaml (scene.yamlio: 1e-6 is a number)
 
 
 def _with_properties(node: dict) -> dict:

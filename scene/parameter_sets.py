@@ -33,6 +33,10 @@ from .yamlio import YamlError, read_yaml
 PAPER_PARAMETERS = ("b", "lambda1", "lambda2", "R1", "R2")
 #: Parameters the calibration fits from the workbench's own DEM.
 FITTED_PARAMETERS = tuple(p for p in PARAMETER_NAMES if p not in PAPER_PARAMETERS)
+#: The ``fit`` blocks of a parameter-set file and the parameters each determines, in the order
+#: of its ``correlation`` matrix (the calibration writes them, the model's band reads them).
+FIT_BLOCKS = {"mu_of_I": ("mu_s", "mu_m", "I0"), "phi_of_I": ("phi_max", "beta"),
+              "pressure_ratio": ("a",), "drag": ("c",)}
 #: Top-level fields of a parameter-set file: required, then optional.
 REQUIRED_FIELDS = ("name", "calibrated", "provenance", "values")
 OPTIONAL_FIELDS = ("date", "fit")

@@ -21,6 +21,22 @@ def test_model_at_dem_interpolates_in_y_and_time(tables):
     np.testing.assert_allclose(at50["f_L"].to_numpy()[ok], 0.5 + 0.5 * 0.04 * (y[ok] - 5.0), rtol=1e-12)
 
 
+def test_written_model_at_dem_reads_back_exactly(tables, tmp_path):
+    """The verdicts read the comparison's model_at_dem tables instead of recomputing them: what
+    compare writes is, read back, the model at the DEM's times and bins to the last bit."""
+    mts, mprof = tables.model()
+    dts, dprof = tables.dem()
+    mts = mts.assign(y_com_L=mts["y_com_L"] + np.sin(mts["t"]) / 3)     # values that need all 17 digits
+    compare(tables.write(tmp_path / "model", mts, mprof), tables.write(tmp_path / "dem", dts, dprof), tmp_path / "cmp")
+    model, dem = (tables.write(tmp_path / "m", mts, mprof), tmp_path / "dem")
+    ts_at, prof_at = model_at_dem(pd.read_csv(model / "timeseries.csv"), pd.read_csv(model / "profiles.csv"),
+                                  pd.read_csv(dem / "timeseries.csv"), pd.read_csv(dem / "profiles.csv"))
+    for name, expected in (("timeseries", ts_at), ("profiles", prof_at)):
+        read = pd.read_csv(tmp_path / "cmp" / f"model_at_dem_{name}.csv")
+        pd.testing.assert_frame_equal(read, expected, check_exact=True)
+    assert prof_at["f_L"].isna().any()                                    # bins outside the layer stay NaN
+
+
 def test_errors_of_known_offsets(tables, tmp_path):
     model = tables.write(tmp_path / "model", *tables.model())
     dem = tables.write(tmp_path / "dem", *tables.dem(sd=True))

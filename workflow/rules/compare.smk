@@ -8,6 +8,9 @@ rule compare:
         errors="results/{case}/compare/errors.json",
         summary="results/{case}/compare/summary.csv",
         facts="results/{case}/compare/facts.json",
+        # the model at the DEM's times and bins (analysis.compare.model_at_dem; the verdicts read it)
+        model_at_dem_timeseries="results/{case}/compare/model_at_dem_timeseries.csv",
+        model_at_dem_profiles="results/{case}/compare/model_at_dem_profiles.csv",
         ycom=report(
             "results/{case}/compare/ycom.png",
             caption="../report/compare_ycom.rst",

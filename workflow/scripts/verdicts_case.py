@@ -10,15 +10,16 @@ import pandas as pd  # noqa: E402
 
 from analysis import figures as fg  # noqa: E402
 from analysis import verdicts as vd  # noqa: E402
-from analysis.compare import model_at_dem  # noqa: E402
 from analysis.verdict_report import band_figure  # noqa: E402
 from scene import load_scene  # noqa: E402
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
-model_ts, model_prof, band, dem_ts, dem_prof = (pd.read_csv(p) for p in (
-    inp.model_timeseries, inp.model_profiles, inp.band, inp.dem_timeseries, inp.dem_profiles))
-at_dem, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+model_ts, band, dem_ts, dem_prof = (pd.read_csv(p) for p in (
+    inp.model_timeseries, inp.band, inp.dem_timeseries, inp.dem_profiles))
+# the model at the DEM's times and bins as the comparison computed it (analysis.compare.model_at_dem;
+# its CSV reads back to the last bit)
+at_dem, prof_at = (pd.read_csv(p) for p in (inp.model_at_dem_timeseries, inp.model_at_dem_profiles))
 dem_ts = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
 band_at = pd.DataFrame({"t": at_dem["t"], **{c: np.interp(at_dem["t"], band["t"], band[c])
                                               for c in band.columns if c != "t"}})
