@@ -28,7 +28,7 @@ from typing import Sequence
 
 import numpy as np
 
-from scene import Scene, SceneError, check_dem_run
+from scene import Scene, SceneError, check_dem_run, resolve_mapping
 from scene.solids import solid_depth_at_rest, sphere_volume
 
 #: lattice spacing of the flowing spheres in largest diameters (gap of 5 %)
@@ -96,17 +96,18 @@ def planned_ranks(scene: Scene) -> int:
 def check_scene(scene: Scene) -> None:
     """Every check that must pass before a deck is written; raises :class:`scene.SceneError`.
 
-    The scene package owns the scene's checks (every :class:`~scene.Scene` is resolved through
-    them: species, angle, contact, sampling, box and depth); this adds the variant's DEM timing
-    (:func:`scene.check_dem_run`, also for a resolved scene read back) and what only a deck
-    knows: the start (mixed, snb or lnb), the intervals against the time step, particle counts.
+    The scene package owns the scene's checks (species, angle, contact, sampling, box and
+    depth); a scene altered after loading goes through them again here (it is resolved anew,
+    :func:`scene.resolve_mapping` of its :meth:`~scene.Scene.to_dict`, and its variant's DEM
+    timing checked, :func:`scene.check_dem_run`). This adds what only a deck knows: the start
+    (mixed, snb or lnb), the intervals against the time step, particle counts.
     """
     origin = scene.origin
     if not scene.has_dem:
         raise SceneError(origin, "dem", "this is a model-only scene (no dem section); add `dem: {}`")
     if isinstance(scene.init, dict) or scene.init not in ("mixed", "snb", "lnb"):
         raise SceneError(origin, "init", f"the DEM starts from mixed, snb or lnb, not {scene.init!r}")
-    check_dem_run(scene)
+    check_dem_run(resolve_mapping(scene.to_dict(), origin))
     d, f = scene.diameters, scene.fractions
     dem = scene.dem
     lx, lz = (float(w) for w in dem["base"])

@@ -55,6 +55,20 @@ def test_model_only_scene_has_no_dem_jobs():
     assert "dem_deck" not in text and "model_tiny_model " in text
 
 
+def test_overlays_are_the_ones_the_scene_file_declares(tmp_path):
+    """A scene file's ``overlays`` make its job draw them; a file of cases without them gets none,
+    whatever its case names (no pairing by name)."""
+    folder = tmp_path / "scenes"
+    folder.mkdir()
+    text = (TINY / "tiny-model.yaml").read_text() + "cases: {x-a: {}, x-b: {model: {evolve: [L, M]}}}\n"
+    (folder / "plain.yaml").write_text(text.replace("name: tiny-model", "name: plain"))
+    (folder / "paired.yaml").write_text(text.replace("name: tiny-model", "name: paired")
+                                        + "overlays: [{name: x, cases: [x-b, x-a]}]\n")
+    out = snakemake("-n", "--config", f"scenes_dir={folder}", "dem=false", cwd=tmp_path).stdout
+    assert "results/figures/paired/overlays.png" in out and "results/figures/paired/overlays.csv" in out
+    assert "results/figures/plain/overlays" not in out and "results/figures/plain/ycom.png" in out
+
+
 def test_invalid_scene_stops_before_any_job(tmp_path):
     bad = tmp_path / "scenes"
     bad.mkdir()
@@ -159,6 +173,13 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     slip = pd.read_csv(res / "tiny-dem.small/compare/base_slip.csv")
     assert (slip["t"] > 0).all() and (slip["v_first_dem"] >= 0).all()
     assert verdicts["base_slip_fraction"].iloc[0] == pytest.approx(slip["slip_fraction"].max())
+    # every job that ran wrote a Snakemake benchmark at its log's path (results/benchmarks/<log>.tsv)
+    logs = sorted(p.relative_to(tmp_path / "logs").with_suffix(".tsv") for p in (tmp_path / "logs").rglob("*.log"))
+    assert {"tiny-dem.small/dem_run_seed1.tsv", "figures/tiny-model/model.tsv", "tiny-dem.small/continuum.tsv",
+            "tiny-dem.small/verdicts.tsv", "verdicts.tsv"} <= {str(p) for p in logs}
+    for rel in logs:
+        bench = pd.read_csv(res / "benchmarks" / rel, sep="\t")
+        assert len(bench) == 1 and bench["s"].iloc[0] >= 0 and bench["cpu_time"].iloc[0] >= 0, rel
     band = pd.read_csv(res / "tiny-dem.small/model/band.csv")
     assert band["t"].tolist() == model_ts["t"].tolist() and (band.drop(columns="t") >= 0).all().all()
     # from the dilation alone at the start, growing as the layer accelerates and segregates
