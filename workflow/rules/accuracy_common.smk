@@ -57,12 +57,14 @@ def _accuracy_cases():
             base,
             seeds=[seed],
             label=f"second seed ({seed})",
+            role="second_seed",
             changes={"t_end": scale["t_end"], "dem": {"seeds": [seed]}},
         )
         table[f"{reference}-box{box[0]:g}x{box[1]:g}"] = dict(
             base,
             seeds=[facts["seeds"][0]],
             label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
+            role="larger_box",
             changes={"t_end": scale["t_end"], "dem": {"base": box}},
         )
     return table
@@ -77,6 +79,10 @@ CASES.update(ACCURACY_CASES)
 WP_CASES = [c for c in ACCURACY["scenes"] if ACCURACY["enabled"] and c in CHUTE_CASES]
 DEM_SUITE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f["suite"])
 DEM_SCALE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if not f["suite"])
+#: the larger-box run's label (its row of dem_scale.csv: the verdicts' small-scale term), or None
+DEM_SCALE_BOX_LABEL = next(
+    (f["label"] for f in ACCURACY_CASES.values() if f.get("role") == "larger_box"), None
+)
 
 
 def accuracy_targets():

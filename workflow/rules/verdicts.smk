@@ -59,6 +59,8 @@ rule verdicts_case:
         runtime=5,
     params:
         threshold=config["verdicts"]["z_threshold"],
+        # the row of the scale study's table that is the small-scale term (accuracy_common.smk)
+        scale_label=lambda wildcards: DEM_SCALE_BOX_LABEL,
     script:
         "../scripts/verdicts_case.py"
 

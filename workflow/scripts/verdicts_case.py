@@ -26,7 +26,7 @@ band_at = pd.DataFrame({"t": at_dem["t"], **{c: np.interp(at_dem["t"], band["t"]
 systematic = {}
 if "scale" in inp.keys():
     scale = pd.read_csv(inp.scale)
-    box = scale[scale["label"].str.startswith("larger box")]
+    box = scale[scale["label"] == snakemake.params.scale_label]
     if len(box):
         row = box.iloc[0]
         for s in sc.species_names:
