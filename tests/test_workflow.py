@@ -64,7 +64,7 @@ def test_overlays_are_the_ones_the_scene_file_declares(tmp_path):
     (folder / "plain.yaml").write_text(text.replace("name: tiny-model", "name: plain"))
     (folder / "paired.yaml").write_text(text.replace("name: tiny-model", "name: paired")
                                         + "overlays: [{name: x, cases: [x-b, x-a]}]\n")
-    out = snakemake("-n", "--config", f"scenes_dir={folder}", "dem=false", cwd=tmp_path).stdout
+    out = snakemake("-n", "--config", f"scenes_dir={folder}").stdout
     assert "results/figures/paired/overlays.png" in out and "results/figures/paired/overlays.csv" in out
     assert "results/figures/plain/overlays" not in out and "results/figures/plain/ycom.png" in out
 
