@@ -12,12 +12,12 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/accuracy_common.smk"
 include: "workflow/rules/continuum.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/calibration.smk"
 include: "workflow/rules/compare.smk"
 include: "workflow/rules/verdicts.smk"
-include: "workflow/rules/accuracy_common.smk"
 include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/report.smk"
 

@@ -7,6 +7,14 @@ place and the small run as the DEM), over the times both cover, and each run's D
 Read ``ycom_max_<sp>`` of the larger box as the finite-size part and of the second seed as the
 sampling noise of one small run: a model-vs-DEM difference below them is not resolved.
 
+:func:`small_scale_terms` turns the scale study into the verdicts' systematic terms: for each
+change of the small set-up (a larger base, the paper's depth, no start-up shear) how much the
+*model-minus-DEM difference* changes, each variant against its own baseline run, with the model
+matched to every run. The model carries what the depth or the start-up shear change in the
+physics (a deeper layer segregates more slowly); what is left is what the small set-up does to
+the comparison. y_com terms in d_s, ``v_avg``, ``phi_avg``, ``h`` as the change of the relative
+difference (a verdict multiplies them by its own case's level).
+
 :func:`dem_suite_row` summarises one finished (or failed) DEM run of the stiff suite:
 outcome, time step, steps, wall time, conservation of the flowing spheres, bounds of every
 ``f_i`` over the binned profiles and the final mean velocity.
@@ -65,6 +73,111 @@ def dem_scale_differences(reference: tuple[str | Path, Sequence[str | Path]],
         rows.append({"label": label, **_run_cost(runs), "t_compared": float(min(ts["t"].max(), ref_ts["t"].max())),
                      **summary})
     return pd.DataFrame(rows)
+
+
+#: the systematic terms of the small DEM variant and what each one changes (analysis.verdicts)
+SMALL_SCALE_TERMS = {"box": "larger base", "depth": "the paper's depth", "start_shear": "no start-up shear"}
+
+
+def model_minus_dem(dem_dir: str | Path, model_dir: str | Path) -> pd.DataFrame:
+    """``model - DEM`` of every timeseries observable at the DEM's times (index rounded to 1e-9),
+    with the DEM level (``dem_<obs>``) and, from several seeds, the seed sd and count."""
+    from .compare import model_at_dem
+
+    dem_ts, dem_prof = read_tables(dem_dir)
+    model_ts, model_prof = read_tables(model_dir)
+    at, _ = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+    dem = dem_ts.set_index(dem_ts["t"].round(9))
+    at = at.set_index(at["t"].round(9))
+    cols = [c for c in at.columns if c != "t" and c in dem.columns and not c.endswith("_sd")]
+    times = at.index.intersection(dem.index)
+    out = pd.DataFrame({c: at.loc[times, c] - dem.loc[times, c] for c in cols})
+    out["n_seeds"] = dem.loc[times, "n_seeds"] if "n_seeds" in dem else 1
+    for c in cols:
+        out[f"dem_{c}"] = dem.loc[times, c]
+        if f"{c}_sd" in dem and out["n_seeds"].max() >= 2:
+            out[f"sd_{c}"] = dem.loc[times, f"{c}_sd"]
+    return out
+
+
+def _seed_noise(var: pd.DataFrame, base: pd.DataFrame, obs: str, times) -> np.ndarray:
+    """One-sigma seed noise of ``var - base`` at ``times``: each run's standard error
+    (``sd / sqrt(n_seeds)``), a one-seed run taking the seed sd of the other run (the same scene
+    at another size or depth: an estimate); NaN where neither run has several seeds."""
+    sds = [t.loc[times, f"sd_{obs}"].to_numpy(dtype=float) if f"sd_{obs}" in t else None for t in (var, base)]
+    parts = []
+    for i, t in enumerate((var, base)):
+        sd = sds[i] if sds[i] is not None else sds[1 - i]
+        if sd is None:
+            return np.full(len(times), np.nan)
+        parts.append(sd / np.sqrt(t.loc[times, "n_seeds"].to_numpy(dtype=float)))
+    return np.hypot(*parts)
+
+
+def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
+                      variants: Sequence[tuple[str, str, str]], t_min: float = 0.0,
+                      flowing_v_avg: float = 0.1) -> pd.DataFrame:
+    """The change of the model-minus-DEM difference that each set-up change makes (module doc).
+
+    Parameters
+    ----------
+    runs : mapping label -> (dem_tables_dir, model_tables_dir)
+        Every run of the study (the small reference and its variants), each with the model
+        matched to it.
+    variants : sequence of (term, variant_label, baseline_label)
+        ``term`` one of :data:`SMALL_SCALE_TERMS`; the variant against its baseline run
+        (e.g. ``("start_shear", "paper depth, no start-up shear", "paper depth")``).
+    t_min : float
+        Only times ``t >= t_min`` (both runs, in sqrt(d_s/g)) are compared.
+    flowing_v_avg : float
+        A variant whose last ``v_avg`` is below this (sqrt(g d_s)) did not flow: its term is
+        not measured (NaN) and the note says so (the start-up shear is then needed).
+
+    Returns
+    -------
+    DataFrame
+        One row per term and observable: ``term, variant, baseline, observable, value, unit``
+        (``d_s`` for y_com; ``relative`` for the others: the RMS change of the difference over
+        each run's own RMS DEM level), ``noise`` (the RMS seed noise the change itself carries, :func:`_seed_noise`),
+        ``resolved`` (value above twice that noise), ``t_compared`` (the last common time) and
+        ``note``.
+    """
+    rows = []
+    tables = {label: model_minus_dem(*dirs) for label, dirs in runs.items()}
+    for term, label, baseline in variants:
+        if term not in SMALL_SCALE_TERMS:
+            raise ValueError(f"unknown small-scale term {term!r}; known: {sorted(SMALL_SCALE_TERMS)}")
+        var, base = tables[label], tables[baseline]
+        times = var.index.intersection(base.index)
+        times = times[times >= t_min - 1e-9]
+        flowing = "dem_v_avg" in var and float(var["dem_v_avg"].iloc[-1]) >= flowing_v_avg
+        observables = [c for c in var.columns if c in base.columns
+                       and not c.startswith(("dem_", "sd_")) and c != "n_seeds"]
+        for obs in observables:
+            row = {"term": term, "variant": label, "baseline": baseline, "observable": obs,
+                   "unit": "d_s" if obs.startswith("y_com_") else "relative",
+                   "t_compared": float(times.max()) if len(times) else float("nan"), "note": ""}
+            if not len(times):
+                rows.append({**row, "value": np.nan, "noise": np.nan, "resolved": False, "note": "no common times"})
+                continue
+            # relative observables: each run's difference over its own DEM level (a deeper layer
+            # flows faster; what matters is the model's relative error)
+            scales = [_rms(t.loc[times, f"dem_{obs}"].to_numpy(dtype=float)) if row["unit"] == "relative" else 1.0
+                      for t in (var, base)]
+            value = _rms((var.loc[times, obs] / scales[0] - base.loc[times, obs] / scales[1]).to_numpy(dtype=float))
+            noise = _rms(_seed_noise(var, base, obs, times)) / scales[1]
+            if not flowing:
+                value = np.nan
+                row["note"] = f"{label}: the layer did not flow (v_avg < {flowing_v_avg:g} sqrt(g d_s))"
+            rows.append({**row, "value": float(value), "noise": float(noise),
+                         "resolved": bool(np.isfinite(value) and np.isfinite(noise) and value > 2 * noise)})
+    return pd.DataFrame(rows)
+
+
+def _rms(x: np.ndarray) -> float:
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    return float(np.sqrt(np.mean(x ** 2))) if x.size else float("nan")
 
 
 def dem_suite_row(case: str, run_json: str | Path | None, tables_dir: str | Path | None, expected: Mapping | None = None) -> dict:

@@ -85,3 +85,32 @@ def dem_scale_figure(species: Sequence[str], diameters: Sequence[float], runs: M
     ax_v.legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def small_scale_figure(species: Sequence[str], diameters: Sequence[float],
+                       differences: Mapping[str, pd.DataFrame], terms: Sequence[tuple[str, str, str]]):
+    """The model-minus-DEM difference of y_com(t) (top) and v_avg(t) (bottom, relative) of each
+    small-scale term's variant (lines) and its baseline (symbols), one column per term.
+
+    ``differences`` maps a run label to :func:`analysis.accuracy.model_minus_dem`'s table;
+    ``terms`` are ``(term, variant_label, baseline_label)``. The term is what moves between the
+    symbols and the line of one colour.
+    """
+    colours = species_colours(list(species), list(diameters))
+    fig, axes = plt.subplots(2, max(len(terms), 1), figsize=(4.2 * max(len(terms), 1), 6.4), squeeze=False)
+    for k, (term, label, baseline) in enumerate(terms):
+        ax_y, ax_v = axes[0, k], axes[1, k]
+        for run, style in ((baseline, {"ls": "none", "marker": "o", "ms": 3}), (label, {"ls": "-"})):
+            d = differences[run]
+            t = d.index.to_numpy(dtype=float)
+            for s in species:
+                ax_y.plot(t, d[f"y_com_{s}"], color=colours[s], label=f"{s}, {run}", **style)
+            ax_v.plot(t, d["v_avg"] / d["dem_v_avg"], color="black", label=run, **style)
+        ax_y.axhline(0, color="grey", lw=0.5)
+        ax_v.axhline(0, color="grey", lw=0.5)
+        ax_y.set(title=term.replace("_", " "), xlabel=LABEL_T, ylabel=r"$(y_{com}^{model} - y_{com}^{DEM})/d_s$")
+        ax_v.set(xlabel=LABEL_T, ylabel=r"$(v_{avg}^{model} - v_{avg}^{DEM})/v_{avg}^{DEM}$")
+        ax_y.legend(fontsize=6, ncol=2)
+        ax_v.legend(fontsize=7)
+    fig.tight_layout()
+    return fig

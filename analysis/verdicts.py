@@ -6,7 +6,9 @@ Each compared observable ``q(t)`` (``y_com`` of a species, ``v_avg``, ``phi_avg`
 - the budget: one-sigma terms at the same times, each named, e.g.
   ``dem_seeds`` (standard error of the DEM seed mean, ``sd / sqrt(n_seeds)``),
   ``calibration`` (the model's one-sigma band from the parameter covariance) and
-  ``small_scale`` (a measured systematic of the small DEM variant); the combined sigma is
+  ``small_scale_box``, ``small_scale_depth``, ``small_scale_start_shear`` (measured systematics
+  of the small DEM variant: what a larger base, the paper's depth and no start-up shear change in
+  the model-minus-DEM difference, :func:`analysis.accuracy.small_scale_terms`); the combined sigma is
   their root sum of squares, ``sigma(t) = sqrt(sum_k s_k(t)^2)`` (terms taken as independent);
 - ``z = RMS_t d / RMS_t sigma``: about 1 for a model that differs from the DEM by noise of
   the stated size, growing with a real discrepancy. RMS over the run, not the maximum, so that
@@ -156,6 +158,13 @@ def dem_signal(values: np.ndarray, standard_error: np.ndarray, change: bool) -> 
     return _rms(q), _rms(se)
 
 
+def compared_observables(model_ts: pd.DataFrame, dem_ts: pd.DataFrame) -> list[str]:
+    """The observables a verdict is given on: every ``y_com_<sp>`` and ``v_avg``, ``phi_avg``,
+    ``h`` that both tables hold."""
+    return [c for c in model_ts.columns
+            if (c.startswith("y_com_") or c in ("v_avg", "phi_avg", "h")) and not c.endswith("_sd") and c in dem_ts]
+
+
 def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
                   model_band_at: pd.DataFrame | None = None,
                   systematic: Mapping[str, float] | None = None,
@@ -172,8 +181,10 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
         The DEM timeseries (seed means, ``<col>_sd``, ``n_seeds``).
     model_band_at : DataFrame, optional
         The model's one-sigma calibration band at the same times (same column names).
-    systematic : mapping observable -> float, optional
-        A measured one-sigma systematic per observable (the small-scale effect).
+    systematic : mapping term -> (mapping observable -> float), optional
+        Measured one-sigma systematics per observable in the observable's units, one budget
+        term each (:func:`small_scale_systematics`); a term or observable not given is "not
+        measured".
     observables : sequence of str, optional
         Default: every ``y_com_<sp>`` and ``v_avg``, ``phi_avg``, ``h`` both tables hold.
     threshold : float
@@ -185,17 +196,15 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
     if model_band_at is not None:
         band = model_band_at.set_index(model_band_at["t"].round(9)).loc[times].reset_index(drop=True)
     if observables is None:
-        observables = [c for c in model_ts_at.columns
-                       if (c.startswith("y_com_") or c in ("v_avg", "phi_avg", "h"))
-                       and not c.endswith("_sd") and c in dem]
-    systematic = systematic or {}
+        observables = compared_observables(model_ts_at, dem)
+    systematic = systematic if systematic is not None else {}
     rows = []
     for obs in observables:
         d = model_ts_at[obs].to_numpy(dtype=float) - dem[obs].to_numpy(dtype=float)
         se = dem_standard_error(dem, obs)
         terms = {"dem_seeds": se,
                  "calibration": band[obs].to_numpy(dtype=float) if band is not None and obs in band else np.nan,
-                 "small_scale": float(systematic.get(obs, np.nan))}
+                 **{term: float(values.get(obs, np.nan)) for term, values in systematic.items()}}
         signal, signal_sigma = dem_signal(dem[obs].to_numpy(dtype=float), se, change=obs.startswith("y_com_"))
         verdict = judge(obs, d, terms, signal, signal_sigma, threshold, required=("dem_seeds",))
         n_seeds = int(dem["n_seeds"].max()) if "n_seeds" in dem else 1
@@ -204,6 +213,73 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
             row["note"] = "; ".join(filter(None, [f"one DEM seed: no seed spread", row["note"]]))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def profile_verdicts(case: str, model_prof_at: pd.DataFrame, dem_prof: pd.DataFrame, dem_ts: pd.DataFrame,
+                     t: float | None = None, threshold: float = Z_THRESHOLD) -> pd.DataFrame:
+    """Verdicts on the concentration profiles ``f_i(y)`` at one DEM profile time (default the
+    last: the steady profiles of a run long enough to reach them), one row per species.
+
+    The difference is taken over the bins inside the DEM layer (``0 < y < h``, h of the DEM at
+    that time) with the model at the same bins (:func:`analysis.compare.model_at_dem`); the
+    budget is the DEM seed standard error per bin (``f_<sp>_sd / sqrt(n_seeds)``); the
+    calibration band and the small-scale terms are timeseries only, so they are "not measured"
+    here and the note says so. The signal is the RMS change of ``f_i`` since ``t = 0``.
+    Observable names are ``f_<sp>(y) at t=<t>``.
+    """
+    times = np.sort(dem_prof["t"].unique())
+    t = float(times[-1] if t is None else times[np.argmin(np.abs(times - t))])
+    dem_t = dem_prof[np.isclose(dem_prof["t"], t)].sort_values("y")
+    dem_0 = dem_prof[np.isclose(dem_prof["t"], times[0])].set_index("y")
+    mod_t = model_prof_at[np.isclose(model_prof_at["t"], t)].set_index("y")
+    h = float(np.interp(t, dem_ts["t"], dem_ts["h"]))
+    dem_t = dem_t[(dem_t["y"] > 0) & (dem_t["y"] < h) & dem_t["y"].isin(mod_t.index)]
+    n = dem_t["n_seeds"].to_numpy(dtype=float) if "n_seeds" in dem_t else np.ones(len(dem_t))
+    rows = []
+    for sp in [c[2:] for c in dem_prof.columns if c.startswith("f_") and not c.endswith("_sd")]:
+        if f"f_{sp}" not in mod_t or dem_t.empty:
+            continue
+        f_dem = dem_t[f"f_{sp}"].to_numpy(dtype=float)
+        d = mod_t.loc[dem_t["y"], f"f_{sp}"].to_numpy(dtype=float) - f_dem
+        ok = np.isfinite(d)
+        if not ok.any():
+            continue
+        se = (dem_t[f"f_{sp}_sd"].to_numpy(dtype=float) / np.sqrt(n) if f"f_{sp}_sd" in dem_t and n.max() >= 2
+              else np.full(len(dem_t), np.nan))
+        f0 = dem_0.reindex(dem_t["y"])[f"f_{sp}"].to_numpy(dtype=float)
+        se0 = (dem_0.reindex(dem_t["y"])[f"f_{sp}_sd"].to_numpy(dtype=float) / np.sqrt(n)
+               if f"f_{sp}_sd" in dem_0 and n.max() >= 2 else np.full(len(dem_t), np.nan))
+        signal = _rms((f_dem - f0)[ok])
+        signal_sigma = _rms(np.hypot(se, se0)[ok]) if np.isfinite(se).any() else float("nan")
+        verdict = judge(f"f_{sp}(y) at t={t:g}", d[ok], {"dem_seeds": se[ok], "calibration": np.nan},
+                        signal, signal_sigma, threshold, required=("dem_seeds",))
+        row = {"case": case, "n_seeds": int(n.max()) if n.size else 1, **verdict.as_row()}
+        row["note"] = "; ".join(filter(None, [row["note"], f"{int(ok.sum())} bins, 0 < y < h = {h:.3g}"]))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame,
+                            observables: Sequence[str]) -> dict[str, dict[str, float]]:
+    """The small-scale budget terms of one case from the scale study's table.
+
+    ``terms`` is :func:`analysis.accuracy.small_scale_terms`' table; ``y_com`` values (d_s) are
+    taken as they are, relative ones times this case's own RMS DEM level. Every term of
+    :data:`analysis.accuracy.SMALL_SCALE_TERMS` is returned (``small_scale_<term>``), NaN where
+    the study did not measure it, so that the table shows what is missing.
+    """
+    from .accuracy import SMALL_SCALE_TERMS
+
+    out = {f"small_scale_{term}": {obs: float("nan") for obs in observables} for term in SMALL_SCALE_TERMS}
+    for _, row in terms.iterrows():
+        obs = row["observable"]
+        if obs not in observables or not np.isfinite(row["value"]):
+            continue
+        value = float(row["value"])
+        if row["unit"] == "relative":
+            value *= _rms(dem_ts[obs].to_numpy(dtype=float))
+        out[f"small_scale_{row['term']}"][obs] = value
+    return out
 
 
 def base_slip(dem_prof: pd.DataFrame, dem_ts: pd.DataFrame, model_prof_at: pd.DataFrame | None = None) -> pd.DataFrame:

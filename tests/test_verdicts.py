@@ -43,15 +43,17 @@ def test_a_model_shifted_by_several_sigma_deviates_and_names_the_largest_term(ri
     dem = _dem_table(rng, truth, seed_sd=0.3, n_seeds=4, t=t)
     band = pd.DataFrame({"t": t, "y_com_L": np.full(t.size, 0.05)})
     model = pd.DataFrame({"t": t, "y_com_L": truth + 1.0})           # ~6 standard errors
-    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band, systematic={"y_com_L": 0.02}).iloc[0]
+    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band, systematic={"small_scale_box": {"y_com_L": 0.02}}).iloc[0]
     assert row["verdict"] == vd.DEVIATES
     assert row["largest_term"] == "dem_seeds"
     expected_sigma = np.sqrt((0.3 / 2) ** 2 + 0.05 ** 2 + 0.02 ** 2)
     assert row["z"] == pytest.approx(1.0 / expected_sigma, rel=0.3)
     assert row["difference_rms"] == pytest.approx(1.0, abs=0.1)
     # the same shift inside a wide systematic term agrees, and that term is then the largest
-    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band, systematic={"y_com_L": 1.0}).iloc[0]
-    assert row["verdict"] == vd.AGREES and row["largest_term"] == "small_scale"
+    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band,
+                           systematic={"small_scale_box": {"y_com_L": 0.02}, "small_scale_depth": {"y_com_L": 1.0}}).iloc[0]
+    assert row["verdict"] == vd.AGREES and row["largest_term"] == "small_scale_depth"
+    assert row["sigma_small_scale_box"] == pytest.approx(0.02)
 
 
 def test_a_flat_dem_signal_is_inconclusive(rising_layer):
@@ -161,3 +163,94 @@ def test_covariance_from_a_parameter_set_fit_block(cheap_case):
     # the committed set records no correlations yet: they are taken as zero, and said so
     no_corr = unc.covariance_from_fit({"mu_of_I": {"sd": fit["mu_of_I"]["sd"]}}, cheap_case.params)
     assert "mu_of_I" in no_corr.note and no_corr.covariance[1, 2] == 0
+
+
+def _run_tables(folder, t, ycom_dem, ycom_model, v_dem, v_model, sd=None, n_seeds=1):
+    """A DEM and a model tables folder pair as the workflow writes them (timeseries and profiles)."""
+    for kind, ycom, v in (("dem", ycom_dem, v_dem), ("model", ycom_model, v_model)):
+        d = folder / kind
+        d.mkdir(parents=True)
+        ts = pd.DataFrame({"t": t, "h": 15.0, "v_avg": v, "phi_avg": 0.58, "y_com_L": ycom})
+        if kind == "dem":
+            ts["n_seeds"] = n_seeds
+            if sd is not None:
+                for c in ("h", "v_avg", "phi_avg", "y_com_L"):
+                    ts[f"{c}_sd"] = sd
+        ts.to_csv(d / "timeseries.csv", index=False)
+        y = np.array([1.0, 7.0, 13.0])
+        prof = pd.DataFrame([{"t": ti, "y": yi, "phi": 0.58, "v": 1.0, "f_L": 1.0} for ti in t[::10] for yi in y])
+        prof.to_csv(d / "profiles.csv", index=False)
+    return folder / "dem", folder / "model"
+
+
+def test_small_scale_terms_are_the_change_of_the_model_minus_dem_difference(tmp_path):
+    """A deeper layer whose DEM and model both rise more: no term; a base that adds a DEM-only
+    offset of 0.4 d_s: that term is 0.4 d_s; a variant that stops flowing: not measured."""
+    from analysis.accuracy import small_scale_terms
+
+    t = np.linspace(0, 150, 31)
+    rise = 3.0 * t / 150
+    runs = {
+        "small": _run_tables(tmp_path / "small", t, 7 + rise, 7.1 + rise, 2.0, 2.2, sd=0.2, n_seeds=3),
+        # twice the depth: twice the y_com and its rise in both, the same model-minus-DEM offset
+        "deep": _run_tables(tmp_path / "deep", t, 14 + 2 * rise, 14.1 + 2 * rise, 3.0, 3.3),
+        # larger base: the DEM 0.4 d_s lower, the model unchanged
+        "box": _run_tables(tmp_path / "box", t, 6.6 + rise, 7.1 + rise, 2.0, 2.2),
+        "stopped": _run_tables(tmp_path / "stopped", t, 14 + 0 * rise, 14.1 + 2 * rise, 0.01, 3.3),
+    }
+    table = small_scale_terms(runs, [("depth", "deep", "small"), ("box", "box", "small"),
+                                     ("start_shear", "stopped", "deep")])
+    at = table.set_index(["term", "observable"])
+    assert at.loc[("depth", "y_com_L"), "value"] == pytest.approx(0.0, abs=1e-12)
+    assert at.loc[("box", "y_com_L"), "value"] == pytest.approx(0.4, rel=1e-9)
+    assert at.loc[("box", "y_com_L"), "unit"] == "d_s"
+    # the seed noise of the change: SE of the 3-seed baseline plus the one-seed variant's sd
+    # taken from the baseline's (0.2): sqrt(0.2^2/3 + 0.2^2)
+    assert at.loc[("box", "y_com_L"), "noise"] == pytest.approx(np.hypot(0.2 / np.sqrt(3), 0.2), rel=1e-9)
+    assert bool(at.loc[("box", "y_com_L"), "resolved"]) is False      # 0.4 < 2 x 0.23
+    # v_avg: model 10 % above the DEM in both the deep and the small run: no relative change,
+    # though the absolute difference grew from 0.2 to 0.3
+    assert at.loc[("depth", "v_avg"), "value"] == pytest.approx(0.0, abs=1e-12)
+    assert at.loc[("depth", "v_avg"), "unit"] == "relative"
+    assert np.isnan(at.loc[("start_shear", "y_com_L"), "value"])
+    assert "did not flow" in at.loc[("start_shear", "y_com_L"), "note"]
+
+
+def test_small_scale_systematics_carry_each_term_in_the_case_units():
+    terms = pd.DataFrame([
+        {"term": "box", "observable": "y_com_L", "value": 0.4, "unit": "d_s"},
+        {"term": "depth", "observable": "v_avg", "value": 0.1, "unit": "relative"},
+        {"term": "start_shear", "observable": "v_avg", "value": np.nan, "unit": "relative"},
+    ])
+    dem = pd.DataFrame({"t": [0.0, 1.0], "v_avg": [3.0, 4.0], "y_com_L": [7.0, 8.0]})
+    sys_ = vd.small_scale_systematics(terms, dem, ["y_com_L", "v_avg"])
+    assert sys_["small_scale_box"]["y_com_L"] == pytest.approx(0.4)
+    assert sys_["small_scale_depth"]["v_avg"] == pytest.approx(0.1 * np.sqrt(12.5))
+    assert np.isnan(sys_["small_scale_start_shear"]["v_avg"]) and np.isnan(sys_["small_scale_box"]["v_avg"])
+
+
+def test_profile_verdicts_judge_the_last_concentration_profile_against_the_seed_error():
+    """A layer segregated by t = 400 (f_L rising with y): the model equal to the seed mean within
+    noise agrees, one with f_L off by 0.2 in every bin deviates, and bins above h are left out."""
+    rng = np.random.default_rng(7)
+    y = np.arange(0.25, 16.0, 0.5)
+    h = 15.0
+    truth = np.clip(0.5 + 0.04 * (y - 7.5), 0, 1)
+    seeds = truth[None, :] + rng.normal(0, 0.05, (3, y.size))
+    rows = []
+    for t, f in ((0.0, np.full((3, y.size), 0.5) + rng.normal(0, 0.05, (3, y.size))), (400.0, seeds)):
+        rows.append(pd.DataFrame({"t": t, "y": y, "f_L": f.mean(0), "f_L_sd": f.std(0, ddof=1),
+                                  "f_S": 1 - f.mean(0), "f_S_sd": f.std(0, ddof=1), "n_seeds": 3}))
+    dem_prof = pd.concat(rows, ignore_index=True)
+    dem_ts = pd.DataFrame({"t": [0.0, 400.0], "h": [h, h]})
+    for shift, expected in ((0.0, vd.AGREES), (0.2, vd.DEVIATES)):
+        model = dem_prof[["t", "y"]].copy()
+        model["f_L"] = np.where(model["t"] > 0, np.interp(model["y"], y, truth) + shift, 0.5)
+        model["f_S"] = 1 - model["f_L"]
+        table = vd.profile_verdicts("synthetic", model, dem_prof, dem_ts).set_index("observable")
+        row = table.loc["f_L(y) at t=400"]
+        assert row["verdict"] == expected, row
+        assert row["sigma_dem_seeds"] == pytest.approx(0.05 / np.sqrt(3), rel=0.3)
+        assert "30 bins" in row["note"] and "calibration not measured" in row["note"]
+        if shift:
+            assert row["difference_rms"] == pytest.approx(0.2, abs=0.03)

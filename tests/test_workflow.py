@@ -150,9 +150,12 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     # verdicts: both seeds in the DEM mean, every observable judged against a measured budget
     assert dem_ts["n_seeds"].eq(2).all()
     verdicts = pd.read_csv(res / "verdicts.csv")
-    assert set(verdicts["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h"}
+    assert set(verdicts["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h",
+                                           "f_L(y) at t=4", "f_S(y) at t=4"}     # the last profiles too
     assert set(verdicts["verdict"]) <= {"agrees", "deviates", "inconclusive"}
-    assert (verdicts["sigma_dem_seeds"] > 0).all() and (verdicts["sigma_calibration"] > 0).all()
+    assert (verdicts["sigma_dem_seeds"] > 0).all()
+    series = verdicts[~verdicts["observable"].str.startswith("f_")]
+    assert (series["sigma_calibration"] > 0).all()
     judged = verdicts[verdicts["verdict"] != "inconclusive"]
     assert (judged["z"] == judged["difference_rms"] / judged["sigma"]).all() or \
         ((judged["z"] - judged["difference_rms"] / judged["sigma"]).abs() < 1e-4 * judged["z"]).all()
@@ -178,3 +181,46 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     assert seeds == "2" and worst in {"agrees", "deviates", "inconclusive"}
     assert colour == {"agrees": "rgb(200, 230, 201)", "deviates": "rgb(255, 205, 210)",
                       "inconclusive": "rgb(255, 243, 196)"}[worst]
+
+
+@pytest.mark.lammps
+@pytest.mark.slow
+def test_tiny_scale_study_gives_each_small_scale_term_to_the_verdicts(tmp_path):
+    """The DEM scale study on a tiny scene whose paper depth (7) exceeds its small depth (5):
+    the larger-base, paper-depth and no-start-shear runs each with a matched model, the terms
+    table, and the verdicts carrying each term as its own column with the table's value."""
+    import numpy as np
+    import pandas as pd
+    import yaml
+
+    scenes_dir = tmp_path / "scenes"
+    scenes_dir.mkdir()
+    data = yaml.safe_load((TINY / "tiny-dem.yaml").read_text())
+    data.update(name="tiny-scale", figure="tiny-scale", depth=7)
+    (scenes_dir / "tiny-scale.yaml").write_text(yaml.safe_dump(data))
+    config = tmp_path / "scale.yaml"
+    config.write_text(yaml.safe_dump({
+        "scenes": ["tiny-scale"], "calibration": {"enabled": False},
+        "accuracy": {"enabled": True, "scenes": [],
+                     "dem_scale": {"scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8], "second_seed": 3}}}))
+    snakemake("--configfile", str(ROOT / "config/config.yaml"), str(config), "--config", f"scenes_dir={scenes_dir}",
+              "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/small_scale.csv", cwd=tmp_path)
+    res = tmp_path / "results"
+    terms = pd.read_csv(res / "accuracy/dem_scale/small_scale.csv")
+    assert set(terms["term"]) == {"box", "depth", "start_shear"}
+    assert set(terms["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h"}
+    assert np.allclose(terms["t_compared"], 2.0)
+    for _, row in terms.iterrows():       # a value, or the reason there is none
+        assert (np.isfinite(row["value"]) and row["value"] >= 0) or "did not flow" in str(row["note"])
+    # the paper-depth runs: their model holds their own DEM layer (7 d_s deep, not 5)
+    for case in ("tiny-scale.small-depth7", "tiny-scale.small-depth7-noshear"):
+        dem_ts = pd.read_csv(res / case / "dem/timeseries.csv")
+        model_ts = pd.read_csv(res / case / "model/timeseries.csv")
+        assert model_ts["h"].iloc[0] == pytest.approx(dem_ts["h"].iloc[0], rel=0.15) and model_ts["h"].iloc[0] > 6
+    verdicts = pd.read_csv(res / "verdicts.csv").set_index("observable")
+    box = terms[terms["term"] == "box"].set_index("observable")
+    assert verdicts.loc["y_com_L", "sigma_small_scale_box"] == pytest.approx(box.loc["y_com_L", "value"], rel=1e-5)
+    dem_ts = pd.read_csv(res / "tiny-scale.small/dem/timeseries.csv")
+    level = np.sqrt(np.mean(dem_ts["v_avg"] ** 2))
+    if np.isfinite(box.loc["v_avg", "value"]):
+        assert verdicts.loc["v_avg", "sigma_small_scale_box"] == pytest.approx(box.loc["v_avg", "value"] * level, rel=0.05)

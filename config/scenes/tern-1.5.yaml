@@ -11,4 +11,7 @@ init: mixed
 depth: 28
 t_end: 5000
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, small: {seeds: [1, 2, 3]}}   # 3 small seeds: the verdicts' DEM uncertainty
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, small: {seeds: [1, 2, 3], t_end: 1000}}
+# 3 small seeds: the verdicts' DEM uncertainty; to t = 1000: the steady state of the 15 d_s layer
+# (the model reaches 90 % of its steady y_com separation at t = 350 with the committed set; the DEM
+# segregates more slowly), so one verdict speaks of the steady profiles

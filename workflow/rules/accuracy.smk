@@ -5,8 +5,9 @@
 #   against wall time, observed orders, the default settings marked
 #   (results/accuracy/continuum/).
 # - DEM scale (``accuracy.dem_scale``, small variant only): the small run of one scene against
-#   the same scene in a larger box and with a second seed, both to a short t_end, with their
-#   DEM cost (results/accuracy/dem_scale/).
+#   the same scene in a larger box, at the paper's depth (with and without start-up shear) and
+#   with a second seed, to a short t_end, with their DEM cost; from the runs with a matched
+#   model the verdicts' small-scale terms (results/accuracy/dem_scale/small_scale.csv).
 # - Stiff/extreme suites (config/suites/): the model cases (also asserted by
 #   tests/test_continuum_stiff.py) and the DEM cases, one table row per case
 #   (results/accuracy/suites/).
@@ -141,6 +142,9 @@ rule accuracy_dem_scale:
         ref_runs=lambda wc: _case_runs(f"{ACCURACY['dem_scale']['scene']}.{VARIANT}"),
         timeseries=expand("results/{case}/dem/timeseries.csv", case=DEM_SCALE_CASES),
         runs=[_case_runs(c)[0] for c in DEM_SCALE_CASES],
+        # the matched models of the reference and of every term run (small_scale_terms)
+        ref_model=lambda wc: f"results/{ACCURACY['dem_scale']['scene']}.{VARIANT}/model/timeseries.csv",
+        models=expand("results/{case}/model/timeseries.csv", case=DEM_SCALE_TERM_CASES),
     output:
         figure=report(
             "results/accuracy/dem_scale/dem_scale.png",
@@ -150,6 +154,13 @@ rule accuracy_dem_scale:
         ),
         table="results/accuracy/dem_scale/dem_scale.csv",
         facts="results/accuracy/dem_scale/dem_scale.json",
+        terms="results/accuracy/dem_scale/small_scale.csv",
+        terms_figure=report(
+            "results/accuracy/dem_scale/small_scale.png",
+            caption="../report/accuracy_small_scale.rst",
+            category="Accuracy",
+            subcategory="DEM: small scale against larger box and second seed",
+        ),
     log:
         "logs/accuracy/dem_scale.log",
     benchmark:
@@ -161,8 +172,15 @@ rule accuracy_dem_scale:
         runtime=5,
     params:
         labels=[CASES[c]["label"] for c in DEM_SCALE_CASES],
+        terms=[
+            (CASES[c]["term"][0], CASES[c]["label"], CASES[c]["term"][1])
+            for c in DEM_SCALE_TERM_CASES
+        ],
+        term_labels=[CASES[c]["label"] for c in DEM_SCALE_TERM_CASES],
+        t_min=ACCURACY["dem_scale"]["t_min"],
         reference=f"{ACCURACY['dem_scale']['scene']}.{VARIANT}",
         facts=lambda wc, output: read_json(output.facts),
+        term_rows=lambda wc, output: read_csv_records(output.terms),
     script:
         "../scripts/accuracy_dem_scale.py"
 

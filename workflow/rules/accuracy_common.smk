@@ -59,12 +59,35 @@ def _accuracy_cases():
             label=f"second seed ({seed})",
             changes={"t_end": scale["t_end"], "dem": {"seeds": [seed]}},
         )
+        # the terms of the verdicts' budget: each run with the model matched to it (the
+        # model carries what the change does to the physics; analysis.accuracy.small_scale_terms)
+        matched = dict(base, seeds=[facts["seeds"][0]], matched_model=True)
         table[f"{reference}-box{box[0]:g}x{box[1]:g}"] = dict(
-            base,
-            seeds=[facts["seeds"][0]],
+            matched,
             label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
+            term=("box", "small (reference)"),
             changes={"t_end": scale["t_end"], "dem": {"base": box}},
         )
+        if scale["paper_depth"]:
+            depth = scenes.load_scene(facts["file"], case=facts["name"]).depth
+            deep = f"paper depth ({depth:g} d_s)"
+            table[f"{reference}-depth{depth:g}"] = dict(
+                matched,
+                label=deep,
+                term=("depth", "small (reference)"),
+                changes={"t_end": scale["t_end"], "depth": depth},
+            )
+            if scale["no_start_shear"]:
+                table[f"{reference}-depth{depth:g}-noshear"] = dict(
+                    matched,
+                    label=f"paper depth ({depth:g} d_s), no start-up shear",
+                    term=("start_shear", deep),
+                    changes={
+                        "t_end": scale["t_end"],
+                        "depth": depth,
+                        "dem": {"start_shear": 0},
+                    },
+                )
     return table
 
 
@@ -77,6 +100,13 @@ CASES.update(ACCURACY_CASES)
 WP_CASES = [c for c in ACCURACY["scenes"] if ACCURACY["enabled"] and c in CHUTE_CASES]
 DEM_SUITE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f["suite"])
 DEM_SCALE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if not f["suite"])
+DEM_SCALE_TERM_CASES = sorted(
+    c for c in DEM_SCALE_CASES if ACCURACY_CASES[c].get("matched_model")
+)
+#: DEM runs with a model matched to them: the comparisons and the scale study's term runs
+MATCHED_CASES = DEM_CASES + sorted(
+    c for c, f in ACCURACY_CASES.items() if f.get("matched_model")
+)
 
 
 def accuracy_targets():

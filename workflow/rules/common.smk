@@ -183,7 +183,7 @@ def model_scene(wildcards):
     scene with the set refitted from this run's own DEM (results/<case>/model/scene.yaml);
     otherwise the resolved scene with the committed set. The DEM itself (deck, runs, binning)
     always uses results/<case>/scene.yaml, so it never waits for the calibration."""
-    if CASES[wildcards.case]["dem"] and REFIT:
+    if has_matched_model(wildcards.case) and REFIT:
         return f"results/{wildcards.case}/model/scene.yaml"
     return f"results/{wildcards.case}/scene.yaml"
 
@@ -252,9 +252,15 @@ def read_json(path, default=None):
         return default if default is not None else {}
 
 
+def has_matched_model(case):
+    """A DEM comparison, or a run of the DEM scale study (accuracy_common.smk), whose model
+    holds as much material as its DEM layer."""
+    return bool(CASES[case]["dem"] or CASES[case].get("matched_model"))
+
+
 def model_inputs(wildcards):
     inputs = {"scene": model_scene(wildcards)}
-    if CASES[wildcards.case]["dem"]:
+    if has_matched_model(wildcards.case):
         # the model holds as much material as the DEM layer (MODEL.md, layer dilation)
         inputs["dem_timeseries"] = f"results/{wildcards.case}/dem/timeseries.csv"
     return inputs
@@ -384,8 +390,8 @@ def parameter_set_of_model(wildcards):
 
 
 def small_scale_input(wildcards):
-    """The DEM scale study's table, when it ran and covers this case (config verdicts)."""
+    """The DEM scale study's small-scale terms, when it ran and covers this case (config verdicts)."""
     covers = config["verdicts"]["small_scale_covers"]
     if DEM_SCALE_CASES and (not covers or CASES[wildcards.case]["figure"] in covers):
-        return {"scale": "results/accuracy/dem_scale/dem_scale.csv"}
+        return {"scale": "results/accuracy/dem_scale/small_scale.csv"}
     return {}

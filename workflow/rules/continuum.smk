@@ -135,7 +135,7 @@ rule model_matched:
     log:
         "logs/{case}/continuum.log",
     wildcard_constraints:
-        case=case_pattern(DEM_CASES),
+        case=case_pattern(MATCHED_CASES),
     conda:
         "../envs/segbench.yaml"
     threads: 1

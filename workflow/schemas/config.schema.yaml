@@ -90,9 +90,12 @@ properties:
         properties:
           enabled: {type: boolean, default: true}
           scene: {type: string, default: tern-1.5, description: "DEM scene (case name) whose small run is the reference"}
-          t_end: {type: number, default: 150, description: "duration of the two extra runs (compared over the times both cover)"}
+          t_end: {type: number, default: 150, description: "duration of the extra runs (compared over the times both cover)"}
+          t_min: {type: number, default: 0, minimum: 0, description: "the small-scale terms compare the model-minus-DEM differences from this time on"}
           larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16]}
           second_seed: {type: integer, default: 2}
+          paper_depth: {type: boolean, default: true, description: "a run at the scene's paper depth (small base, start-up shear kept): the depth term of the verdicts"}
+          no_start_shear: {type: boolean, default: true, description: "the paper-depth run again without start-up shear (the start-shear term, where that layer flows without it); needs paper_depth"}
   verdicts:
     type: object
     default: {}
@@ -104,5 +107,5 @@ properties:
         type: array
         items: {type: string}
         default: []
-        description: "scenes (figure ids) the DEM scale study's larger-box difference is carried for as the small-scale systematic; empty: every DEM case"
+        description: "scenes (figure ids) the DEM scale study's terms (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/small_scale.csv) are carried for as small-scale systematics; empty: every DEM case"
 required: [scenes_dir, variant]

@@ -22,21 +22,16 @@ at_dem, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
 dem_ts = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
 band_at = pd.DataFrame({"t": at_dem["t"], **{c: np.interp(at_dem["t"], band["t"], band[c])
                                               for c in band.columns if c != "t"}})
-systematic = {}
-if "scale" in inp.keys():
-    scale = pd.read_csv(inp.scale)
-    box = scale[scale["label"].str.startswith("larger box")]
-    if len(box):
-        row = box.iloc[0]
-        for s in sc.species_names:
-            if f"ycom_rms_{s}" in row and np.isfinite(row[f"ycom_rms_{s}"]):
-                systematic[f"y_com_{s}"] = float(row[f"ycom_rms_{s}"])
-        for col in ("v_avg", "phi_avg", "h"):
-            if f"{col}_rel" in row and np.isfinite(row[f"{col}_rel"]):
-                # relative RMS of the box difference times this case's own DEM level
-                systematic[col] = float(row[f"{col}_rel"]) * float(np.sqrt(np.mean(dem_ts[col] ** 2)))
-table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, systematic,
+observables = vd.compared_observables(at_dem, dem_ts)
+# the small-scale terms, each measured once (the DEM scale study) and carried separately; all
+# NaN (not measured) where the study does not cover this case
+terms = pd.read_csv(inp.scale) if "scale" in inp.keys() else pd.DataFrame(columns=["observable", "value", "unit", "term"])
+systematic = vd.small_scale_systematics(terms, dem_ts, observables)
+table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, systematic, observables,
                          threshold=snakemake.params.threshold)
+# the concentration profiles at the last profile time (the steady profiles of a long run)
+table = pd.concat([table, vd.profile_verdicts(snakemake.wildcards.case, prof_at, dem_prof, dem_ts,
+                                             threshold=snakemake.params.threshold)], ignore_index=True)
 # the model's no-slip base against the DEM's: the largest excess over the run, per case
 slip = vd.base_slip(dem_prof, dem_ts, prof_at)
 slip.to_csv(out.slip, index=False, float_format="%.6g")
