@@ -15,6 +15,10 @@ physics (a deeper layer segregates more slowly); what is left is what the small 
 the comparison. y_com terms in d_s, ``v_avg``, ``phi_avg``, ``h`` as the change of the relative
 difference (a verdict multiplies them by its own case's level).
 
+:func:`base_roughness_effects` measures what a rougher base (larger base spheres, a thicker base
+layer) does to the DEM's slip at the base, which the no-slip model leaves out, and to the
+model-vs-DEM difference.
+
 :func:`dem_suite_row` summarises one finished (or failed) DEM run of the stiff suite:
 outcome, time step, steps, wall time, conservation of the flowing spheres, bounds of every
 ``f_i`` over the binned profiles and the final mean velocity.
@@ -171,6 +175,53 @@ def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
                 row["note"] = f"{label}: the layer did not flow (v_avg < {flowing_v_avg:g} sqrt(g d_s))"
             rows.append({**row, "value": float(value), "noise": float(noise),
                          "resolved": bool(np.isfinite(value) and np.isfinite(noise) and value > 2 * noise)})
+    return pd.DataFrame(rows)
+
+
+def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
+                           bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
+    """What a rougher DEM base does to the slip there and to the comparison, one row per run.
+
+    Parameters
+    ----------
+    runs : mapping label -> (dem_tables_dir, model_tables_dir)
+        The scene's run on its own base first, then the same scene on rougher bases, each
+        with the model matched to it (the model has no slip at y = 0 whatever the base).
+    bases : mapping label -> {"d": ..., "layers": ...}
+        Each run's ``dem.base_roughness``.
+
+    Returns
+    -------
+    DataFrame
+        ``label, base_d, base_layers, t_compared``; ``slip_fraction_mean``/``_max`` (the DEM
+        velocity of the first bin above the base over its ``v_avg``, over the profile times
+        after t = 0, :func:`analysis.verdicts.base_slip`), ``model_fraction_mean`` (the no-slip
+        model at that bin: what shear alone gives there), ``slip_excess_mean`` (the difference);
+        the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
+        RMS DEM level) and ``ycom_rms_<sp>`` (d_s).
+    """
+    from .compare import model_at_dem
+    from .verdicts import base_slip
+
+    tables = {label: (read_tables(dem), read_tables(model)) for label, (dem, model) in runs.items()}
+    t_common = min(min(d[0]["t"].max(), m[0]["t"].max()) for d, m in tables.values())
+    rows = []
+    for label, ((dem_ts, dem_prof), (model_ts, model_prof)) in tables.items():
+        dem_ts = dem_ts[dem_ts["t"] <= t_common + 1e-9]
+        dem_prof = dem_prof[dem_prof["t"] <= t_common + 1e-9]
+        at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+        slip = base_slip(dem_prof, dem_ts, prof_at)
+        dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[at["t"].round(9)]
+        row = {"label": label, "base_d": float(bases[label]["d"]), "base_layers": float(bases[label]["layers"]),
+               "t_compared": float(t_common),
+               "slip_fraction_mean": float(slip["slip_fraction"].mean()) if len(slip) else np.nan,
+               "slip_fraction_max": float(slip["slip_fraction"].max()) if len(slip) else np.nan,
+               "model_fraction_mean": float(slip["model_fraction"].mean()) if len(slip) else np.nan}
+        row["slip_excess_mean"] = row["slip_fraction_mean"] - row["model_fraction_mean"]
+        row["v_avg_rel"] = _rms(at["v_avg"].to_numpy() - dem["v_avg"].to_numpy()) / _rms(dem["v_avg"].to_numpy())
+        for c in [c for c in at.columns if c.startswith("y_com_")]:
+            row[f"ycom_rms_{c[6:]}"] = _rms(at[c].to_numpy() - dem[c].to_numpy())
+        rows.append(row)
     return pd.DataFrame(rows)
 
 

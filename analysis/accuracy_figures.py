@@ -114,3 +114,32 @@ def small_scale_figure(species: Sequence[str], diameters: Sequence[float],
         ax_v.legend(fontsize=7)
     fig.tight_layout()
     return fig
+
+
+def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
+    """Slip at the base (left: DEM first-bin velocity over v_avg, symbols; the no-slip model at
+    that bin, line) and v_avg(t) (right: DEM symbols, model line), one colour per base.
+
+    ``runs`` maps a label to ``((dem_ts, dem_prof), (model_ts, model_prof))``; times up to ``t_max``.
+    """
+    from .compare import model_at_dem
+    from .verdicts import base_slip
+
+    fig, (ax_s, ax_v) = plt.subplots(1, 2, figsize=(11, 4.2))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (label, ((dem_ts, dem_prof), (model_ts, model_prof))) in enumerate(runs.items()):
+        c = colours[k % len(colours)]
+        dem_ts = dem_ts[dem_ts["t"] <= t_max + 1e-9]
+        dem_prof = dem_prof[dem_prof["t"] <= t_max + 1e-9]
+        at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+        slip = base_slip(dem_prof, dem_ts, prof_at)
+        ax_s.plot(slip["t"], slip["slip_fraction"], "o", color=c, ms=4, label=f"DEM, {label}")
+        ax_s.plot(slip["t"], slip["model_fraction"], "-", color=c, label=f"model (no slip), {label}")
+        ax_v.plot(dem_ts["t"], dem_ts["v_avg"], "o", color=c, ms=3, label=f"DEM, {label}")
+        ax_v.plot(at["t"], at["v_avg"], "-", color=c, label=f"model, {label}")
+    ax_s.set(xlabel=LABEL_T, ylabel=r"$v(y_1)/v_{avg}$ (first bin above the base)")
+    ax_v.set(xlabel=LABEL_T, ylabel=LABEL_V)
+    ax_s.legend(fontsize=6)
+    ax_v.legend(fontsize=6)
+    fig.tight_layout()
+    return fig

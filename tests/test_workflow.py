@@ -185,7 +185,7 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
 
 @pytest.mark.lammps
 @pytest.mark.slow
-def test_tiny_scale_study_gives_each_small_scale_term_to_the_verdicts(tmp_path):
+def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path):
     """The DEM scale study on a tiny scene whose paper depth (7) exceeds its small depth (5):
     the larger-base, paper-depth and no-start-shear runs each with a matched model, the terms
     table, and the verdicts carrying each term as its own column with the table's value."""
@@ -202,10 +202,18 @@ def test_tiny_scale_study_gives_each_small_scale_term_to_the_verdicts(tmp_path):
     config.write_text(yaml.safe_dump({
         "scenes": ["tiny-scale"], "calibration": {"enabled": False},
         "accuracy": {"enabled": True, "scenes": [],
-                     "dem_scale": {"scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8], "second_seed": 3}}}))
+                     "dem_scale": {"scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8], "second_seed": 3},
+                     "base_roughness": {"scene": "tiny-scale", "t_end": 2, "bases": [{"d": "largest", "layers": 1}]}}}))
     snakemake("--configfile", str(ROOT / "config/config.yaml"), str(config), "--config", f"scenes_dir={scenes_dir}",
-              "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/small_scale.csv", cwd=tmp_path)
+              "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/small_scale.csv",
+              "results/accuracy/base_roughness/roughness.png", cwd=tmp_path)
     res = tmp_path / "results"
+    # the rougher base (spheres as large as the largest species) beside the scene's own
+    rough = pd.read_csv(res / "accuracy/base_roughness/roughness.csv")
+    assert rough["base_d"].tolist() == [1.0, 1.5] and np.allclose(rough["t_compared"], 2.0)
+    assert np.allclose(rough["slip_excess_mean"], rough["slip_fraction_mean"] - rough["model_fraction_mean"])
+    assert ((rough["slip_fraction_mean"] > 0) & (rough["slip_fraction_mean"] < 1.5)).all()
+    assert ((rough["model_fraction_mean"] >= 0) & (rough["model_fraction_mean"] < rough["slip_fraction_max"] + 1)).all()
     terms = pd.read_csv(res / "accuracy/dem_scale/small_scale.csv")
     assert set(terms["term"]) == {"box", "depth", "start_shear"}
     assert set(terms["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h"}

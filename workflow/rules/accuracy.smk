@@ -185,6 +185,40 @@ rule accuracy_dem_scale:
         "../scripts/accuracy_dem_scale.py"
 
 
+rule accuracy_base_roughness:
+    """One DEM scene on rougher bases: the slip at the base the no-slip model leaves out, and the comparison."""
+    input:
+        ref_dem=lambda wc: f"results/{ACCURACY['base_roughness']['scene']}.{VARIANT}/dem/timeseries.csv",
+        ref_model=lambda wc: f"results/{ACCURACY['base_roughness']['scene']}.{VARIANT}/model/timeseries.csv",
+        ref_scene=lambda wc: f"results/{ACCURACY['base_roughness']['scene']}.{VARIANT}/scene.yaml",
+        dem=expand("results/{case}/dem/timeseries.csv", case=ROUGHNESS_CASES),
+        models=expand("results/{case}/model/timeseries.csv", case=ROUGHNESS_CASES),
+    output:
+        table="results/accuracy/base_roughness/roughness.csv",
+        figure=report(
+            "results/accuracy/base_roughness/roughness.png",
+            caption="../report/accuracy_base_roughness.rst",
+            category="Accuracy",
+            subcategory="DEM: slip at the base",
+        ),
+    log:
+        "logs/accuracy/base_roughness.log",
+    benchmark:
+        "results/benchmarks/accuracy/base_roughness.tsv"
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=5,
+    params:
+        labels=[CASES[c]["label"] for c in ROUGHNESS_CASES],
+        bases=[CASES[c]["base"] for c in ROUGHNESS_CASES],
+        reference=f"{ACCURACY['base_roughness']['scene']}.{VARIANT}",
+        rows=lambda wc, output: read_csv_records(output.table),
+    script:
+        "../scripts/accuracy_base_roughness.py"
+
+
 rule accuracy:
     """The accuracy study and the stiff suites alone."""
     input:

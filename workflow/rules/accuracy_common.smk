@@ -88,6 +88,38 @@ def _accuracy_cases():
                         "dem": {"start_shear": 0},
                     },
                 )
+    rough = ACCURACY["base_roughness"]
+    reference = f"{rough['scene']}.{VARIANT}"
+    if rough["enabled"] and VARIANT == "small" and reference in DEM_CASES:
+        facts = CASES[reference]
+        sc = scenes.load_scene(facts["file"], case=facts["name"])
+        for base_spec in rough["bases"]:
+            d = (
+                max(sc.diameters)
+                if base_spec["d"] == "largest"
+                else float(base_spec["d"])
+            )
+            layers = float(base_spec["layers"])
+            table[f"{reference}-base{d:g}x{layers:g}"] = {
+                "file": facts["file"],
+                "name": facts["name"],
+                "figure": "base-roughness",
+                "kind": "accuracy",
+                "variant": VARIANT,
+                "dem": False,
+                "restart": None,
+                "suite": False,
+                "roughness": True,
+                "reference": reference,
+                "matched_model": True,
+                "seeds": [facts["seeds"][0]],
+                "label": f"base d = {d:g} d_s, {layers:g} layer(s)",
+                "base": {"d": d, "layers": layers},
+                "changes": {
+                    "t_end": rough["t_end"],
+                    "dem": {"base_roughness": {"d": d, "layers": layers}},
+                },
+            }
     return table
 
 
@@ -99,7 +131,10 @@ if set(CASES) & set(ACCURACY_CASES):
 CASES.update(ACCURACY_CASES)
 WP_CASES = [c for c in ACCURACY["scenes"] if ACCURACY["enabled"] and c in CHUTE_CASES]
 DEM_SUITE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f["suite"])
-DEM_SCALE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if not f["suite"])
+DEM_SCALE_CASES = sorted(
+    c for c, f in ACCURACY_CASES.items() if not f["suite"] and not f.get("roughness")
+)
+ROUGHNESS_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f.get("roughness"))
 DEM_SCALE_TERM_CASES = sorted(
     c for c in DEM_SCALE_CASES if ACCURACY_CASES[c].get("matched_model")
 )
@@ -125,6 +160,9 @@ def accuracy_targets():
         else []
     )
     targets += ["results/accuracy/dem_scale/dem_scale.png"] if DEM_SCALE_CASES else []
+    targets += (
+        ["results/accuracy/base_roughness/roughness.png"] if ROUGHNESS_CASES else []
+    )
     return targets
 
 

@@ -96,6 +96,27 @@ properties:
           second_seed: {type: integer, default: 2}
           paper_depth: {type: boolean, default: true, description: "a run at the scene's paper depth (small base, start-up shear kept): the depth term of the verdicts"}
           no_start_shear: {type: boolean, default: true, description: "the paper-depth run again without start-up shear (the start-shear term, where that layer flows without it); needs paper_depth"}
+      base_roughness:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "the no-slip check: one DEM scene on rougher bases (small variant only), each run with its matched model: slip at the base and the comparison (results/accuracy/base_roughness/)"
+        properties:
+          enabled: {type: boolean, default: true}
+          scene: {type: string, default: tern-2-lnb, description: "DEM scene (case name) whose large spheres lie on the base (the largest slip)"}
+          t_end: {type: number, default: 150, description: "duration of the rougher-base runs (compared with the scene's own run over the times both cover)"}
+          bases:
+            type: array
+            minItems: 1
+            default: [{d: largest, layers: 1.0}, {d: largest, layers: 2.0}]
+            description: "each a dem.base_roughness: d in d_s or 'largest' (the largest species' diameter), layers in base diameters"
+            items:
+              type: object
+              additionalProperties: false
+              required: [d, layers]
+              properties:
+                d: {oneOf: [{type: number, exclusiveMinimum: 0}, {const: largest}]}
+                layers: {type: number, exclusiveMinimum: 0}
   verdicts:
     type: object
     default: {}
