@@ -104,14 +104,20 @@ def model_minus_dem(dem_dir: str | Path, model_dir: str | Path) -> pd.DataFrame:
     return out
 
 
-def _seed_noise(var: pd.DataFrame, base: pd.DataFrame, obs: str, times) -> np.ndarray:
+def _seed_noise(var: pd.DataFrame, base: pd.DataFrame, obs: str, times,
+                fallback: pd.DataFrame | None = None) -> np.ndarray:
     """One-sigma seed noise of ``var - base`` at ``times``: each run's standard error
-    (``sd / sqrt(n_seeds)``), a one-seed run taking the seed sd of the other run (the same scene
-    at another size or depth: an estimate); NaN where neither run has several seeds."""
+    (``sd / sqrt(n_seeds)``), a one-seed run taking the seed sd of the other run, else of
+    ``fallback`` (a several-seed run of the same scene: an estimate, since size and depth
+    change the noise); NaN where no run has several seeds."""
     sds = [t.loc[times, f"sd_{obs}"].to_numpy(dtype=float) if f"sd_{obs}" in t else None for t in (var, base)]
+    if fallback is not None and f"sd_{obs}" in fallback:
+        spare = fallback[f"sd_{obs}"].reindex(times).to_numpy(dtype=float)
+    else:
+        spare = None
     parts = []
     for i, t in enumerate((var, base)):
-        sd = sds[i] if sds[i] is not None else sds[1 - i]
+        sd = next((x for x in (sds[i], sds[1 - i], spare) if x is not None), None)
         if sd is None:
             return np.full(len(times), np.nan)
         parts.append(sd / np.sqrt(t.loc[times, "n_seeds"].to_numpy(dtype=float)))
@@ -148,6 +154,8 @@ def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
     """
     rows = []
     tables = {label: model_minus_dem(*dirs) for label, dirs in runs.items()}
+    # the seed spread of one-seed pairs: from the first run with several seeds (the reference)
+    fallback = next((t for t in tables.values() if any(c.startswith("sd_") for c in t.columns)), None)
     for term, label, baseline in variants:
         if term not in SMALL_SCALE_TERMS:
             raise ValueError(f"unknown small-scale term {term!r}; known: {sorted(SMALL_SCALE_TERMS)}")
@@ -169,7 +177,7 @@ def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
             scales = [_rms(t.loc[times, f"dem_{obs}"].to_numpy(dtype=float)) if row["unit"] == "relative" else 1.0
                       for t in (var, base)]
             value = _rms((var.loc[times, obs] / scales[0] - base.loc[times, obs] / scales[1]).to_numpy(dtype=float))
-            noise = _rms(_seed_noise(var, base, obs, times)) / scales[1]
+            noise = _rms(_seed_noise(var, base, obs, times, fallback)) / scales[1]
             if not flowing:
                 value = np.nan
                 row["note"] = f"{label}: the layer did not flow (v_avg < {flowing_v_avg:g} sqrt(g d_s))"

@@ -212,6 +212,8 @@ def test_small_scale_terms_are_the_change_of_the_model_minus_dem_difference(tmp_
     # though the absolute difference grew from 0.2 to 0.3
     assert at.loc[("depth", "v_avg"), "value"] == pytest.approx(0.0, abs=1e-12)
     assert at.loc[("depth", "v_avg"), "unit"] == "relative"
+    # two one-seed runs: the noise of their change from the reference's seed sd, twice
+    assert at.loc[("start_shear", "y_com_L"), "noise"] == pytest.approx(0.2 * np.sqrt(2), rel=1e-9)
     assert np.isnan(at.loc[("start_shear", "y_com_L"), "value"])
     assert "did not flow" in at.loc[("start_shear", "y_com_L"), "note"]
 
