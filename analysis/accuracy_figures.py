@@ -85,3 +85,61 @@ def dem_scale_figure(species: Sequence[str], diameters: Sequence[float], runs: M
     ax_v.legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def small_scale_figure(species: Sequence[str], diameters: Sequence[float],
+                       differences: Mapping[str, pd.DataFrame], terms: Sequence[tuple[str, str, str]]):
+    """The model-minus-DEM difference of y_com(t) (top) and v_avg(t) (bottom, relative) of each
+    small-scale term's variant (lines) and its baseline (symbols), one column per term.
+
+    ``differences`` maps a run label to :func:`analysis.accuracy.model_minus_dem`'s table;
+    ``terms`` are ``(term, variant_label, baseline_label)``. The term is what moves between the
+    symbols and the line of one colour.
+    """
+    colours = species_colours(list(species), list(diameters))
+    fig, axes = plt.subplots(2, max(len(terms), 1), figsize=(4.2 * max(len(terms), 1), 6.4), squeeze=False)
+    for k, (term, label, baseline) in enumerate(terms):
+        ax_y, ax_v = axes[0, k], axes[1, k]
+        for run, style in ((baseline, {"ls": "none", "marker": "o", "ms": 3}), (label, {"ls": "-"})):
+            d = differences[run]
+            t = d.index.to_numpy(dtype=float)
+            for s in species:
+                ax_y.plot(t, d[f"y_com_{s}"], color=colours[s], label=f"{s}, {run}", **style)
+            ax_v.plot(t, d["v_avg"] / d["dem_v_avg"], color="black", label=run, **style)
+        ax_y.axhline(0, color="grey", lw=0.5)
+        ax_v.axhline(0, color="grey", lw=0.5)
+        ax_y.set(title=term.replace("_", " "), xlabel=LABEL_T, ylabel=r"$(y_{com}^{model} - y_{com}^{DEM})/d_s$")
+        ax_v.set(xlabel=LABEL_T, ylabel=r"$(v_{avg}^{model} - v_{avg}^{DEM})/v_{avg}^{DEM}$")
+        ax_y.legend(fontsize=6, ncol=2)
+        ax_v.legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
+    """Slip at the base (left: DEM first-bin velocity over v_avg, symbols; the no-slip model at
+    that bin, line) and v_avg(t) (right: DEM symbols, model line), one colour per base.
+
+    ``runs`` maps a label to ``((dem_ts, dem_prof), (model_ts, model_prof))``; times up to ``t_max``.
+    """
+    from .compare import model_at_dem
+    from .verdicts import base_slip
+
+    fig, (ax_s, ax_v) = plt.subplots(1, 2, figsize=(11, 4.2))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (label, ((dem_ts, dem_prof), (model_ts, model_prof))) in enumerate(runs.items()):
+        c = colours[k % len(colours)]
+        dem_ts = dem_ts[dem_ts["t"] <= t_max + 1e-9]
+        dem_prof = dem_prof[dem_prof["t"] <= t_max + 1e-9]
+        at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+        slip = base_slip(dem_prof, dem_ts, prof_at)
+        ax_s.plot(slip["t"], slip["slip_fraction"], "o", color=c, ms=4, label=f"DEM, {label}")
+        ax_s.plot(slip["t"], slip["model_fraction"], "-", color=c, label=f"model (no slip), {label}")
+        ax_v.plot(dem_ts["t"], dem_ts["v_avg"], "o", color=c, ms=3, label=f"DEM, {label}")
+        ax_v.plot(at["t"], at["v_avg"], "-", color=c, label=f"model, {label}")
+    ax_s.set(xlabel=LABEL_T, ylabel=r"$v(y_1)/v_{avg}$ (first bin above the base)")
+    ax_v.set(xlabel=LABEL_T, ylabel=LABEL_V)
+    ax_s.legend(fontsize=6)
+    ax_v.legend(fontsize=6)
+    fig.tight_layout()
+    return fig

@@ -57,16 +57,69 @@ def _accuracy_cases():
             base,
             seeds=[seed],
             label=f"second seed ({seed})",
-            role="second_seed",
             changes={"t_end": scale["t_end"], "dem": {"seeds": [seed]}},
         )
+        # the terms of the verdicts' budget: each run with the model matched to it (the
+        # model carries what the change does to the physics; analysis.accuracy.small_scale_terms)
+        matched = dict(base, seeds=[facts["seeds"][0]], matched_model=True)
         table[f"{reference}-box{box[0]:g}x{box[1]:g}"] = dict(
-            base,
-            seeds=[facts["seeds"][0]],
+            matched,
             label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
-            role="larger_box",
+            term=("box", "small (reference)"),
             changes={"t_end": scale["t_end"], "dem": {"base": box}},
         )
+        if scale["paper_depth"]:
+            depth = scenes.load_scene(facts["file"], case=facts["name"]).depth
+            deep = f"paper depth ({depth:g} d_s)"
+            table[f"{reference}-depth{depth:g}"] = dict(
+                matched,
+                label=deep,
+                term=("depth", "small (reference)"),
+                changes={"t_end": scale["t_end"], "depth": depth},
+            )
+            if scale["no_start_shear"]:
+                table[f"{reference}-depth{depth:g}-noshear"] = dict(
+                    matched,
+                    label=f"paper depth ({depth:g} d_s), no start-up shear",
+                    term=("start_shear", deep),
+                    changes={
+                        "t_end": scale["t_end"],
+                        "depth": depth,
+                        "dem": {"start_shear": 0},
+                    },
+                )
+    rough = ACCURACY["base_roughness"]
+    reference = f"{rough['scene']}.{VARIANT}"
+    if rough["enabled"] and VARIANT == "small" and reference in DEM_CASES:
+        facts = CASES[reference]
+        sc = scenes.load_scene(facts["file"], case=facts["name"])
+        for base_spec in rough["bases"]:
+            d = (
+                max(sc.diameters)
+                if base_spec["d"] == "largest"
+                else float(base_spec["d"])
+            )
+            layers = float(base_spec["layers"])
+            table[f"{reference}-base{d:g}x{layers:g}"] = {
+                "file": facts["file"],
+                "name": facts["name"],
+                "figure": "base-roughness",
+                "kind": "accuracy",
+                "variant": VARIANT,
+                "dem": False,
+                "restart": None,
+                "suite": False,
+                "roughness": True,
+                "reference": reference,
+                "matched_model": True,
+                "seeds": [facts["seeds"][0]],
+                "label": f"base d = {d:g} d_s, {layers:g} layer(s)",
+                "base": {"d": d, "layers": layers},
+                "changes": {
+                    "t_end": rough["t_end"],
+                    "dem": {"base_roughness": {"d": d, "layers": layers}},
+                },
+            }
     return table
 
 
@@ -78,10 +131,16 @@ if set(CASES) & set(ACCURACY_CASES):
 CASES.update(ACCURACY_CASES)
 WP_CASES = [c for c in ACCURACY["scenes"] if ACCURACY["enabled"] and c in CHUTE_CASES]
 DEM_SUITE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f["suite"])
-DEM_SCALE_CASES = sorted(c for c, f in ACCURACY_CASES.items() if not f["suite"])
-#: the larger-box run's label (its row of dem_scale.csv: the verdicts' small-scale term), or None
-DEM_SCALE_BOX_LABEL = next(
-    (f["label"] for f in ACCURACY_CASES.values() if f.get("role") == "larger_box"), None
+DEM_SCALE_CASES = sorted(
+    c for c, f in ACCURACY_CASES.items() if not f["suite"] and not f.get("roughness")
+)
+ROUGHNESS_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f.get("roughness"))
+DEM_SCALE_TERM_CASES = sorted(
+    c for c in DEM_SCALE_CASES if ACCURACY_CASES[c].get("matched_model")
+)
+#: DEM runs with a model matched to them: the comparisons and the scale study's term runs
+MATCHED_CASES = DEM_CASES + sorted(
+    c for c, f in ACCURACY_CASES.items() if f.get("matched_model")
 )
 
 
@@ -101,6 +160,9 @@ def accuracy_targets():
         else []
     )
     targets += ["results/accuracy/dem_scale/dem_scale.png"] if DEM_SCALE_CASES else []
+    targets += (
+        ["results/accuracy/base_roughness/roughness.png"] if ROUGHNESS_CASES else []
+    )
     return targets
 
 

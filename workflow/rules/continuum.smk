@@ -143,7 +143,7 @@ rule model_matched:
     benchmark:
         "results/benchmarks/{case}/continuum.tsv"
     wildcard_constraints:
-        case=case_pattern(DEM_CASES),
+        case=case_pattern(MATCHED_CASES),
     conda:
         "../envs/segbench.yaml"
     threads: 1

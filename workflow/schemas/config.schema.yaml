@@ -71,9 +71,33 @@ properties:
         properties:
           enabled: {type: boolean, default: true}
           scene: {type: string, default: tern-1.5, description: "DEM scene (case name) whose small run is the reference"}
-          t_end: {type: number, default: 150, description: "duration of the two extra runs (compared over the times both cover)"}
+          t_end: {type: number, default: 150, description: "duration of the extra runs (compared over the times both cover)"}
+          t_min: {type: number, default: 0, minimum: 0, description: "the small-scale terms compare the model-minus-DEM differences from this time on"}
           larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16]}
           second_seed: {type: integer, default: 2}
+          paper_depth: {type: boolean, default: true, description: "a run at the scene's paper depth (small base, start-up shear kept): the depth term of the verdicts"}
+          no_start_shear: {type: boolean, default: true, description: "the paper-depth run again without start-up shear (the start-shear term, where that layer flows without it); needs paper_depth"}
+      base_roughness:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "the no-slip check: one DEM scene on rougher bases (small variant only), each run with its matched model: slip at the base and the comparison (results/accuracy/base_roughness/)"
+        properties:
+          enabled: {type: boolean, default: true}
+          scene: {type: string, default: tern-2-lnb, description: "DEM scene (case name) whose large spheres lie on the base (the largest slip)"}
+          t_end: {type: number, default: 150, description: "duration of the rougher-base runs (compared with the scene's own run over the times both cover)"}
+          bases:
+            type: array
+            minItems: 1
+            default: [{d: largest, layers: 1.0}, {d: largest, layers: 2.0}]
+            description: "each a dem.base_roughness: d in d_s or 'largest' (the largest species' diameter), layers in base diameters"
+            items:
+              type: object
+              additionalProperties: false
+              required: [d, layers]
+              properties:
+                d: {oneOf: [{type: number, exclusiveMinimum: 0}, {const: largest}]}
+                layers: {type: number, exclusiveMinimum: 0}
   verdicts:
     type: object
     default: {}
@@ -85,5 +109,5 @@ properties:
         type: array
         items: {type: string}
         default: []
-        description: "scenes (figure ids) the DEM scale study's larger-box difference is carried for as the small-scale systematic; empty: every DEM case"
+        description: "scenes (figure ids) the DEM scale study's terms (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/small_scale.csv) are carried for as small-scale systematics; empty: every DEM case"
 required: [scenes_dir, variant]
