@@ -52,7 +52,7 @@ def collision_deck(scene: Scene, workdir: str | Path, v0: float = 1.0) -> list[t
         vel += [[v0 if frozen else v0 / 2, 0, 0], [0 if frozen else -v0 / 2, 0, 0]]
     layout = Layout(box=(len(pairs) * spacing, width, width), types=np.array(types), diameters=np.array(dias),
                     positions=np.array(pos), velocities=np.array(vel, dtype=float), counts=(), n_base_dropped=0,
-                    lattice_top=0.0, base_cut=0.0, solid_volume_per_area=0.0)
+                    lattice_top=0.0, lattice_bottom=0.0, base_cut=0.0, solid_volume_per_area=0.0)
     write_data(workdir / "data.collision", layout, n_types, title="head-on collisions")
     (workdir / "in.contact").write_text(contact_text(law, all_pairs, dt))
     n_run = int(np.ceil((GAP / v0 + 3 * max(p.collision_time for p in pairs)) / dt))

@@ -2,8 +2,11 @@
 
 Files of a run directory (see INTERFACES.md, "DEM run directory"):
 
-``in.chute``    the deck, read top to bottom: styles, atoms, contact law, base, settling,
-                tilt, flow. Run by hand with ``lmp -in in.chute``.
+``in.chute``    the deck, read top to bottom: settling (``in.settle``, or a shared settled
+                bed), tilt, flow. Run by hand with ``lmp -in in.chute``.
+``in.settle``   styles, atoms, contact law, the rough base, settling (a drag-limited pour,
+                then free settling); stops LAMMPS with exit status 3 if the layer did not
+                settle, else writes ``bed.restart`` and ``bed.vars`` (the settled bed).
 ``in.contact``  pair coefficients of every type pair, neighbour settings and time step
                 (included by ``in.chute`` and ``in.resume``).
 ``in.flow``     the tilted flow stage: gravity, integration, output, ``run ... upto``.
@@ -54,6 +57,19 @@ BASE_SETTLE_TIME = 20.0
 BASE_KE = 1e-4
 #: how often the settling stages test whether they are done (time units)
 SETTLE_CHECK_TIME = 0.1
+#: terminal speed (sqrt(g d_s)) of a falling sphere under the drag of the pour (fix viscous,
+#: gamma proportional to each sphere's mass): the lattice comes down at about this speed and
+#: lands gently (free fall from the 45 d_s lattice of an 8 x 8 small scene hits at 9.5)
+POUR_SPEED = 3.0
+#: free settling (no drag, the paper's procedure) after the pour lasts at least this long
+FREE_SETTLE_MIN_TIME = 2.0
+#: gap (d_s) between the highest base sphere and the lowered lattice
+LATTICE_BASE_GAP = 0.05
+#: the settle stage's exit status when the layer never settled (or sank into the base):
+#: LAMMPS stops before the tilt (run.py turns it into a LammpsError naming the reason)
+NOT_SETTLED_STATUS = 3
+BED_RESTART = "bed.restart"
+BED_VARS = "bed.vars"
 #: no comment line of a written deck is wider than this (the deck's commands are about as wide)
 COMMENT_WIDTH = 92
 
@@ -127,8 +143,10 @@ class StepCounts:
     end: int                     # last step after the tilt (t_end)
     base_min: int                # the base drop runs at least this long (the time to fall)
     base_max: int
-    settle_min: int              # the flowing spheres settle at least this long
-    settle_max: int
+    settle_min: int              # the flowing spheres settle at least this long (pour + free)
+    settle_max: int              # pour and free settling together at most this long
+    pour_min: int                # the pour (with drag) lasts at least this long
+    free_min: int                # free settling lasts at least this long
 
 
 @dataclasses.dataclass(frozen=True)
@@ -199,11 +217,14 @@ def plan_deck(scene: Scene, seed: int, lmp: str = "lmp", law: ct.ContactLaw | No
     pairs = tuple(law.pairs(scene.diameters, d_b))
     dt = law.time_step(pairs)
     sampling, settle = dem["sampling"], dem["settle"]
-    # the free fall of the top of the lattice, plus time to bounce and pack
-    settle_min_time = math.sqrt(2.0 * layout.lattice_top) + 2.0
+    # the pour: the top of the lowered lattice comes down onto the layer (about the scene's
+    # depth) at about POUR_SPEED, plus time to pack; then at least FREE_SETTLE_MIN_TIME free
+    pour_min_time = max(0.0, layout.lattice_top - layout.lattice_bottom - scene.depth) / POUR_SPEED + 2.0
+    settle_min_time = pour_min_time + FREE_SETTLE_MIN_TIME
     if settle_min_time >= settle["max_time"]:
         raise SceneError(scene.origin, "dem.settle.max_time",
-                         f"{settle['max_time']:g} is too short: the lattice needs about {settle_min_time:.3g} to fall")
+                         f"{settle['max_time']:g} is too short: the lattice needs about {settle_min_time:.3g} to "
+                         "come down and settle")
     base_min_time = math.sqrt(2.0 * float(layout.positions[layout.types == n_types, 1].max())) + 1.0
     styles = lammps_styles(lmp)
     gz = "custom/gz" in styles or not styles
@@ -214,7 +235,8 @@ def plan_deck(scene: Scene, seed: int, lmp: str = "lmp", law: ct.ContactLaw | No
             dump=steps(sampling["dump_interval"], dt), restart=steps(sampling["restart_interval"], dt),
             end=steps(scene.t_end, dt), base_min=steps(base_min_time, dt),
             base_max=steps(max(BASE_SETTLE_TIME, 2 * base_min_time), dt),
-            settle_min=steps(settle_min_time, dt), settle_max=steps(settle["max_time"], dt)),
+            settle_min=steps(settle_min_time, dt), settle_max=steps(settle["max_time"], dt),
+            pour_min=steps(pour_min_time, dt), free_min=steps(FREE_SETTLE_MIN_TIME, dt)),
         outputs=Outputs(dump_style="custom/gz" if gz else "custom", dump_pattern=dump_pattern(gz),
                         columns=dump_columns(bool(sampling["stress"])), stress=bool(sampling["stress"]),
                         dump_interval=float(sampling["dump_interval"]),
@@ -307,9 +329,10 @@ fix             freeze base freeze
 neigh_modify    exclude none
 neigh_modify    exclude type {base} {base}
 
-# the flat wall under the base: a small sphere that slips through a hole in the one-layer
-# base rests on it inside the base instead of leaving the box (LAMMPS: "Lost atoms")
-fix             floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane 0 NULL
+# the flowing spheres' floor at the base spheres' mean centre height (floor_y, from the
+# settling): a sphere over a gap of the one-layer base rests about level with the base
+# surface instead of sinking into the base (or leaving the box: "Lost atoms")
+fix             floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane ${{floor_y}} NULL
 
 # the tilt: gravity g = 1 turned by theta (x downhill, y into the base), applied to the flow
 fix             grav flow gravity 1.0 vector {math.sin(th):.15g} {-math.cos(th):.15g} 0
@@ -353,26 +376,49 @@ velocity        flow set v_v_start NULL NULL sum yes
 """
 
 
-def chute_text(plan: DeckPlan) -> str:
-    """``in.chute``: styles, atoms, contact law, the rough base, settling, the tilt, the flow."""
-    sc, layout, n = plan.scene, plan.layout, plan.steps
-    base, seed = plan.base_type, plan.seed
+SETUP_KEYS = ("base_surface_y", "n_base", "n_flowing", "pour_steps", "settle_steps", "settle_ke_per_particle",
+              "lowest_flowing_y", "n_below_surface", "settled")
+
+
+def header_text(plan: DeckPlan) -> str:
+    """The deck's opening comment: scene, species, how to run it."""
+    sc, layout = plan.scene, plan.layout
     species = "".join(f"#   type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {layout.counts[k]} spheres)\n"
                       for k, s in enumerate(sc.species))
     return f"""\
-# LAMMPS deck for scene '{sc.name}' (variant {sc.variant or 'as given'}), seed {seed}.
+# LAMMPS deck for scene '{sc.name}' (variant {sc.variant or 'as given'}), seed {plan.seed}.
 # Written by lammps_inputs; periodic chute of the paper's DEM (MODEL.md, DEM section).
-# Species (frozen base: type {base}, d = {plan.base_d:g}):
+# Species (frozen base: type {plan.base_type}, d = {plan.base_d:g}):
 {species}\
 # Run by hand:   lmp -in in.chute               (from the start)
 #                lmp -in in.resume -var restart restart/chute.<step>.restart   (resume)
-# Files: in.contact (pair coefficients, time step), in.flow (tilted stage),
-#        data.init (atoms).
+# Files: in.settle (atoms, base, settling), in.contact (pair coefficients, time step),
+#        in.flow (tilted stage), data.init (atoms).
 
 log             log.lammps append
+"""
+
+
+def setup_file_text() -> str:
+    """Commands writing ``setup.txt`` from the ``setup_*`` variables of the settled bed."""
+    lines = [f'print           "{SETUP_KEYS[0]} ${{setup_{SETUP_KEYS[0]}}}" file {SETUP_FILE}']
+    lines += [f'print           "{k} ${{setup_{k}}}" append {SETUP_FILE}' for k in SETUP_KEYS[1:]]
+    return "\n".join(lines) + "\n"
+
+
+def settle_text(plan: DeckPlan) -> str:
+    """``in.settle``: styles, atoms, contact law, the rough base, settling; stops LAMMPS (exit
+    status :data:`NOT_SETTLED_STATUS`) when the layer did not settle, else saves the bed."""
+    sc, layout, n = plan.scene, plan.layout, plan.steps
+    base, seed = plan.base_type, plan.seed
+    drag = " ".join(f"scale {k + 1} {d ** 3:.10g}" for k, d in enumerate(sc.diameters))
+    return f"""\
+# Settling of scene '{sc.name}' (variant {sc.variant or 'as given'}), seed {seed}: the rough base,
+# then the flowing layer at theta = 0. Included by in.chute; alone (lmp -in in.settle) it
+# makes the settled bed {BED_RESTART} that tilted runs of other angles can start from.
 {STYLES}
-# -- atoms: base particles on a loose lattice just above y = 0, flowing spheres on a cubic
-#    lattice above them without contacts (arrangement: {sc.init}); box {layout.box[0]:g} x {layout.box[2]:g}
+# -- atoms: base particles in a loose slab just above y = 0, flowing spheres above them on
+#    a compact lattice without contacts (arrangement: {sc.init}); box {layout.box[0]:g} x {layout.box[2]:g}
 read_data       data.init
 group           flow type {plan.flow_types}
 group           base type {base}
@@ -412,39 +458,104 @@ neigh_modify    exclude type {base} {base}
 velocity        base set 0 0 0
 # the model's y = 0: mean top of the base spheres
 variable        base_surface_y equal $(xcm(base,y)+{0.5 * plan.base_d:.10g})
+{comment("the flowing spheres' floor: a flat wall at the base spheres' mean centre height, so a "
+         "sphere over a gap of the one-layer base rests about level with the base surface instead of "
+         "sinking to y = 0 inside the base", "")}\
+variable        floor_y equal $(xcm(base,y))
 print           "base: $(count(base)) frozen particles, surface at y = ${{base_surface_y}}"
 
-# -- 2. settle the flowing spheres at theta = 0 until their mean kinetic energy is below
-#    {plan.settle_ke:g} m_s g d_s (not before {plan.settle_min_time:.3g}, the time to fall; at most {plan.settle_max_time:g})
+{comment(f"-- 2. settle the flowing spheres at theta = 0. The lattice is lowered onto the frozen base "
+         f"(its bottom {LATTICE_BASE_GAP:g} d_s above the highest base sphere), then poured: gravity with a "
+         f"drag (fix viscous, gamma = m / {POUR_SPEED:g}: terminal speed {POUR_SPEED:g} sqrt(g d_s) for "
+         f"every size) until the mean kinetic energy per flowing sphere is below {plan.settle_ke:g} m_s g d_s "
+         f"(not before {plan.steps.pour_min * plan.dt:.3g}); then free settling without drag, the paper's, "
+         f"at least {FREE_SETTLE_MIN_TIME:g} and until it is below {plan.settle_ke:g} again; both together "
+         f"at most {plan.settle_max_time:g} (dem.settle.max_time).", hang="   ")}\
+displace_atoms  flow move 0 $(bound(base,ymax)+{0.5 * plan.base_d + LATTICE_BASE_GAP:.10g}-{layout.lattice_bottom:.10g}) 0 units box
 fix             grav flow gravity 1.0 vector 0 -1 0
 fix             move flow nve/sphere
-fix             settle_floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane 0 NULL
+fix             settle_floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane ${{floor_y}} NULL
+fix             pour_drag flow viscous {1.0 / POUR_SPEED:.10g} {drag}
 variable        ke_flow equal ke(flow)/count(flow)
 variable        s1 equal $(step)
-variable        flow_settled equal (v_ke_flow<{plan.settle_ke:g})&&(step>v_s1+{n.settle_min})
-fix             settled all halt {n.check} v_flow_settled > 0.5 error continue
+variable        poured equal (v_ke_flow<{plan.settle_ke:g})&&(step>v_s1+{n.pour_min})
+fix             settled all halt {n.check} v_poured > 0.5 error continue
 thermo_style    custom step atoms v_ke_flow cpuremain
 thermo_modify   lost error norm no flush yes
+thermo          {steps(1.0, plan.dt)}
 run             {n.settle_max}
 unfix           settled
+unfix           pour_drag
+variable        s2 equal $(step)
+variable        flow_settled equal (v_ke_flow<{plan.settle_ke:g})&&(step>v_s2+{n.free_min})
+fix             settled all halt {n.check} v_flow_settled > 0.5 error continue
+run             $(v_s1+{n.settle_max}:%.0f) upto
+unfix           settled
 unfix           settle_floor
-print           "base_surface_y ${{base_surface_y}}" file {SETUP_FILE}
-print           "n_base $(count(base))" append {SETUP_FILE}
-print           "n_flowing $(count(flow))" append {SETUP_FILE}
-print           "settle_steps $(step-v_s1)" append {SETUP_FILE}
-print           "settle_ke_per_particle $(v_ke_flow)" append {SETUP_FILE}
-print           "lowest_flowing_y $(bound(flow,ymin))" append {SETUP_FILE}
-print           "settled $(v_ke_flow<{plan.settle_ke:g})" append {SETUP_FILE}
+unfix           move
+unfix           grav
+# a flowing sphere whose centre lies below the floor plus its radius (less 0.05 d_s) has sunk
+# into the base
+region          below_surface block INF INF INF $(v_floor_y+{0.5 * min(sc.diameters) - 0.05:.10g}) INF INF
+variable        setup_base_surface_y equal ${{base_surface_y}}
+variable        setup_n_base equal $(count(base))
+variable        setup_n_flowing equal $(count(flow))
+variable        setup_pour_steps equal $(v_s2-v_s1)
+variable        setup_settle_steps equal $(step-v_s1)
+variable        setup_settle_ke_per_particle equal $(v_ke_flow)
+variable        setup_lowest_flowing_y equal $(bound(flow,ymin))
+variable        setup_n_below_surface equal $(count(flow,below_surface))
+variable        setup_settled equal $((v_ke_flow<{plan.settle_ke:g})&&(count(flow,below_surface)==0))
+{setup_file_text()}\
+if "${{setup_settled}} == 0" then &
+   "print 'not settled: mean kinetic energy per flowing sphere ${{setup_settle_ke_per_particle}} (settled below {plan.settle_ke:g}), ${{setup_n_below_surface}} flowing spheres below the base surface, after $(v_setup_settle_steps*dt) time units (dem.settle.max_time {plan.settle_max_time:g})'" &
+   "quit {NOT_SETTLED_STATUS}"
+# the settled bed, for tilted runs of other angles (a restart keeps atoms, groups, contact
+# history; bed.vars the base surface and the settling record)
+write_restart   {BED_RESTART}
+print           "variable        base_surface_y equal ${{base_surface_y}}" file {BED_VARS}
+print           "variable        floor_y equal ${{floor_y}}" append {BED_VARS}
+""" + "".join(f'print           "variable        setup_{k} equal ${{setup_{k}}}" append {BED_VARS}\n'
+              for k in SETUP_KEYS)
 
+
+def bed_text(plan: DeckPlan, bed: str) -> str:
+    """Commands that start a tilted run from a shared settled bed (``bed``: its directory,
+    relative to the run directory) instead of settling."""
+    return f"""\
+# -- 1-2. the settled bed of this composition and seed, shared with the other angles
+#    ({bed}: written by its in.settle; same atoms, base and contact law as this deck)
+processors      * 1 *
+newton          on
+read_restart    {bed}/{BED_RESTART}
+# the pair style again: restored from a restart (LAMMPS 20220106) it finds no contacts
+pair_style      granular
+comm_modify     vel yes
+include         in.contact
+thermo          {plan.steps.thermo}
+include         {bed}/{BED_VARS}
+{setup_file_text()}"""
+
+
+def tilt_text(plan: DeckPlan) -> str:
+    """The tilt (t = 0): start-up shear, step counter reset, the restart at the tilt, the flow."""
+    return f"""\
 # -- 3. the tilt: t = 0 here; the step counter restarts at 0 and the state is saved
-{start_shear_text(sc.start_shear)}reset_timestep  0
+{start_shear_text(plan.scene.start_shear)}reset_timestep  0
 write_restart   {RESTART_DIR}/chute.0.restart
 include         in.flow
 """
 
 
-def resume_text() -> str:
-    """``in.resume``: continue a killed run from a restart file of the flow stage."""
+def chute_text(plan: DeckPlan, bed: str | None = None) -> str:
+    """``in.chute``: settling (``in.settle``, or the shared bed ``bed``), the tilt, the flow."""
+    middle = bed_text(plan, bed) if bed else "include         in.settle\n"
+    return header_text(plan) + "\n" + middle + "\n" + tilt_text(plan)
+
+
+def resume_text(bed: str | None = None) -> str:
+    """``in.resume``: continue a killed run from a restart file of the flow stage (``bed``: the
+    shared bed's directory, whose ``bed.vars`` hold the base surface and floor; else this one's)."""
     return f"""\
 # Resume a killed run of in.chute from one of its restart files:
 #   lmp -in in.resume -var restart {RESTART_DIR}/chute.<step>.restart
@@ -458,6 +569,8 @@ read_restart    ${{restart}}
 pair_style      granular
 comm_modify     vel yes
 include         in.contact
+# base surface and floor height of the settled bed (written by in.settle)
+include         {bed + "/" if bed else ""}{BED_VARS}
 include         in.flow
 """
 
@@ -470,6 +583,7 @@ def deck_meta(plan: DeckPlan) -> dict[str, Any]:
     return {
         "scene": sc.name,
         "deck_key": deck_key(sc, plan.seed),
+        "settle_key": settle_key(plan),
         "variant": sc.variant,
         "species": [{"name": s.name, "d": s.d, "type": k + 1, "fraction": s.fraction, "count": int(n),
                      "fraction_placed": float(placed[k] / placed.sum())}
@@ -501,22 +615,62 @@ def deck_meta(plan: DeckPlan) -> dict[str, Any]:
     }
 
 
-def write_deck(plan: DeckPlan, workdir: str | Path) -> DeckInfo:
-    """Write a planned deck into ``workdir`` (created if missing; old outputs removed)."""
+def settle_key(plan: DeckPlan) -> str:
+    """Fingerprint of the settled bed a plan makes: its atoms, contact law and settling
+    commands (not the scene's name, angle, duration or outputs). Plans with the same key
+    settle into the same bed, which one settle job can make for all of them."""
+    commands = [line for line in settle_text(plan).splitlines() if line.strip() and not line.startswith("#")]
+    layout = plan.layout
+    blob = hashlib.sha256()
+    for array in (layout.types, layout.diameters, layout.positions, layout.velocities):
+        blob.update(np.ascontiguousarray(array, dtype=float).tobytes())
+    blob.update("\n".join(commands).encode())
+    blob.update(contact_text(plan.law, plan.pairs, plan.dt).encode())
+    return blob.hexdigest()[:16]
+
+
+def write_settle_files(plan: DeckPlan, workdir: Path) -> None:
+    """``data.init``, ``in.contact`` and ``in.settle`` of a plan into ``workdir``."""
+    write_data(workdir / "data.init", plan.layout, plan.n_types, title=f"{plan.scene.name} seed {plan.seed}")
+    (workdir / "in.contact").write_text(contact_text(plan.law, plan.pairs, plan.dt))
+    (workdir / "in.settle").write_text(settle_text(plan))
+
+
+def write_bed(plan: DeckPlan, beddir: str | Path) -> dict[str, Any]:
+    """Write the settle-only deck of a shared bed into ``beddir`` (``lmp -in in.settle``
+    writes ``bed.restart``, ``bed.vars`` and ``setup.txt``); returns ``bed.json``'s content."""
+    beddir = Path(beddir)
+    beddir.mkdir(parents=True, exist_ok=True)
+    for name in (BED_RESTART, BED_VARS, SETUP_FILE, "log.lammps"):
+        (beddir / name).unlink(missing_ok=True)
+    write_settle_files(plan, beddir)
+    meta = {"settle_key": settle_key(plan), "scene": plan.scene.name, "seed": plan.seed, "dt": plan.dt,
+            "n_atoms": {"flowing": int(sum(plan.layout.counts)), "base": None}, "complete": False}
+    (beddir / "bed.json").write_text(json.dumps(meta, indent=2) + "\n")
+    return meta
+
+
+def write_deck(plan: DeckPlan, workdir: str | Path, bed: str | Path | None = None) -> DeckInfo:
+    """Write a planned deck into ``workdir`` (created if missing; old outputs removed).
+
+    ``bed``: directory of a shared settled bed (:func:`write_bed` of a plan with the same
+    :func:`settle_key`); the deck then starts from it instead of settling itself.
+    """
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     for name in (DUMP_DIR, RESTART_DIR):
         shutil.rmtree(workdir / name, ignore_errors=True)
         (workdir / name).mkdir()
-    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE):
+    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE, BED_RESTART, BED_VARS):
         (workdir / name).unlink(missing_ok=True)
     sc, layout = plan.scene, plan.layout
-    write_data(workdir / "data.init", layout, plan.n_types, title=f"{sc.name} seed {plan.seed}")
-    (workdir / "in.contact").write_text(contact_text(plan.law, plan.pairs, plan.dt))
+    write_settle_files(plan, workdir)
+    bed_rel = os.path.relpath(Path(bed).resolve(), workdir.resolve()) if bed is not None else None
     (workdir / "in.flow").write_text(flow_text(plan))
-    (workdir / "in.resume").write_text(resume_text())
-    (workdir / "in.chute").write_text(chute_text(plan))
+    (workdir / "in.resume").write_text(resume_text(bed_rel))
+    (workdir / "in.chute").write_text(chute_text(plan, bed_rel))
     meta = deck_meta(plan)
+    meta["bed"] = {"dir": bed_rel, "settle_key": meta["settle_key"]} if bed_rel else None
     write_meta(workdir, meta)
     return DeckInfo(workdir=workdir, dt=plan.dt, collision_time=plan.collision_time, pairs=plan.pairs,
                     counts={s.name: int(n) for s, n in zip(sc.species, layout.counts)},

@@ -15,9 +15,15 @@ Initial state
 Base particles (type N+1) start at random, without overlaps, in a loose slab (solids fraction
 0.15) just above a flat wall at y = 0 (a lattice would settle into a regular square layer);
 they are dropped, settled, trimmed to ``base_roughness.layers`` base diameters and frozen in
-the deck. The flowing spheres start above them on a cubic lattice whose spacing exceeds the
-largest diameter (no contacts, also across the periodic x and z boundaries), filled layer by
-layer from the bottom: shuffled (``mixed``), smallest first (``snb``) or largest first (``lnb``).
+the deck. The flowing spheres start above them on a compact cubic lattice without contacts
+(also across the periodic x and z boundaries): cells of edge ``LATTICE_GAP`` largest diameters,
+each holding one packet, a ``kx x ky x kz`` sub-lattice of one species with ``k`` the
+largest whole number of its spheres (plus the 5 % gap) that fits along each cell edge (1 for
+the largest species; 8 small spheres per cell in a 2:1 mixture). Packets fill the cells
+layer by layer from the bottom: shuffled (``mixed``), smallest first (``snb``) or largest first
+(``lnb``). Compared with one sphere per cell (before 2026-12) the lattice of a small-rich
+mixture is several times lower (tern-3-lnb: 164 d_s), so the spheres fall less far. The deck
+lowers the lattice onto the frozen base before the flowing spheres move (``lattice_bottom``).
 """
 
 from __future__ import annotations
@@ -56,6 +62,7 @@ class Layout:
     counts: tuple[int, ...]                    # flowing particles per species
     n_base_dropped: int
     lattice_top: float                         # highest flowing lattice centre
+    lattice_bottom: float                      # bottom face of the lowest lattice cells
     base_cut: float                            # base centres above this are deleted
     solid_volume_per_area: float               # flowing solids / base area (target)
 
@@ -178,6 +185,72 @@ def random_loose_packing(n: int, d: float, base: tuple[float, float], fraction: 
     return pos
 
 
+def packet_sizes(diameters: Sequence[float], cell: Sequence[float]) -> np.ndarray:
+    """Spheres along each cell edge (x, y, z) of each species, (n_species, 3): the most that
+    fit with the lattice gap, at least 1."""
+    d = np.asarray(diameters, dtype=float)[:, None]
+    return np.maximum(1, np.floor(np.asarray(cell, dtype=float)[None, :] / (LATTICE_GAP * d) + 1e-9)).astype(int)
+
+
+def packet_lattice(counts: Sequence[int], diameters: Sequence[float], cells: tuple[int, int],
+                   cell: Sequence[float], bottom: float, init: str,
+                   rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Species (0-based) and centres of the flowing spheres on the compact packet lattice.
+
+    Parameters
+    ----------
+    counts : sequence of int
+        Spheres per species.
+    diameters : sequence of float
+        Diameter per species; the cell edge ``cell`` is at least ``LATTICE_GAP`` times the largest.
+    cells : (nx, nz)
+        Cells per layer along x and z (the periodic box is ``nx cell[0]`` by ``nz cell[2]``).
+    cell : (sx, sy, sz)
+        Cell edges.
+    bottom : float
+        Height of the bottom face of the lowest layer of cells.
+    init : {"mixed", "snb", "lnb"}
+        Order of the packets from the bottom: shuffled, smallest first, largest first.
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    species : (n,) int
+    positions : (n, 3) float
+        No two spheres touch: each lies inside its packet's sub-cell of edge >= ``LATTICE_GAP`` d.
+    """
+    d = np.asarray(diameters, dtype=float)
+    sx, sy, sz = (float(c) for c in cell)
+    nx, nz = cells
+    k = packet_sizes(d, cell)
+    size = k.prod(axis=1)
+    # packets: (species, spheres in it); the last packet of a species may be partly filled
+    packets = [(i, min(size[i], n - j)) for i, n in enumerate(counts) for j in range(0, n, size[i])]
+    order = np.arange(len(packets))
+    if init == "mixed":
+        order = rng.permutation(len(packets))
+    else:
+        # stable sort by diameter: snb puts the smallest at the bottom, lnb the largest
+        key = np.array([d[i] for i, _ in packets]) * (1.0 if init == "snb" else -1.0)
+        order = np.argsort(key, kind="stable")
+    per_layer = nx * nz
+    species, positions = [], []
+    for c, idx in enumerate(order):
+        i, n = packets[idx]
+        layer = c // per_layer
+        if c % per_layer == 0:
+            # the cells of each layer in random order, so a partly filled layer is filled at random
+            in_layer = rng.permutation(per_layer)
+        site = in_layer[c % per_layer]
+        origin = np.array([(site % nx) * sx, bottom + layer * sy, (site // nx) * sz])
+        kx, ky, kz = k[i]
+        sub = rng.permutation(size[i])[:n]
+        ijk = np.column_stack([sub % kx, (sub // kx) % ky, sub // (kx * ky)])
+        positions.append(origin + (ijk + 0.5) * np.array([sx, sy, sz]) / k[i])
+        species.append(np.full(n, i))
+    return np.concatenate(species), np.vstack(positions)
+
+
 def build_layout(scene: Scene, seed: int) -> Layout:
     """Initial positions of base and flowing particles (see the module docstring)."""
     check_scene(scene)
@@ -192,35 +265,16 @@ def build_layout(scene: Scene, seed: int) -> Layout:
     base_pos = random_loose_packing(n_base, d_b, (lx, lz), BASE_SLAB_FRACTION, rng)
     base_top = float(base_pos[:, 1].max()) + 0.5 * d_b
 
-    # flowing spheres: cubic lattice above the base lattice
+    # flowing spheres: compact packet lattice above the loose base slab
     d = np.asarray(scene.diameters)
     volume_per_area = solid_depth_at_rest(scene.depth, scene.params["phi_max"])
     counts = flowing_counts(scene)
-    species = np.repeat(np.arange(n_species), counts)
-    if scene.init == "mixed":
-        rng.shuffle(species)
-    else:
-        # stable sort by diameter: snb puts the smallest at the bottom, lnb the largest
-        key = d[species] if scene.init == "snb" else -d[species]
-        species = species[np.argsort(key, kind="stable")]
     a_min = LATTICE_GAP * d.max()
     nx, nz = int(lx // a_min), int(lz // a_min)
-    sx, sz = lx / nx, lz / nz
-    sy = max(sx, sz)
-    per_layer = nx * nz
+    cell = (lx / nx, a_min, lz / nz)
+    lattice_bottom = base_top + 0.5 * d_b
+    species, flow_pos = packet_lattice(counts, d, (nx, nz), cell, lattice_bottom, scene.init, rng)
     n_flow = len(species)
-    sites = np.arange(n_flow)
-    layer, in_layer = sites // per_layer, sites % per_layer
-    # shuffle the sites within each layer, so a partly filled layer is filled at random
-    for lay in np.unique(layer):
-        idx = np.flatnonzero(layer == lay)
-        in_layer[idx] = rng.permutation(per_layer)[: len(idx)]
-    y0 = base_top + 0.5 * sy + 0.5 * d_b
-    flow_pos = np.column_stack([
-        (in_layer % nx + 0.5) * sx,
-        y0 + layer * sy,
-        (in_layer // nx + 0.5) * sz,
-    ])
     lattice_top = float(flow_pos[:, 1].max())
     flow_vel = rng.uniform(-LATTICE_VELOCITY, LATTICE_VELOCITY, (n_flow, 3))
 
@@ -228,8 +282,9 @@ def build_layout(scene: Scene, seed: int) -> Layout:
     diam = np.concatenate([d[species], np.full(n_base, d_b)])
     pos = np.vstack([flow_pos, base_pos])
     vel = np.vstack([flow_vel, np.zeros((n_base, 3))])
-    box = (lx, lattice_top + 0.5 * d.max() + sy, lz)
+    box = (lx, lattice_top + 0.5 * d.max() + a_min, lz)
     return Layout(box=box, types=types, diameters=diam, positions=pos, velocities=vel,
                   counts=tuple(counts), n_base_dropped=n_base, lattice_top=lattice_top,
+                  lattice_bottom=lattice_bottom,
                   base_cut=float(dem["base_roughness"]["layers"]) * d_b,
                   solid_volume_per_area=volume_per_area)

@@ -10,6 +10,7 @@ and exited cleanly; a failed run leaves ``complete: false`` with the error in ``
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
 import re
 import shlex
@@ -22,7 +23,7 @@ from typing import TextIO
 
 from scene.dump import FINISHED_FILE
 
-from .deck import RESTART_DIR, SETUP_FILE, read_meta, write_meta
+from .deck import BED_RESTART, RESTART_DIR, SETUP_FILE, read_meta, write_meta
 
 RESTART_RE = re.compile(r"chute\.(\d+)\.restart$")
 LOOP_RE = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
@@ -88,6 +89,81 @@ def read_setup(workdir: str | Path) -> dict[str, float]:
         if key:
             out[key] = float(value)
     return out
+
+
+def not_settled_message(workdir: str | Path, setup: dict[str, float], dt: float) -> str | None:
+    """Why the layer of a run (or bed) in ``workdir`` is not settled, or None if it is."""
+    if setup.get("settled", 0.0) >= 0.5:
+        return None
+    return (f"{Path(workdir).name}: the layer did not settle before the tilt: mean kinetic energy per flowing sphere "
+            f"{setup.get('settle_ke_per_particle', float('nan')):.3g} m_s g d_s, "
+            f"{int(setup.get('n_below_surface', 0))} flowing spheres below the base surface, after "
+            f"{setup.get('settle_steps', 0) * dt:.4g} time units (dem.settle.max_time, dem.settle.ke_per_particle)")
+
+
+def settle_record(setup: dict[str, float], dt: float) -> dict:
+    """``dem.json`` ``settle``: the settling of the run as LAMMPS wrote it (heights above the base surface)."""
+    record = {k: setup[k] for k in ("settle_steps", "settle_ke_per_particle", "lowest_flowing_y") if k in setup}
+    record["settled"] = bool(setup["settled"])
+    record["lowest_flowing_y"] -= setup["base_surface_y"]
+    record["settle_time"] = setup["settle_steps"] * dt
+    for key in ("pour_steps", "n_below_surface"):
+        if key in setup:
+            record[key] = setup[key]
+    return record
+
+
+def check_bed(workdir: Path, meta: dict) -> None:
+    """A run that starts from a shared bed needs that bed settled, complete and made by the
+    same settling (``settle_key``); raises :class:`LammpsError` naming what is wrong."""
+    bed = meta.get("bed")
+    if not bed:
+        return
+    beddir = (workdir / bed["dir"]).resolve()
+    try:
+        bed_meta = json.loads((beddir / "bed.json").read_text())
+    except (OSError, ValueError) as exc:
+        raise LammpsError(f"the settled bed {beddir} cannot be read: {exc}", workdir) from None
+    if not bed_meta.get("complete") or not (beddir / BED_RESTART).is_file():
+        raise LammpsError(f"the settled bed {beddir} is not complete (run its in.settle first)", workdir)
+    if bed_meta.get("settle_key") != bed["settle_key"]:
+        raise LammpsError(f"the settled bed {beddir} was made by another settling (settle_key "
+                          f"{bed_meta.get('settle_key')}, this deck's {bed['settle_key']})", workdir)
+
+
+def run_bed(beddir: str | Path, lmp: str = "lmp", out: TextIO | None = None) -> dict:
+    """Settle a shared bed written by :func:`lammps_inputs.deck.write_bed` (one rank).
+
+    Returns
+    -------
+    dict
+        ``bed.json`` as updated (``complete``, ``settle``, ``wall_time_s``).
+
+    Raises
+    ------
+    LammpsError
+        LAMMPS failed, or the layer did not settle within ``dem.settle.max_time`` (the message
+        says so, with the kinetic energy and the spheres below the base surface).
+    """
+    beddir = Path(beddir).resolve()
+    meta = json.loads((beddir / "bed.json").read_text())
+    if meta.get("complete") and (beddir / BED_RESTART).is_file():
+        return meta
+    start = time.time()
+    rc, error, _ = stream_lammps(lammps_command("in.settle", 1, lmp), beddir, out)
+    setup = read_setup(beddir) if (beddir / SETUP_FILE).is_file() else {}
+    message = not_settled_message(beddir, setup, meta["dt"]) if setup else None
+    if rc != 0 or message or not (beddir / BED_RESTART).is_file():
+        message = message or error or f"LAMMPS exited with code {rc}"
+        meta.update(complete=False, error=message)
+        (beddir / "bed.json").write_text(json.dumps(meta, indent=2) + "\n")
+        raise LammpsError(message, beddir, rc)
+    meta.pop("error", None)
+    meta.update(complete=True, base_surface_y=setup["base_surface_y"], settle=settle_record(setup, meta["dt"]),
+                wall_time_s=round(time.time() - start, 3))
+    meta["n_atoms"]["base"] = int(setup["n_base"])
+    (beddir / "bed.json").write_text(json.dumps(meta, indent=2) + "\n")
+    return meta
 
 
 #: launchers whose task-count option is ``-n`` (SLURM's); every other launcher gets ``-np``
@@ -208,6 +284,7 @@ def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
         return RunResult(workdir, True, None, end_step, 0.0, ())
     (workdir / FINISHED_FILE).unlink(missing_ok=True)
     meta.pop("error", None)
+    check_bed(workdir, meta)
     restarts = restart_files(workdir)
     # the restart at the tilt exists only once settling ended (setup.txt is written before it)
     resumable = list(restarts) if (workdir / SETUP_FILE).is_file() else []
@@ -240,14 +317,15 @@ def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
     done_step = None
     if finished.is_file():
         done_step = int(finished.read_text().split()[2])
-    if rc != 0 or done_step != end_step:
-        message = error or (f"LAMMPS exited with code {rc}" if rc != 0 else
+    setup = read_setup(workdir) if (workdir / SETUP_FILE).is_file() else {}
+    unsettled = not_settled_message(workdir, setup, float(meta["dt"])) if setup else None
+    if rc != 0 or done_step != end_step or unsettled:
+        message = unsettled or error or (f"LAMMPS exited with code {rc}" if rc != 0 else
                             f"LAMMPS stopped at step {done_step}, not at the last step {end_step}")
         meta.update(complete=False, error=message)
         write_meta(workdir, meta)
         raise LammpsError(message, workdir, rc)
 
-    setup = read_setup(workdir)
     meta["base_surface_y"] = setup["base_surface_y"]
     meta["n_atoms"]["base"] = int(setup["n_base"])
     if int(setup["n_flowing"]) != meta["n_atoms"]["flowing"]:
@@ -255,9 +333,7 @@ def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
         meta.update(complete=False, error=message)
         write_meta(workdir, meta)
         raise LammpsError(message, workdir, rc)
-    meta["settle"] = {k: setup[k] for k in ("settle_steps", "settle_ke_per_particle", "lowest_flowing_y")}
-    meta["settle"]["settled"] = bool(setup["settled"])
-    meta["settle"]["lowest_flowing_y"] -= setup["base_surface_y"]
+    meta["settle"] = settle_record(setup, float(meta["dt"]))
     meta["complete"] = True
     write_meta(workdir, meta)
     return RunResult(workdir, True, resumed_from, end_step, time.time() - start, tuple(loops))

@@ -102,7 +102,8 @@ def test_small_variant_layout_is_contact_free_and_arranged():
 def test_deck_is_commented_and_complete(tmp_path):
     sc = dem_scene(theta=24).at_variant("small")
     info = li.build_deck(sc, 7, tmp_path)
-    chute = (tmp_path / "in.chute").read_text()
+    chute = (tmp_path / "in.chute").read_text() + (tmp_path / "in.settle").read_text()
+    assert "include         in.settle" in chute and "fix             pour_drag flow viscous" in chute
     for needed in ("pair_style      granular", "include         in.contact", "fix             freeze base freeze",
                    "neigh_modify    exclude type 4 4", "reset_timestep  0", "include         in.flow",
                    "comm_modify     vel yes", "boundary        p fm p"):
