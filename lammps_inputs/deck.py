@@ -70,6 +70,8 @@ LATTICE_BASE_GAP = 0.05
 NOT_SETTLED_STATUS = 3
 BED_RESTART = "bed.restart"
 BED_VARS = "bed.vars"
+#: the settled bed as one dump frame (scene.dump.read_frame reads it)
+BED_DUMP = "bed.dump"
 #: no comment line of a written deck is wider than this (the deck's commands are about as wide)
 COMMENT_WIDTH = 92
 
@@ -513,6 +515,7 @@ if "${{setup_settled}} == 0" then &
 # the settled bed, for tilted runs of other angles (a restart keeps atoms, groups, contact
 # history; bed.vars the base surface and the settling record)
 write_restart   {BED_RESTART}
+write_dump      all custom {BED_DUMP} {' '.join(dump_columns(False))} modify sort id
 print           "variable        base_surface_y equal ${{base_surface_y}}" file {BED_VARS}
 print           "variable        floor_y equal ${{floor_y}}" append {BED_VARS}
 """ + "".join(f'print           "variable        setup_{k} equal ${{setup_{k}}}" append {BED_VARS}\n'
@@ -641,7 +644,7 @@ def write_bed(plan: DeckPlan, beddir: str | Path) -> dict[str, Any]:
     writes ``bed.restart``, ``bed.vars`` and ``setup.txt``); returns ``bed.json``'s content."""
     beddir = Path(beddir)
     beddir.mkdir(parents=True, exist_ok=True)
-    for name in (BED_RESTART, BED_VARS, SETUP_FILE, "log.lammps"):
+    for name in (BED_RESTART, BED_VARS, BED_DUMP, SETUP_FILE, "log.lammps"):
         (beddir / name).unlink(missing_ok=True)
     write_settle_files(plan, beddir)
     meta = {"settle_key": settle_key(plan), "scene": plan.scene.name, "seed": plan.seed, "dt": plan.dt,
@@ -661,7 +664,7 @@ def write_deck(plan: DeckPlan, workdir: str | Path, bed: str | Path | None = Non
     for name in (DUMP_DIR, RESTART_DIR):
         shutil.rmtree(workdir / name, ignore_errors=True)
         (workdir / name).mkdir()
-    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE, BED_RESTART, BED_VARS):
+    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE, BED_RESTART, BED_VARS, BED_DUMP):
         (workdir / name).unlink(missing_ok=True)
     sc, layout = plan.scene, plan.layout
     write_settle_files(plan, workdir)

@@ -145,6 +145,39 @@ if set(CASES) & set(CALIBRATION_CASES):
         f"calibration case names clash with scene cases: {sorted(set(CASES) & set(CALIBRATION_CASES))}"
     )
 CASES.update(CALIBRATION_CASES)
+
+
+def _shared_beds():
+    """bed name -> its calibration cases: the cases of one calibration scene file that settle
+    into the same bed (equal settle_key at every seed: same atoms, contact law and settling;
+    they differ only in angle and duration) share one settle job per seed."""
+    from lammps_inputs.deck import plan_deck, settle_key
+
+    groups = {}
+    for case, facts in CALIBRATION_CASES.items():
+        groups.setdefault(facts["file"], []).append(case)
+    beds = {}
+    for path, cases in groups.items():
+        if len(cases) < 2:
+            continue
+        keys = set()
+        for case in cases:
+            sc = scenes.load_scene(
+                path, case=CALIBRATION_CASES[case]["name"]
+            ).at_variant(VARIANT)
+            keys.add(
+                tuple(
+                    settle_key(plan_deck(sc, s))
+                    for s in CALIBRATION_CASES[case]["seeds"]
+                )
+            )
+        if len(keys) == 1:
+            beds[f"{Path(path).stem}.{VARIANT}"] = sorted(cases)
+    return beds
+
+
+SHARED_BEDS = _shared_beds()
+BED_OF_CASE = {c: bed for bed, cases in SHARED_BEDS.items() for c in cases}
 CALIBRATION_RHEOLOGY = sorted(
     c for c, f in CALIBRATION_CASES.items() if not f["mixture"]
 )
@@ -190,6 +223,23 @@ def model_scene(wildcards):
 
 def case_facts(wildcards):
     return CASES[wildcards.case]
+
+
+def case_bed(wildcards):
+    """The shared settled bed's directory of a DEM case's seed, or None (the run settles itself)."""
+    bed = BED_OF_CASE.get(wildcards.case)
+    return f"results/beds/{bed}/seed{wildcards.seed}" if bed else None
+
+
+def bed_inputs(wildcards):
+    """The settled bed a DEM run starts from (nothing when it settles itself)."""
+    bed = case_bed(wildcards)
+    return {"bed": f"{bed}/settled.json"} if bed else {}
+
+
+def bed_scene(wildcards):
+    """The resolved scene of the first case of a shared bed (they all settle alike)."""
+    return f"results/{SHARED_BEDS[wildcards.bed][0]}/scene.yaml"
 
 
 def dem_seed_runs(wildcards):

@@ -4,6 +4,29 @@
 include: "dem_resources.smk"
 
 
+rule dem_bed:
+    """Settles one bed shared by the DEM cases of one composition and seed (the calibration
+    chutes at several angles); each tilted run starts from it instead of settling itself.
+    """
+    input:
+        scene=bed_scene,
+    output:
+        settled="results/beds/{bed}/seed{seed}/settled.json",
+    log:
+        "logs/beds/{bed}/dem_bed_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/beds/{bed}/dem_bed_seed{seed}.tsv"
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=60,
+    params:
+        lmp=config.get("lmp", "lmp"),
+    script:
+        "../scripts/dem_bed.py"
+
+
 rule dem_deck:
     input:
         scene="results/{case}/scene.yaml",
@@ -18,6 +41,8 @@ rule dem_deck:
     threads: 1
     resources:
         runtime=5,
+    params:
+        bed=case_bed,
     script:
         "../scripts/dem_deck.py"
 
@@ -25,6 +50,7 @@ rule dem_deck:
 rule dem_run:
     """Runs LAMMPS; a killed run resumes from its newest restart when the rule runs again."""
     input:
+        unpack(bed_inputs),
         deck="results/{case}/dem/seed{seed}/in.chute",
     output:
         # written only when LAMMPS finished cleanly: nothing looks complete after a failure
