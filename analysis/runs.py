@@ -7,6 +7,10 @@ reason), when
 - ``dem.json`` lacks a field the analysis needs, or does not say ``complete: true``, or the
   end marker LAMMPS writes (``finished.txt``) is missing (:meth:`RunInfo.read`,
   :func:`check_complete`);
+- it was tilted before its layer settled: ``dem.json`` ``settle.settled`` false (mean kinetic
+  energy per flowing sphere above ``dem.settle.ke_per_particle``), or a flowing sphere below the
+  base surface (``settle.lowest_flowing_y`` under -0.5 d_s: sunk into the base; decks since
+  2026-12 stop before the tilt instead, :func:`check_settled`);
 - its frame sequence has a gap or a duplicate: a missing or zero-byte dump, a plain and a
   gzipped dump of one step, a file whose name and frame disagree, a frame off the dump
   interval or beyond the last step (:func:`checked_dump_files`, :func:`check_frame`);
@@ -170,6 +174,27 @@ def check_complete(info: RunInfo) -> None:
         raise RunError(marker, FINISHED_FILE, "garbled (expected 'finished step <N> time <t>')") from None
     if step != info.end_step:
         raise RunError(marker, "step", f"{step}, but the deck's last step is {info.end_step} (dem.json end_step)")
+    check_settled(info)
+
+
+#: a flowing sphere's centre this far below the base surface (d_s) lies inside the base
+SUNK_INTO_BASE = -0.5
+
+
+def check_settled(info: RunInfo) -> None:
+    """Refuse a run tilted before its layer settled (``dem.json`` ``settle``): not settled,
+    or a flowing sphere sunk into the base. A run without the record (older decks) passes."""
+    settle = info.raw.get("settle") or {}
+    if "settled" in settle and not settle["settled"]:
+        raise RunError(info.meta_path, "settle.settled",
+                       f"false: {info.path.name} was tilted before its layer settled (mean kinetic energy per "
+                       f"flowing sphere {settle.get('settle_ke_per_particle', float('nan')):.3g} m_s g d_s at the "
+                       "tilt); rerun it with this deck generator")
+    lowest = settle.get("lowest_flowing_y")
+    if lowest is not None and lowest < SUNK_INTO_BASE:
+        raise RunError(info.meta_path, "settle.lowest_flowing_y",
+                       f"{lowest:.3g}: a flowing sphere of {info.path.name} sank into the base (centre below "
+                       f"the base surface by more than {-SUNK_INTO_BASE:g} d_s); rerun it with this deck generator")
 
 
 def checked_dump_files(info: RunInfo) -> list[Path]:

@@ -36,3 +36,14 @@ def test_continuum_target_and_a_run_without_calibration_need_no_calibration_dem(
     cfg.write_text("calibration: {enabled: false}\n")
     counts = jobs(snakemake("-n", "-F", "--configfile", "config/config.yaml", str(cfg)).stdout)
     assert "calibration_bulk" not in counts and "refit_scene" not in counts and counts["compare"] >= 1
+
+
+def test_calibration_chutes_of_one_composition_share_one_settled_bed():
+    text = snakemake("-n", "-F", "calibration").stdout
+    counts = jobs(text)
+    # calib-mono: six angles, one composition and seed -> one settle job; calib-binary settles itself
+    assert counts["dem_bed"] == 1 and counts["dem_run"] == 7
+    runs = [b for b in re.split(r"\n(?=\[|rule |localrule )", text) if b.strip().startswith("rule dem_run")]
+    mono = [b for b in runs if "calib-mono" in b]
+    assert len(mono) == 6 and all("results/beds/calib-mono.small/seed1/settled.json" in b for b in mono)
+    assert not any("results/beds/" in b for b in runs if "calib-binary" in b)
