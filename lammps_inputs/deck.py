@@ -537,6 +537,9 @@ comm_modify     vel yes
 include         in.contact
 thermo          {plan.steps.thermo}
 include         {bed}/{BED_VARS}
+# set up pairs and contact history before anything is written (write_restart right after
+# read_restart crashed this LAMMPS)
+run             0 post no
 {setup_file_text()}"""
 
 

@@ -51,14 +51,17 @@ def test_tiny_layered_bed_settles_gently_and_stays_out_of_the_base(settled_bed):
     y = fr["y"][flowing] - setup["base_surface_y"]
     d = 2 * fr["radius"][flowing]
     lx, lz = 6.0, 6.0
-    # bulk phi: solid volume of the spheres whose centres lie in the band 2 d_max above the base
-    # to 2 d_max below the top sphere, over the band's volume. A gently poured frictional
-    # (mu = 0.5) packing lies between random loose (~0.55-0.57 for mu >= 0.5) and random close
-    # packing (0.64; a 1.5:1 bidisperse mixture packs slightly denser, ~0.65): 0.54-0.65
-    lo, hi = 3.0, y.max() - 3.0
-    band = (y > lo) & (y < hi)
-    phi = sphere_volume(d[band]).sum() / (lx * lz * (hi - lo))
-    print(f"bulk phi {phi:.4f}, band {lo:.2f}-{hi:.2f}, layer top {y.max():.2f}")
+    # bulk phi: solid volume (each sphere cut exactly by the band's planes) in the band from
+    # 1 d_s above the base surface to 2 d_s below the layer's top, over the band's volume. A
+    # gently poured frictional (mu = 0.5) packing lies between random loose packing (~0.55 for
+    # mu >= 0.5) and random close packing (0.64; a 1.5:1 bidisperse mixture packs slightly
+    # denser, ~0.65); the free surface and the base are left out of the band: 0.54-0.65
+    r = d / 2
+    lo, hi = 1.0, (y + r).max() - 2.0
+    u0, u1 = np.clip(lo - y, -r, r), np.clip(hi - y, -r, r)
+    inside = np.pi * ((r ** 2 * u1 - u1 ** 3 / 3) - (r ** 2 * u0 - u0 ** 3 / 3))
+    phi = inside.sum() / (lx * lz * (hi - lo))
+    print(f"bulk phi {phi:.4f}, band {lo:.2f}-{hi:.2f}, layer top {(y + r).max():.2f}")
     assert 0.54 < phi < 0.65
     # snb stays layered: the small spheres' centre of mass well below the large ones', and the
     # bottom third almost all small, the top third almost all large (by volume)
