@@ -45,5 +45,5 @@ def test_calibration_chutes_of_one_composition_share_one_settled_bed():
     assert counts["dem_bed"] == 1 and counts["dem_run"] == 7
     runs = [b for b in re.split(r"\n(?=\[|rule |localrule )", text) if b.strip().startswith("rule dem_run")]
     mono = [b for b in runs if "calib-mono" in b]
-    assert len(mono) == 6 and all("results/beds/calib-mono.small/seed1/settled.json" in b for b in mono)
+    assert len(mono) == 6 and all("results/beds/mono.small/seed1/settled.json" in b for b in mono)
     assert not any("results/beds/" in b for b in runs if "calib-binary" in b)
