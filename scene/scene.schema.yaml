@@ -264,7 +264,7 @@ properties:
             default: {}
             additionalProperties: false
             properties:
-              max_time: {type: number, default: 60.0, description: "cap on settling at theta = 0"}
+              max_time: {type: number, default: 120.0, description: "cap on settling at theta = 0 (pour and free settling together); a layer not settled by then stops the run before the tilt (exit 3). 120: the tall 3:1 lattice of tern-3-lnb needs about 30 to come down"}
               ke_per_particle: {type: number, default: 1.0e-4, description: "settled when the mean kinetic energy per flowing sphere is below this (m_s g d_s), at the end of the drag-limited pour and again after free settling; 1e-4 is an rms speed of 0.014 sqrt(g d_s), 1.4 % of the start shear. The linear-spring bed creeps at 1e-6 to 1e-5 for tens of time units (measured, tern-2-snb small), so 1e-6 was rarely reached"}
           mpi_ranks:
             type: integer

@@ -24,7 +24,7 @@ def test_static_layer_stress_is_its_weight(tmp_path):
         "species": [{"name": "S", "d": 1.0, "fraction": 1.0}],
         "dem": {"small": {"base": [6, 6], "depth": 6, "t_end": 3, "start_shear": 0.0},   # at rest
                 "sampling": {"dump_interval": 0.5, "restart_interval": 1.5, "thermo_interval": 0.5, "stress": True},
-                "settle": {"max_time": 25}}}).at_variant("small")
+                "settle": {"max_time": 40}}}).at_variant("small")
     info = li.build_deck(sc, 1, tmp_path)
     assert "compute         satom all stress/atom NULL virial" in (tmp_path / "in.flow").read_text()
     assert info.meta["dump"]["columns"][-4:] == list(STRESS_COLUMNS)

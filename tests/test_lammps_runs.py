@@ -24,11 +24,15 @@ TERNARY = [{"name": "L", "d": 1.5, "fraction": 1 / 3}, {"name": "M", "d": 1.25, 
 
 
 def tiny_chute(t_end, restart_interval, **extra):
-    """A 6 x 6 base, 5 deep ternary chute (~120 flowing spheres + ~35 base) at 26 degrees."""
-    data = {"name": "tiny", "theta": 26, "depth": 5, "t_end": t_end, "species": TERNARY,
+    """A 6 x 6 base, 5 deep ternary chute (~120 flowing spheres + ~35 base) at 30 degrees.
+
+    30, not 26: since the layer is settled before the tilt (issue #11.6) this thin layer
+    started from rest at 26 degrees and arrested again (v_x 0.06-0.075 at t = 0.5-1, 0.05 at
+    t = 2); the unsettled start of before kept it accelerating."""
+    data = {"name": "tiny", "theta": 30, "depth": 5, "t_end": t_end, "species": TERNARY,
             "dem": {"small": {"base": [6, 6], "depth": 5, "t_end": t_end, "start_shear": 0.0},   # from rest
                     "sampling": {"dump_interval": 0.5, "restart_interval": restart_interval, "thermo_interval": 0.1},
-                    "settle": {"max_time": 25}}}
+                    "settle": {"max_time": 40}}}
     data.update(extra)
     return scene.load_scene(data).at_variant("small")
 
@@ -163,7 +167,7 @@ def test_lammps_failure_raises_its_own_message_and_is_not_complete(tmp_path):
     # a time step three times the collision time: contacts blow up while the base settles
     sc = tiny_chute(t_end=2.0, restart_interval=0.5, dem={
         "small": {"base": [6, 6], "depth": 5, "t_end": 2.0}, "contact": {"collision_steps": 0.3},
-        "settle": {"max_time": 25}, "sampling": {"dump_interval": 0.5, "restart_interval": 0.5}})
+        "settle": {"max_time": 40}, "sampling": {"dump_interval": 0.5, "restart_interval": 0.5}})
     li.build_deck(sc, 1, tmp_path)
     with pytest.raises(li.LammpsError) as err:
         li.run_deck(tmp_path, out=io.StringIO())

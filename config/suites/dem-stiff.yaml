@@ -19,7 +19,9 @@ dem:
   base: [8, 8]
   small: {base: [8, 8], depth: 6, t_end: 20}
   sampling: {dump_interval: 1, restart_interval: 10, thermo_interval: 1, bin_width: 0.5, average_window: 2}
-  settle: {max_time: 20}
+  # the drag-limited pour and free settling of this layer take about 22 (measured on a 6 x 6
+  # base at k_n = 2e5); 60 leaves room for the nearly elastic and the stiff cases
+  settle: {max_time: 60}
 cases:
   reference:
     description: the paper's contacts (k_n = 2e5, e = 0.88)

@@ -15,4 +15,4 @@ dem:
   seeds: [1]
   small: {base: [6, 6], depth: 5, t_end: 4, seeds: [1, 2]}   # two seeds: a seed spread for the verdicts
   sampling: {dump_interval: 0.5, restart_interval: 2, thermo_interval: 0.5, bin_width: 0.5, average_window: 1.0}
-  settle: {max_time: 15}
+  settle: {max_time: 40}
