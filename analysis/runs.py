@@ -9,7 +9,7 @@ reason), when
   :func:`check_complete`);
 - it was tilted before its layer settled: ``dem.json`` ``settle.settled`` false (mean kinetic
   energy per flowing sphere above ``dem.settle.ke_per_particle``), or a flowing sphere below the
-  base surface (``settle.lowest_flowing_y`` under -0.5 d_s: sunk into the base; decks since
+  base surface (``settle.lowest_flowing_y`` under -0.25 d_s: sunk into the base; decks since
   2026-12 stop before the tilt instead, :func:`check_settled`);
 - its frame sequence has a gap or a duplicate: a missing or zero-byte dump, a plain and a
   gzipped dump of one step, a file whose name and frame disagree, a frame off the dump
@@ -177,8 +177,10 @@ def check_complete(info: RunInfo) -> None:
     check_settled(info)
 
 
-#: a flowing sphere's centre this far below the base surface (d_s) lies inside the base
-SUNK_INTO_BASE = -0.5
+#: a flowing sphere's centre this far below the base surface (d_s) lies inside the base (a d_s
+#: sphere in a hollow of touching base spheres rests 0.16-0.27 above it; tern-2-snb before
+#: the new floor: -0.48)
+SUNK_INTO_BASE = -0.25
 
 
 def check_settled(info: RunInfo) -> None:

@@ -61,6 +61,20 @@ def test_unfinished_run_is_refused(make_dem_run, tmp_path, capsys, change, field
     assert f"{run / 'dem.json'}: {field}: " in err and words in err
 
 
+@pytest.mark.parametrize("settle, field, words", [
+    ({"settled": False, "settle_ke_per_particle": 0.45, "lowest_flowing_y": 0.2}, "settle.settled",
+     "false: run was tilted before its layer settled (mean kinetic energy per flowing sphere 0.45"),
+    ({"settled": True, "settle_ke_per_particle": 1e-5, "lowest_flowing_y": -0.48}, "settle.lowest_flowing_y",
+     "-0.48: a flowing sphere of run sank into the base"),
+])
+def test_run_tilted_before_it_settled_is_refused(make_dem_run, tmp_path, capsys, settle, field, words):
+    run = make_dem_run(tmp_path / "run")
+    edit_meta(run, settle=settle)
+    err = refused(capsys, [run], tmp_path / "out")
+    assert f"{run / 'dem.json'}: {field}: " in err and words in err
+    assert err.count("\n") <= 1
+
+
 def test_run_without_the_lammps_end_marker_is_refused(make_dem_run, tmp_path, capsys):
     run = make_dem_run(tmp_path / "run")
     (run / "finished.txt").unlink()
