@@ -2,7 +2,9 @@
 
 ``build_deck(scene, seed, workdir)`` validates the scene and writes the deck (``in.chute``
 and its includes, ``data.init``, ``dem.json``); ``run_deck(workdir)`` runs it with Debian's
-LAMMPS, resuming from the newest restart file when one exists. The dumps it writes are
+LAMMPS, resuming from the newest restart file when one exists; a layer that did not settle
+stops the run before the tilt (``LammpsError``). ``deck.write_bed``/``run.run_bed`` make a settled
+bed that decks of other angles start from (``write_deck(plan, dir, bed=...)``). The dumps it writes are
 named and read by :mod:`scene.dump`. The contact-law helpers
 (``pair_damping``, ``collision_time``) are the formulas the deck uses. Imports only ``scene``.
 """

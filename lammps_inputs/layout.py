@@ -22,7 +22,8 @@ largest whole number of its spheres (plus the 5 % gap) that fits along each cell
 the largest species; 8 small spheres per cell in a 2:1 mixture). Packets fill the cells
 layer by layer from the bottom: shuffled (``mixed``), smallest first (``snb``) or largest first
 (``lnb``). Compared with one sphere per cell (before 2026-12) the lattice of a small-rich
-mixture is several times lower (tern-3-lnb: 164 d_s), so the spheres fall less far. The deck
+mixture is lower (tern-3-lnb small: the lattice top 113 d_s above the base, spheres fell from
+~160 before), so the spheres fall less far. The deck
 lowers the lattice onto the frozen base before the flowing spheres move (``lattice_bottom``).
 """
 
