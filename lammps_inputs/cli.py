@@ -47,6 +47,8 @@ def main(argv: list[str] | None = None) -> int:
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     sc = scene.load_scene(args.scene, case=args.case, overrides=scene.parse_overrides(args.set))
+    if sc.kind == "shear":
+        return _shear_main(args, sc)
     sc = sc.at_variant(args.variant)
     check_scene(sc)
     if shutil.which(args.lmp) is None:
@@ -68,6 +70,29 @@ def _main(argv) -> int:
             return 3
         print(f"lammps_inputs: {args.out} complete (resumed from step {res.resumed_from})" if res.resumed_from
               is not None else f"lammps_inputs: {args.out} complete", flush=True)
+    return 0
+
+
+def _shear_main(args, sc) -> int:
+    """A ``kind: shear`` scene: the plane-shear deck (lammps_inputs.shear_deck; one size, no variant)."""
+    from .shear_deck import DECK_FILE, build_shear_deck, check_shear_scene, run_shear_deck
+
+    check_shear_scene(sc)
+    if shutil.which(args.lmp) is None:
+        raise scene.SceneError("<command line>", "--lmp", f"no LAMMPS executable '{args.lmp}' (not a file, not on PATH)")
+    out = scene.check_output_dir(args.out, (DECK_FILE, "in.contact", "data.init", "dem.json"))
+    with scene.atomic_output_dir(out) as tmp:
+        meta = build_shear_deck(sc, args.seed, tmp, lmp=args.lmp)
+    print(f"lammps_inputs: wrote {out}/{DECK_FILE}: {meta['n_atoms']['flowing']} flowing spheres, walls "
+          f"{meta['n_atoms']['bottom_wall']} + {meta['n_atoms']['top_wall']}, V = {meta['shear']['velocity']:.4g}, "
+          f"{meta['end_step']} sheared steps", flush=True)
+    if args.run:
+        try:
+            run_shear_deck(args.out, lmp=args.lmp, ranks=args.ranks or 1)
+        except LammpsError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 3
+        print(f"lammps_inputs: {args.out} complete", flush=True)
     return 0
 
 

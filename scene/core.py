@@ -136,6 +136,15 @@ class Scene:
         return self.data["kind"]
 
     @property
+    def shear(self):
+        """The plane-shear cell of a ``kind: shear`` scene (:class:`scene.shear.ShearCell`)."""
+        from .shear import ShearCell
+
+        if self.kind != "shear":
+            raise SceneError(self.origin, "kind", f"a {self.kind} scene has no shear cell")
+        return ShearCell.from_data(self.data)
+
+    @property
     def depth(self) -> float:
         return float(self.data["depth"])
 
@@ -194,6 +203,8 @@ class Scene:
             raise SceneError(self.origin, "variant", f"unknown variant '{variant}', use one of {VARIANTS}")
         if not self.has_dem:
             raise SceneError(self.origin, "dem", "a model-only scene has no DEM variant")
+        if self.kind == "shear":
+            raise SceneError(self.origin, "kind", "a shear cell has one size (shear.box, shear.gap): no DEM variant")
         data = copy.deepcopy(dict(self.data))
         if variant == "small":
             small = data["dem"]["small"]
@@ -479,6 +490,8 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
         if note:
             notes.append(note)
     scene = Scene(data=data, parameters=pset, origin=origin, variant=variant, notes=tuple(notes))
+    if scene.kind == "shear":
+        return scene
     if scene.has_dem:
         _check_dem_geometry(data, origin)
     if scene.has_dem and not data["dem"]["small"]["skip"]:
@@ -593,6 +606,11 @@ def _check_physics(data: dict, origin: str) -> None:
     dmin = min(s["d"] for s in species)
     if abs(dmin - 1.0) > 1e-9:
         raise SceneError(origin, "species", f"diameters are in units of the smallest, so the smallest must be 1, got {dmin}")
+    if data["kind"] == "shear":
+        _check_shear_cell(data, origin)
+        return
+    if data["shear"] is not None:
+        raise SceneError(origin, "shear", f"only a `kind: shear` scene has a shear cell (this is a {data['kind']})")
     theta = data["theta"]
     if not (0.0 < theta < 90.0):
         raise SceneError(origin, "theta", f"inclination must lie in (0, 90) degrees, got {theta}")
@@ -655,6 +673,23 @@ def _check_physics(data: dict, origin: str) -> None:
             if not contact[key] > 0:
                 raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
         _check_dem_settings(data, origin)
+
+
+def _check_shear_cell(data: dict, origin: str) -> None:
+    """A ``kind: shear`` scene: the cell (:func:`scene.shear.check_shear`), then the DEM fields
+    it shares with the chutes (contact law, seeds, sampling)."""
+    from .shear import check_shear
+
+    check_shear(data, origin)
+    _check_output(data, origin)
+    contact = data["dem"]["contact"]
+    if not (0.0 < contact["restitution"] < 1.0):
+        raise SceneError(origin, "dem.contact.restitution", f"must lie in (0, 1), got {contact['restitution']}")
+    for key in ("kn", "kt_over_kn", "friction", "collision_steps"):
+        if not contact[key] > 0:
+            raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
+    _whole_numbers(data)
+    _check_dem_settings(data, origin)
 
 
 def _whole_numbers(data: dict) -> None:
@@ -778,5 +813,5 @@ def _check_parameters(values: Mapping[str, float], data: Mapping[str, Any], orig
     phi_fixed = data["model"]["phi_fixed"]
     if phi_fixed is not None and not (0 < phi_fixed < 1):
         raise SceneError(origin, "model.phi_fixed", f"must lie in (0, 1), got {phi_fixed}")
-    if values["a"] * math.tan(math.radians(data["theta"])) >= 1:
+    if data["kind"] != "shear" and values["a"] * math.tan(math.radians(data["theta"])) >= 1:
         raise SceneError(origin, where("a"), "1 - a tan(theta) must be positive (pressure would vanish)")

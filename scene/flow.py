@@ -57,6 +57,8 @@ def check_model_run(scene, h_min: float | None = None, h_min_field: str = "--h-m
     Every entry point that runs the model calls it (the continuum command line, the workflow
     at DAG time); a DEM-only use of a scene (the deck) does not need it.
     """
+    if scene.kind == "shear":
+        raise SceneError(scene.origin, "kind", "a shear cell is DEM only (python -m lammps_inputs); the model runs chutes")
     if scene.kind != "chute":
         return
     reason = flow_window_refusal(scene)

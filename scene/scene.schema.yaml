@@ -7,19 +7,95 @@ description: >
   scenes through the `scene` package, which fills these defaults.
 type: object
 additionalProperties: false
-required: [name, species, theta]
-if:
-  properties: {kind: {const: alpha_map}}
-  required: [kind]
-then: {}
-else:
-  required: [depth, t_end]
+required: [name, species]
+allOf:
+  - if:
+      properties: {kind: {const: shear}}
+      required: [kind]
+    then: {required: [shear, dem]}
+    else: {required: [theta]}
+  - if:
+      properties: {kind: {enum: [alpha_map, shear]}}
+      required: [kind]
+    then: {}
+    else: {required: [depth, t_end]}
 properties:
   kind:
     type: string
-    enum: [chute, alpha_map]
+    enum: [chute, alpha_map, shear]
     default: chute
-    description: "chute: a transient periodic-chute case; alpha_map: only the alpha(f) map of the mixture (no solve)"
+    description: >
+      chute: a transient periodic-chute case; alpha_map: only the alpha(f) map of the mixture (no solve);
+      shear: a DEM plane-shear cell at imposed normal pressure (the `shear` fields; no theta, depth or
+      t_end: the run's length follows from shear.strain), for the rheology calibration
+
+  shear:
+    description: "the plane-shear cell of a `kind: shear` scene (null for every other kind)"
+    default: null
+    oneOf:
+      - {type: "null"}
+      - type: object
+        additionalProperties: false
+        properties:
+          pressure:
+            type: number
+            default: 10.0
+            description: >
+              normal load P on the top wall per unit area, rho_p g d_s (the calibration chutes' bulk
+              holds 1-6); with k_n = 2e5 m_s g/d_s the contacts stay as stiff as there (k_n / (P d) ~ 1e4)
+          gap:
+            type: number
+            default: 10.0
+            description: >
+              nominal gap between the wall surfaces, d_s: the flowing solid volume is gap x phi_max x Lx x Lz
+              (phi_max of the scene's parameter set), so the gap under load dilates with I
+          box:
+            type: array
+            items: {type: number}
+            minItems: 2
+            maxItems: 2
+            default: [6, 6]
+            description: "[Lx, Lz], periodic, d_s (at least 4 largest diameters each)"
+          inertial_number:
+            type: [number, "null"]
+            default: null
+            description: >
+              target I: the top wall moves at V = I sqrt(P/rho_p) gap / d_mix (d_mix the volume-weighted mean
+              diameter); the measured bulk I differs by the wall slip and the dilation. Give this or wall_velocity
+          wall_velocity:
+            type: [number, "null"]
+            default: null
+            description: "imposed velocity of the top wall in x, sqrt(g d_s) (instead of inertial_number)"
+          strain:
+            type: number
+            default: 2.0
+            description: "shear strain V t / gap of the sheared stage; its duration t_end = strain gap / V (at least t_min)"
+          t_min:
+            type: number
+            default: 20.0
+            description: "shortest sheared stage, sqrt(d_s/g) (high I: many strains are cheap)"
+          t_max:
+            type: number
+            default: 2000.0
+            description: "longest sheared stage allowed (a lower I is refused: it would cost too much)"
+          t_compress:
+            type: number
+            default: 5.0
+            description: "the load compresses the loose lattice this long before the shear starts"
+          frames:
+            type: integer
+            default: 40
+            description: "particle frames over the sheared stage (dump interval t_end / frames; dem.sampling.dump_interval is not used)"
+          walls:
+            description: "the two rough walls: a monolayer of frozen spheres each (null: refused, a shear cell needs both)"
+            default: {}
+            oneOf:
+              - {type: "null"}
+              - type: object
+                additionalProperties: false
+                properties:
+                  d: {type: number, default: 1.0, description: "diameter of the wall spheres, d_s"}
+                  roughness: {type: number, default: 0.5, description: "height jitter of the wall spheres, in wall diameters (0: flat lattice)"}
 
   name:
     type: string

@@ -1,0 +1,25 @@
+# Calibration (not a paper figure): monodisperse plane shear at imposed normal pressure,
+# sweeping the inertial number past the chutes' range (I <= 0.3) on both sides, so that
+# mu(I) and phi(I) are pinned where the chutes cannot reach (workflow/rules/shear.smk).
+# 6 x 6 box, gap 10 d, P = 10 rho_p g d_s: about 400 flowing spheres and 2 x 40 wall spheres.
+name: shear-mono
+kind: shear
+figure: calibration
+description: monodisperse plane shear at imposed pressure for the rheology calibration
+species:
+  - {name: S, d: 1.0, fraction: 1.0}
+shear: {pressure: 10, gap: 10, box: [6, 6], inertial_number: 0.01, strain: 2, t_min: 20}
+# the placeholder set fixes only the amount of material placed (gap x phi_max), as in the chutes
+model: {parameter_set: default}
+dem:
+  seeds: [1]
+  sampling: {stress: true, restart_interval: 1000.0, thermo_interval: 1.0}
+cases:
+  I0.001: {shear: {inertial_number: 0.001, strain: 1.5}}
+  I0.003: {shear: {inertial_number: 0.003}}
+  I0.01: {shear: {inertial_number: 0.01}}
+  I0.03: {shear: {inertial_number: 0.03}}
+  I0.1: {shear: {inertial_number: 0.1}}
+  I0.3: {shear: {inertial_number: 0.3}}
+  I0.6: {shear: {inertial_number: 0.6}}
+  I1.0: {shear: {inertial_number: 1.0}}
