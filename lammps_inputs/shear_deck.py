@@ -279,18 +279,18 @@ fix             move flow nve/sphere
 fix             movetop top nve
 velocity        wall set 0 0 0
 
-# progress and the wall record: contact force of the flowing spheres on the top wall, its height
-# and velocity, averaged over samples every {WALL_SAMPLE_STEPS} steps, a row every {n.thermo} steps
+# progress and the wall record: contact force of the flowing spheres on the top wall (f_load: the
+# total force on the wall before aveforce changes it; normal and tangential contact parts), its
+# height and velocity, averaged over samples every {WALL_SAMPLE_STEPS} steps, a row every {n.thermo} steps
 variable        t equal step*dt
 variable        vx_mean equal vcm(flow,x)
 variable        ytop equal xcm(top,y)
 variable        vxtop equal vcm(top,x)
 variable        vytop equal vcm(top,y)
-compute         wallf top group/group flow
 variable        speed atom sqrt(vx*vx+vy*vy+vz*vz)
 compute         vmax all reduce max v_speed
 variable        vmax equal c_vmax
-thermo_style    custom step v_t atoms v_vx_mean v_ytop v_vxtop c_wallf[2] v_vmax cpuremain
+thermo_style    custom step v_t atoms v_vx_mean v_ytop v_vxtop f_load[2] v_vmax cpuremain
 thermo_modify   lost error norm no flush yes
 thermo          {n.thermo}
 fix             blowup all halt {n.thermo} v_vmax > {plan.v_limit:g} error hard
@@ -306,7 +306,7 @@ variable        ygap equal $(v_ytop-{0.5 * cell.wall_d:.10g}-v_ybot)
 variable        vstart atom {cell.velocity:.10g}*(y-v_ybot)/v_ygap
 velocity        flow set v_vstart NULL NULL sum yes
 velocity        top set {cell.velocity:.12g} 0 0
-fix             wallrec all ave/time {WALL_SAMPLE_STEPS} {n.thermo // WALL_SAMPLE_STEPS} {n.thermo} v_t c_wallf[1] c_wallf[2] v_ytop v_vxtop v_vytop file {WALL_FILE}
+fix             wallrec all ave/time {WALL_SAMPLE_STEPS} {n.thermo // WALL_SAMPLE_STEPS} {n.thermo} v_t f_load[1] f_load[2] v_ytop v_vxtop v_vytop file {WALL_FILE}
 {STRESS_TEXT if plan.stress else ""}dump            frames all {plan.dump_style} {n.dump} {plan.dump_pattern} {' '.join(plan.columns)}
 dump_modify     frames sort id
 run             {n.end}

@@ -1,0 +1,168 @@
+"""Plane-shear cells (``kind: shear``, :mod:`lammps_inputs.shear_deck`): what a run measured.
+
+A shear run is binned like a calibration chute (:func:`analysis.calibration.analyse_calibration_run`:
+per-atom contact plus kinetic stress, the same bulk bins, ``I`` on the local volume-weighted
+mean diameter), so its bulk points join the chutes' in one fit of mu(I) and phi(I). Beyond
+that, the top wall's record (``wall.txt``) says what the cell imposed: the wall's speed, the
+normal stress of the flowing spheres on it (to compare with the load P) and the wall friction
+``mu_wall = tau_wall / sigma_wall``, whose steadiness is judged like the chutes' ``v_avg``.
+
+Units: the model's (lengths d_s, time sqrt(d_s/g), stress rho_p g d_s with rho_p = 1). LAMMPS
+forces are in m_s g with rho_p = 6/pi m_s/d_s^3, so a force F on the wall area A is the
+stress F / (A rho_p).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from .calibration import CalibrationError, Settings, analyse_calibration_run, steady_state
+from .runs import RunError, RunInfo, check_complete
+
+#: columns of the deck's ``wall.txt`` (LAMMPS fix ave/time) after its TimeStep
+WALL_COLUMNS = ("t", "fx", "fy", "y_top", "vx_top", "vy_top")
+
+
+def read_wall_record(run_dir: str | Path) -> pd.DataFrame:
+    """The top wall's record of a complete shear run, in model units.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``t`` (since the shear started), ``sigma_wall`` (normal stress of the flowing spheres
+        on the wall, compressive positive), ``tau_wall`` (their shear stress against the
+        wall's motion), ``mu_wall``, ``y_top`` (the wall's centre height above the bottom
+        wall's surface), ``v_top`` (its x velocity).
+    """
+    info = RunInfo.read(run_dir)
+    check_complete(info)
+    shear = info.raw.get("shear")
+    if not shear:
+        raise RunError(info.meta_path, "shear", "not a shear run (no shear block in dem.json)")
+    path = Path(run_dir) / shear["wall_file"]
+    try:
+        rows = np.loadtxt(path, comments="#", ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise RunError(path, "<file>", f"unreadable wall record ({exc})") from None
+    if rows.shape[0] < 4 or rows.shape[1] != len(WALL_COLUMNS) + 1:
+        raise RunError(path, "<file>", f"{rows.shape[0]} rows of {rows.shape[1]} columns: not the deck's wall record")
+    rec = dict(zip(WALL_COLUMNS, rows[:, 1:].T))
+    area = info.box[0] * info.box[2]
+    density = float(info.raw["density"])
+    sigma = rec["fy"] / (area * density)
+    tau = -rec["fx"] / (area * density)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mu = tau / sigma
+    return pd.DataFrame({"t": rec["t"], "sigma_wall": sigma, "tau_wall": tau, "mu_wall": mu,
+                         "y_top": rec["y_top"] - info.base_surface_y, "v_top": rec["vx_top"]})
+
+
+def wall_summary(record: pd.DataFrame, t_start: float, pressure: float, velocity: float) -> dict[str, float]:
+    """Means of the wall record over ``t >= t_start``, against what the deck imposed.
+
+    ``sigma_wall_rel``: mean wall normal stress / P - 1; ``v_top_rel``: mean wall speed / V - 1.
+    """
+    w = record[record["t"] >= t_start - 1e-9]
+    if len(w) < 2:
+        raise CalibrationError(f"no wall record after t = {t_start:g}")
+    out = {k: float(w[k].mean()) for k in ("sigma_wall", "tau_wall", "y_top", "v_top")}
+    out["mu_wall"] = out["tau_wall"] / out["sigma_wall"]
+    out["sigma_wall_se"] = float(w["sigma_wall"].std(ddof=1) / np.sqrt(len(w)))
+    out["sigma_wall_rel"] = out["sigma_wall"] / pressure - 1.0
+    out["v_top_rel"] = out["v_top"] / velocity - 1.0
+    return out
+
+
+def velocity_linearity(y: np.ndarray, v: np.ndarray, bulk: np.ndarray, velocity: float) -> dict[str, float]:
+    """How close the bulk velocity profile is to a straight line.
+
+    Returns the fitted ``slope`` (the bulk shear rate), ``intercept``, ``r2`` and
+    ``max_deviation`` (largest |v - line| in the bulk, as a fraction of the wall speed).
+    """
+    y, v = np.asarray(y, float)[bulk], np.asarray(v, float)[bulk]
+    if y.size < 3:
+        raise CalibrationError(f"{y.size} bulk bins: too few for a velocity profile")
+    slope, intercept = np.polyfit(y, v, 1)
+    resid = v - (slope * y + intercept)
+    r2 = 1.0 - float(np.sum(resid ** 2) / max(np.sum((v - v.mean()) ** 2), 1e-300))
+    return {"slope": float(slope), "intercept": float(intercept), "r2": r2,
+            "max_deviation": float(np.max(np.abs(resid)) / velocity)}
+
+
+def analyse_shear_run(run_dirs: Sequence[str | Path], species: Sequence[str], diameters: Sequence[float],
+                      t_end: float, settings: Settings):
+    """Steady state, bulk profiles and wall measurements of one shear case (its seeds pooled).
+
+    The bulk is binned as a calibration chute's (no arrest test: the wall drives the flow);
+    the run is steady when the bulk ``v_avg`` and the wall friction ``mu_wall`` each change by
+    less than ``settings.tolerance`` between the halves of the last ``settings.steady_fraction``
+    of the run (:func:`analysis.calibration.steady_state`).
+
+    Returns
+    -------
+    summary : dict
+        As a chute's (``state``, ``mu``, ``I``, ``phi``, ...; ``theta`` is None) plus ``kind:
+        shear``, ``pressure``, ``velocity``, ``target_I``, the wall means
+        (:func:`wall_summary`), ``linearity`` (:func:`velocity_linearity`), ``mu_wall_change``.
+    profiles, series : pandas.DataFrame
+        As :func:`analysis.calibration.analyse_calibration_run`; ``series`` also holds the
+        wall record (``mu_wall``, ``sigma_wall``, ``y_top`` per time, column ``seed``).
+    """
+    infos = [RunInfo.read(r) for r in run_dirs]
+    shear = infos[0].raw.get("shear")
+    if not shear:
+        raise RunError(infos[0].meta_path, "shear", "not a shear run (no shear block in dem.json)")
+    summary, profiles, series = analyse_calibration_run(run_dirs, 0.0, species, diameters, t_end,
+                                                        dataclasses.replace(settings, v_arrest=0.0))
+    t_start = t_end * (1.0 - settings.steady_fraction)
+    records = [read_wall_record(r).assign(seed=str(r)) for r in run_dirs]
+    record = pd.concat(records, ignore_index=True)
+    states = []
+    for rec in records:
+        state, change = steady_state(rec["t"].to_numpy(), rec["mu_wall"].to_numpy(), t_end - t_start,
+                                     settings.tolerance, 0.0)
+        states.append((state, change))
+    wall_state = next((s for s, _ in states if s != "steady"), "steady")
+    summary.update(
+        kind="shear", theta=None, pressure=float(shear["pressure"]), velocity=float(shear["velocity"]),
+        target_I=float(shear["target_I"]), gap=float(shear["gap"]),
+        mu_wall_change=[c for _, c in states], wall_state=wall_state,
+        wall=wall_summary(record, t_start, float(shear["pressure"]), float(shear["velocity"])),
+    )
+    if summary["state"] == "steady" and wall_state != "steady":
+        summary["state"] = f"wall {wall_state}"
+    bulk = profiles["bulk"].to_numpy(bool)
+    if bulk.sum() >= 3:
+        summary["linearity"] = velocity_linearity(profiles["y"].to_numpy(), profiles["v"].to_numpy(), bulk,
+                                                  float(shear["velocity"]))
+        # the bulk means over the bins, with I on the local mean diameter (the profiles' I)
+        summary["I"] = float(profiles["I"][bulk].mean())
+        summary["I_sd"] = float(profiles["I"][bulk].std(ddof=1))
+    series = pd.concat([series, record.rename(columns={"t": "t"})], ignore_index=True)
+    return summary, profiles, series
+
+
+def shear_points(cases: Sequence[tuple[Mapping, pd.DataFrame]]) -> pd.DataFrame:
+    """Bulk bins of the steady shear cases: ``case, I, mu, phi, d_mix`` (one row per bin)."""
+    rows = []
+    for summary, prof in cases:
+        if summary["state"] != "steady":
+            continue
+        b = prof[prof["bulk"].astype(bool)]
+        rows.append(pd.DataFrame({"case": summary.get("case", summary.get("scene", "")), "I": b["I"],
+                                  "mu": b["mu"], "phi": b["phi"], "d_mix": b["d_mix"]}))
+    return pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=["case", "I", "mu", "phi", "d_mix"])
+
+
+def write_shear_bulk(out_dir: str | Path, summary: Mapping, profiles: pd.DataFrame, series: pd.DataFrame) -> None:
+    """A shear case's ``bulk.json``, ``profiles.csv`` and ``vavg.csv`` (as a calibration chute's)."""
+    from .calibration import write_bulk
+
+    write_bulk(out_dir, summary, profiles, series)
+    json.loads((Path(out_dir) / "bulk.json").read_text())     # written whole and readable
