@@ -269,19 +269,78 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
     return summary, pd.DataFrame(prof), pd.concat(series, ignore_index=True)
 
 
-def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_steady: int) -> dict:
+def rheology_points(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], source: str) -> "pd.DataFrame":
+    """The bulk bins of the steady cases as fit points: ``source, case, I, mu, phi`` (one row a bin).
+
+    ``source`` labels where they come from (``chute``, ``shear``); ``case`` is the case's
+    ``case`` (or ``scene``, or its angle) entry.
+    """
+    import pandas as pd
+
+    rows = []
+    for s, p in cases:
+        if s["state"] != "steady":
+            continue
+        b = p["bulk"].to_numpy(bool)
+        label = s.get("case") or s.get("scene") or (f"{s['theta']:g} deg" if s.get("theta") is not None else "")
+        rows.append(pd.DataFrame({"source": source, "case": str(label), "I": p["I"].to_numpy()[b],
+                                  "mu": p["mu"].to_numpy()[b], "phi": p["phi"].to_numpy()[b]}))
+    if not rows:
+        return pd.DataFrame({"source": [], "case": [], "I": [], "mu": [], "phi": []})
+    return pd.concat(rows, ignore_index=True)
+
+
+#: edges (in I) of the ranges over which the residuals of the joint fit are summarised
+RESIDUAL_EDGES = (1e-4, 3e-3, 1e-2, 3e-2, 0.1, 0.2, 0.3, 0.45, 0.7, 1.0, 10.0)
+
+
+def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Sequence[float] = RESIDUAL_EDGES) -> list[dict]:
+    """Mean residuals (data - fit) of mu and phi per range of I and source, with their standard errors.
+
+    A range whose mean mu residual is more than twice its standard error and 0.02 away from
+    zero is where the fitted form misses the data (``misfit: true``).
+    """
+    v, w = fit_mu.values, fit_phi.values
+    r_mu = points["mu"].to_numpy() - mu_of_I(points["I"].to_numpy(), v["mu_s"], v["mu_m"], v["I0"])
+    r_phi = points["phi"].to_numpy() - (w["phi_max"] - w["beta"] * points["I"].to_numpy())
+    out = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        for source in sorted(points["source"].unique()):
+            sel = ((points["I"] >= lo) & (points["I"] < hi) & (points["source"] == source)).to_numpy()
+            n = int(sel.sum())
+            if n == 0:
+                continue
+            se_mu = float(np.std(r_mu[sel], ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
+            se_phi = float(np.std(r_phi[sel], ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
+            mean_mu = float(np.mean(r_mu[sel]))
+            out.append({"I_low": lo, "I_high": hi, "source": source, "n": n, "mu_residual": mean_mu,
+                        "mu_residual_se": se_mu, "phi_residual": float(np.mean(r_phi[sel])), "phi_residual_se": se_phi,
+                        "misfit": bool(n > 1 and abs(mean_mu) > max(2 * se_mu, 0.02))})
+    return out
+
+
+def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_steady: int,
+                       shear_cases: Sequence[tuple[Mapping, "pd.DataFrame"]] = ()) -> dict:
     """Fit mu(I), phi(I) and a from the monodisperse cases' bulk bins (steady cases only).
 
-    ``cases``: ``(summary, profiles)`` of :func:`analyse_calibration_run`. Returns the fits
-    (:meth:`Fit.as_dict`), the angles used and rejected (with their state), and the data
-    points. Raises :class:`CalibrationError` with fewer than ``min_steady`` steady angles.
+    ``cases``: ``(summary, profiles)`` of :func:`analyse_calibration_run` (the chutes);
+    ``shear_cases``: the same of :func:`analysis.shear.analyse_shear_run` (plane shear at
+    imposed pressure). With shear cases, mu(I) and phi(I) are fitted to the chute and shear
+    bins together (``a`` needs an inclination: chutes only), the chutes' own fit is kept
+    under ``chutes_only`` and the joint fit's residuals per range of I under
+    ``residuals_by_I``. Returns the fits (:meth:`Fit.as_dict`, with their correlation
+    matrices), the angles used and rejected (with their state), and the data points. Raises
+    :class:`CalibrationError` with fewer than ``min_steady`` steady angles.
     """
+    import pandas as pd
+
     summaries = [c[0] for c in cases]
     check_angles(summaries, min_steady)
     used = [(s, p) for s, p in cases if s["state"] == "steady"]
-    I = np.concatenate([p["I"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
-    mu = np.concatenate([p["mu"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
-    phi = np.concatenate([p["phi"].to_numpy()[p["bulk"].to_numpy(bool)] for _, p in used])
+    chute = rheology_points(used, "chute")
+    shear = rheology_points(shear_cases, "shear")
+    points = pd.concat([chute, shear], ignore_index=True) if len(shear) else chute
+    I, mu, phi = (points[k].to_numpy(float) for k in ("I", "mu", "phi"))
     fit_mu = fit_mu_of_I(I, mu)
     weak = check_conditioning(fit_mu, [s["theta"] for s, _ in used])
     fit_phi = fit_phi_of_I(I, phi)
@@ -291,7 +350,7 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     fit_a = fit_pressure_ratio(tan, ratio, sigma=np.maximum(ratio_se, 1e-6))
     return {
         "mu_of_I": fit_mu.as_dict(), "phi_of_I": fit_phi.as_dict(), "pressure_ratio": fit_a.as_dict(),
-        "weakly_determined": {k: f"{fit_mu.values[k]:.3g} +- {fit_mu.sd[k]:.2g}: the steady angles reach I <= "
+        "weakly_determined": {k: f"{fit_mu.values[k]:.3g} +- {fit_mu.sd[k]:.2g}: the steady points reach I <= "
                                  f"{float(np.nanmax(I)):.2g} only, short of the saturation of mu(I); the fitted curve "
                                  "holds in the fitted range of I" for k in weak},
         "I_range": [float(np.nanmin(I)), float(np.nanmax(I))],
@@ -300,6 +359,31 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
         "per_angle": [{k: s[k] for k in s if k not in ("seed_states",)} for s in summaries],
         "momentum_check": {f"{s['theta']:g}": {"tau_over_sigma_yy": s["tau_over_sigma_yy"],
                                                 "tan_theta": s["tan_theta"]} for s, _ in used},
+    } | (_joint_block(chute, shear, shear_cases, fit_mu, fit_phi, points) if len(shear) else {})
+
+
+def _joint_block(chute, shear, shear_cases, fit_mu: Fit, fit_phi: Fit, points) -> dict:
+    """What a joint chute + shear fit adds to :func:`calibrate_rheology`'s result."""
+    chutes_only = {}
+    try:
+        chutes_only = {"mu_of_I": fit_mu_of_I(chute["I"], chute["mu"]).as_dict(),
+                       "phi_of_I": fit_phi_of_I(chute["I"], chute["phi"]).as_dict(),
+                       "I_range": [float(chute["I"].min()), float(chute["I"].max())]}
+    except (CalibrationError, RuntimeError, ValueError) as exc:      # too few chute points alone
+        chutes_only = {"error": str(exc)}
+    keep = ("case", "state", "mu", "I", "I_sd", "phi", "P_over_sigma_yy", "target_I", "pressure", "velocity", "wall",
+            "linearity", "wall_state", "mu_wall_change", "v_avg_change", "n_bulk_bins", "seeds", "species")
+    return {
+        "sources": {"chute": int(len(chute)), "shear": int(len(shear))},
+        "chutes_only": chutes_only,
+        "shear": {
+            "cases_used": sorted(str(c) for c in shear["case"].unique()),
+            "cases_rejected": {str(s.get("case", s.get("scene"))): s["state"] for s, _ in shear_cases
+                               if s["state"] != "steady"},
+            "I_range": [float(shear["I"].min()), float(shear["I"].max())],
+            "per_case": [{k: s[k] for k in keep if k in s} for s, _ in shear_cases],
+        },
+        "residuals_by_I": residuals_by_I(points, fit_mu, fit_phi),
     }
 
 
@@ -468,22 +552,27 @@ def read_bulk(case_dir: str | Path):
 
 
 def rheology_from_files(case_dirs: Sequence[str | Path], min_steady: int, out_json: str | Path,
-                        failure_report: str | Path) -> dict:
+                        failure_report: str | Path, shear_dirs: Sequence[str | Path] = ()) -> dict:
     """Fit the rheology from calibration cases on disk and write ``out_json``.
 
-    When the DEM does not support the fit, nothing is written to ``out_json``; the reason
-    goes to ``failure_report`` (and :class:`CalibrationError` is raised).
+    ``shear_dirs``: plane-shear cases (``bulk.json`` and ``profiles.csv`` as the chutes'),
+    fitted together with the chutes (:func:`calibrate_rheology`). When the DEM does not
+    support the fit, nothing is written to ``out_json``; the reason goes to
+    ``failure_report`` (and :class:`CalibrationError` is raised).
     """
     import json
 
     Path(failure_report).unlink(missing_ok=True)
     try:
-        result = calibrate_rheology([read_bulk(d) for d in case_dirs], min_steady)
+        result = calibrate_rheology([read_bulk(d) for d in case_dirs], min_steady,
+                                    [read_bulk(d) for d in shear_dirs])
     except CalibrationError as exc:
         Path(failure_report).parent.mkdir(parents=True, exist_ok=True)
         Path(failure_report).write_text(f"Calibration NOT written: {exc}\ncases: {', '.join(map(str, case_dirs))}\n")
         raise
     result["cases"] = [str(d) for d in case_dirs]
+    if shear_dirs:
+        result["shear"]["dirs"] = [str(d) for d in shear_dirs]
     Path(out_json).parent.mkdir(parents=True, exist_ok=True)
     Path(out_json).write_text(json.dumps(_plain(result), indent=1))
     return result
