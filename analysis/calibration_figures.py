@@ -135,3 +135,81 @@ def phi_composition_figure(names: Sequence[str], diameters: Sequence[float], dem
     ax2.legend(fontsize=6)
     fig.tight_layout()
     return fig
+
+
+#: marker and colour of each source of rheology points
+SOURCE_STYLE = {"chute": ("o", "tab:blue", "chutes (bulk bins)"), "shear": ("s", "tab:red", "plane shear (bulk bins)"),
+                "mixture": ("^", "tab:green", "mixtures, plane shear (not fitted)")}
+
+
+def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mapping,
+                          extra: pd.DataFrame | None = None):
+    """mu(I) and phi(I) over every fitted point, chute and shear points distinguished, the joint
+    fits, and the residuals (data - fit) below each; log I axis.
+
+    ``points``: ``source, I, mu, phi`` (:func:`analysis.calibration.rheology_points`);
+    ``extra``: points drawn but not fitted (e.g. mixtures, ``source`` = ``mixture``).
+    """
+    fig, axes = plt.subplots(2, 2, figsize=(9.6, 5.6), sharex="col", gridspec_kw={"height_ratios": [2.2, 1]})
+    v, sd = fit_mu["values"], fit_mu["sd"]
+    w, sw = fit_phi["values"], fit_phi["sd"]
+    shown = pd.concat([points, extra], ignore_index=True) if extra is not None and len(extra) else points
+    I_lo = max(1e-4, 0.7 * float(shown["I"].min()))
+    I_hi = 1.4 * float(shown["I"].max())
+    grid = np.geomspace(I_lo, I_hi, 300)
+    curves = (mu_of_I(grid, v["mu_s"], v["mu_m"], v["I0"]), w["phi_max"] - w["beta"] * grid)
+    for col, (key, curve) in enumerate(zip(("mu", "phi"), curves)):
+        ax, res = axes[0, col], axes[1, col]
+        for source, group in shown.groupby("source"):
+            marker, colour, label = SOURCE_STYLE.get(source, ("x", "k", source))
+            fitted = source != "mixture"
+            ax.plot(group["I"], group[key], marker, ms=3.5, color=colour, mfc=colour if fitted else "none",
+                    alpha=0.75, label=f"{label}, n = {len(group)}")
+            model = (mu_of_I(group["I"], v["mu_s"], v["mu_m"], v["I0"]) if key == "mu"
+                     else w["phi_max"] - w["beta"] * group["I"])
+            res.plot(group["I"], group[key] - model, marker, ms=3, color=colour, mfc=colour if fitted else "none",
+                     alpha=0.75)
+        ax.plot(grid, curve, "k-", lw=1.4, label=(
+            f"joint fit: $\\mu_s$ = {v['mu_s']:.3f}$\\pm${sd['mu_s']:.3f}, $\\mu_m$ = {v['mu_m']:.3f}$\\pm${sd['mu_m']:.3f},"
+            f"\n$I_0$ = {v['I0']:.3f}$\\pm${sd['I0']:.3f} (rms {fit_mu['rms_residual']:.3g})" if key == "mu" else
+            f"joint fit: $\\phi_{{max}}$ = {w['phi_max']:.4f}$\\pm${sw['phi_max']:.4f},\n$\\beta$ = {w['beta']:.3f}"
+            f"$\\pm${sw['beta']:.3f} (rms {fit_phi['rms_residual']:.3g})"))
+        res.axhline(0.0, color="k", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_ylabel("$\\mu = |\\tau|/P$" if key == "mu" else "$\\phi$")
+        res.set_ylabel("data - fit")
+        res.set_xlabel("I (on the local mean diameter)")
+        ax.legend(fontsize=6.5, loc="upper left" if key == "mu" else "lower left")
+    axes[0, 0].set_title("$\\mu(I)$: chutes and plane shear", fontsize=9)
+    axes[0, 1].set_title("$\\phi(I)$", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def mixture_figure(table: pd.DataFrame, fit_mu: Mapping, fit_phi: Mapping):
+    """Mixtures' bulk mu and phi (case means) against the monodisperse fit, I on each mean diameter
+    (:func:`analysis.shear.mixture_deviation`): one marker per mixture, one colour per mean."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    v, w = fit_mu["values"], fit_phi["values"]
+    if len(table):
+        lo, hi = 0.5 * table["I"].min(), 2.0 * table["I"].max()
+    else:
+        lo, hi = 1e-2, 1.0
+    grid = np.geomspace(lo, hi, 200)
+    ax1.plot(grid, mu_of_I(grid, v["mu_s"], v["mu_m"], v["I0"]), "k-", label="monodisperse fit")
+    ax2.plot(grid, w["phi_max"] - w["beta"] * grid, "k-", label="monodisperse fit")
+    colours = {"volume": "tab:green", "harmonic": "tab:purple", "number": "tab:orange"}
+    markers = dict(zip(sorted(table["species"].unique()) if len(table) else [], "^vDsp"))
+    for (species, mean), g in table.groupby(["species", "mean"]):
+        style = dict(color=colours.get(mean, "k"), marker=markers.get(species, "o"), ls="none", ms=5,
+                     mfc=colours.get(mean, "k") if mean == "volume" else "none")
+        ax1.errorbar(g["I"], g["mu"], yerr=g["dmu_se"], label=f"{species}, I on {mean} mean", **style)
+        ax2.errorbar(g["I"], g["phi"], yerr=g["dphi_se"], label=f"{species}, I on {mean} mean", **style)
+    for ax, name in ((ax1, "$\\mu$"), (ax2, "$\\phi$")):
+        ax.set_xscale("log")
+        ax.set_xlabel("I (on the local mean diameter named)")
+        ax.set_ylabel(name)
+        ax.legend(fontsize=6)
+    ax1.set_title("mixtures in plane shear vs the monodisperse $\\mu(I)$", fontsize=9)
+    fig.tight_layout()
+    return fig

@@ -166,3 +166,79 @@ def write_shear_bulk(out_dir: str | Path, summary: Mapping, profiles: pd.DataFra
 
     write_bulk(out_dir, summary, profiles, series)
     json.loads((Path(out_dir) / "bulk.json").read_text())     # written whole and readable
+
+
+# ----------------------------------------------------------------------------------------
+# mixtures against the monodisperse laws
+# ----------------------------------------------------------------------------------------
+def mean_diameters(f: np.ndarray, diameters: Sequence[float]) -> dict[str, np.ndarray]:
+    """Local mean diameters of volume fractions ``f`` (species, bins) (each column sums to 1).
+
+    ``volume``: ``sum f_i d_i`` (the paper's, the workbench's d_mix); ``harmonic``:
+    ``1 / sum (f_i / d_i)`` (Sauter-like: surface-weighted); ``number``: ``sum n_i d_i / sum
+    n_i`` with ``n_i ~ f_i / d_i^3``.
+    """
+    d = np.asarray(diameters, float)[:, None]
+    f = np.asarray(f, float)
+    n = f / d ** 3
+    return {"volume": np.sum(f * d, axis=0), "harmonic": 1.0 / np.sum(f / d, axis=0),
+            "number": np.sum(n * d, axis=0) / np.sum(n, axis=0)}
+
+
+def mixture_deviation(cases: Sequence[tuple[Mapping, pd.DataFrame]], fit_mu: Mapping, fit_phi: Mapping):
+    """How far the mixtures' bulk mu and phi lie from the monodisperse laws.
+
+    For each steady mixture case and each mean diameter of :func:`mean_diameters`, ``I`` is
+    rebuilt on that mean (``I_d = gammadot d / sqrt(P)``) and the bulk bins compared with
+    ``mu(I_d)`` and ``phi_max - beta I_d`` of the fit.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per case and mean: ``case, species, mean, I, mu, mu_mono, dmu, dmu_se, phi,
+        phi_mono, dphi, dphi_se, n_bins`` (``d...`` mixture minus mono, bin means).
+    summary : dict
+        Per mean: RMS of ``dmu`` and ``dphi`` over all bins of all cases (``rms_dmu``,
+        ``rms_dphi``) and the mean relative mu deviation; ``best`` names the mean with the
+        smallest RMS of dmu; ``cases_rejected`` those not steady.
+    """
+    from continuum.closures import mu_of_I
+
+    v, w = fit_mu["values"], fit_phi["values"]
+    rows, pooled = [], {}
+    rejected = {}
+    for summary, prof in cases:
+        case = str(summary.get("case", summary.get("scene")))
+        if summary["state"] != "steady":
+            rejected[case] = summary["state"]
+            continue
+        names, diameters = summary["species"], summary["diameters"]
+        b = prof[prof["bulk"].astype(bool)]
+        phi = b["phi"].to_numpy()
+        f = np.array([b[f"phi_{n}"].to_numpy() / phi for n in names])
+        means = mean_diameters(f, diameters)
+        for mean, d in means.items():
+            I = np.abs(b["shear_rate"].to_numpy()) * d / np.sqrt(b["P"].to_numpy())
+            mu_mono = mu_of_I(I, v["mu_s"], v["mu_m"], v["I0"])
+            phi_mono = w["phi_max"] - w["beta"] * I
+            dmu, dphi = b["mu"].to_numpy() - mu_mono, phi - phi_mono
+            pooled.setdefault(mean, []).append((dmu, dphi, dmu / mu_mono))
+            n = len(b)
+            rows.append({"case": case, "species": ":".join(f"{x:g}" for x in diameters), "mean": mean,
+                         "target_I": summary.get("target_I"), "I": float(I.mean()), "mu": float(b["mu"].mean()),
+                         "mu_mono": float(mu_mono.mean()), "dmu": float(dmu.mean()),
+                         "dmu_se": float(dmu.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan"),
+                         "phi": float(phi.mean()), "phi_mono": float(phi_mono.mean()), "dphi": float(dphi.mean()),
+                         "dphi_se": float(dphi.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan"), "n_bins": n})
+    table = pd.DataFrame(rows)
+    out = {"cases_rejected": rejected, "means": {}}
+    for mean, parts in pooled.items():
+        dmu = np.concatenate([p[0] for p in parts])
+        dphi = np.concatenate([p[1] for p in parts])
+        rel = np.concatenate([p[2] for p in parts])
+        out["means"][mean] = {"rms_dmu": float(np.sqrt(np.mean(dmu ** 2))), "mean_dmu": float(dmu.mean()),
+                              "mean_rel_dmu": float(rel.mean()), "rms_dphi": float(np.sqrt(np.mean(dphi ** 2))),
+                              "mean_dphi": float(dphi.mean()), "n_bins": int(dmu.size)}
+    if out["means"]:
+        out["best"] = min(out["means"], key=lambda m: out["means"][m]["rms_dmu"])
+    return table, out

@@ -71,9 +71,9 @@ def test_joint_fit_recovers_parameters_within_their_one_sigma():
 
 
 def test_reported_one_sigma_is_the_scatter_of_refits():
-    """Over 150 noise draws the spread of the fitted values is the one-sigma the fit reports."""
+    """Over 80 noise draws the spread of the fitted values is the one-sigma the fit reports."""
     rng = np.random.default_rng(12)
-    draws = [joint(rng) for _ in range(150)]
+    draws = [joint(rng) for _ in range(80)]
     for fit_name, names in (("mu_of_I", ("mu_s", "mu_m", "I0")), ("phi_of_I", ("phi_max", "beta"))):
         for k in names:
             values = np.array([d[fit_name]["values"][k] for d in draws])

@@ -35,6 +35,8 @@ rule calibration_rheology:
     """mu(I), phi(I) and a from the steady monodisperse angles; too few steady angles: no fit."""
     input:
         bulk=expand("results/{case}/calibration/bulk.json", case=CALIBRATION_RHEOLOGY),
+        # plane-shear cells fitted with the chutes (shear.smk; empty when switched off)
+        shear=shear_bulk_files(),
     output:
         fit="results/calibration/rheology.json",
         mu=report(
@@ -107,6 +109,7 @@ rule calibration:
     """Only the calibration: `snakemake calibration`."""
     input:
         calibration_targets(),
+        shear_targets(),
 
 
 rule model_phi_composition:

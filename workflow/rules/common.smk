@@ -364,6 +364,7 @@ def all_targets(wildcards=None):
     return (
         continuum_targets()
         + calibration_targets()
+        + shear_targets()  # shear.smk
         + dem_targets()
         + phi_composition_targets()
         + accuracy_targets()

@@ -57,6 +57,16 @@ properties:
       v_arrest: {type: number, default: 0.05, description: "a run whose v_avg falls below this (sqrt(g d_s)) has stopped"}
       bin_width: {type: number, default: 1.0, description: "stress bin width, d_s"}
       drag_bounds: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.5, 30.0], description: "search interval of c"}
+      shear:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: >
+          plane-shear cells at imposed pressure (kind: shear scenes, workflow/rules/shear.smk): the
+          monodisperse ones join the chutes in the fit of mu(I) and phi(I); mixtures are compared with it
+        properties:
+          enabled: {type: boolean, default: true, description: "false: mu(I) and phi(I) from the chutes alone, as before"}
+          scenes_dir: {type: string, default: config/calibration/shear}
   phi_composition_figures:
     type: array
     items: {type: string}

@@ -82,7 +82,10 @@ provenance = (
     f"at {', '.join(f'{t:g}' for t in steady)} deg (rejected: "
     f"{', '.join(f'{k} deg {v}' for k, v in rheology['angles_rejected'].items()) or 'none'}); c from the y_com(t) "
     f"of {', '.join(sc.name for sc, *_ in mixtures)}; chi_phi (composition-dependent phi_max, used only with "
-    f"model.phi_composition) from their bulk phi; b and the Yennemadi constants as given by the paper")
+    f"model.phi_composition) from their bulk phi; b and the Yennemadi constants as given by the paper"
+    + (f"; mu(I) and phi(I) fitted to the chutes together with plane-shear cells at imposed pressure "
+       f"({', '.join(rheology['shear']['cases_used'])}; I {rheology['I_range'][0]:.2g}-{rheology['I_range'][1]:.2g})"
+       if rheology.get("shear") else ""))
 fit_block = {
     "scenes": sorted({str(Path(p)) for p in [*rheology["cases"], *(Path(b).parent for b in inp.bulk)]}),
     "seeds": {**{a["case"]: a["seeds"] for a in rheology["per_angle"]},
@@ -95,6 +98,7 @@ fit_block = {
              "bounds": list(cfg["drag_bounds"])},
     "phi_composition": chi.as_dict(),
     "per_angle": rheology["per_angle"],
+    **({k: rheology[k] for k in ("sources", "chutes_only", "shear", "residuals_by_I")} if rheology.get("shear") else {}),
     "settings": dict(cfg),
     "not_fitted": {k: base[k] for k in PAPER_PARAMETERS},
 }

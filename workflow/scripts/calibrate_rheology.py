@@ -1,4 +1,5 @@
-"""Fit mu(I), phi(I) and a from the monodisperse calibration cases; figures with the fits.
+"""Fit mu(I), phi(I) and a from the monodisperse calibration cases (with the plane-shear cells,
+when there are any, fitted together with the chutes); figures with the fits.
 
 Too few steady angles: no fit is written (the reason goes to results/calibration/FAILED.txt
 and the log), and the job fails, so no comparison runs on an unfitted set.
@@ -17,7 +18,8 @@ dirs = [Path(p).parent for p in snakemake.input.bulk]
 out = snakemake.output
 try:
     fit = cal.rheology_from_files(dirs, cal.Settings.from_config(snakemake.params.settings).min_steady_angles, out.fit,
-                                  Path(out.fit).parent / "FAILED.txt")
+                                  Path(out.fit).parent / "FAILED.txt",
+                                  shear_dirs=[Path(p).parent for p in snakemake.input.shear])
 except cal.CalibrationError as exc:
     print(f"calibration failed: {exc}", file=sys.stderr)
     raise SystemExit(1)

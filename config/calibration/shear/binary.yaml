@@ -1,0 +1,19 @@
+# Calibration check (not fitted): the 2:1 binary, half each by volume, in the plane-shear cell
+# at several I, against the monodisperse mu(I) and phi(I) with I on the local volume-weighted
+# mean diameter (rule shear_mixtures). Box and gap 4 largest diameters: 288 S + 36 L spheres.
+name: shear-binary
+kind: shear
+figure: calibration
+description: 2:1 binary (50/50) in plane shear, compared with the monodisperse rheology
+species:
+  - {name: L, d: 2.0, fraction: 0.5}
+  - {name: S, d: 1.0, fraction: 0.5}
+shear: {pressure: 10, gap: 8, box: [8, 8], inertial_number: 0.1, strain: 2, t_min: 5, t_compress: 3}
+model: {parameter_set: default}
+dem:
+  seeds: [1]
+  sampling: {stress: true, restart_interval: 1000.0, thermo_interval: 0.1}
+cases:
+  I0.03: {shear: {inertial_number: 0.03}}
+  I0.1: {shear: {inertial_number: 0.1}}
+  I0.3: {shear: {inertial_number: 0.3}}

@@ -1,0 +1,23 @@
+"""The joint fit's figure: chute and shear points (mixtures drawn, not fitted), residuals below."""
+
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+sys.stderr = open(snakemake.log[0], "w")
+
+from analysis import calibration as cal  # noqa: E402
+from analysis.calibration_figures import joint_rheology_figure  # noqa: E402
+from analysis.figures import save  # noqa: E402
+
+fit = snakemake.params.fit
+chutes = [cal.read_bulk(Path(p).parent) for p in snakemake.input.chutes]
+shear = [cal.read_bulk(Path(p).parent) for p in snakemake.input.shear]
+mixtures = [cal.read_bulk(Path(p).parent) for p in snakemake.input.mixtures]
+points = pd.concat([cal.rheology_points(chutes, "chute"), cal.rheology_points(shear, "shear")], ignore_index=True)
+extra = cal.rheology_points(mixtures, "mixture")
+pd.concat([points, extra], ignore_index=True).to_csv(snakemake.output.points, index=False)
+out = snakemake.output.figure
+save(joint_rheology_figure(points, fit["mu_of_I"], fit["phi_of_I"], extra), out[:-4], snakemake.config["figure_formats"])
+print({k: fit[k]["values"] for k in ("mu_of_I", "phi_of_I")}, file=sys.stderr)
