@@ -40,6 +40,12 @@ DEM = {"name": "d", "species": [{"name": "L", "d": 1.5, "fraction": 0.5}, {"name
                             "average_window": 2},
                "settle": {"max_time": 20}}}
 
+#: a tiny plane-shear cell (kind: shear): 2:1 binary between rough walls under a load
+SHEAR = {"name": "s", "kind": "shear",
+         "species": [{"name": "L", "d": 2.0, "fraction": 0.5}, {"name": "S", "d": 1.0, "fraction": 0.5}],
+         "shear": {"pressure": 10, "gap": 8, "box": [8, 8], "inertial_number": 0.1},
+         "dem": {"sampling": {"stress": True, "thermo_interval": 0.1}}}
+
 
 def table(rows, columns=("y", "f_L", "f_S")):
     """CSV text of an initial table."""
@@ -474,6 +480,27 @@ LAMMPS_CASES = [
     ("case-unknown", DEM, {"cases": {"a": {}}}, ["--case", "z"], "SCENE", "cases", "no case 'z'"),
     ("cases-number", DEM, {"cases": {"a": 3}}, [], "SCENE", "cases.a", "must be a mapping of overrides"),
     ("unknown-option", DEM, {}, ["--colour"], "<command line>", "python -m lammps_inputs", "unrecognized arguments"),
+    # -- the plane-shear cell (kind: shear)
+    ("shear-pressure-negative", SHEAR, {"shear": {"pressure": -5}}, [], "SCENE", "shear.pressure",
+     "normal load must be positive"),
+    ("shear-pressure-zero", SHEAR, {}, ["--set", "shear.pressure=0"], "SCENE", "shear.pressure", "must be positive"),
+    ("shear-gap-zero", SHEAR, {"shear": {"gap": 0}}, [], "SCENE", "shear.gap", "must be positive, got 0"),
+    ("shear-gap-thin", SHEAR, {"shear": {"gap": 6}}, [], "SCENE", "shear.gap", "narrower than 4 largest diameters"),
+    ("shear-no-walls", SHEAR, {"shear": {"walls": None}}, [], "SCENE", "shear.walls", "needs its two rough walls"),
+    ("shear-wall-sphere-zero", SHEAR, {"shear": {"walls": {"d": 0}}}, [], "SCENE", "shear.walls.d", "must be positive"),
+    ("shear-walls-unknown-field", SHEAR, {"shear": {"walls": {"glue": 1}}}, [], "SCENE", "shear.walls.glue",
+     "unknown field"),
+    ("shear-box-narrow", SHEAR, {"shear": {"box": [8, 6]}}, [], "SCENE", "shear.box[1]", "narrower than 4 largest"),
+    ("shear-velocity-and-I", SHEAR, {"shear": {"wall_velocity": 2.0}}, [], "SCENE", "shear.inertial_number",
+     "exactly one of inertial_number and wall_velocity, not both"),
+    ("shear-velocity-negative", SHEAR, {"shear": {"inertial_number": None, "wall_velocity": -1}}, [], "SCENE",
+     "shear.wall_velocity", "must be positive"),
+    ("shear-too-slow", SHEAR, {"shear": {"inertial_number": 1e-5}}, [], "SCENE", "shear.inertial_number",
+     "more than shear.t_max"),
+    ("shear-theta", SHEAR, {"theta": 25}, [], "SCENE", "theta", "a shear cell has no inclination"),
+    ("shear-no-dem", SHEAR, {"dem": None}, [], "SCENE", "dem", "a shear cell is a DEM scene"),
+    ("shear-field-on-a-chute", DEM, {"shear": {"gap": 8}}, [], "SCENE", "shear", "only a `kind: shear` scene"),
+    ("shear-frames-few", SHEAR, {"shear": {"frames": 3}}, [], "SCENE", "shear.frames", "at least 8 frames"),
 ]
 
 
@@ -484,6 +511,13 @@ def test_deck_generator_refuses_bad_input(tmp_path, capsys, case):
     out = sentinel_output(tmp_path)
     rc = lammps_main([str(path), "-o", str(out), *extra])
     assert_refused(rc, capsys, str(path) if origin == "SCENE" else origin, field, words)
+    assert_untouched(out)
+
+
+def test_the_model_refuses_a_shear_cell(tmp_path, capsys):
+    path = write_scene_file(tmp_path, SHEAR, {})
+    out = sentinel_output(tmp_path)
+    assert_refused(continuum_main([str(path), "-o", str(out)]), capsys, str(path), "kind", "a shear cell is DEM only")
     assert_untouched(out)
 
 
