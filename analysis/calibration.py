@@ -372,7 +372,8 @@ def _joint_block(chute, shear, shear_cases, fit_mu: Fit, fit_phi: Fit, points) -
     except (CalibrationError, RuntimeError, ValueError) as exc:      # too few chute points alone
         chutes_only = {"error": str(exc)}
     keep = ("case", "state", "mu", "I", "I_sd", "phi", "P_over_sigma_yy", "target_I", "pressure", "velocity", "wall",
-            "linearity", "wall_state", "mu_wall_change", "v_avg_change", "n_bulk_bins", "seeds", "species")
+            "linearity", "wall_state", "mu_wall_change", "gap_state", "gap_change", "v_avg_change", "n_bulk_bins",
+            "seeds", "species")
     return {
         "sources": {"chute": int(len(chute)), "shear": int(len(shear))},
         "chutes_only": chutes_only,

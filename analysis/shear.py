@@ -99,10 +99,13 @@ def analyse_shear_run(run_dirs: Sequence[str | Path], species: Sequence[str], di
                       t_end: float, settings: Settings):
     """Steady state, bulk profiles and wall measurements of one shear case (its seeds pooled).
 
-    The bulk is binned as a calibration chute's (no arrest test: the wall drives the flow);
-    the run is steady when the bulk ``v_avg`` and the wall friction ``mu_wall`` each change by
-    less than ``settings.tolerance`` between the halves of the last ``settings.steady_fraction``
-    of the run (:func:`analysis.calibration.steady_state`).
+    The bulk is binned as a calibration chute's. Steadiness is judged as in the chutes
+    (:func:`analysis.calibration.steady_state`: the mean over each half of the last
+    ``settings.steady_fraction`` of the run changes by less than ``settings.tolerance``), but
+    on what the cell responds with to what it imposes: the wall friction ``mu_wall`` (the
+    stress answering the imposed velocity) and the gap ``y_top`` (the dilation answering the
+    imposed load). The chutes' ``v_avg`` says nothing here (the wall drives the flow; its
+    mean only moves with the slip at either wall): its change is reported, not judged.
 
     Returns
     -------
@@ -123,20 +126,23 @@ def analyse_shear_run(run_dirs: Sequence[str | Path], species: Sequence[str], di
     t_start = t_end * (1.0 - settings.steady_fraction)
     records = [read_wall_record(r).assign(seed=str(r)) for r in run_dirs]
     record = pd.concat(records, ignore_index=True)
-    states = []
+    states, gap_states = [], []
     for rec in records:
-        state, change = steady_state(rec["t"].to_numpy(), rec["mu_wall"].to_numpy(), t_end - t_start,
-                                     settings.tolerance, 0.0)
-        states.append((state, change))
+        t = rec["t"].to_numpy()
+        states.append(steady_state(t, rec["mu_wall"].to_numpy(), t_end - t_start, settings.tolerance, 0.0))
+        gap_states.append(steady_state(t, rec["y_top"].to_numpy(), t_end - t_start, settings.tolerance, 0.0))
     wall_state = next((s for s, _ in states if s != "steady"), "steady")
+    gap_state = next((s for s, _ in gap_states if s != "steady"), "steady")
     summary.update(
         kind="shear", theta=None, pressure=float(shear["pressure"]), velocity=float(shear["velocity"]),
         target_I=float(shear["target_I"]), gap=float(shear["gap"]),
         mu_wall_change=[c for _, c in states], wall_state=wall_state,
+        gap_change=[c for _, c in gap_states], gap_state=gap_state,
+        v_avg_state=summary["state"],
         wall=wall_summary(record, t_start, float(shear["pressure"]), float(shear["velocity"])),
     )
-    if summary["state"] == "steady" and wall_state != "steady":
-        summary["state"] = f"wall {wall_state}"
+    summary["state"] = ("steady" if wall_state == gap_state == "steady" else
+                        f"mu_wall {wall_state}" if wall_state != "steady" else f"gap {gap_state}")
     bulk = profiles["bulk"].to_numpy(bool)
     if bulk.sum() >= 3:
         summary["linearity"] = velocity_linearity(profiles["y"].to_numpy(), profiles["v"].to_numpy(), bulk,

@@ -36,3 +36,25 @@ def test_continuum_target_and_a_run_without_calibration_need_no_calibration_dem(
     cfg.write_text("calibration: {enabled: false}\n")
     counts = jobs(snakemake("-n", "-F", "--configfile", "config/config.yaml", str(cfg)).stdout)
     assert "calibration_bulk" not in counts and "refit_scene" not in counts and counts["compare"] >= 1
+
+
+def test_calibration_runs_the_shear_sweep_and_fits_it_with_the_chutes(tmp_path):
+    """`snakemake calibration`: one shear_run per shear case (config/calibration/shear/), each
+    mono case's bulk an input of the joint fit, mixtures compared; switched off, none."""
+    from pathlib import Path
+
+    import scene
+
+    files = sorted(Path("config/calibration/shear").glob("*.yaml"))
+    shear_cases = [sc for f in files for sc in scene.read_scene_file(f)]
+    mono = [sc.name for sc in shear_cases if len(sc.species) == 1]
+    text = snakemake("-n", "-F", "calibration").stdout
+    counts = jobs(text)
+    assert counts["shear_run"] == counts["shear_bulk"] == len(shear_cases) > len(mono) >= 8
+    assert counts["shear_rheology_figure"] == 1 and counts["shear_mixtures"] == 1
+    fit_block = text.split("rule calibration_rheology:", 1)[1].split("\n\n", 1)[0]
+    assert all(f"results/shear/{name}/calibration/bulk.json" in fit_block for name in mono)
+    cfg = tmp_path / "no_shear.yaml"
+    cfg.write_text("calibration: {shear: {enabled: false}}\n")
+    counts = jobs(snakemake("-n", "-F", "calibration", "--configfile", "config/config.yaml", str(cfg)).stdout)
+    assert "shear_run" not in counts and counts["calibration_rheology"] == 1

@@ -8,7 +8,7 @@ description: 2:1 binary (50/50) in plane shear, compared with the monodisperse r
 species:
   - {name: L, d: 2.0, fraction: 0.5}
   - {name: S, d: 1.0, fraction: 0.5}
-shear: {pressure: 10, gap: 8, box: [8, 8], inertial_number: 0.1, strain: 2, t_min: 5, t_compress: 3}
+shear: {pressure: 10, gap: 8, box: [8, 8], inertial_number: 0.1, strain: 2, t_min: 10, t_compress: 3}
 model: {parameter_set: default}
 dem:
   seeds: [1]

@@ -9,12 +9,12 @@ species:
   - {name: L, d: 3.0, fraction: 0.3333333333333333}
   - {name: M, d: 2.0, fraction: 0.3333333333333333}
   - {name: S, d: 1.0, fraction: 0.3333333333333334}
-shear: {pressure: 10, gap: 12, box: [12, 12], inertial_number: 0.1, strain: 2, t_min: 5, t_compress: 3}
+shear: {pressure: 10, gap: 12, box: [12, 12], inertial_number: 0.1, strain: 2, t_min: 10, t_compress: 3}
 model: {parameter_set: default}
 dem:
   seeds: [1]
   sampling: {stress: true, restart_interval: 1000.0, thermo_interval: 0.1}
 cases:
-  I0.03: {shear: {inertial_number: 0.03}}
+  I0.05: {shear: {inertial_number: 0.05}}
   I0.1: {shear: {inertial_number: 0.1}}
   I0.3: {shear: {inertial_number: 0.3}}

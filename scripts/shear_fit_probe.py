@@ -1,0 +1,98 @@
+"""Probe: the joint mu(I), phi(I) fit from shear runs made by hand and the committed chutes.
+
+    PYTHONPATH=$PWD python scripts/shear_fit_probe.py --shear DIR... [--mixtures DIR...] -o OUT
+
+Each DIR is a run directory of ``python -m lammps_inputs config/calibration/shear/<file>.yaml
+--case <case> -o DIR --run`` whose ``dem.json`` names its scene (looked up in
+config/calibration/shear/). The chute points are the per-angle bulk means recorded in the
+committed set (``scene/parameters/calibrated.yaml``, fit.per_angle): one point per angle, not
+the per-bin points the workflow fits (rule calibration_rheology), so this is a probe of what
+the shear cells add, not a calibration. Writes OUT/{rheology.json, rheology_joint.png,
+shear_cases.csv[, shear_mixtures.csv, shear_mixtures.json, shear_mixtures.png]}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from analysis import calibration as cal  # noqa: E402
+from analysis.calibration_figures import joint_rheology_figure, mixture_figure  # noqa: E402
+from analysis.figures import save  # noqa: E402
+from analysis.shear import analyse_shear_run, mixture_deviation  # noqa: E402
+from scene import read_scene_file  # noqa: E402
+from scene.parameter_sets import read_parameter_set_file  # noqa: E402
+
+
+def scene_of(run_dir: Path):
+    name = json.loads((run_dir / "dem.json").read_text())["scene"]
+    for path in sorted((ROOT / "config/calibration/shear").glob("*.yaml")):
+        for sc in read_scene_file(path):
+            if sc.name == name:
+                return sc
+    raise SystemExit(f"{run_dir}: no shear scene named {name}")
+
+
+def shear_case(run_dir: Path, settings: cal.Settings):
+    sc = scene_of(run_dir)
+    t_end = float(json.loads((run_dir / "dem.json").read_text())["t_end"])      # the run's (the scene may have moved on)
+    summary, prof, _ = analyse_shear_run([run_dir], sc.species_names, sc.diameters, t_end, settings)
+    summary.update(case=sc.name, species=sc.species_names, diameters=sc.diameters)
+    return summary, prof
+
+
+def committed_chutes(path: Path):
+    """One (summary, profiles) per committed chute angle: its bulk means as a single point."""
+    fit = read_parameter_set_file(path)["fit"]
+    cases = []
+    for a in fit["per_angle"]:
+        prof = pd.DataFrame({"y": [0.0], "I": [a["I"]], "mu": [a["mu"]], "phi": [a["phi"]], "bulk": [True]})
+        cases.append(({**a, "case": a.get("case", a["theta"])}, prof))
+    return cases
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--shear", nargs="+", type=Path, required=True, help="monodisperse shear run directories")
+    ap.add_argument("--mixtures", nargs="*", type=Path, default=[], help="mixture shear run directories")
+    ap.add_argument("--chutes", type=Path, default=ROOT / "scene/parameters/calibrated.yaml")
+    ap.add_argument("-o", "--out", type=Path, required=True)
+    args = ap.parse_args(argv)
+    settings = cal.Settings()
+    args.out.mkdir(parents=True, exist_ok=True)
+    shear = [shear_case(d, settings) for d in args.shear]
+    chutes = committed_chutes(args.chutes)
+    res = cal.calibrate_rheology(chutes, 4, shear)
+    (args.out / "rheology.json").write_text(json.dumps(cal._plain(res), indent=1))
+    rows = [{k: s.get(k) for k in ("case", "state", "target_I", "I", "mu", "phi", "P_over_sigma_yy", "n_bulk_bins")}
+            | {f"wall_{k}": v for k, v in s["wall"].items()} | {f"lin_{k}": v for k, v in s.get("linearity", {}).items()}
+            | {"mu_wall_change": s["mu_wall_change"][0], "gap_change": s["gap_change"][0]} for s, _ in shear]
+    pd.DataFrame(rows).to_csv(args.out / "shear_cases.csv", index=False)
+    mixtures = [shear_case(d, settings) for d in args.mixtures]
+    points = pd.concat([cal.rheology_points(chutes, "chute"), cal.rheology_points(shear, "shear")], ignore_index=True)
+    extra = cal.rheology_points(mixtures, "mixture") if mixtures else None
+    save(joint_rheology_figure(points, res["mu_of_I"], res["phi_of_I"], extra), str(args.out / "rheology_joint"), ["png"])
+    print(json.dumps({k: {"values": res[k]["values"], "sd": res[k]["sd"]} for k in ("mu_of_I", "phi_of_I")}, indent=1))
+    print("I range", res["I_range"], "sources", res["sources"], "rejected", res["shear"]["cases_rejected"])
+    print("chutes only", json.dumps(res["chutes_only"].get("mu_of_I", {}).get("values")))
+    print("misfit ranges", [(r["I_low"], r["source"], round(r["mu_residual"], 3)) for r in res["residuals_by_I"]
+                            if r["misfit"]])
+    if mixtures:
+        table, summary = mixture_deviation(mixtures, res["mu_of_I"], res["phi_of_I"])
+        table.to_csv(args.out / "shear_mixtures.csv", index=False)
+        (args.out / "shear_mixtures.json").write_text(json.dumps(cal._plain(summary), indent=1))
+        save(mixture_figure(table, res["mu_of_I"], res["phi_of_I"]), str(args.out / "shear_mixtures"), ["png"])
+        print(table.to_string(index=False))
+        print(json.dumps(summary["means"], indent=1), "best:", summary.get("best"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
