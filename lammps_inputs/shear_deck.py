@@ -102,8 +102,44 @@ def shear_counts(scene: Scene) -> list[int]:
     return particle_counts(scene.fractions, scene.diameters, volume)
 
 
+#: solids fraction of the loose random slab a mixture's spheres start in
+MIXTURE_SLAB_FRACTION = 0.3
+
+
+def random_mixture_slab(diameters: np.ndarray, box: tuple[float, float], y0: float, fraction: float,
+                        rng: np.random.Generator, max_tries: int = 2000) -> np.ndarray:
+    """Centres (n, 3) of non-overlapping spheres of the given ``diameters``, inserted at random
+    (largest first) above ``y0`` in a periodic ``box = (Lx, Lz)`` slab holding them at solids
+    ``fraction``; a sphere that finds no room in ``max_tries`` raises the slab by 5 %."""
+    lx, lz = box
+    height = float(np.sum(np.pi / 6 * diameters ** 3)) / (fraction * lx * lz)
+    order = np.argsort(-diameters, kind="stable")
+    pos = np.empty((len(diameters), 3))
+    placed_r = np.empty(len(diameters))
+    for k, idx in enumerate(order):
+        r = 0.5 * diameters[idx]
+        for attempt in range(10 * max_tries):
+            if attempt and attempt % max_tries == 0:
+                height *= 1.05
+            trial = np.array([rng.uniform(0, lx), rng.uniform(y0 + r, y0 + max(height, 2 * r) - r), rng.uniform(0, lz)])
+            delta = pos[:k] - trial
+            delta[:, 0] -= lx * np.round(delta[:, 0] / lx)
+            delta[:, 2] -= lz * np.round(delta[:, 2] / lz)
+            if k == 0 or np.all(np.einsum("ij,ij->i", delta, delta) > (1.02 * (placed_r[:k] + r)) ** 2):
+                break
+        else:
+            raise RuntimeError(f"no room for sphere {k} of {len(diameters)} in the slab")
+        pos[k], placed_r[k] = trial, r
+    out = np.empty_like(pos)
+    out[order] = pos
+    return out
+
+
 def build_shear_layout(scene: Scene, seed: int) -> ShearLayout:
-    """Walls and flowing spheres (mixed at random on a cubic lattice above the bottom wall)."""
+    """Walls and flowing spheres above the bottom wall: a monodisperse packing on a loose cubic
+    lattice (spacing 1.05 d), a mixture inserted at random (largest first) in a slab at solids
+    fraction :data:`MIXTURE_SLAB_FRACTION` (a lattice spaced for the largest sphere would be so
+    loose that the falling lid hits it at speed), mixed at random either way."""
     cell = scene.shear
     rng = np.random.default_rng(seed)
     lx, lz = cell.box
@@ -127,6 +163,9 @@ def build_shear_layout(scene: Scene, seed: int) -> ShearLayout:
     y0 = bottom_top + 0.5 * sy
     flow = np.column_stack([(in_layer % nx + 0.5) * sx, y0 + layer * sy, (in_layer // nx + 0.5) * sz])
     top_low = float(flow[:, 1].max()) + 0.5 * sy         # lowest point of the top wall spheres
+    if len(d) > 1:
+        flow = random_mixture_slab(d[species], cell.box, bottom_top + 0.05, MIXTURE_SLAB_FRACTION, rng)
+        top_low = float(np.max(flow[:, 1] + 0.5 * d[species])) + 0.05
     top = wall_monolayer(cell.box, cell.wall_d, cell.roughness, rng)
     top[:, 1] = top_low + r_w + cell.roughness * cell.wall_d - top[:, 1]
     n_types = len(d) + 1

@@ -1,6 +1,7 @@
 # Calibration check (not fitted): the 2:1 binary, half each by volume, in the plane-shear cell
 # at several I, against the monodisperse mu(I) and phi(I) with I on the local volume-weighted
-# mean diameter (rule shear_mixtures). Box and gap 4 largest diameters: 288 S + 36 L spheres.
+# mean diameter (rule shear_mixtures). Box and gap 4 largest diameters: 296 S + 37 L spheres,
+# placed at random in a loose slab; the load compresses them for 6 time units before the shear.
 name: shear-binary
 kind: shear
 figure: calibration
@@ -8,7 +9,7 @@ description: 2:1 binary (50/50) in plane shear, compared with the monodisperse r
 species:
   - {name: L, d: 2.0, fraction: 0.5}
   - {name: S, d: 1.0, fraction: 0.5}
-shear: {pressure: 10, gap: 8, box: [8, 8], inertial_number: 0.1, strain: 2, t_min: 10, t_compress: 3}
+shear: {pressure: 10, gap: 8, box: [8, 8], inertial_number: 0.1, strain: 2, t_min: 10, t_compress: 6}
 model: {parameter_set: default}
 dem:
   seeds: [1]

@@ -1,6 +1,7 @@
 # Calibration check (not fitted): the 3:2:1 ternary, a third each by volume, in the plane-shear
 # cell at several I, against the monodisperse mu(I) and phi(I) (rule shear_mixtures). Box and
-# gap 4 largest diameters (12 d_s): about 750 flowing spheres, 2 x 144 wall spheres.
+# gap 4 largest diameters (12 d_s): 753 flowing spheres, 2 x 144 wall spheres; the load compresses
+# the loose random slab for 6 time units (at 3 the lid still sank) before the shear.
 name: shear-ternary
 kind: shear
 figure: calibration
@@ -9,7 +10,7 @@ species:
   - {name: L, d: 3.0, fraction: 0.3333333333333333}
   - {name: M, d: 2.0, fraction: 0.3333333333333333}
   - {name: S, d: 1.0, fraction: 0.3333333333333334}
-shear: {pressure: 10, gap: 12, box: [12, 12], inertial_number: 0.1, strain: 2, t_min: 10, t_compress: 3}
+shear: {pressure: 10, gap: 12, box: [12, 12], inertial_number: 0.1, strain: 2, t_min: 10, t_compress: 6}
 model: {parameter_set: default}
 dem:
   seeds: [1]
