@@ -17,7 +17,8 @@ import scene
 from analysis.calibration import Settings
 from analysis.shear import analyse_shear_run, read_wall_record
 from lammps_inputs import contact as ct
-from lammps_inputs.shear_deck import build_shear_deck, plan_shear_deck, run_shear_deck, wall_monolayer
+from lammps_inputs.shear_deck import (build_shear_deck, build_shear_layout, plan_shear_deck, run_shear_deck,
+                                       wall_monolayer)
 from scene.shear import mixture_diameter, wall_velocity
 
 TINY = {"name": "tiny", "kind": "shear", "species": [{"name": "S", "d": 1.0, "fraction": 1.0}],
@@ -95,3 +96,22 @@ def test_tiny_shear_cell_imposes_its_velocity_and_pressure(tmp_path):
     # a row per thermo interval (0.1) to the end of the run: each the mean of its samples
     assert 0 <= sc.t_end - rec["t"].iloc[-1] < 2 * 0.1 + 1e-9
     assert len(rec) == pytest.approx(sc.t_end / 0.1, abs=2)
+
+
+def test_mixture_layout_has_no_overlap_and_sits_between_the_walls():
+    sc = scene.load_scene("config/calibration/shear/ternary.yaml", case="I0.1")
+    lay = build_shear_layout(sc, 2)
+    n = lay.n_flowing
+    assert lay.counts == (24, 81, 648) and lay.n_bottom == lay.n_top == 144
+    pos, d = lay.positions, lay.diameters
+    lx, lz = lay.box[0], lay.box[2]
+    delta = pos[:n, None, :] - pos[None, :n, :]
+    delta[..., 0] -= lx * np.round(delta[..., 0] / lx)
+    delta[..., 2] -= lz * np.round(delta[..., 2] / lz)
+    dist = np.sqrt(np.einsum("ijk,ijk->ij", delta, delta)) + np.eye(n) * 1e9
+    assert (dist >= 0.5 * (d[:n, None] + d[None, :n])).all()
+    bottom_top = (pos[n:n + lay.n_bottom, 1] + 0.5 * d[n:n + lay.n_bottom]).max()
+    top_low = (pos[n + lay.n_bottom:, 1] - 0.5 * d[n + lay.n_bottom:]).min()
+    assert (pos[:n, 1] - 0.5 * d[:n] > bottom_top).all() and (pos[:n, 1] + 0.5 * d[:n] < top_low).all()
+    # loose (about 0.3 solids) but not a tall lattice: the lid falls about one gap
+    assert lay.top_surface_y - lay.bottom_surface_y < 2.5 * sc.shear.gap
