@@ -320,7 +320,7 @@ def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Seq
 
 
 def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_steady: int,
-                       shear_cases: Sequence[tuple[Mapping, "pd.DataFrame"]] = ()) -> dict:
+                       shear_cases: Sequence[tuple[Mapping, "pd.DataFrame"]] = (), mu_I_max: float | None = None) -> dict:
     """Fit mu(I), phi(I) and a from the monodisperse cases' bulk bins (steady cases only).
 
     ``cases``: ``(summary, profiles)`` of :func:`analyse_calibration_run` (the chutes);
@@ -331,6 +331,10 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     ``residuals_by_I``. Returns the fits (:meth:`Fit.as_dict`, with their correlation
     matrices), the angles used and rejected (with their state), and the data points. Raises
     :class:`CalibrationError` with fewer than ``min_steady`` steady angles.
+
+    ``mu_I_max``: fit mu(I) to the points at I <= this only (the form saturates, the DEM's mu
+    keeps rising at large I); phi(I) and the residuals of ``residuals_by_I`` cover every point,
+    so the ranges left out show how far the curve misses there. None: every point.
     """
     import pandas as pd
 
@@ -341,7 +345,8 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     shear = rheology_points(shear_cases, "shear")
     points = pd.concat([chute, shear], ignore_index=True) if len(shear) else chute
     I, mu, phi = (points[k].to_numpy(float) for k in ("I", "mu", "phi"))
-    fit_mu = fit_mu_of_I(I, mu)
+    in_range = I <= mu_I_max if mu_I_max is not None else np.ones(I.size, bool)
+    fit_mu = fit_mu_of_I(I[in_range], mu[in_range])
     weak = check_conditioning(fit_mu, [s["theta"] for s, _ in used])
     fit_phi = fit_phi_of_I(I, phi)
     tan = np.array([s["tan_theta"] for s, _ in used])
@@ -359,6 +364,8 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
         "per_angle": [{k: s[k] for k in s if k not in ("seed_states",)} for s in summaries],
         "momentum_check": {f"{s['theta']:g}": {"tau_over_sigma_yy": s["tau_over_sigma_yy"],
                                                 "tan_theta": s["tan_theta"]} for s, _ in used},
+        "mu_I_max": mu_I_max,
+        "mu_I_range": [float(np.nanmin(I[in_range])), float(np.nanmax(I[in_range]))],
     } | (_joint_block(chute, shear, shear_cases, fit_mu, fit_phi, points) if len(shear) else {})
 
 
@@ -553,7 +560,8 @@ def read_bulk(case_dir: str | Path):
 
 
 def rheology_from_files(case_dirs: Sequence[str | Path], min_steady: int, out_json: str | Path,
-                        failure_report: str | Path, shear_dirs: Sequence[str | Path] = ()) -> dict:
+                        failure_report: str | Path, shear_dirs: Sequence[str | Path] = (),
+                        mu_I_max: float | None = None) -> dict:
     """Fit the rheology from calibration cases on disk and write ``out_json``.
 
     ``shear_dirs``: plane-shear cases (``bulk.json`` and ``profiles.csv`` as the chutes'),
@@ -566,7 +574,7 @@ def rheology_from_files(case_dirs: Sequence[str | Path], min_steady: int, out_js
     Path(failure_report).unlink(missing_ok=True)
     try:
         result = calibrate_rheology([read_bulk(d) for d in case_dirs], min_steady,
-                                    [read_bulk(d) for d in shear_dirs])
+                                    [read_bulk(d) for d in shear_dirs], mu_I_max)
     except CalibrationError as exc:
         Path(failure_report).parent.mkdir(parents=True, exist_ok=True)
         Path(failure_report).write_text(f"Calibration NOT written: {exc}\ncases: {', '.join(map(str, case_dirs))}\n")

@@ -63,13 +63,14 @@ def main(argv=None) -> int:
     ap.add_argument("--shear", nargs="+", type=Path, required=True, help="monodisperse shear run directories")
     ap.add_argument("--mixtures", nargs="*", type=Path, default=[], help="mixture shear run directories")
     ap.add_argument("--chutes", type=Path, default=ROOT / "scene/parameters/calibrated.yaml")
+    ap.add_argument("--mu-I-max", type=float, default=0.5, help="fit mu(I) to I <= this (the config's default)")
     ap.add_argument("-o", "--out", type=Path, required=True)
     args = ap.parse_args(argv)
     settings = cal.Settings()
     args.out.mkdir(parents=True, exist_ok=True)
     shear = [shear_case(d, settings) for d in args.shear]
     chutes = committed_chutes(args.chutes)
-    res = cal.calibrate_rheology(chutes, 4, shear)
+    res = cal.calibrate_rheology(chutes, 4, shear, args.mu_I_max)
     (args.out / "rheology.json").write_text(json.dumps(cal._plain(res), indent=1))
     rows = [{k: s.get(k) for k in ("case", "state", "target_I", "I", "mu", "phi", "P_over_sigma_yy", "n_bulk_bins")}
             | {f"wall_{k}": v for k, v in s["wall"].items()} | {f"lin_{k}": v for k, v in s.get("linearity", {}).items()}

@@ -111,3 +111,22 @@ def test_residuals_flag_a_form_that_misses():
     res = cal.calibrate_rheology([chute_case(th, rng) for th in CHUTE_ANGLES], 4, shears)
     flagged = {(r["I_low"], r["source"]) for r in res["residuals_by_I"] if r["misfit"]}
     assert flagged and min(lo for lo, _ in flagged) >= 0.1
+
+
+def test_mu_fit_range_leaves_out_what_the_form_cannot_follow():
+    """A rise beyond I = 0.5 that mu(I) cannot follow: fitted to I <= 0.5 the parameters come
+    back; the residuals (over every point) flag the ranges left out."""
+    rng = np.random.default_rng(16)
+    shears = []
+    for i in SHEAR_I:
+        s, p = shear_case(i, rng)
+        p["mu"] += 0.5 * np.clip(p["I"] - 0.5, 0, None)
+        shears.append((s, p))
+    res = cal.calibrate_rheology([chute_case(th, rng) for th in CHUTE_ANGLES], 4, shears, mu_I_max=0.5)
+    fit = res["mu_of_I"]
+    assert res["mu_I_range"][1] <= 0.5 and res["I_range"][1] > 0.9
+    for k in ("mu_s", "mu_m", "I0"):
+        assert fit["values"][k] == pytest.approx(TRUE[k], abs=3 * fit["sd"][k]), k
+    assert fit["rms_residual"] == pytest.approx(NOISE_MU, rel=0.2)
+    flagged = {r["I_low"] for r in res["residuals_by_I"] if r["misfit"]}
+    assert flagged and min(flagged) >= 0.45

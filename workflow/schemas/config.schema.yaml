@@ -67,6 +67,13 @@ properties:
         properties:
           enabled: {type: boolean, default: true, description: "false: mu(I) and phi(I) from the chutes alone, as before"}
           scenes_dir: {type: string, default: config/calibration/shear}
+          mu_I_max:
+            type: [number, "null"]
+            default: 0.5
+            description: >
+              fit mu(I) to the points at I <= this (chutes and shear): the DEM's mu keeps rising beyond
+              I ~ 0.5 (0.68 at I = 1 in the 2026-12-15 sweep) where the form saturates; phi(I) and the
+              residuals cover every point. null: every point
   phi_composition_figures:
     type: array
     items: {type: string}

@@ -19,7 +19,8 @@ out = snakemake.output
 try:
     fit = cal.rheology_from_files(dirs, cal.Settings.from_config(snakemake.params.settings).min_steady_angles, out.fit,
                                   Path(out.fit).parent / "FAILED.txt",
-                                  shear_dirs=[Path(p).parent for p in snakemake.input.shear])
+                                  shear_dirs=[Path(p).parent for p in snakemake.input.shear],
+                                  mu_I_max=snakemake.params.settings.get("shear", {}).get("mu_I_max"))
 except cal.CalibrationError as exc:
     print(f"calibration failed: {exc}", file=sys.stderr)
     raise SystemExit(1)
