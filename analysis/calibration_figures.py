@@ -143,12 +143,13 @@ SOURCE_STYLE = {"chute": ("o", "tab:blue", "chutes (bulk bins)"), "shear": ("s",
 
 
 def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mapping,
-                          extra: pd.DataFrame | None = None):
+                          extra: pd.DataFrame | None = None, mu_I_max: float | None = None):
     """mu(I) and phi(I) over every fitted point, chute and shear points distinguished, the joint
     fits, and the residuals (data - fit) below each; log I axis.
 
     ``points``: ``source, I, mu, phi`` (:func:`analysis.calibration.rheology_points`);
-    ``extra``: points drawn but not fitted (e.g. mixtures, ``source`` = ``mixture``).
+    ``extra``: points drawn but not fitted (e.g. mixtures, ``source`` = ``mixture``);
+    ``mu_I_max``: mu(I) was fitted to I <= this (a dashed line marks it).
     """
     fig, axes = plt.subplots(2, 2, figsize=(9.6, 5.6), sharex="col", gridspec_kw={"height_ratios": [2.2, 1]})
     v, sd = fit_mu["values"], fit_mu["sd"]
@@ -175,6 +176,10 @@ def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mappin
             f"joint fit: $\\phi_{{max}}$ = {w['phi_max']:.4f}$\\pm${sw['phi_max']:.4f},\n$\\beta$ = {w['beta']:.3f}"
             f"$\\pm${sw['beta']:.3f} (rms {fit_phi['rms_residual']:.3g})"))
         res.axhline(0.0, color="k", lw=0.8)
+        if key == "mu" and mu_I_max is not None:
+            for a in (ax, res):
+                a.axvline(mu_I_max, color="0.5", ls="--", lw=0.9,
+                          label=f"$\\mu(I)$ fitted to I $\\leq$ {mu_I_max:g}" if a is ax else None)
         ax.set_xscale("log")
         ax.set_ylabel("$\\mu = |\\tau|/P$" if key == "mu" else "$\\phi$")
         res.set_ylabel("data - fit")

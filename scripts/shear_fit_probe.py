@@ -79,7 +79,8 @@ def main(argv=None) -> int:
     mixtures = [shear_case(d, settings) for d in args.mixtures]
     points = pd.concat([cal.rheology_points(chutes, "chute"), cal.rheology_points(shear, "shear")], ignore_index=True)
     extra = cal.rheology_points(mixtures, "mixture") if mixtures else None
-    save(joint_rheology_figure(points, res["mu_of_I"], res["phi_of_I"], extra), str(args.out / "rheology_joint"), ["png"])
+    save(joint_rheology_figure(points, res["mu_of_I"], res["phi_of_I"], extra, res.get("mu_I_max")),
+         str(args.out / "rheology_joint"), ["png"])
     print(json.dumps({k: {"values": res[k]["values"], "sd": res[k]["sd"]} for k in ("mu_of_I", "phi_of_I")}, indent=1))
     print("I range", res["I_range"], "sources", res["sources"], "rejected", res["shear"]["cases_rejected"])
     print("chutes only", json.dumps(res["chutes_only"].get("mu_of_I", {}).get("values")))

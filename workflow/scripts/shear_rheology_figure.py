@@ -19,5 +19,6 @@ points = pd.concat([cal.rheology_points(chutes, "chute"), cal.rheology_points(sh
 extra = cal.rheology_points(mixtures, "mixture")
 pd.concat([points, extra], ignore_index=True).to_csv(snakemake.output.points, index=False)
 out = snakemake.output.figure
-save(joint_rheology_figure(points, fit["mu_of_I"], fit["phi_of_I"], extra), out[:-4], snakemake.config["figure_formats"])
+save(joint_rheology_figure(points, fit["mu_of_I"], fit["phi_of_I"], extra, fit.get("mu_I_max")), out[:-4],
+     snakemake.config["figure_formats"])
 print({k: fit[k]["values"] for k in ("mu_of_I", "phi_of_I")}, file=sys.stderr)
