@@ -281,6 +281,8 @@ def shear_text(plan: ShearPlan) -> str:
     first, last = lay.top_ids
     species = "".join(f"#   type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {lay.counts[k]} spheres)\n"
                       for k, s in enumerate(sc.species))
+    if "boundary        p fm p" not in STYLES:      # the chute deck's styles changed: say so, do not guess
+        raise RuntimeError("lammps_inputs.deck.STYLES no longer reads 'boundary p fm p'; update shear_text")
     styles = STYLES.replace("boundary        p fm p", "boundary        p s p").replace(
         "# y = 0 and the top shrink-wrapped", "# y = 0 and the top shrink-wrapped (here both ends: the top wall moves)")
     return f"""\

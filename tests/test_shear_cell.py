@@ -115,3 +115,12 @@ def test_mixture_layout_has_no_overlap_and_sits_between_the_walls():
     assert (pos[:n, 1] - 0.5 * d[:n] > bottom_top).all() and (pos[:n, 1] + 0.5 * d[:n] < top_low).all()
     # loose (about 0.3 solids) but not a tall lattice: the lid falls about one gap
     assert lay.top_surface_y - lay.bottom_surface_y < 2.5 * sc.shear.gap
+
+
+def test_deck_text_has_the_cell_boundaries_and_the_load(tmp_path):
+    build_shear_deck(scene.load_scene(TINY), 1, tmp_path)
+    text = (tmp_path / "in.shear").read_text()
+    assert "boundary        p s p" in text and "fix             grav" not in text     # no gravity
+    assert "fix             load top aveforce NULL -23.87324146" in text
+    assert "fix             slide top setforce 0.0 NULL 0.0" in text
+    assert "velocity        top set 2.52982212813" in text
