@@ -47,3 +47,26 @@ def test_calibration_chutes_of_one_composition_share_one_settled_bed():
     mono = [b for b in runs if "calib-mono" in b]
     assert len(mono) == 6 and all("results/beds/mono.small/seed1/settled.json" in b for b in mono)
     assert not any("results/beds/" in b for b in runs if "calib-binary" in b)
+
+
+def test_calibration_runs_the_shear_sweep_and_fits_it_with_the_chutes(tmp_path):
+    """`snakemake calibration` with the shear cells on: one shear_run per shear case
+    (config/calibration/shear/), each mono case's bulk an input of the joint fit, mixtures
+    compared; off (the default), none."""
+    from pathlib import Path
+
+    import scene
+
+    files = sorted(Path("config/calibration/shear").glob("*.yaml"))
+    shear_cases = [sc for f in files for sc in scene.read_scene_file(f)]
+    mono = [sc.name for sc in shear_cases if len(sc.species) == 1]
+    on = tmp_path / "shear.yaml"
+    on.write_text("calibration: {shear: {enabled: true}}\n")
+    text = snakemake("-n", "-F", "calibration", "--configfile", "config/config.yaml", str(on)).stdout
+    counts = jobs(text)
+    assert counts["shear_run"] == counts["shear_bulk"] == len(shear_cases) > len(mono) >= 8
+    assert counts["shear_rheology_figure"] == 1 and counts["shear_mixtures"] == 1
+    fit_block = text.split("rule calibration_rheology:", 1)[1].split("\n\n", 1)[0]
+    assert all(f"results/shear/{name}/calibration/bulk.json" in fit_block for name in mono)
+    counts = jobs(snakemake("-n", "-F", "calibration").stdout)
+    assert "shear_run" not in counts and counts["calibration_rheology"] == 1

@@ -43,6 +43,23 @@ properties:
     properties:
       enabled: {type: boolean, default: true, description: "false: the DEM comparisons use the committed set"}
       scenes_dir: {type: string, default: config/calibration}
+      shear:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: >
+          plane-shear cells at imposed pressure (kind: shear scenes, workflow/rules/shear.smk): the
+          monodisperse ones join the chutes in the fit of mu(I) and phi(I); mixtures are compared with it
+        properties:
+          enabled: {type: boolean, default: false, description: "true: the shear sweep joins the calibration (about +10 min on 2 cores, measured under load); off by default until it pins I0 (93 % one-sigma in the 2026-12-15 sweep) and fits the default run's 100-minute budget. false: mu(I) and phi(I) from the chutes alone"}
+          scenes_dir: {type: string, default: config/calibration/shear}
+          mu_I_max:
+            type: [number, "null"]
+            default: 0.5
+            description: >
+              fit mu(I) to the points at I <= this (chutes and shear): the DEM's mu keeps rising beyond
+              I ~ 0.5 (0.68 at I = 1 in the 2026-12-15 sweep) where the form saturates; phi(I) and the
+              residuals cover every point. null: every point
   accuracy:
     type: object
     default: {}
