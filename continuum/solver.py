@@ -19,7 +19,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.integrate import solve_ivp
+from scipy import sparse
+from scipy.integrate import BDF, solve_ivp
+from scipy.linalg import lapack
 
 from scene import bulk_band
 from scene import observables
@@ -117,12 +119,109 @@ def output_times(scene, t0: float = 0.0) -> np.ndarray:
     return np.union1d(times, [scene.t_end])
 
 
+class BandedIterationMatrix:
+    """``I - c J`` of a sparse Jacobian with a fixed banded pattern, factorised by LAPACK ``gbtrf``.
+
+    Stands in for the identity of scipy's :class:`~scipy.integrate.BDF` (which forms
+    ``self.I - c * J`` and hands it to ``self.lu``): ``self - cJ`` scatters the entries of
+    ``cJ`` (csc, the pattern of the first Jacobian) into LAPACK's band storage through an
+    index computed once, so one factorisation costs ``O(n kl (kl + ku))`` and one solve
+    ``O(n (kl + ku))`` instead of SuperLU's general sparse LU (with its ordering and fill-in:
+    4 ms and 0.6 ms on the 896 unknowns of a ternary at 224 cells, against ~0.1 ms and
+    ~0.03 ms here). A Jacobian of another pattern still works (scattered entry by entry).
+
+    Parameters
+    ----------
+    J : scipy.sparse matrix (n, n)
+        A Jacobian of the pattern later ones share (csc).
+    """
+
+    def __init__(self, J):
+        J = sparse.csc_matrix(J)
+        n = J.shape[0]
+        cols = np.repeat(np.arange(n), np.diff(J.indptr))
+        rows = J.indices
+        self.n = n
+        self.kl = int(max(0, np.max(rows - cols, initial=0)))
+        self.ku = int(max(0, np.max(cols - rows, initial=0)))
+        self.ldab = 2 * self.kl + self.ku + 1
+        self.indices = J.indices.copy()
+        self.indptr = J.indptr.copy()
+        self.position = self._positions(rows, cols)
+        self.diagonal = np.arange(n) * self.ldab + self.kl + self.ku
+
+    def _positions(self, rows, cols):
+        """Flat index of entry (row, col) in the transposed (n, ldab) C-order band array."""
+        return cols * self.ldab + (self.kl + self.ku + rows - cols)
+
+    def __sub__(self, cJ):
+        """Band storage of ``I - cJ`` (the array that :meth:`factor` takes)."""
+        cJ = sparse.csc_matrix(cJ)
+        band_t = np.zeros((self.n, self.ldab))
+        flat = band_t.reshape(-1)
+        if cJ.nnz == self.position.size and np.array_equal(cJ.indices, self.indices) \
+                and np.array_equal(cJ.indptr, self.indptr):
+            flat[self.position] = -cJ.data
+        else:
+            coo = cJ.tocoo()
+            if np.any(coo.row - coo.col > self.kl) or np.any(coo.col - coo.row > self.ku):
+                raise ValueError("the Jacobian left the band of the first one")
+            np.subtract.at(flat, self._positions(coo.row, coo.col), coo.data)
+        flat[self.diagonal] += 1.0
+        return band_t
+
+    def factor(self, band_t):
+        """LU factors ``(lu, piv)`` of a band array from :meth:`__sub__` (LAPACK ``dgbtrf``)."""
+        lu, piv, info = lapack.dgbtrf(band_t.T, self.kl, self.ku, overwrite_ab=True)
+        if info < 0:
+            raise ValueError(f"dgbtrf: illegal argument {-info}")
+        # info > 0: an exact zero pivot; the solve gives inf/nan, which BDF treats as a failed
+        # Newton iteration (smaller step), as it does SuperLU's singular factor
+        return lu, piv
+
+    def solve(self, factors, b):
+        lu, piv = factors
+        x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv)
+        return x
+
+
+class BandBDF(BDF):
+    """scipy's variable-order BDF whose Newton matrix ``I - c J`` is factorised as a band
+    matrix (:class:`BandedIterationMatrix`); the method itself (orders, step control, Newton
+    iterations, Jacobian reuse) is scipy's, unchanged. Needs a callable sparse ``jac``."""
+
+    def __init__(self, fun, t0, y0, t_bound, **options):
+        super().__init__(fun, t0, y0, t_bound, **options)
+        if not sparse.issparse(self.J):
+            raise ValueError("BandBDF needs a sparse Jacobian")
+        band = BandedIterationMatrix(self.J)
+
+        def lu(A):
+            self.nlu += 1
+            return band.factor(A)
+
+        self.I, self.lu, self.solve_lu = band, lu, band.solve
+
+
 @dataclasses.dataclass(frozen=True)
 class BandedBDF:
     """Integration strategy (the default): scipy's variable-order BDF with the system's
-    banded Jacobian, coloured columns from one batched RHS (:class:`continuum.system.ColouredJacobian`)."""
+    banded Jacobian, coloured columns from one batched RHS (:class:`continuum.system.ColouredJacobian`),
+    and a LAPACK band LU of the Newton matrix (:class:`BandBDF`)."""
 
-    name = "BDF, banded coloured Jacobian"
+    name = "BDF, banded coloured Jacobian, band LU"
+
+    def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
+        return solve_ivp(fun, t_span, y0, method=BandBDF, t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
+                         max_step=max_step)
+
+
+@dataclasses.dataclass(frozen=True)
+class SparseBDF:
+    """scipy's BDF with the same banded coloured Jacobian but its general sparse LU (SuperLU):
+    the strategy before :class:`BandBDF`, kept as a reference."""
+
+    name = "BDF, banded coloured Jacobian, SuperLU"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
         return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
@@ -171,6 +270,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     times = output_times(scene, t0) if t_eval is None else np.asarray(t_eval, dtype=float)
     num = scene.model["numerics"]
     counter = {"rhs": 0, "jac": 0, "t": t0, "steps": 0}
+    # phi of the last state evaluated: where the next dilatancy sweeps start (a warm start)
+    last = {"phi_c": None}
     integrator = integrator or BandedBDF()
 
     def fun(t, y):
@@ -180,11 +281,13 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
             # step stay below it); about the accepted steps, exact when none is rejected
             counter["steps"] += 1
             counter["t"] = t
-        return system.rhs(y)
+        out, fl = system.rhs(y, return_fields=True, start=last["phi_c"])
+        last["phi_c"] = fl["phi_c"]
+        return out
 
     def jac(t, y):
         counter["jac"] += 1
-        return system.jacobian(y)
+        return system.jacobian(y, start=last["phi_c"])
 
     start = time.perf_counter()
     try:

@@ -218,7 +218,7 @@ class PrescribedVelocity(FieldModel):
             return float(closures.phi_of_I(self.steady_inertial_number, p["phi_max"], p["beta"], self.phi_min))
         return self.phi_fixed
 
-    def fields(self, f, v=None, frozen=None):
+    def fields(self, f, v=None, frozen=None, start=None):
         return self.uniform_fields(f, v)
 
     def face_shear_rates(self, v, dmix_f, P_f, h):
@@ -236,7 +236,7 @@ class FixedPhi(FieldModel):
     def uniform_phi(self) -> float:
         return self.phi_fixed
 
-    def fields(self, f, v, frozen=None):
+    def fields(self, f, v, frozen=None, start=None):
         return self.uniform_fields(f, v)
 
     def face_shear_rates(self, v, dmix_f, P_f, h):
@@ -260,6 +260,8 @@ class Dilatant(FieldModel):
     #: sweeps until h moves by less than this fraction between two (at most max_sweeps)
     sweep_tolerance: float = 1e-7
     max_sweeps: int = 30
+    acceleration: bool = True
+    sweep_counter: list | None = None
 
     nonlocal_fields = True
 
@@ -275,7 +277,7 @@ class Dilatant(FieldModel):
         return float(closures.phi_of_I(closures.steady_inertial_number(self.theta, p), p["phi_max"], p["beta"],
                                        self.phi_min))
 
-    def fields(self, f, v, frozen=None):
+    def fields(self, f, v, frozen=None, start=None):
         p = self.params
         geo = self.geometry
         nc = geo.grid.cells
@@ -308,17 +310,38 @@ class Dilatant(FieldModel):
             rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
         else:
             K = self.h_min * p["phi_max"]
-            phi_c = np.full(batch + (nc,), self.initial_phi)
+            if start is not None and np.shape(start) == batch + (nc,):
+                phi_c = np.array(start, dtype=float)
+            else:
+                phi_c = np.full(batch + (nc,), self.initial_phi)
             P_f = np.zeros(batch + (nc + 1,))
-            for _ in range(self.max_sweeps):
+            widths = geo.widths
+            # Anderson(1) acceleration of the sweeps phi_c -> T(phi_c): x+ = T(x) - g (T(x) - T(x-)),
+            # g the least-squares step on the residuals r = T(x) - x. The dominant mode of the
+            # map (a uniform change of phi) has the multiplier -beta I/phi: plain sweeps
+            # oscillate and converge slowly in fast flows; one secant step removes that mode
+            prev = None
+            for sweep in range(self.max_sweeps):
                 S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
                 h = K / S[..., 0]
                 P_f[..., :-1] = closures.pressure(self.theta, p["a"], h[..., None] * S)
-                rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
-                h_next = K / (phi_c @ geo.widths)
+                rate, I, phi_f, mapped = phi_from(h, P_f[..., :-1])
+                h_next = K / (mapped @ widths)
                 if np.max(np.abs(h_next - h)) <= self.sweep_tolerance * np.max(h):
                     break
+                residual = mapped - phi_c
+                if prev is not None and self.acceleration:
+                    dr = residual - prev[1]
+                    den = np.sum(dr * dr, axis=-1, keepdims=True)
+                    g = np.sum(residual * dr, axis=-1, keepdims=True) / np.where(den > 0.0, den, 1.0)
+                    nxt = mapped - g * (mapped - prev[0])
+                else:
+                    nxt = mapped
+                prev = (mapped, residual)
+                phi_c = nxt
+            phi_c = mapped
             h = h_next
+            self.sweep_counter.append(sweep + 1) if self.sweep_counter is not None else None
         gd[..., -1] = gd[..., -2]
         return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
                 "rate": rate, "I": I, "mu": self.friction(I)}
@@ -459,15 +482,20 @@ class System:
         v = Y[..., ne, :] if self.solve_momentum else None
         return f, v
 
-    def fields(self, f, v, frozen=None):
-        """The algebraic fields of a state (see :class:`FieldModel`)."""
-        return self.field_model.fields(f, v, frozen)
+    def fields(self, f, v, frozen=None, start=None):
+        """The algebraic fields of a state (see :class:`FieldModel`); ``start``: phi of a nearby state."""
+        return self.field_model.fields(f, v, frozen, start)
 
     # -- right-hand side --------------------------------------------------------------
-    def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False):
-        """Time derivative of the state (any leading batch shape)."""
+    def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False, start=None):
+        """Time derivative of the state (any leading batch shape).
+
+        ``start``: cell phi of a nearby state (the previous call's ``fields["phi_c"]``), where
+        the dilatancy sweeps begin (:class:`Dilatant`); the result does not depend on it
+        beyond the sweeps' tolerance.
+        """
         f, v = self.unpack(y)
-        fl = self.fields(f, v, frozen)
+        fl = self.fields(f, v, frozen, start)
         dfdt = self.transport.rates(f, fl)
         out = np.empty(y.shape[:-1] + (self.grid.cells, self.n_vars))
         ne = self.evolved.size
@@ -477,9 +505,9 @@ class System:
         out = out.reshape(y.shape)
         return (out, fl) if return_fields else out
 
-    def jacobian(self, y: np.ndarray) -> sparse.csc_matrix:
-        """Block-tridiagonal finite-difference Jacobian (see :class:`ColouredJacobian`)."""
-        return self.colouring.matrix(y)
+    def jacobian(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
+        """Block-tridiagonal finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` as for :meth:`rhs`)."""
+        return self.colouring.matrix(y, start)
 
     @functools.cached_property
     def colouring(self) -> "ColouredJacobian":
@@ -523,14 +551,14 @@ class ColouredJacobian:
         self.indices = self.rows.astype(np.int32)
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n))]).astype(np.int32)
 
-    def values(self, y: np.ndarray) -> np.ndarray:
+    def values(self, y: np.ndarray, start=None) -> np.ndarray:
         """Entries on the pattern ``(rows, cols)``."""
         system = self.system
         model = system.field_model
         frozen = None
         if model.nonlocal_fields:
             f, v = system.unpack(y)
-            frozen = model.freeze(system.fields(f, v), self.colors + 1)
+            frozen = model.freeze(system.fields(f, v, start=start), self.colors + 1)
         step = 1e-7 * np.maximum(1e-3, np.abs(y))
         Y = np.repeat(y[None, :], self.colors + 1, axis=0)
         Y[self.column_color, np.arange(system.size)] += step
@@ -545,8 +573,8 @@ class ColouredJacobian:
             cells[..., ns - 1] = -cells[..., : ns - 1].sum(axis=-1)
         return D[self.row_color, self.rows] / step[self.cols]
 
-    def matrix(self, y: np.ndarray) -> sparse.csc_matrix:
-        return sparse.csc_matrix((self.values(y), self.indices, self.indptr), shape=self.shape)
+    def matrix(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
+        return sparse.csc_matrix((self.values(y, start), self.indices, self.indptr), shape=self.shape)
 
 
 def build_system(scene, grid: Grid | None = None, h_min: float | None = None) -> System:
