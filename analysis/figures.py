@@ -46,14 +46,21 @@ def species_colours(species: Sequence[str], diameters: Sequence[float]) -> dict[
     return out
 
 
-def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: int = 200) -> list[Path]:
-    """Save ``fig`` as ``stem.png`` and ``stem.pdf``; close it; return the paths."""
+def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: int = 200,
+         crop: bool = True) -> list[Path]:
+    """Save ``fig`` as ``stem.png`` and ``stem.pdf``; close it; return the paths.
+
+    ``crop``: trim the margins to the drawn content (``bbox_inches="tight"``), which costs
+    one more full draw of the figure; a figure laid out by ``tight_layout`` already fills
+    its canvas (margins of about 0.15 in), so many-panel figures skip it (a third of their
+    cost: 18 panels, 3.8 s instead of 6.9 s of CPU on the loaded 2-core machine).
+    """
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
     paths = []
     for fmt in formats:
         path = stem.parent / f"{stem.name}.{fmt}"   # not with_suffix: case names hold dots
-        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+        fig.savefig(path, dpi=dpi, bbox_inches="tight" if crop else None)
         paths.append(path)
     plt.close(fig)
     return paths

@@ -42,9 +42,13 @@ regularises the yield jump at rest (eps from the scene, default 1e-5).
 Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
 ``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by fixed-point sweeps
-(contraction ~ beta I / (2 phi): a few per cent at 25 deg, more in faster flows) from phi of the
-steady inertial number, until h moves by less than 1e-7 of itself (1.3e-7 d in y_com against 1e-9 on tern-1.5; a
-fixed count of three left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). At the
+until h moves by less than 1e-7 of itself (1.3e-7 d in y_com against 1e-9 on tern-1.5; a
+fixed count of three left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). The sweeps start
+from phi of the previous state the integrator evaluated (``start``; else from phi of the
+steady inertial number) and are Anderson(1)-accelerated: the dominant mode of the map, a
+uniform change of phi, has the multiplier ``-beta I/phi`` (plain sweeps oscillate, slowly in
+fast flows). On tern-1.5 this takes 1.7 sweeps per evaluation instead of 3.8, on tern-1.5-30
+2.2 instead of 6.1. At the
 surface face (P = 0) the inertial number is that of the face below: the continuum I stays
 finite at a free surface, and ``I = inf`` there (``phi_min`` in the top half cell) was a
 first-order error in h that dominated the y_com error (0.012 d at 80 cells on tern-1.5).
@@ -249,7 +253,8 @@ class FixedPhi(FieldModel):
 
 @dataclasses.dataclass(frozen=True)
 class Dilatant(FieldModel):
-    """Momentum with ``phi(I)`` (default): phi, P and h follow the state, by fixed-point sweeps.
+    """Momentum with ``phi(I)`` (default): phi, P and h follow the state, by fixed-point sweeps
+    (warm-started from ``start``, Anderson(1)-accelerated; see the module docstring).
 
     ``chi_phi`` > 0 (``model.phi_composition``, beyond the paper) makes phi_max that of the
     local composition (:func:`closures.phi_max_of_composition`) at faces 0..nc-1, face values
@@ -260,8 +265,8 @@ class Dilatant(FieldModel):
     #: sweeps until h moves by less than this fraction between two (at most max_sweeps)
     sweep_tolerance: float = 1e-7
     max_sweeps: int = 30
+    #: Anderson(1) acceleration of the sweeps (False: plain fixed-point sweeps)
     acceleration: bool = True
-    sweep_counter: list | None = None
 
     nonlocal_fields = True
 
@@ -321,13 +326,18 @@ class Dilatant(FieldModel):
             # map (a uniform change of phi) has the multiplier -beta I/phi: plain sweeps
             # oscillate and converge slowly in fast flows; one secant step removes that mode
             prev = None
+            single = batch == ()
             for sweep in range(self.max_sweeps):
                 S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
                 h = K / S[..., 0]
                 P_f[..., :-1] = closures.pressure(self.theta, p["a"], h[..., None] * S)
                 rate, I, phi_f, mapped = phi_from(h, P_f[..., :-1])
                 h_next = K / (mapped @ widths)
-                if np.max(np.abs(h_next - h)) <= self.sweep_tolerance * np.max(h):
+                if single:
+                    done = abs(float(h_next) - float(h)) <= self.sweep_tolerance * float(h)
+                else:
+                    done = np.max(np.abs(h_next - h)) <= self.sweep_tolerance * np.max(h)
+                if done:
                     break
                 residual = mapped - phi_c
                 if prev is not None and self.acceleration:
@@ -341,7 +351,6 @@ class Dilatant(FieldModel):
                 phi_c = nxt
             phi_c = mapped
             h = h_next
-            self.sweep_counter.append(sweep + 1) if self.sweep_counter is not None else None
         gd[..., -1] = gd[..., -2]
         return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
                 "rate": rate, "I": I, "mu": self.friction(I)}

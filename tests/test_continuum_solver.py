@@ -219,11 +219,11 @@ def test_failed_integration_reports_time_reached(monkeypatch):
 
     original = system_module.System.rhs
 
-    def poisoned(self, y, frozen=None, return_fields=False):
-        out = original(self, y, frozen, return_fields)
+    def poisoned(self, y, frozen=None, return_fields=False, start=None):
+        out, fl = original(self, y, frozen, True, start)
         if np.any(np.abs(y) > 0.5) and self.solve_momentum:  # velocity grows past 0.5: poison
-            return out * np.nan if not return_fields else (out * np.nan, out[1])
-        return out
+            out = out * np.nan
+        return (out, fl) if return_fields else out
 
     monkeypatch.setattr(system_module.System, "rhs", poisoned)
     with pytest.raises(IntegrationError) as err:

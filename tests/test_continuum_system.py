@@ -142,3 +142,62 @@ def test_inventory_error_is_measured_against_the_scene_fractions():
     assert stats["inventory_drift"] == 0.0
     # a run from the scene's own mixed start holds its fractions to round-off
     assert run(scene(cells=12, t_end=50)).stats["inventory_error"] < 1e-13
+
+
+# --- the dilatancy solve: warm start and acceleration change the cost, not the fields -----------------
+@pytest.mark.parametrize("theta", [25, 29])
+def test_dilatancy_sweeps_reach_the_same_fixed_point_from_any_start(theta):
+    import dataclasses
+
+    sc = load_scene({"name": "t", "species": TERN2, "theta": theta, "depth": 20, "t_end": 10,
+                     "model": {"parameter_set": "default", "numerics": {"cells": 48}}})
+    system = build_system(sc)
+    model = system.field_model
+    f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0 * xi, 0.4 - 0.2 * (xi - 0.5)]))
+    tight = dataclasses.replace(model, sweep_tolerance=1e-14, max_sweeps=200, acceleration=False).fields(f, v)
+    # the fixed point: h holds the layer's solid volume, P its overburden, phi that of the face I
+    K = system.h_min * sc.params["phi_max"]
+    assert tight["h"] * (tight["phi_c"] @ system.grid.widths) == pytest.approx(K, rel=1e-13)
+    phi_again = closures.phi_of_I(tight["I"], sc.params["phi_max"], sc.params["beta"], model.phi_min)
+    np.testing.assert_allclose(tight["phi_f"][:-1], phi_again, rtol=0, atol=1e-12)
+    far = np.full(system.grid.cells, 0.45)                                 # a poor start
+    near = tight["phi_c"] * (1.0 + 1e-4 * np.sin(7.0 * system.grid.centres))   # a warm start
+    for start in (None, far, near):
+        for accelerate in (True, False):
+            fl = dataclasses.replace(model, acceleration=accelerate).fields(f, v, start=start)
+            # the sweeps stop when h moves by < 1e-7 of itself: the fixed point within a few of that
+            assert abs(fl["h"] / tight["h"] - 1.0) < 5e-7
+            np.testing.assert_allclose(fl["phi_c"], tight["phi_c"], rtol=0, atol=5e-7)
+
+
+def test_band_lu_of_the_newton_matrix_equals_a_dense_solve():
+    from scipy import sparse
+
+    from continuum.solver import BandedIterationMatrix
+
+    system = build_system(scene(cells=16))
+    f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0 * xi, 0.4 - 0.2 * (xi - 0.5)]))
+    J = system.jacobian(system.pack(f, v))
+    band = BandedIterationMatrix(J)
+    assert (band.kl, band.ku) == (2 * system.n_vars - 1, 2 * system.n_vars - 1)   # block-tridiagonal
+    rng = np.random.default_rng(3)
+    b = rng.normal(size=J.shape[0])
+    for c in (0.01, 3.0):
+        A = np.eye(J.shape[0]) - c * J.toarray()
+        x = band.solve(band.factor(band - c * J), b)
+        np.testing.assert_allclose(A @ x, b, rtol=0, atol=1e-10 * np.abs(b).max() * np.linalg.cond(A))
+        # a matrix of another pattern (here: entries dropped) goes through the general scatter
+        other = sparse.csc_matrix(J.multiply(sparse.csc_matrix(np.abs(J.toarray()) > 1e-3)))
+        x = band.solve(band.factor(band - c * other), b)
+        np.testing.assert_allclose((np.eye(J.shape[0]) - c * other.toarray()) @ x, b, rtol=0, atol=1e-8)
+
+
+def test_band_bdf_equals_sparse_lu_bdf_and_conserves():
+    from continuum.solver import BandedBDF, SparseBDF
+
+    sc = scene(cells=40, t_end=200)
+    a, b = run(sc, integrator=BandedBDF()), run(sc, integrator=SparseBDF())
+    assert a.stats["steps"] == b.stats["steps"]                 # the same method, only the LU differs
+    assert np.max(np.abs(a.y_com() - b.y_com())) < 1e-9
+    assert a.stats["sum_f_error"] < 1e-13 and a.stats["inventory_drift"] < 1e-13
+    assert min(a.stats["f_min"]) >= 0.0 and max(a.stats["f_max"]) <= 1.0

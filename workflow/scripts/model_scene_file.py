@@ -28,9 +28,10 @@ for k, name in enumerate(snakemake.params.cases):
                     "timeseries": result.timeseries(), "profiles": result.profiles(sc.profile_times())}
 
 cases = list(panels.values())
-fg.save(fg.cases_figure("ycom", cases), out.ycom[:-4], formats)
-fg.save(fg.cases_figure("profiles", cases), out.profiles_figure[:-4], formats)
-fg.save(fg.cases_figure("vavg", cases), out.vavg[:-4], formats)
+# laid out by tight_layout: no crop (its extra draw was a third of this job's figure time)
+fg.save(fg.cases_figure("ycom", cases), out.ycom[:-4], formats, crop=False)
+fg.save(fg.cases_figure("profiles", cases), out.profiles_figure[:-4], formats, crop=False)
+fg.save(fg.cases_figure("vavg", cases), out.vavg[:-4], formats, crop=False)
 
 if snakemake.params.overlays:
     pairs, tables = [], []
@@ -49,4 +50,4 @@ if snakemake.params.overlays:
         pairs.append({"label": pair, "names": (a, b), "species": common, "diameters": diameters, "first": first_ts,
                       "second": second_ts, "worst": float(table["max_abs_diff_y_com"].max())})
     pd.concat(tables)[["pair", "first", "second", "species", "max_abs_diff_y_com"]].to_csv(out.overlay_table[0], index=False)
-    fg.save(fg.overlays_figure(pairs), out.overlays[0][:-4], formats)
+    fg.save(fg.overlays_figure(pairs), out.overlays[0][:-4], formats, crop=False)
