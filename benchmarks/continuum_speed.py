@@ -15,10 +15,11 @@ The baseline integrates the *same* semi-discrete system (``System.rhs``: same gr
 finite volumes, same closures), called one state at a time, so its error equals ours by
 construction (the script prints it to show this); what differs is only how the Jacobian is
 formed and factorised: ``n`` RHS calls and a dense LU per Jacobian, against one batched RHS
-call over ``3 n_vars`` coloured perturbations and a sparse LU. Wall times are the minimum of
-several repeats after a warm-up; each covers the integration (``Result.stats["wall_time_s"]``
-is not used: the whole ``continuum.run`` call is timed, set-up and output assembly included).
-Pin to one core for the target: ``taskset -c 0 python3 ...``; on a shared machine say so.
+call over ``3 n_vars`` coloured perturbations and a band LU (LAPACK ``dgbtrf``). Times are the
+median (and minimum) of several repeats after a warm-up, wall clock and the process's CPU
+time; each covers the whole ``continuum.run`` call (set-up and output assembly included).
+Pin to one core for the target: ``taskset -c 0 python3 ...``; on a shared machine the CPU time
+is the steadier figure, and the script prints ``uptime``'s load with its numbers.
 
     python3 benchmarks/continuum_speed.py [--quick] [--repeats 5] [--cells N] [--rtol R] [--refinement X]
 """
@@ -26,6 +27,7 @@ Pin to one core for the target: ``taskset -c 0 python3 ...``; on a shared machin
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 import timeit
@@ -56,14 +58,20 @@ def load(t_end: float | None, numerics: dict | None = None):
 
 
 def timed(fn, repeats: int):
-    """(minimum wall time, last result) of ``repeats`` calls after one warm-up call."""
+    """({"wall", "wall_min", "cpu"}: medians and minimum in s, last result) of ``repeats`` calls after one warm-up."""
     result = fn()
-    best = np.inf
+    walls, cpus = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         result = fn()
-        best = min(best, time.perf_counter() - start)
-    return best, result
+        walls.append(time.perf_counter() - start)
+        cpus.append(time.process_time() - cpu)
+    return {"wall": float(np.median(walls)), "wall_min": float(min(walls)), "cpu": float(np.median(cpus))}, result
+
+
+def load_average() -> str:
+    """The 1-, 5- and 15-minute load averages (``uptime``'s), for the record of a shared machine."""
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def dense_fd_run(sc):
@@ -78,8 +86,10 @@ def rhs_costs(sc, state):
     """Microseconds per single RHS and milliseconds per banded Jacobian at a given state."""
     system = build_system(sc)
     y = system.pack(state.f[-1], state.v[-1])
-    rhs = min(timeit.repeat(lambda: system.rhs(y), number=200, repeat=5)) / 200
-    jac = min(timeit.repeat(lambda: system.jacobian(y), number=50, repeat=5)) / 50
+    # as in a run: the dilatancy sweeps start from a nearby state's phi
+    start = system.rhs(y * (1.0 + 1e-6), return_fields=True)[1]["phi_c"]
+    rhs = min(timeit.repeat(lambda: system.rhs(y, start=start), number=200, repeat=5)) / 200
+    jac = min(timeit.repeat(lambda: system.jacobian(y, start=start), number=50, repeat=5)) / 50
     return rhs * 1e6, jac * 1e3
 
 
@@ -120,26 +130,31 @@ def main(argv=None) -> int:
           f"{ref.stats['rhs_evaluations']} RHS, {ref.stats['jacobian_evaluations']} Jacobians; "
           f"y_com(t_end) = " + ", ".join(f"{n} {y:.4f}" for n, y in zip(names, ref.y_com()[-1])))
 
-    wall, ours = timed(lambda: run(sc), repeats)
+    print(f"load average before: {load_average()}")
+    times, ours = timed(lambda: run(sc), repeats)
+    wall = times["wall"]
     err = error(ours, ref)
     rhs_us, jac_ms = rhs_costs(sc, ours)
     s = ours.stats
-    print(f"ours:      wall {wall:.3f} s (min of {repeats}), {s['rhs_evaluations']} RHS + {s['jacobian_evaluations']} "
+    print(f"ours:      wall {wall:.3f} s (median of {repeats}; min {times['wall_min']:.3f} s), CPU {times['cpu']:.3f} s "
+          f"(median); {s['rhs_evaluations']} RHS + {s['jacobian_evaluations']} "
           f"banded Jacobians, {s['lu_decompositions']} LU; one RHS {rhs_us:.0f} us, one Jacobian {jac_ms:.2f} ms")
     print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, err)) + " d")
     print(f"           sum f - 1: {s['sum_f_error']:.1e}, inventory drift: {s['inventory_drift']:.1e}, "
           f"f in [{min(s['f_min']):.2e}, {max(s['f_max']):.6f}]")
     ok_time, ok_err = wall <= 0.15, float(err.max()) <= 1e-3
-    print(f"target 1:  wall <= 0.15 s: {'PASS' if ok_time else 'FAIL'}; error <= 1e-3 d: {'PASS' if ok_err else 'FAIL'}")
+    print(f"target 1:  wall <= 0.15 s: {'PASS' if ok_time else 'FAIL'}; error <= 1e-3 d: {'PASS' if ok_err else 'FAIL'}"
+          f" (load average after: {load_average()})")
 
     ok_ratio = True
     if not args.no_baseline:
-        base_wall, base = timed(lambda: dense_fd_run(sc), 1 if args.quick else max(1, repeats // 2))
+        base_times, base = timed(lambda: dense_fd_run(sc), 1 if args.quick else max(1, repeats // 2))
+        base_wall = base_times["wall"]
         base_err = error(base, ref)
         ratio = base_wall / wall
         print(f"baseline:  method of lines on the same finite volumes (System.rhs, one state per call), "
               f"scipy BDF, dense FD Jacobian")
-        print(f"           wall {base_wall:.3f} s, {base.stats['rhs_evaluations']} RHS calls ({base.stats['jacobian_column_calls']} for the "
+        print(f"           wall {base_wall:.3f} s (median), CPU {base_times['cpu']:.3f} s, {base.stats['rhs_evaluations']} RHS calls ({base.stats['jacobian_column_calls']} for the "
               f"{base.stats['jacobian_evaluations']} dense Jacobians' columns), {base.stats['lu_decompositions']} LU")
         print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, base_err))
               + f" d; max |y_com - ours| {np.max(np.abs(base.y_com() - ours.y_com())):.1e} d")

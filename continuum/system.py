@@ -42,8 +42,9 @@ regularises the yield jump at rest (eps from the scene, default 1e-5).
 Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
 ``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by fixed-point sweeps
-until h moves by less than 1e-7 of itself (1.3e-7 d in y_com against 1e-9 on tern-1.5; a
-fixed count of three left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). The sweeps start
+until h moves by less than ``1e-5 rtol`` of itself (:func:`sweep_tolerance`: 1e-9 at the default
+rtol; 1e-7 left 1.3e-7 d in y_com on tern-1.5, and a fixed count of three 2e-5 d at 25 deg but
+7e-3 d at 30 deg). The sweeps start
 from phi of the previous state the integrator evaluated (``start``; else from phi of the
 steady inertial number) and are Anderson(1)-accelerated: the dominant mode of the map, a
 uniform change of phi, has the multiplier ``-beta I/phi`` (plain sweeps oscillate, slowly in
@@ -262,7 +263,8 @@ class Dilatant(FieldModel):
     """
 
     chi_phi: float = 0.0
-    #: sweeps until h moves by less than this fraction between two (at most max_sweeps)
+    #: sweeps until h moves by less than this fraction between two (at most max_sweeps);
+    #: build_system sets it from the integration's rtol (:func:`sweep_tolerance`)
     sweep_tolerance: float = 1e-7
     max_sweeps: int = 30
     #: Anderson(1) acceleration of the sweeps (False: plain fixed-point sweeps)
@@ -586,6 +588,18 @@ class ColouredJacobian:
         return sparse.csc_matrix((self.values(y, start), self.indices, self.indptr), shape=self.shape)
 
 
+def sweep_tolerance(rtol: float) -> float:
+    """Relative change of h at which the dilatancy sweeps stop, for an integration at ``rtol``.
+
+    ``1e-5 rtol`` (1e-9 at the default rtol 1e-4), at most 1e-7 and at least 1e-13: the
+    algebraic solve must be far below the integration's tolerance, or BDF's Newton iterations
+    see its scatter (the sweeps start from the previous state's phi) and fail. A fixed 1e-7
+    cost tern-1.5-30 at rtol 1e-6 to t = 1500 2766 RHS and 193 Jacobians instead of 1976 and
+    122; at rtol 1e-4 1e-9 takes 764 RHS against 795 for 1e-7.
+    """
+    return float(min(1e-7, max(1e-13, 1e-5 * rtol)))
+
+
 def build_system(scene, grid: Grid | None = None, h_min: float | None = None) -> System:
     """Turn a resolved :class:`scene.Scene` into a :class:`System`; the field model is chosen here."""
     from .grid import stretched_grid
@@ -616,7 +630,8 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
     elif not model["dilatancy"]:
         field_model = FixedPhi(**common, phi_fixed=phi_fixed)
     else:
-        field_model = Dilatant(**common, chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0)
+        field_model = Dilatant(**common, chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0,
+                               sweep_tolerance=sweep_tolerance(float(num["rtol"])))
     pairs = closures.segregation_pairs(d, params, scene.theta, lift, pair_rows,
                                        model=model["segregation_force"])
     transport = SpeciesTransport(geometry=geometry, diameters=d, theta=scene.theta, c=float(params["c"]),

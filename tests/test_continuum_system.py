@@ -165,9 +165,20 @@ def test_dilatancy_sweeps_reach_the_same_fixed_point_from_any_start(theta):
     for start in (None, far, near):
         for accelerate in (True, False):
             fl = dataclasses.replace(model, acceleration=accelerate).fields(f, v, start=start)
-            # the sweeps stop when h moves by < 1e-7 of itself: the fixed point within a few of that
-            assert abs(fl["h"] / tight["h"] - 1.0) < 5e-7
-            np.testing.assert_allclose(fl["phi_c"], tight["phi_c"], rtol=0, atol=5e-7)
+            # the sweeps stop when h moves by < sweep_tolerance of itself (1e-9 at rtol 1e-4):
+            # the fixed point within a few times that
+            assert model.sweep_tolerance == 1e-9
+            assert abs(fl["h"] / tight["h"] - 1.0) < 10 * model.sweep_tolerance
+            np.testing.assert_allclose(fl["phi_c"], tight["phi_c"], rtol=0, atol=10 * model.sweep_tolerance)
+
+
+def test_dilatancy_sweep_tolerance_follows_the_integration_tolerance():
+    from continuum.system import sweep_tolerance
+
+    assert [sweep_tolerance(r) for r in (1e-1, 1e-4, 1e-7, 1e-12)] == [1e-7, 1e-9, 1e-12, 1e-13]
+    sc = load_scene({"name": "t", "species": TERN2, "theta": 25, "depth": 20, "t_end": 10,
+                     "model": {"parameter_set": "default", "numerics": {"cells": 16, "rtol": 1e-6, "atol": 1e-9}}})
+    assert build_system(sc).field_model.sweep_tolerance == pytest.approx(1e-11)
 
 
 def test_band_lu_of_the_newton_matrix_equals_a_dense_solve():
