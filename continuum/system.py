@@ -42,9 +42,9 @@ regularises the yield jump at rest (eps from the scene, default 1e-5).
 Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
 ``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by fixed-point sweeps
-until h moves by less than ``1e-5 rtol`` of itself (:func:`sweep_tolerance`: 1e-9 at the default
-rtol; 1e-7 left 1.3e-7 d in y_com on tern-1.5, and a fixed count of three 2e-5 d at 25 deg but
-7e-3 d at 30 deg). The sweeps start
+until no face's phi moves by more than ``1e-5 rtol`` (times phi_max; :func:`sweep_tolerance`:
+1e-9 at the default rtol; a test on h alone passed falsely after an extrapolated sweep, and a
+fixed count of three sweeps left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). The sweeps start
 from phi of the previous state the integrator evaluated (``start``; else from phi of the
 steady inertial number) and are Anderson(1)-accelerated: the dominant mode of the map, a
 uniform change of phi, has the multiplier ``-beta I/phi`` (plain sweeps oscillate, slowly in
@@ -263,7 +263,7 @@ class Dilatant(FieldModel):
     """
 
     chi_phi: float = 0.0
-    #: sweeps until h moves by less than this fraction between two (at most max_sweeps);
+    #: sweeps until no face's phi moves by more than this times phi_max (at most max_sweeps);
     #: build_system sets it from the integration's rtol (:func:`sweep_tolerance`)
     sweep_tolerance: float = 1e-7
     max_sweeps: int = 30
@@ -328,24 +328,26 @@ class Dilatant(FieldModel):
             # map (a uniform change of phi) has the multiplier -beta I/phi: plain sweeps
             # oscillate and converge slowly in fast flows; one secant step removes that mode
             prev = None
-            single = batch == ()
             for sweep in range(self.max_sweeps):
                 S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
                 h = K / S[..., 0]
                 P_f[..., :-1] = closures.pressure(self.theta, p["a"], h[..., None] * S)
                 rate, I, phi_f, mapped = phi_from(h, P_f[..., :-1])
                 h_next = K / (mapped @ widths)
-                if single:
-                    done = abs(float(h_next) - float(h)) <= self.sweep_tolerance * float(h)
-                else:
-                    done = np.max(np.abs(h_next - h)) <= self.sweep_tolerance * np.max(h)
-                if done:
-                    break
+                # converged when no face's phi moves by more than the tolerance (times phi_max):
+                # a test on h alone (an integral) passed falsely after an extrapolated sweep
+                # (tern-2-snb: h off by 0.04 d at t = 40, Newton then failing 7900 times)
                 residual = mapped - phi_c
+                change = float(np.max(np.abs(residual)))
+                if change <= self.sweep_tolerance * p["phi_max"]:
+                    break
                 if prev is not None and self.acceleration:
                     dr = residual - prev[1]
-                    den = np.sum(dr * dr, axis=-1, keepdims=True)
-                    g = np.sum(residual * dr, axis=-1, keepdims=True) / np.where(den > 0.0, den, 1.0)
+                    den = np.matmul(dr[..., None, :], dr[..., :, None])[..., 0]          # (..., 1)
+                    g = np.matmul(residual[..., None, :], dr[..., :, None])[..., 0]
+                    g /= np.where(den > 0.0, den, 1.0)
+                    # bounded: g = m/(m - 1) removes a mode of multiplier m; |m| < 0.75 here
+                    np.clip(g, -3.0, 0.75, out=g)
                     nxt = mapped - g * (mapped - prev[0])
                 else:
                     nxt = mapped
@@ -589,7 +591,7 @@ class ColouredJacobian:
 
 
 def sweep_tolerance(rtol: float) -> float:
-    """Relative change of h at which the dilatancy sweeps stop, for an integration at ``rtol``.
+    """Change of phi (relative to phi_max) at which the dilatancy sweeps stop, for an integration at ``rtol``.
 
     ``1e-5 rtol`` (1e-9 at the default rtol 1e-4), at most 1e-7 and at least 1e-13: the
     algebraic solve must be far below the integration's tolerance, or BDF's Newton iterations

@@ -264,3 +264,38 @@ def test_model_of_a_small_dem_case_starts_sheared_as_its_dem():
     assert sheared.v[0] == pytest.approx(0.8 * sheared.xi, abs=1e-12)
     # both approach the same steady flow
     assert sheared.v_avg()[-1] == pytest.approx(at_rest.v_avg()[-1], rel=1e-3)
+
+
+def test_warm_started_dilatancy_keeps_the_layer_height_of_cold_sweeps(monkeypatch):
+    # tern-2-snb's sharp start: a sweep test on h alone (an integral) once passed after an
+    # extrapolated sweep far from the fixed point; h came out 0.04 d too high at t = 40 and
+    # Newton failed thousands of times. Plain sweeps from the steady phi (no warm start, no
+    # acceleration) at a tight tolerance are the reference.
+    import dataclasses
+
+    from continuum import solver as solver_module
+    from continuum import system as system_module
+
+    sc = read_scene_file(ROOT / "config/scenes/tern-2-snb.yaml", overrides={"t_end": 60})[0]
+    build = system_module.build_system
+
+    def with_sweeps(**changes):
+        def patched(*args, **kwargs):
+            system = build(*args, **kwargs)
+            return dataclasses.replace(system, field_model=dataclasses.replace(system.field_model, **changes))
+        return patched
+
+    warm = run(sc)
+    monkeypatch.setattr(solver_module, "build_system", with_sweeps(sweep_tolerance=1e-7))
+    loose = run(sc)
+    original_rhs = system_module.System.rhs
+    monkeypatch.setattr(system_module.System, "rhs",
+                        lambda self, y, frozen=None, return_fields=False, start=None:
+                        original_rhs(self, y, frozen, return_fields, None))
+    monkeypatch.setattr(solver_module, "build_system",
+                        with_sweeps(sweep_tolerance=1e-12, acceleration=False, max_sweeps=200))
+    cold = run(sc)
+    for result in (warm, loose):
+        assert np.max(np.abs(result.h - cold.h)) < 1e-4
+        assert np.max(np.abs(result.y_com() - cold.y_com())) < 1e-4
+        assert result.stats["rhs_evaluations"] < 2 * cold.stats["rhs_evaluations"]

@@ -1,8 +1,10 @@
 """The model-only cases of one scene file: resolved scenes, runs, panel figures, overlays."""
 
 import sys
+import time
 
 sys.stderr = open(snakemake.log[0], "w")
+_clock = {"start": time.process_time()}
 
 from pathlib import Path  # noqa: E402
 
@@ -13,6 +15,7 @@ from analysis.compare import formulation_differences, size_classes  # noqa: E402
 from continuum import run, write_outputs  # noqa: E402
 from scene import load_case, write_scene  # noqa: E402
 
+_clock["imported"] = time.process_time()
 out = snakemake.output
 formats = snakemake.config["figure_formats"]
 panels = {}
@@ -27,6 +30,7 @@ for k, name in enumerate(snakemake.params.cases):
                     # in memory, not re-read: the overlays compare beyond the CSV's 8 digits
                     "timeseries": result.timeseries(), "profiles": result.profiles(sc.profile_times())}
 
+_clock["solved"] = time.process_time()
 cases = list(panels.values())
 # laid out by tight_layout: no crop (its extra draw was a third of this job's figure time)
 fg.save(fg.cases_figure("ycom", cases), out.ycom[:-4], formats, crop=False)
@@ -51,3 +55,7 @@ if snakemake.params.overlays:
                       "second": second_ts, "worst": float(table["max_abs_diff_y_com"].max())})
     pd.concat(tables)[["pair", "first", "second", "species", "max_abs_diff_y_com"]].to_csv(out.overlay_table[0], index=False)
     fg.save(fg.overlays_figure(pairs), out.overlays[0][:-4], formats, crop=False)
+
+_clock["drawn"] = time.process_time()
+print(f"CPU: imports {_clock['imported'] - _clock['start']:.2f} s, cases {_clock['solved'] - _clock['imported']:.2f} s, "
+      f"figures {_clock['drawn'] - _clock['solved']:.2f} s", file=sys.stderr)
