@@ -42,9 +42,14 @@ regularises the yield jump at rest (eps from the scene, default 1e-5).
 Dilatancy: ``phi = max(phi_min, phi_max - beta I)`` at faces from the face inertial number,
 cells take the mean of their faces, ``P = G h int_xi^1 phi`` and
 ``h = h_min phi_max / int_0^1 phi``; this algebraic coupling is solved by fixed-point sweeps
-(contraction ~ beta I / (2 phi): a few per cent at 25 deg, more in faster flows) from phi of the
-steady inertial number, until h moves by less than 1e-7 of itself (1.3e-7 d in y_com against 1e-9 on tern-1.5; a
-fixed count of three left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). At the
+until no face's phi moves by more than ``1e-5 rtol`` (times phi_max; :func:`sweep_tolerance`:
+1e-9 at the default rtol; a test on h alone passed falsely after an extrapolated sweep, and a
+fixed count of three sweeps left 2e-5 d in y_com at 25 deg but 7e-3 d at 30 deg). The sweeps start
+from phi of the previous state the integrator evaluated (``start``; else from phi of the
+steady inertial number) and are Anderson(1)-accelerated: the dominant mode of the map, a
+uniform change of phi, has the multiplier ``-beta I/phi`` (plain sweeps oscillate, slowly in
+fast flows). On tern-1.5 this takes 1.7 sweeps per evaluation instead of 3.8, on tern-1.5-30
+2.2 instead of 6.1. At the
 surface face (P = 0) the inertial number is that of the face below: the continuum I stays
 finite at a free surface, and ``I = inf`` there (``phi_min`` in the top half cell) was a
 first-order error in h that dominated the y_com error (0.012 d at 80 cells on tern-1.5).
@@ -218,7 +223,7 @@ class PrescribedVelocity(FieldModel):
             return float(closures.phi_of_I(self.steady_inertial_number, p["phi_max"], p["beta"], self.phi_min))
         return self.phi_fixed
 
-    def fields(self, f, v=None, frozen=None):
+    def fields(self, f, v=None, frozen=None, start=None):
         return self.uniform_fields(f, v)
 
     def face_shear_rates(self, v, dmix_f, P_f, h):
@@ -236,7 +241,7 @@ class FixedPhi(FieldModel):
     def uniform_phi(self) -> float:
         return self.phi_fixed
 
-    def fields(self, f, v, frozen=None):
+    def fields(self, f, v, frozen=None, start=None):
         return self.uniform_fields(f, v)
 
     def face_shear_rates(self, v, dmix_f, P_f, h):
@@ -249,7 +254,8 @@ class FixedPhi(FieldModel):
 
 @dataclasses.dataclass(frozen=True)
 class Dilatant(FieldModel):
-    """Momentum with ``phi(I)`` (default): phi, P and h follow the state, by fixed-point sweeps.
+    """Momentum with ``phi(I)`` (default): phi, P and h follow the state, by fixed-point sweeps
+    (warm-started from ``start``, Anderson(1)-accelerated; see the module docstring).
 
     ``chi_phi`` > 0 (``model.phi_composition``, beyond the paper) makes phi_max that of the
     local composition (:func:`closures.phi_max_of_composition`) at faces 0..nc-1, face values
@@ -257,9 +263,12 @@ class Dilatant(FieldModel):
     """
 
     chi_phi: float = 0.0
-    #: sweeps until h moves by less than this fraction between two (at most max_sweeps)
+    #: sweeps until no face's phi moves by more than this times phi_max (at most max_sweeps);
+    #: build_system sets it from the integration's rtol (:func:`sweep_tolerance`)
     sweep_tolerance: float = 1e-7
     max_sweeps: int = 30
+    #: Anderson(1) acceleration of the sweeps (False: plain fixed-point sweeps)
+    acceleration: bool = True
 
     nonlocal_fields = True
 
@@ -275,7 +284,7 @@ class Dilatant(FieldModel):
         return float(closures.phi_of_I(closures.steady_inertial_number(self.theta, p), p["phi_max"], p["beta"],
                                        self.phi_min))
 
-    def fields(self, f, v, frozen=None):
+    def fields(self, f, v, frozen=None, start=None):
         p = self.params
         geo = self.geometry
         nc = geo.grid.cells
@@ -308,16 +317,43 @@ class Dilatant(FieldModel):
             rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
         else:
             K = self.h_min * p["phi_max"]
-            phi_c = np.full(batch + (nc,), self.initial_phi)
+            if start is not None and np.shape(start) == batch + (nc,):
+                phi_c = np.array(start, dtype=float)
+            else:
+                phi_c = np.full(batch + (nc,), self.initial_phi)
             P_f = np.zeros(batch + (nc + 1,))
-            for _ in range(self.max_sweeps):
+            widths = geo.widths
+            # Anderson(1) acceleration of the sweeps phi_c -> T(phi_c): x+ = T(x) - g (T(x) - T(x-)),
+            # g the least-squares step on the residuals r = T(x) - x. The dominant mode of the
+            # map (a uniform change of phi) has the multiplier -beta I/phi: plain sweeps
+            # oscillate and converge slowly in fast flows; one secant step removes that mode
+            prev = None
+            for sweep in range(self.max_sweeps):
                 S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
                 h = K / S[..., 0]
                 P_f[..., :-1] = closures.pressure(self.theta, p["a"], h[..., None] * S)
-                rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
-                h_next = K / (phi_c @ geo.widths)
-                if np.max(np.abs(h_next - h)) <= self.sweep_tolerance * np.max(h):
+                rate, I, phi_f, mapped = phi_from(h, P_f[..., :-1])
+                h_next = K / (mapped @ widths)
+                # converged when no face's phi moves by more than the tolerance (times phi_max):
+                # a test on h alone (an integral) passed falsely after an extrapolated sweep
+                # (tern-2-snb: h off by 0.04 d at t = 40, Newton then failing 7900 times)
+                residual = mapped - phi_c
+                change = float(np.max(np.abs(residual)))
+                if change <= self.sweep_tolerance * p["phi_max"]:
                     break
+                if prev is not None and self.acceleration:
+                    dr = residual - prev[1]
+                    den = np.matmul(dr[..., None, :], dr[..., :, None])[..., 0]          # (..., 1)
+                    g = np.matmul(residual[..., None, :], dr[..., :, None])[..., 0]
+                    g /= np.where(den > 0.0, den, 1.0)
+                    # bounded: g = m/(m - 1) removes a mode of multiplier m; |m| < 0.75 here
+                    np.clip(g, -3.0, 0.75, out=g)
+                    nxt = mapped - g * (mapped - prev[0])
+                else:
+                    nxt = mapped
+                prev = (mapped, residual)
+                phi_c = nxt
+            phi_c = mapped
             h = h_next
         gd[..., -1] = gd[..., -2]
         return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
@@ -459,15 +495,20 @@ class System:
         v = Y[..., ne, :] if self.solve_momentum else None
         return f, v
 
-    def fields(self, f, v, frozen=None):
-        """The algebraic fields of a state (see :class:`FieldModel`)."""
-        return self.field_model.fields(f, v, frozen)
+    def fields(self, f, v, frozen=None, start=None):
+        """The algebraic fields of a state (see :class:`FieldModel`); ``start``: phi of a nearby state."""
+        return self.field_model.fields(f, v, frozen, start)
 
     # -- right-hand side --------------------------------------------------------------
-    def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False):
-        """Time derivative of the state (any leading batch shape)."""
+    def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False, start=None):
+        """Time derivative of the state (any leading batch shape).
+
+        ``start``: cell phi of a nearby state (the previous call's ``fields["phi_c"]``), where
+        the dilatancy sweeps begin (:class:`Dilatant`); the result does not depend on it
+        beyond the sweeps' tolerance.
+        """
         f, v = self.unpack(y)
-        fl = self.fields(f, v, frozen)
+        fl = self.fields(f, v, frozen, start)
         dfdt = self.transport.rates(f, fl)
         out = np.empty(y.shape[:-1] + (self.grid.cells, self.n_vars))
         ne = self.evolved.size
@@ -477,9 +518,9 @@ class System:
         out = out.reshape(y.shape)
         return (out, fl) if return_fields else out
 
-    def jacobian(self, y: np.ndarray) -> sparse.csc_matrix:
-        """Block-tridiagonal finite-difference Jacobian (see :class:`ColouredJacobian`)."""
-        return self.colouring.matrix(y)
+    def jacobian(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
+        """Block-tridiagonal finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` as for :meth:`rhs`)."""
+        return self.colouring.matrix(y, start)
 
     @functools.cached_property
     def colouring(self) -> "ColouredJacobian":
@@ -523,14 +564,14 @@ class ColouredJacobian:
         self.indices = self.rows.astype(np.int32)
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n))]).astype(np.int32)
 
-    def values(self, y: np.ndarray) -> np.ndarray:
+    def values(self, y: np.ndarray, start=None) -> np.ndarray:
         """Entries on the pattern ``(rows, cols)``."""
         system = self.system
         model = system.field_model
         frozen = None
         if model.nonlocal_fields:
             f, v = system.unpack(y)
-            frozen = model.freeze(system.fields(f, v), self.colors + 1)
+            frozen = model.freeze(system.fields(f, v, start=start), self.colors + 1)
         step = 1e-7 * np.maximum(1e-3, np.abs(y))
         Y = np.repeat(y[None, :], self.colors + 1, axis=0)
         Y[self.column_color, np.arange(system.size)] += step
@@ -545,8 +586,20 @@ class ColouredJacobian:
             cells[..., ns - 1] = -cells[..., : ns - 1].sum(axis=-1)
         return D[self.row_color, self.rows] / step[self.cols]
 
-    def matrix(self, y: np.ndarray) -> sparse.csc_matrix:
-        return sparse.csc_matrix((self.values(y), self.indices, self.indptr), shape=self.shape)
+    def matrix(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
+        return sparse.csc_matrix((self.values(y, start), self.indices, self.indptr), shape=self.shape)
+
+
+def sweep_tolerance(rtol: float) -> float:
+    """Change of phi (relative to phi_max) at which the dilatancy sweeps stop, for an integration at ``rtol``.
+
+    ``1e-5 rtol`` (1e-9 at the default rtol 1e-4), at most 1e-7 and at least 1e-13: the
+    algebraic solve must be far below the integration's tolerance, or BDF's Newton iterations
+    see its scatter (the sweeps start from the previous state's phi) and fail. A fixed 1e-7
+    cost tern-1.5-30 at rtol 1e-6 to t = 1500 2766 RHS and 193 Jacobians instead of 1976 and
+    122; at rtol 1e-4 1e-9 takes 764 RHS against 795 for 1e-7.
+    """
+    return float(min(1e-7, max(1e-13, 1e-5 * rtol)))
 
 
 def build_system(scene, grid: Grid | None = None, h_min: float | None = None) -> System:
@@ -579,7 +632,8 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
     elif not model["dilatancy"]:
         field_model = FixedPhi(**common, phi_fixed=phi_fixed)
     else:
-        field_model = Dilatant(**common, chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0)
+        field_model = Dilatant(**common, chi_phi=float(params["chi_phi"]) if model["phi_composition"] else 0.0,
+                               sweep_tolerance=sweep_tolerance(float(num["rtol"])))
     pairs = closures.segregation_pairs(d, params, scene.theta, lift, pair_rows,
                                        model=model["segregation_force"])
     transport = SpeciesTransport(geometry=geometry, diameters=d, theta=scene.theta, c=float(params["c"]),
