@@ -137,10 +137,11 @@ def test_tiny_scene_through_slurm_equals_local_run(tmp_path, slurm_cluster):
 
 
 def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, slurm_cluster):
-    # one rank, long enough to outlast a 1-minute limit (about 2 min of LAMMPS on one
-    # core: 1.6e6 steps of 166 spheres), restarts every 5 time units (settling, which is
-    # not resumable, takes about 15 s)
-    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=150.0, seeds=[1]).parent
+    # one rank, long enough to outlast a 1-minute limit at least twice: t = 150 (1.6e6 steps of
+    # 166 spheres) took just under a minute on an idle core after the faster settling of
+    # 2026-12-15 (LAMMPS finished, the job was killed writing its record), so t = 300 (about
+    # 2 min); restarts every 5 time units (settling, which is not resumable, takes about 15 s)
+    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=300.0, seeds=[1]).parent
     scene_file = scenes / "tiny-dem.yaml"
     scene = yaml.safe_load(scene_file.read_text())
     scene["dem"]["sampling"].update(dump_interval=10.0, restart_interval=5.0, thermo_interval=5.0)
