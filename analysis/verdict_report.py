@@ -73,9 +73,11 @@ def _fmt(x) -> str:
     return html.escape(str(x))
 
 
-def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]], title: str = "Verdicts") -> str:
+def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]], title: str = "Verdicts",
+                 threshold: float = 2.0) -> str:
     """A self-contained HTML page: a row per case (observables, verdict each, coloured by the
-    worst), linking to the case's figures embedded (base64 PNG) below, then the full table."""
+    worst), linking to the case's figures embedded (base64 PNG) below, then the full table.
+    ``threshold`` is the z the verdicts were judged at (config ``verdicts.z_threshold``)."""
     rows, sections = [], []
     for case, block in table.groupby("case", sort=True):
         worst = worst_verdict(list(block["verdict"]))
@@ -105,7 +107,8 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
             " td,th{border:1px solid #bbb;padding:2px 6px;vertical-align:top}</style></head><body>"
             f"<h2>{html.escape(title)}</h2>"
             "<p>Model minus DEM against the combined one-sigma budget (DEM seed standard error, "
-            "calibration band, small-scale systematic): <b>agrees</b> z &le; 2, <b>deviates</b> z &gt; 2 "
+            "calibration band, small-scale terms of base, depth and start-up shear): "
+            f"<b>agrees</b> z &le; {threshold:g}, <b>deviates</b> z &gt; {threshold:g} "
             "(largest term named), <b>inconclusive</b> where the DEM signal is not above twice its "
             "uncertainty or no uncertainty was measured. Hover a cell for its note.</p>"
             "<table id='verdicts'><tr><th>case</th><th>DEM seeds</th><th>verdict</th><th>observables</th>"

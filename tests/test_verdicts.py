@@ -256,3 +256,17 @@ def test_profile_verdicts_judge_the_last_concentration_profile_against_the_seed_
         assert "30 bins" in row["note"] and "calibration not measured" in row["note"]
         if shift:
             assert row["difference_rms"] == pytest.approx(0.2, abs=0.03)
+
+
+def test_verdict_page_states_the_threshold_it_was_judged_at_and_colours_by_the_worst_verdict():
+    from analysis.verdict_report import COLOURS, verdict_html
+
+    table = pd.DataFrame([
+        {"case": "a", "n_seeds": 3, "observable": "v_avg", "verdict": "agrees", "z": 1.0, "note": "",
+         "base_slip_fraction": 0.1, "base_slip_excess": 0.05},
+        {"case": "a", "n_seeds": 3, "observable": "f_L(y) at t=400", "verdict": "deviates", "z": 4.2, "note": "",
+         "base_slip_fraction": 0.1, "base_slip_excess": 0.05}])
+    page = verdict_html(table, {"a": []}, threshold=3)
+    assert "z &le; 3," in page and "z &gt; 3 " in page
+    first_row = page.split("<table id='verdicts'>", 1)[1].split("</tr>", 2)[1]
+    assert COLOURS["deviates"] in first_row and "f_L(y) at t=400" in page

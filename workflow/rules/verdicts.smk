@@ -89,5 +89,6 @@ rule verdicts:
         runtime=5,
     params:
         cases=DEM_CASES,
+        threshold=config["verdicts"]["z_threshold"],
     script:
         "../scripts/verdicts.py"

@@ -12,5 +12,5 @@ inp, out = snakemake.input, snakemake.output
 table = pd.concat([pd.read_csv(p) for p in inp.tables], ignore_index=True)
 table.to_csv(out.table, index=False, float_format="%.6g")
 figures = {case: [fig] for case, fig in zip(snakemake.params.cases, inp.figures)}
-open(out.page, "w").write(verdict_html(table, figures))
+open(out.page, "w").write(verdict_html(table, figures, threshold=snakemake.params.threshold))
 print(table.groupby("verdict").size().to_string(), file=sys.stderr)
