@@ -253,3 +253,28 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     level = np.sqrt(np.mean(dem_ts["v_avg"] ** 2))
     if np.isfinite(box.loc["v_avg", "value"]):
         assert verdicts.loc["v_avg", "sigma_small_scale_box"] == pytest.approx(box.loc["v_avg", "value"] * level, rel=0.05)
+
+
+def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
+    """The scale and no-slip studies' short runs of the default config resolve (no model restart
+    past their end: tern-2-lnb restarts its own run's model at t = 200), and a study that could
+    not run (a rougher base too wide for the small box) stops the DAG with one line, exit 2."""
+    import yaml
+
+    from scene import load_case
+
+    lnb = load_case(ROOT / "config/scenes/tern-2-lnb.yaml", "tern-2-lnb", "small",
+                    {"t_end": 150, "dem": {"restart_model_at": None, "base_roughness": {"d": 2.0, "layers": 2.0}}})
+    assert lnb.t_end == 150 and lnb.dem["restart_model_at"] is None
+    text = snakemake("-n", "-F", "--cores", "1").stdout
+    assert "results/tern-2-lnb.small-base2x1/dem/seed1/in.chute" in text
+    assert "results/tern-2-lnb.small-base2x2/dem/seed1/in.chute" in text
+    assert "results/tern-1.5.small-depth28-noshear/dem/seed1/in.chute" in text
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"accuracy": {"base_roughness": {"bases": [{"d": 3.0, "layers": 1}]}}}))
+    proc = snakemake("-n", "--cores", "1", "--configfile", str(ROOT / "config/config.yaml"), str(bad), check=False)
+    refusals = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert refusals == [
+        "error: config accuracy (tern-2-lnb.small-base3x1): dem.base_roughness.d: base sphere diameter 3 is wider "
+        "than a quarter of the dem.base 8 d_s (the base needs several spheres across)"]

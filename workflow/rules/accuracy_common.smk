@@ -10,6 +10,34 @@ if not SUITES_DIR.is_absolute() and not SUITES_DIR.is_dir():
     SUITES_DIR = Path(workflow.basedir) / SUITES_DIR
 
 
+#: the derived runs are short (accuracy t_end): a model restart from the scene's own run (at,
+#: say, t = 200 of tern-2-lnb) is not theirs
+SHORT_RUN = {"restart_model_at": None}
+
+
+def _checked_derived_cases(table):
+    """Every derived case through the checks its jobs will run (scene, deck, the matched model's
+    window), at DAG time: a
+    study that could not run stops the workflow before any job, as a bad scene does."""
+    from lammps_inputs.layout import check_scene
+
+    for case, facts in table.items():
+        if facts.get("suite"):
+            continue
+        try:
+            sc = scenes.load_case(
+                facts["file"], facts["name"], facts["variant"], facts["changes"]
+            )
+            check_scene(sc)
+            if facts.get("matched_model"):
+                scenes.check_model_run(sc)
+        except scenes.SceneError as exc:
+            refuse_scene(
+                scenes.SceneError(f"config accuracy ({case})", exc.field, exc.reason)
+            )
+    return table
+
+
 def _accuracy_cases():
     """DEM cases of the DEM suite and of the DEM scale study, added to the case table.
 
@@ -57,7 +85,7 @@ def _accuracy_cases():
             base,
             seeds=[seed],
             label=f"second seed ({seed})",
-            changes={"t_end": scale["t_end"], "dem": {"seeds": [seed]}},
+            changes={"t_end": scale["t_end"], "dem": {"seeds": [seed], **SHORT_RUN}},
         )
         # the terms of the verdicts' budget: each run with the model matched to it (the
         # model carries what the change does to the physics; analysis.accuracy.small_scale_terms)
@@ -66,7 +94,7 @@ def _accuracy_cases():
             matched,
             label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
             term=("box", "small (reference)"),
-            changes={"t_end": scale["t_end"], "dem": {"base": box}},
+            changes={"t_end": scale["t_end"], "dem": {"base": box, **SHORT_RUN}},
         )
         if scale["paper_depth"]:
             depth = scenes.load_scene(facts["file"], case=facts["name"]).depth
@@ -75,7 +103,7 @@ def _accuracy_cases():
                 matched,
                 label=deep,
                 term=("depth", "small (reference)"),
-                changes={"t_end": scale["t_end"], "depth": depth},
+                changes={"t_end": scale["t_end"], "depth": depth, "dem": SHORT_RUN},
             )
             if scale["no_start_shear"]:
                 table[f"{reference}-depth{depth:g}-noshear"] = dict(
@@ -85,7 +113,7 @@ def _accuracy_cases():
                     changes={
                         "t_end": scale["t_end"],
                         "depth": depth,
-                        "dem": {"start_shear": 0},
+                        "dem": {"start_shear": 0, **SHORT_RUN},
                     },
                 )
     rough = ACCURACY["base_roughness"]
@@ -117,13 +145,13 @@ def _accuracy_cases():
                 "base": {"d": d, "layers": layers},
                 "changes": {
                     "t_end": rough["t_end"],
-                    "dem": {"base_roughness": {"d": d, "layers": layers}},
+                    "dem": {"base_roughness": {"d": d, "layers": layers}, **SHORT_RUN},
                 },
             }
     return table
 
 
-ACCURACY_CASES = _accuracy_cases()
+ACCURACY_CASES = _checked_derived_cases(_accuracy_cases())
 if set(CASES) & set(ACCURACY_CASES):
     raise WorkflowError(
         f"accuracy case names clash with scene cases: {sorted(set(CASES) & set(ACCURACY_CASES))}"
