@@ -152,8 +152,15 @@ def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
         ``resolved`` (value above twice that noise), ``t_compared`` (the last common time) and
         ``note``.
     """
+    return small_scale_terms_of({label: model_minus_dem(*dirs) for label, dirs in runs.items()},
+                                variants, t_min, flowing_v_avg)
+
+
+def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[tuple[str, str, str]],
+                         t_min: float = 0.0, flowing_v_avg: float = 0.1) -> pd.DataFrame:
+    """:func:`small_scale_terms` from each run's :func:`model_minus_dem` table (already read,
+    e.g. for a figure of the same differences)."""
     rows = []
-    tables = {label: model_minus_dem(*dirs) for label, dirs in runs.items()}
     # the seed spread of one-seed pairs: from the first run with several seeds (the reference)
     fallback = next((t for t in tables.values() if any(c.startswith("sd_") for c in t.columns)), None)
     for term, label, baseline in variants:
@@ -208,10 +215,16 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
         the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
         RMS DEM level) and ``ycom_rms_<sp>`` (d_s).
     """
+    return base_roughness_effects_of(
+        {label: (read_tables(dem), read_tables(model)) for label, (dem, model) in runs.items()}, bases)
+
+
+def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
+    """:func:`base_roughness_effects` from tables already read: label ->
+    ``((dem_ts, dem_prof), (model_ts, model_prof))``."""
     from .compare import model_at_dem
     from .verdicts import base_slip
 
-    tables = {label: (read_tables(dem), read_tables(model)) for label, (dem, model) in runs.items()}
     t_common = min(min(d[0]["t"].max(), m[0]["t"].max()) for d, m in tables.values())
     rows = []
     for label, ((dem_ts, dem_prof), (model_ts, model_prof)) in tables.items():

@@ -51,8 +51,7 @@ def _main(argv) -> int:
         return _shear_main(args, sc)
     sc = sc.at_variant(args.variant)
     check_scene(sc)
-    if shutil.which(args.lmp) is None:
-        raise scene.SceneError("<command line>", "--lmp", f"no LAMMPS executable '{args.lmp}' (not a file, not on PATH)")
+    _require_lmp(args.lmp)
     out = scene.check_output_dir(args.out, OUTPUTS)
     meta = out / "dem.json"
     # a directory with a deck of the same scene and seed is resumed, not rebuilt
@@ -63,14 +62,28 @@ def _main(argv) -> int:
               f"dt = {info.dt:.6g} (shortest collision time {info.collision_time:.6g}), "
               f"{info.end_step} steps after the tilt", flush=True)
     if args.run:
-        try:
-            res = run_deck(args.out, ranks=args.ranks, lmp=args.lmp)
-        except LammpsError as exc:
-            print(f"error: {exc}", file=sys.stderr)
+        res = _run_or_report(run_deck, args.out, ranks=args.ranks, lmp=args.lmp)
+        if res is None:
             return 3
         print(f"lammps_inputs: {args.out} complete (resumed from step {res.resumed_from})" if res.resumed_from
               is not None else f"lammps_inputs: {args.out} complete", flush=True)
     return 0
+
+
+def _require_lmp(lmp: str) -> None:
+    """Refuse a LAMMPS executable that is neither a file nor on PATH (a user's mistake: exit 2)."""
+    if shutil.which(lmp) is None:
+        raise scene.SceneError("<command line>", "--lmp", f"no LAMMPS executable '{lmp}' (not a file, not on PATH)")
+
+
+def _run_or_report(run, *args, **kwargs):
+    """``run(*args, **kwargs)``; a LAMMPS failure is printed as one ``error:`` line and gives None
+    (the caller exits 3)."""
+    try:
+        return run(*args, **kwargs)
+    except LammpsError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return None
 
 
 def _shear_main(args, sc) -> int:
@@ -78,8 +91,7 @@ def _shear_main(args, sc) -> int:
     from .shear_deck import DECK_FILE, build_shear_deck, check_shear_scene, run_shear_deck
 
     check_shear_scene(sc)
-    if shutil.which(args.lmp) is None:
-        raise scene.SceneError("<command line>", "--lmp", f"no LAMMPS executable '{args.lmp}' (not a file, not on PATH)")
+    _require_lmp(args.lmp)
     out = scene.check_output_dir(args.out, (DECK_FILE, "in.contact", "data.init", "dem.json"))
     with scene.atomic_output_dir(out) as tmp:
         meta = build_shear_deck(sc, args.seed, tmp, lmp=args.lmp)
@@ -87,10 +99,7 @@ def _shear_main(args, sc) -> int:
           f"{meta['n_atoms']['bottom_wall']} + {meta['n_atoms']['top_wall']}, V = {meta['shear']['velocity']:.4g}, "
           f"{meta['end_step']} sheared steps", flush=True)
     if args.run:
-        try:
-            run_shear_deck(args.out, lmp=args.lmp, ranks=args.ranks or 1)
-        except LammpsError as exc:
-            print(f"error: {exc}", file=sys.stderr)
+        if _run_or_report(run_shear_deck, args.out, lmp=args.lmp, ranks=args.ranks or 1) is None:
             return 3
         print(f"lammps_inputs: {args.out} complete", flush=True)
     return 0

@@ -772,13 +772,17 @@ def _check_physics(data: dict, origin: str) -> None:
     if data["dem"] is not None:
         if not (0.0 < theta <= 45.0):
             raise SceneError(origin, "theta", f"a DEM scene needs 0 < theta <= 45 degrees, got {theta}")
-        contact = data["dem"]["contact"]
-        if not (0.0 < contact["restitution"] < 1.0):
-            raise SceneError(origin, "dem.contact.restitution", f"must lie in (0, 1), got {contact['restitution']}")
-        for key in ("kn", "kt_over_kn", "friction", "collision_steps"):
-            if not contact[key] > 0:
-                raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
+        _check_contact(data["dem"]["contact"], origin)
         _check_dem_settings(data, origin)
+
+
+def _check_contact(contact: dict, origin: str) -> None:
+    """``dem.contact``, the same for chutes and shear cells: restitution in (0, 1), the rest positive."""
+    if not (0.0 < contact["restitution"] < 1.0):
+        raise SceneError(origin, "dem.contact.restitution", f"must lie in (0, 1), got {contact['restitution']}")
+    for key in ("kn", "kt_over_kn", "friction", "collision_steps"):
+        if not contact[key] > 0:
+            raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
 
 
 def _check_shear_cell(data: dict, origin: str) -> None:
@@ -788,12 +792,7 @@ def _check_shear_cell(data: dict, origin: str) -> None:
 
     check_shear(data, origin)
     _check_output(data, origin)
-    contact = data["dem"]["contact"]
-    if not (0.0 < contact["restitution"] < 1.0):
-        raise SceneError(origin, "dem.contact.restitution", f"must lie in (0, 1), got {contact['restitution']}")
-    for key in ("kn", "kt_over_kn", "friction", "collision_steps"):
-        if not contact[key] > 0:
-            raise SceneError(origin, f"dem.contact.{key}", f"must be positive, got {contact[key]}")
+    _check_contact(data["dem"]["contact"], origin)
     _whole_numbers(data)
     _check_dem_settings(data, origin)
 

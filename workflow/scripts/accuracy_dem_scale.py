@@ -10,7 +10,7 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd  # noqa: E402
 
 from analysis import figures as fg  # noqa: E402
-from analysis.accuracy import dem_scale_differences, model_minus_dem, small_scale_terms  # noqa: E402
+from analysis.accuracy import dem_scale_differences, model_minus_dem, small_scale_terms_of  # noqa: E402
 from analysis.accuracy_figures import dem_scale_figure, small_scale_figure  # noqa: E402
 from scene import load_scene  # noqa: E402
 
@@ -29,13 +29,13 @@ runs = {"small (reference)": (ref_dir, Path(inp.ref_model).parent)}
 for label, model_ts in zip(par.term_labels, inp.models):
     runs[label] = (variants[label][0], Path(model_ts).parent)
 terms = [tuple(t) for t in par.terms]
-small_scale_terms(runs, terms, t_min=par.t_min).to_csv(out.terms, index=False, float_format="%.6g")
+differences = {label: model_minus_dem(*dirs) for label, dirs in runs.items()}
+small_scale_terms_of(differences, terms, t_min=par.t_min).to_csv(out.terms, index=False, float_format="%.6g")
 dem_runs = {"small (reference)": pd.read_csv(inp.ref_timeseries),
             **{lab: pd.read_csv(Path(d) / "timeseries.csv") for lab, (d, _) in same_depth.items()}}
 t_max = min(ts["t"].max() for ts in dem_runs.values())
 dem_runs = {k: v[v["t"] <= t_max + 1e-9] for k, v in dem_runs.items()}
 fg.save(dem_scale_figure(sc.species_names, sc.diameters, dem_runs), out.figure[:-4], snakemake.config["figure_formats"])
-differences = {label: model_minus_dem(*dirs) for label, dirs in runs.items()}
 t_max = min(d.index.max() for d in differences.values())
 differences = {k: d[d.index <= t_max + 1e-9] for k, d in differences.items()}
 fg.save(small_scale_figure(sc.species_names, sc.diameters, differences, terms),
