@@ -62,6 +62,7 @@ rule dem_run:
     conda:
         "../envs/segbench.yaml"
     threads: dem_ranks
+    priority: dem_priority
     resources:
         tasks=dem_ranks,
         # one CPU per MPI rank: the SLURM executor asks for tasks x cpus_per_task CPUs

@@ -11,10 +11,9 @@ DEM_RUNTIME_MARGIN = 2.0
 DEM_RUNTIME_BOUNDS = (15, 24 * 60)
 
 
-def dem_runtime(wildcards, threads):
-    """Minutes one DEM attempt asks for: the estimated cost of the whole run (settling and
-    the tilted run; flowing spheres only) on ``threads`` ranks, times the margin."""
-    import math
+def dem_cost_seconds(wildcards):
+    """Estimated wall time (s) of one whole DEM run (settling and the tilted run; flowing
+    spheres only) on one idle core."""
 
     from lammps_inputs import contact
     from lammps_inputs.layout import flowing_counts
@@ -30,12 +29,19 @@ def dem_runtime(wildcards, threads):
     dt = contact.time_step(pairs, dem["contact"]["collision_steps"])
     # the base settles for up to 20 time units (lammps_inputs.deck), the layer up to settle.max_time
     steps = (sc.t_end + dem["settle"]["max_time"] + 20.0) / dt
-    seconds = (
-        steps
-        * sum(flowing_counts(sc))
-        * DEM_NS_PER_ATOM_STEP
-        * 1e-9
-        / (threads * DEM_PARALLEL_EFFICIENCY)
-    )
+    return steps * sum(flowing_counts(sc)) * DEM_NS_PER_ATOM_STEP * 1e-9
+
+
+def dem_runtime(wildcards, threads):
+    """Minutes one DEM attempt asks for: the estimated cost on ``threads`` ranks times the margin."""
+    import math
+
+    seconds = dem_cost_seconds(wildcards) / (threads * DEM_PARALLEL_EFFICIENCY)
     low, high = DEM_RUNTIME_BOUNDS
     return int(min(high, max(low, math.ceil(DEM_RUNTIME_MARGIN * seconds / 60.0))))
+
+
+def dem_priority(wildcards):
+    """Scheduling priority of a DEM run: its estimated core-minutes, so that the longest runs
+    start first and the last minutes of a run are not one long job on one busy core."""
+    return round(dem_cost_seconds(wildcards) / 60.0, 1)
