@@ -216,22 +216,26 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
 
 
 def profile_verdicts(case: str, model_prof_at: pd.DataFrame, dem_prof: pd.DataFrame, dem_ts: pd.DataFrame,
-                     t: float | None = None, threshold: float = Z_THRESHOLD) -> pd.DataFrame:
+                     band_prof_at: pd.DataFrame | None = None, t: float | None = None,
+                     threshold: float = Z_THRESHOLD) -> pd.DataFrame:
     """Verdicts on the concentration profiles ``f_i(y)`` at one DEM profile time (default the
     last: the steady profiles of a run long enough to reach them), one row per species.
 
     The difference is taken over the bins inside the DEM layer (``0 < y < h``, h of the DEM at
     that time) with the model at the same bins (:func:`analysis.compare.model_at_dem`); the
-    budget is the DEM seed standard error per bin (``f_<sp>_sd / sqrt(n_seeds)``); the
-    calibration band and the small-scale terms are timeseries only, so they are "not measured"
-    here and the note says so. The signal is the RMS change of ``f_i`` since ``t = 0``.
-    Observable names are ``f_<sp>(y) at t=<t>``.
+    budget is the DEM seed standard error per bin (``f_<sp>_sd / sqrt(n_seeds)``) and, given
+    ``band_prof_at`` (the model's one-sigma calibration band at the same bins, ``t, y,
+    f_<sp>``), the calibration term per bin; the small-scale terms are measured on the
+    timeseries only and are left out here. The signal is the RMS change of ``f_i`` since
+    ``t = 0``. Observable names are ``f_<sp>(y) at t=<t>``.
     """
     times = np.sort(dem_prof["t"].unique())
     t = float(times[-1] if t is None else times[np.argmin(np.abs(times - t))])
     dem_t = dem_prof[np.isclose(dem_prof["t"], t)].sort_values("y")
     dem_0 = dem_prof[np.isclose(dem_prof["t"], times[0])].set_index("y")
     mod_t = model_prof_at[np.isclose(model_prof_at["t"], t)].set_index("y")
+    band_t = (band_prof_at[np.isclose(band_prof_at["t"], t)].set_index("y")
+              if band_prof_at is not None else pd.DataFrame())
     h = float(np.interp(t, dem_ts["t"], dem_ts["h"]))
     dem_t = dem_t[(dem_t["y"] > 0) & (dem_t["y"] < h) & dem_t["y"].isin(mod_t.index)]
     n = dem_t["n_seeds"].to_numpy(dtype=float) if "n_seeds" in dem_t else np.ones(len(dem_t))
@@ -251,7 +255,9 @@ def profile_verdicts(case: str, model_prof_at: pd.DataFrame, dem_prof: pd.DataFr
                if f"f_{sp}_sd" in dem_0 and n.max() >= 2 else np.full(len(dem_t), np.nan))
         signal = _rms((f_dem - f0)[ok])
         signal_sigma = _rms(np.hypot(se, se0)[ok]) if np.isfinite(se).any() else float("nan")
-        verdict = judge(f"f_{sp}(y) at t={t:g}", d[ok], {"dem_seeds": se[ok], "calibration": np.nan},
+        calibration = (band_t.reindex(dem_t["y"])[f"f_{sp}"].to_numpy(dtype=float)[ok]
+                       if f"f_{sp}" in band_t else np.nan)
+        verdict = judge(f"f_{sp}(y) at t={t:g}", d[ok], {"dem_seeds": se[ok], "calibration": calibration},
                         signal, signal_sigma, threshold, required=("dem_seeds",))
         row = {"case": case, "n_seeds": int(n.max()) if n.size else 1, **verdict.as_row()}
         row["note"] = "; ".join(filter(None, [row["note"], f"{int(ok.sum())} bins, 0 < y < h = {h:.3g}"]))

@@ -5,9 +5,11 @@ pressure ratio, ``c`` of the drag) come with a covariance from their fits (``fit
 parameter set: per fit ``sd`` and, when recorded, ``correlation``). Fits of different data
 sets are taken as independent: the covariance is block diagonal, one block per fit.
 
-Two ways to carry it into an observable ``q`` (a column of ``timeseries.csv``):
+Two ways to carry it into an observable ``q`` (a column of ``timeseries.csv``, or of the
+profiles at the DEM's bins):
 
-- :func:`linear_band`: linear sensitivities, one extra solve per parameter,
+- :func:`linear_band` (:func:`linear_bands` for several tables of the same solves): linear
+  sensitivities, one extra solve per parameter,
   ``J_k = (q(p + s_k e_k) - q(p)) / s_k`` (a one-sigma step, so the secant spans the band
   it predicts), ``var q = J C J^T``;
 - :func:`ensemble_band`: brute force, the sample sd of ``q`` over parameter sets drawn from
@@ -17,7 +19,7 @@ Two ways to carry it into an observable ``q`` (a column of ``timeseries.csv``):
 from __future__ import annotations
 
 import dataclasses
-from typing import Callable, Mapping
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -100,9 +102,9 @@ def model_timeseries(scene, t_eval: np.ndarray, **run_kwargs) -> pd.DataFrame:
     return run(scene, t_eval=t_eval, **run_kwargs).timeseries()
 
 
-def linear_band(scene, cov: ParameterCovariance, t_eval: np.ndarray,
-                solve: Callable[..., pd.DataFrame] = model_timeseries, **run_kwargs) -> pd.DataFrame:
-    """One-sigma band of every timeseries column by linear sensitivities (module docstring).
+def linear_bands(scene, cov: ParameterCovariance, solve: Callable[..., Mapping[str, pd.DataFrame]],
+                 keys: Mapping[str, Sequence[str]], **run_kwargs) -> dict[str, pd.DataFrame]:
+    """One-sigma bands of several tables from the same solves, by linear sensitivities.
 
     Parameters
     ----------
@@ -110,43 +112,68 @@ def linear_band(scene, cov: ParameterCovariance, t_eval: np.ndarray,
         The case, with the parameter values of ``cov.mean``.
     cov : ParameterCovariance
         The fitted parameters' covariance.
-    t_eval : array
-        Output times.
     solve : callable
-        ``solve(scene, t_eval, **run_kwargs) -> DataFrame`` (default: the model's timeseries).
+        ``solve(scene, **run_kwargs) -> {name: DataFrame}``: the tables of one model run, each
+        with the same rows for every parameter set (e.g. the timeseries at fixed times and the
+        profiles at the DEM's bins).
+    keys : mapping
+        Per table name, the columns that identify a row (``("t",)``, ``("t", "y")``); every
+        other column gets a band.
 
     Returns
     -------
-    DataFrame
-        ``t`` and the one-sigma of every other column; ``attrs["sensitivity"]`` holds the
-        Jacobian per parameter (DataFrame per name) and ``attrs["steps"]`` the step used
-        (a step that leaves the steady-flow window is taken to the other side).
+    dict of DataFrame
+        Per table its key columns and the one-sigma of every other column;
+        ``attrs["sensitivity"]`` holds the Jacobian per parameter (DataFrame per name) and
+        ``attrs["steps"]`` the step used (a step that leaves the steady-flow window is taken to
+        the other side).
     """
-    base = solve(scene, t_eval, **run_kwargs)
-    columns = [c for c in base.columns if c != "t"]
-    jac, steps = {}, {}
-    for name, mean, sd in zip(cov.names, cov.mean, cov.sd):
+    base = solve(scene, **run_kwargs)
+    columns = {name: [c for c in table.columns if c not in keys[name]] for name, table in base.items()}
+    jac = {name: {} for name in base}
+    steps = {}
+    for param, mean, sd in zip(cov.names, cov.mean, cov.sd):
         if sd == 0:
-            jac[name] = np.zeros((len(base), len(columns)))
-            steps[name] = 0.0
+            for name, table in base.items():
+                jac[name][param] = np.zeros((len(table), len(columns[name])))
+            steps[param] = 0.0
             continue
         for step in (sd, -sd):
             try:
-                moved = solve(_with_values(scene, {name: mean + step}), t_eval, **run_kwargs)
+                moved = solve(_with_values(scene, {param: mean + step}), **run_kwargs)
             except ModelError:
                 continue
             break
         else:
-            raise ModelError(f"{scene.name}: the model runs neither at {name} + 1 sigma nor at - 1 sigma")
-        jac[name] = (moved[columns].to_numpy() - base[columns].to_numpy()) / step
-        steps[name] = float(step)
-    J = np.stack([jac[n] for n in cov.names], axis=-1)            # (T, C, P)
-    var = np.einsum("tcp,pq,tcq->tc", J, cov.covariance, J)
-    out = pd.DataFrame(np.sqrt(np.clip(var, 0, None)), columns=columns)
-    out.insert(0, "t", base["t"].to_numpy())
-    out.attrs["sensitivity"] = {n: pd.DataFrame(jac[n], columns=columns) for n in cov.names}
-    out.attrs["steps"] = steps
+            raise ModelError(f"{scene.name}: the model runs neither at {param} + 1 sigma nor at - 1 sigma")
+        for name, table in base.items():
+            cols = columns[name]
+            jac[name][param] = (moved[name][cols].to_numpy(dtype=float) - table[cols].to_numpy(dtype=float)) / step
+        steps[param] = float(step)
+    out = {}
+    for name, table in base.items():
+        cols = columns[name]
+        if cov.names:
+            J = np.stack([jac[name][p] for p in cov.names], axis=-1)      # (rows, columns, parameters)
+            var = np.einsum("tcp,pq,tcq->tc", J, cov.covariance, J)
+        else:
+            var = np.zeros((len(table), len(cols)))
+        band = pd.DataFrame(np.sqrt(np.clip(var, 0, None)), columns=cols)
+        for k, key in enumerate(keys[name]):
+            band.insert(k, key, table[key].to_numpy())
+        band.attrs["sensitivity"] = {p: pd.DataFrame(jac[name][p], columns=cols) for p in cov.names}
+        band.attrs["steps"] = steps
+        out[name] = band
     return out
+
+
+def linear_band(scene, cov: ParameterCovariance, t_eval: np.ndarray,
+                solve: Callable[..., pd.DataFrame] = model_timeseries, **run_kwargs) -> pd.DataFrame:
+    """One-sigma band of every timeseries column by linear sensitivities (module docstring);
+    :func:`linear_bands` for one table, ``solve(scene, t_eval, **run_kwargs) -> DataFrame``
+    (default: the model's timeseries)."""
+    return linear_bands(scene, cov, lambda sc, **kw: {"timeseries": solve(sc, t_eval, **kw)},
+                        {"timeseries": ("t",)}, **run_kwargs)["timeseries"]
 
 
 def ensemble_band(scene, cov: ParameterCovariance, t_eval: np.ndarray, members: int, seed: int = 0,

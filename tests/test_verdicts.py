@@ -253,9 +253,65 @@ def test_profile_verdicts_judge_the_last_concentration_profile_against_the_seed_
         row = table.loc["f_L(y) at t=400"]
         assert row["verdict"] == expected, row
         assert row["sigma_dem_seeds"] == pytest.approx(0.05 / np.sqrt(3), rel=0.3)
-        assert "30 bins" in row["note"] and "calibration not measured" in row["note"]
+        assert "30 bins" in row["note"] and "calibration not measured" in row["note"]   # no band given
         if shift:
             assert row["difference_rms"] == pytest.approx(0.2, abs=0.03)
+
+
+def test_profile_verdicts_carry_the_calibration_band_per_bin():
+    """The same f_L offset of 0.2 that deviates against the seed error alone agrees once the
+    model's calibration band at those bins is 0.15 (combined sigma ~0.15: z ~1.3); the band
+    is taken at the judged time only."""
+    rng = np.random.default_rng(11)
+    y = np.arange(0.25, 16.0, 0.5)
+    truth = np.clip(0.5 + 0.04 * (y - 7.5), 0, 1)
+    rows = []
+    for t, mean in ((0.0, np.full(y.size, 0.5)), (400.0, truth)):
+        f = mean[None, :] + rng.normal(0, 0.05, (3, y.size))
+        rows.append(pd.DataFrame({"t": t, "y": y, "f_L": f.mean(0), "f_L_sd": f.std(0, ddof=1), "n_seeds": 3}))
+    dem_prof = pd.concat(rows, ignore_index=True)
+    dem_ts = pd.DataFrame({"t": [0.0, 400.0], "h": [15.0, 15.0]})
+    model = dem_prof[["t", "y"]].copy()
+    model["f_L"] = np.where(model["t"] > 0, np.interp(model["y"], y, truth) + 0.2, 0.5)
+    band = dem_prof[["t", "y"]].copy()
+    band["f_L"] = np.where(band["t"] > 0, 0.15, 10.0)     # a huge band at t = 0 must not count
+    without = vd.profile_verdicts("synthetic", model, dem_prof, dem_ts).set_index("observable")
+    with_band = vd.profile_verdicts("synthetic", model, dem_prof, dem_ts, band).set_index("observable")
+    assert without.loc["f_L(y) at t=400", "verdict"] == vd.DEVIATES
+    row = with_band.loc["f_L(y) at t=400"]
+    assert row["sigma_calibration"] == pytest.approx(0.15)
+    assert row["verdict"] == vd.AGREES and 1.0 < row["z"] < 1.6, row
+    assert "calibration not measured" not in row["note"]
+
+
+def test_linear_bands_of_a_linear_model_are_exact_for_every_table():
+    """For tables linear in the parameters, q = A p, the sensitivity band is sqrt(diag(A C A^T))
+    to round-off, each table with its own keys, all from the same P + 1 solves."""
+    from types import SimpleNamespace
+
+    names = ("mu_s", "I0")
+    cov = unc.ParameterCovariance(names, np.array([0.36, 0.3]), np.array([[4e-4, -3e-4], [-3e-4, 9e-4]]))
+    A_ts = np.array([[1.0, 2.0], [-3.0, 0.5], [0.0, 4.0]])      # 3 times
+    A_prof = np.array([[2.0, -1.0], [0.5, 0.5]])                 # 2 bins
+    calls = []
+
+    def solve(sc):
+        calls.append(1)
+        p = np.array([sc.params[n] for n in names])
+        return {"timeseries": pd.DataFrame({"t": [0.0, 1.0, 2.0], "q": A_ts @ p}),
+                "profiles": pd.DataFrame({"t": [2.0, 2.0], "y": [0.5, 1.5], "f_L": A_prof @ p})}
+
+    class Case(SimpleNamespace):
+        def with_changes(self, model):
+            return Case(name=self.name, params=dict(model), model=dict(model))
+
+    case = Case(name="linear", params={"mu_s": 0.36, "I0": 0.3}, model={"mu_s": 0.36, "I0": 0.3})
+    bands = unc.linear_bands(case, cov, solve, {"timeseries": ("t",), "profiles": ("t", "y")})
+    assert len(calls) == 3
+    np.testing.assert_allclose(bands["timeseries"]["q"], np.sqrt(np.diag(A_ts @ cov.covariance @ A_ts.T)), rtol=1e-9)
+    np.testing.assert_allclose(bands["profiles"]["f_L"], np.sqrt(np.diag(A_prof @ cov.covariance @ A_prof.T)),
+                               rtol=1e-9)
+    assert list(bands["profiles"].columns) == ["t", "y", "f_L"] and list(bands["profiles"]["y"]) == [0.5, 1.5]
 
 
 def test_verdict_page_states_the_threshold_it_was_judged_at_and_colours_by_the_worst_verdict():

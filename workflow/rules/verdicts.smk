@@ -12,8 +12,10 @@ rule model_band:
     input:
         unpack(model_inputs),
         parameter_set=parameter_set_of_model,
+        dem_profiles="results/{case}/dem/profiles.csv",
     output:
         band="results/{case}/model/band.csv",
+        profiles="results/{case}/model/band_profiles.csv",
         facts="results/{case}/model/band.json",
     log:
         "logs/{case}/model_band.log",
@@ -39,6 +41,7 @@ rule verdicts_case:
         model_at_dem_timeseries="results/{case}/compare/model_at_dem_timeseries.csv",
         model_at_dem_profiles="results/{case}/compare/model_at_dem_profiles.csv",
         band="results/{case}/model/band.csv",
+        band_profiles="results/{case}/model/band_profiles.csv",
         band_facts="results/{case}/model/band.json",
         dem_timeseries="results/{case}/dem/timeseries.csv",
         dem_profiles="results/{case}/dem/profiles.csv",

@@ -1,4 +1,7 @@
-"""The one-sigma calibration band of the model matched to a DEM case (continuum.uncertainty)."""
+"""The one-sigma calibration band of the model matched to a DEM case (continuum.uncertainty):
+its timeseries at the model's output times and its profiles at the DEM's bins and profile
+times (analysis.compare.model_at_dem, as the comparison evaluates the model), from the same
+solves."""
 
 import json
 import sys
@@ -8,8 +11,9 @@ sys.stderr = open(snakemake.log[0], "w")
 
 import pandas as pd  # noqa: E402
 
+from analysis.compare import model_at_dem  # noqa: E402
 from continuum import uncertainty  # noqa: E402
-from continuum.solver import output_times  # noqa: E402
+from continuum.solver import output_times, run  # noqa: E402
 from scene import load_scene  # noqa: E402
 from scene.solids import depth_at_rest  # noqa: E402
 from scene.parameter_sets import read_parameter_set_file  # noqa: E402
@@ -18,13 +22,24 @@ inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
 fit = read_parameter_set_file(inp.parameter_set).get("fit", {})
 # the same material as the DEM layer, as the matched model itself (run_continuum.py)
-dem_ts = pd.read_csv(inp.dem_timeseries)
+dem_ts, dem_prof = pd.read_csv(inp.dem_timeseries), pd.read_csv(inp.dem_profiles)
 h_min = depth_at_rest(float(dem_ts["solid_depth"].iloc[0]), sc.params["phi_max"])
 cov = uncertainty.fitted_covariance(sc, fit)
 start = time.perf_counter()
-band = uncertainty.linear_band(sc, cov, output_times(sc), h_min=h_min)
+
+
+def tables(scene, **run_kwargs):
+    result = run(scene, t_eval=output_times(scene), **run_kwargs)
+    timeseries = result.timeseries()
+    profiles_at_dem = model_at_dem(timeseries, result.profiles(scene.profile_times()), dem_ts, dem_prof)[1]
+    return {"timeseries": timeseries, "profiles": profiles_at_dem}
+
+
+bands = uncertainty.linear_bands(sc, cov, tables, {"timeseries": ("t",), "profiles": ("t", "y")}, h_min=h_min)
+band = bands["timeseries"]
 wall = time.perf_counter() - start
 band.to_csv(out.band, index=False, float_format="%.6g")
+bands["profiles"].to_csv(out.profiles, index=False, float_format="%.6g")
 facts = {"parameters": list(cov.names), "sd": [float(s) for s in cov.sd],
          "correlation": cov.correlation().tolist() if len(cov.names) else [],
          "note": cov.note, "steps": band.attrs["steps"], "solves": len(cov.names) + 1, "wall_time_s": wall,

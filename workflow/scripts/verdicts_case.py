@@ -32,6 +32,7 @@ table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, syst
                          threshold=snakemake.params.threshold)
 # the concentration profiles at the last profile time (the steady profiles of a long run)
 table = pd.concat([table, vd.profile_verdicts(snakemake.wildcards.case, prof_at, dem_prof, dem_ts,
+                                             pd.read_csv(inp.band_profiles),
                                              threshold=snakemake.params.threshold)], ignore_index=True)
 # the model's no-slip base against the DEM's: the largest excess over the run, per case
 slip = vd.base_slip(dem_prof, dem_ts, prof_at)
