@@ -81,6 +81,9 @@ def dem_scale_differences(reference: tuple[str | Path, Sequence[str | Path]],
 
 #: the systematic terms of the small DEM variant and what each one changes (analysis.verdicts)
 SMALL_SCALE_TERMS = {"box": "larger base", "depth": "the paper's depth", "start_shear": "no start-up shear"}
+#: the systematic term of the DEM's base: what the least-slipping rougher base changes
+#: (:func:`base_roughness_term_of`, the no-slip check)
+BASE_TERMS = {"slip": "rougher base"}
 
 
 def model_minus_dem(dem_dir: str | Path, model_dir: str | Path) -> pd.DataFrame:
@@ -91,6 +94,11 @@ def model_minus_dem(dem_dir: str | Path, model_dir: str | Path) -> pd.DataFrame:
     dem_ts, dem_prof = read_tables(dem_dir)
     model_ts, model_prof = read_tables(model_dir)
     at, _ = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+    return _minus(at, dem_ts)
+
+
+def _minus(at: pd.DataFrame, dem_ts: pd.DataFrame) -> pd.DataFrame:
+    """:func:`model_minus_dem`'s table from the model at the DEM's times and the DEM's timeseries."""
     dem = dem_ts.set_index(dem_ts["t"].round(9))
     at = at.set_index(at["t"].round(9))
     cols = [c for c in at.columns if c != "t" and c in dem.columns and not c.endswith("_sd")]
@@ -157,15 +165,17 @@ def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
 
 
 def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[tuple[str, str, str]],
-                         t_min: float = 0.0, flowing_v_avg: float = 0.1) -> pd.DataFrame:
+                         t_min: float = 0.0, flowing_v_avg: float = 0.1,
+                         known: Mapping[str, str] = SMALL_SCALE_TERMS) -> pd.DataFrame:
     """:func:`small_scale_terms` from each run's :func:`model_minus_dem` table (already read,
-    e.g. for a figure of the same differences)."""
+    e.g. for a figure of the same differences); ``known`` the term names allowed
+    (:data:`BASE_TERMS` for the base's)."""
     rows = []
     # the seed spread of one-seed pairs: from the first run with several seeds (the reference)
     fallback = next((t for t in tables.values() if any(c.startswith("sd_") for c in t.columns)), None)
     for term, label, baseline in variants:
-        if term not in SMALL_SCALE_TERMS:
-            raise ValueError(f"unknown small-scale term {term!r}; known: {sorted(SMALL_SCALE_TERMS)}")
+        if term not in known:
+            raise ValueError(f"unknown systematic term {term!r}; known: {sorted(known)}")
         var, base = tables[label], tables[baseline]
         times = var.index.intersection(base.index)
         times = times[times >= t_min - 1e-9]
@@ -244,6 +254,42 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
             row[f"ycom_rms_{c[6:]}"] = _rms(at[c].to_numpy() - dem[c].to_numpy())
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t_min: float = 0.0) -> pd.DataFrame:
+    """The base's systematic term of the verdicts: the change of the model-minus-DEM difference
+    from the scene's own base (the first row of ``effects``) to the rougher base that slips
+    least (lowest ``slip_excess_mean``), every run with the model matched to it.
+
+    Parameters
+    ----------
+    tables : mapping label -> ((dem_ts, dem_prof), (model_ts, model_prof))
+        As for :func:`base_roughness_effects_of`.
+    effects : DataFrame
+        :func:`base_roughness_effects_of`'s table of the same runs.
+
+    Returns
+    -------
+    DataFrame
+        :func:`small_scale_terms_of`'s columns, term ``slip`` (:data:`BASE_TERMS`); ``note``
+        gives both runs' slip.
+    """
+    from .compare import model_at_dem
+
+    own = effects.iloc[0]
+    rougher = effects.iloc[1:]
+    if rougher.empty:
+        raise ValueError("the base term needs at least one rougher base")
+    best = rougher.loc[rougher["slip_excess_mean"].idxmin()]
+    differences = {}
+    for label in (own["label"], best["label"]):
+        (dem_ts, dem_prof), (model_ts, model_prof) = tables[label]
+        at, _ = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+        differences[label] = _minus(at, dem_ts)
+    out = small_scale_terms_of(differences, [("slip", best["label"], own["label"])], t_min, known=BASE_TERMS)
+    out["note"] = ["; ".join(filter(None, [n, f"slip excess {own['slip_excess_mean']:.3f} -> "
+                                              f"{best['slip_excess_mean']:.3f} of v_avg"])) for n in out["note"]]
+    return out
 
 
 def _rms(x: np.ndarray) -> float:

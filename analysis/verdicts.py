@@ -8,7 +8,9 @@ Each compared observable ``q(t)`` (``y_com`` of a species, ``v_avg``, ``phi_avg`
   ``calibration`` (the model's one-sigma band from the parameter covariance) and
   ``small_scale_box``, ``small_scale_depth``, ``small_scale_start_shear`` (measured systematics
   of the small DEM variant: what a larger base, the paper's depth and no start-up shear change in
-  the model-minus-DEM difference, :func:`analysis.accuracy.small_scale_terms`); the combined sigma is
+  the model-minus-DEM difference, :func:`analysis.accuracy.small_scale_terms`) and ``base_slip``
+  (what the least-slipping rougher base changes in it, where the DEM slips at its base:
+  :func:`analysis.accuracy.base_roughness_term_of`); the combined sigma is
   their root sum of squares, ``sigma(t) = sqrt(sum_k s_k(t)^2)`` (terms taken as independent);
 - ``z = RMS_t d / RMS_t sigma``: about 1 for a model that differs from the DEM by noise of
   the stated size, growing with a real discrepancy. RMS over the run, not the maximum, so that
@@ -265,18 +267,22 @@ def profile_verdicts(case: str, model_prof_at: pd.DataFrame, dem_prof: pd.DataFr
     return pd.DataFrame(rows)
 
 
-def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame,
-                            observables: Sequence[str]) -> dict[str, dict[str, float]]:
-    """The small-scale budget terms of one case from the scale study's table.
+def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame, observables: Sequence[str],
+                            family: str = "small_scale",
+                            known: Mapping[str, str] | None = None) -> dict[str, dict[str, float]]:
+    """The measured systematic budget terms of one case from a study's table.
 
-    ``terms`` is :func:`analysis.accuracy.small_scale_terms`' table; ``y_com`` values (d_s) are
-    taken as they are, relative ones times this case's own RMS DEM level. Every term of
-    :data:`analysis.accuracy.SMALL_SCALE_TERMS` is returned (``small_scale_<term>``), NaN where
+    ``terms`` is :func:`analysis.accuracy.small_scale_terms`' table (or the no-slip check's,
+    :func:`analysis.accuracy.base_roughness_term_of`, with ``family="base"`` and ``known=
+    BASE_TERMS``); ``y_com`` values (d_s) are taken as they are, relative ones times this case's
+    own RMS DEM level. Every term of ``known`` (default
+    :data:`analysis.accuracy.SMALL_SCALE_TERMS`) is returned (``<family>_<term>``), NaN where
     the study did not measure it, so that the table shows what is missing.
     """
     from .accuracy import SMALL_SCALE_TERMS
 
-    out = {f"small_scale_{term}": {obs: float("nan") for obs in observables} for term in SMALL_SCALE_TERMS}
+    known = SMALL_SCALE_TERMS if known is None else known
+    out = {f"{family}_{term}": {obs: float("nan") for obs in observables} for term in known}
     for _, row in terms.iterrows():
         obs = row["observable"]
         if obs not in observables or not np.isfinite(row["value"]):
@@ -284,7 +290,9 @@ def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame,
         value = float(row["value"])
         if row["unit"] == "relative":
             value *= _rms(dem_ts[obs].to_numpy(dtype=float))
-        out[f"small_scale_{row['term']}"][obs] = value
+        if row["term"] not in known:
+            raise ValueError(f"unknown systematic term {row['term']!r} for {family}; known: {sorted(known)}")
+        out[f"{family}_{row['term']}"][obs] = value
     return out
 
 

@@ -231,6 +231,39 @@ def test_small_scale_systematics_carry_each_term_in_the_case_units():
     assert np.isnan(sys_["small_scale_start_shear"]["v_avg"]) and np.isnan(sys_["small_scale_box"]["v_avg"])
 
 
+def test_the_base_term_is_what_the_least_slipping_rougher_base_changes(tmp_path):
+    """Own base: the DEM slides, v_avg 30 % above the no-slip model's; a rough base that still
+    slips: 20 %; the roughest: the model within 5 % (the DEM slowed, the model unchanged). The
+    term is taken against the roughest (the lowest slip excess): the change of the relative
+    v_avg difference, and of the y_com difference (0.4 -> 0.3 d_s: 0.1 d_s); it is carried as
+    ``base_slip``, in the case's units."""
+    from analysis.accuracy import BASE_TERMS, base_roughness_term_of
+    from analysis.compare import read_tables
+
+    t = np.linspace(0, 150, 31)
+    rise = 3.0 * t / 150
+    runs = {"own": _run_tables(tmp_path / "own", t, 7 + rise, 7.4 + rise, 2.6, 2.0, sd=0.1, n_seeds=3),
+            "rough": _run_tables(tmp_path / "rough", t, 7.1 + rise, 7.4 + rise, 2.4, 2.0),
+            "roughest": _run_tables(tmp_path / "roughest", t, 7.1 + rise, 7.4 + rise, 2.0 / 0.95, 2.0)}
+    tables = {label: (read_tables(d), read_tables(m)) for label, (d, m) in runs.items()}
+    effects = pd.DataFrame({"label": ["own", "rough", "roughest"], "slip_excess_mean": [0.3, 0.12, 0.02]})
+    term = base_roughness_term_of(tables, effects).set_index("observable")
+    assert set(term["term"]) == {"slip"} and set(term["variant"]) == {"roughest"}
+    own_rel, roughest_rel = (2.0 - 2.6) / 2.6, (2.0 - 2.0 / 0.95) / (2.0 / 0.95)
+    assert term.loc["v_avg", "value"] == pytest.approx(abs(own_rel - roughest_rel), rel=1e-9)
+    assert term.loc["y_com_L", "value"] == pytest.approx(0.1, rel=1e-9) and term.loc["y_com_L", "unit"] == "d_s"
+    assert "0.300 -> 0.020" in term.loc["v_avg", "note"]
+    dem = pd.DataFrame({"t": t, "v_avg": 3.0, "y_com_L": 7.0})
+    carried = vd.small_scale_systematics(term.reset_index(), dem, ["v_avg", "y_com_L"], family="base",
+                                         known=BASE_TERMS)
+    assert carried["base_slip"]["v_avg"] == pytest.approx(3.0 * abs(own_rel - roughest_rel))
+    assert carried["base_slip"]["y_com_L"] == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="unknown systematic term"):
+        vd.small_scale_systematics(term.reset_index(), dem, ["v_avg"])  # a base term is no small-scale one
+    with pytest.raises(ValueError, match="at least one rougher base"):
+        base_roughness_term_of(tables, effects.iloc[:1])
+
+
 def test_profile_verdicts_judge_the_last_concentration_profile_against_the_seed_error():
     """A layer segregated by t = 400 (f_L rising with y): the model equal to the seed mean within
     noise agrees, one with f_L off by 0.2 in every bin deviates, and bins above h are left out."""

@@ -253,6 +253,14 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     level = np.sqrt(np.mean(dem_ts["v_avg"] ** 2))
     if np.isfinite(box.loc["v_avg", "value"]):
         assert verdicts.loc["v_avg", "sigma_small_scale_box"] == pytest.approx(box.loc["v_avg", "value"] * level, rel=0.05)
+    # the no-slip check's base term: carried where this case's DEM slips beyond the threshold, else 0
+    base = pd.read_csv(res / "accuracy/base_roughness/base_term.csv").set_index("observable")
+    assert set(base["term"]) == {"slip"} and set(base["variant"]) == {rough["label"].iloc[1]}
+    excess = float(verdicts["base_slip_excess"].iloc[0])
+    if excess > 0.05:
+        assert verdicts.loc["y_com_L", "sigma_base_slip"] == pytest.approx(base.loc["y_com_L", "value"], rel=1e-5)
+    else:
+        assert verdicts.loc["y_com_L", "sigma_base_slip"] == 0 and "no base term" in verdicts.loc["y_com_L", "note"]
 
 
 def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):

@@ -195,6 +195,8 @@ rule accuracy_base_roughness:
         models=expand("results/{case}/model/timeseries.csv", case=ROUGHNESS_CASES),
     output:
         table="results/accuracy/base_roughness/roughness.csv",
+        # the verdicts' base term (analysis.accuracy.base_roughness_term_of)
+        term="results/accuracy/base_roughness/base_term.csv",
         figure=report(
             "results/accuracy/base_roughness/roughness.png",
             caption="../report/accuracy_base_roughness.rst",

@@ -35,7 +35,7 @@ rule model_band:
 
 rule verdicts_case:
     input:
-        unpack(small_scale_input),
+        unpack(systematic_inputs),
         scene=model_scene,
         model_timeseries="results/{case}/model/timeseries.csv",
         model_at_dem_timeseries="results/{case}/compare/model_at_dem_timeseries.csv",
@@ -62,6 +62,7 @@ rule verdicts_case:
         runtime=5,
     params:
         threshold=config["verdicts"]["z_threshold"],
+        slip_threshold=config["verdicts"]["base_slip_threshold"],
     script:
         "../scripts/verdicts_case.py"
 

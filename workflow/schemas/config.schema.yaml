@@ -127,4 +127,9 @@ properties:
         items: {type: string}
         default: []
         description: "scenes (figure ids) the DEM scale study's terms (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/small_scale.csv) are carried for as small-scale systematics; empty: every DEM case"
+      base_slip_threshold:
+        type: number
+        minimum: 0
+        default: 0.05
+        description: "DEM velocity next to the base, in excess of the no-slip model's, as a fraction of v_avg above which a case carries the no-slip check's base term (results/accuracy/base_roughness/base_term.csv: what the least-slipping rougher base changes in the model-minus-DEM difference)"
 required: [scenes_dir, variant]

@@ -6,7 +6,7 @@ from pathlib import Path
 sys.stderr = open(snakemake.log[0], "w")
 
 from analysis import figures as fg  # noqa: E402
-from analysis.accuracy import base_roughness_effects_of  # noqa: E402
+from analysis.accuracy import base_roughness_effects_of, base_roughness_term_of  # noqa: E402
 from analysis.accuracy_figures import base_roughness_figure  # noqa: E402
 from analysis.compare import read_tables  # noqa: E402
 from scene import load_scene  # noqa: E402
@@ -22,6 +22,8 @@ for lab, base, dem, model in zip(par.labels, par.bases, inp.dem, inp.models):
 tables = {lab: (read_tables(d), read_tables(m)) for lab, (d, m) in runs.items()}
 table = base_roughness_effects_of(tables, bases)
 table.to_csv(out.table, index=False, float_format="%.6g")
+term = base_roughness_term_of(tables, table)
+term.to_csv(out.term, index=False, float_format="%.6g")
 fg.save(base_roughness_figure(tables, float(table["t_compared"].iloc[0])), out.figure[:-4],
         snakemake.config["figure_formats"])
-print(table.to_string(), file=sys.stderr)
+print(table.to_string(), term.to_string(), sep="\n", file=sys.stderr)

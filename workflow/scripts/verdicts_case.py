@@ -10,6 +10,7 @@ import pandas as pd  # noqa: E402
 
 from analysis import figures as fg  # noqa: E402
 from analysis import verdicts as vd  # noqa: E402
+from analysis.accuracy import BASE_TERMS  # noqa: E402
 from analysis.verdict_report import band_figure  # noqa: E402
 from scene import load_scene  # noqa: E402
 
@@ -26,20 +27,34 @@ band_at = pd.DataFrame({"t": at_dem["t"], **{c: np.interp(at_dem["t"], band["t"]
 observables = vd.compared_observables(at_dem, dem_ts)
 # the small-scale terms, each measured once (the DEM scale study) and carried separately; all
 # NaN (not measured) where the study does not cover this case
-terms = pd.read_csv(inp.scale) if "scale" in inp.keys() else pd.DataFrame(columns=["observable", "value", "unit", "term"])
+no_terms = pd.DataFrame(columns=["observable", "value", "unit", "term"])
+terms = pd.read_csv(inp.scale) if "scale" in inp.keys() else no_terms
 systematic = vd.small_scale_systematics(terms, dem_ts, observables)
+# the model's no-slip base against the DEM's: the largest excess over the run, per case; where
+# it is above the threshold, the no-slip check's measured base term joins the budget
+slip = vd.base_slip(dem_prof, dem_ts, prof_at)
+slip.to_csv(out.slip, index=False, float_format="%.6g")
+excess = (slip["slip_fraction"] - slip["model_fraction"]).to_numpy() if len(slip) else np.array([np.nan])
+slip_excess = float(np.nanmax(excess))
+base_note = ""
+if "base" in inp.keys():
+    base_terms = vd.small_scale_systematics(pd.read_csv(inp.base), dem_ts, observables, family="base",
+                                            known=BASE_TERMS)
+    if not slip_excess > snakemake.params.slip_threshold:
+        base_terms = {name: {obs: 0.0 for obs in values} for name, values in base_terms.items()}
+        base_note = (f"base slip excess {slip_excess:.3f} of v_avg <= {snakemake.params.slip_threshold:g}: "
+                     "no base term")
+    systematic.update(base_terms)
 table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, systematic, observables,
                          threshold=snakemake.params.threshold)
+if base_note:
+    table["note"] = ["; ".join(filter(None, [n, base_note])) for n in table["note"]]
 # the concentration profiles at the last profile time (the steady profiles of a long run)
 table = pd.concat([table, vd.profile_verdicts(snakemake.wildcards.case, prof_at, dem_prof, dem_ts,
                                              pd.read_csv(inp.band_profiles),
                                              threshold=snakemake.params.threshold)], ignore_index=True)
-# the model's no-slip base against the DEM's: the largest excess over the run, per case
-slip = vd.base_slip(dem_prof, dem_ts, prof_at)
-slip.to_csv(out.slip, index=False, float_format="%.6g")
-excess = (slip["slip_fraction"] - slip["model_fraction"]).to_numpy() if len(slip) else np.array([np.nan])
 table["base_slip_fraction"] = float(np.nanmax(slip["slip_fraction"])) if len(slip) else float("nan")
-table["base_slip_excess"] = float(np.nanmax(excess))
+table["base_slip_excess"] = slip_excess
 band_note = json.loads(open(inp.band_facts).read())["note"]
 if band_note:
     table["note"] = [f"{n}; calibration band: {band_note}" if n else f"calibration band: {band_note}" for n in table["note"]]
