@@ -81,12 +81,14 @@ def _accuracy_cases():
         }
         seed = int(scale["second_seed"])
         box = [float(x) for x in scale["larger_base"]]
-        table[f"{reference}-seed{seed}"] = dict(
-            base,
-            seeds=[seed],
-            label=f"second seed ({seed})",
-            changes={"t_end": scale["t_end"], "dem": {"seeds": [seed], **SHORT_RUN}},
-        )
+        # a reference that runs this seed itself measures its seed spread directly
+        if seed not in facts["seeds"]:
+            table[f"{reference}-seed{seed}"] = dict(
+                base,
+                seeds=[seed],
+                label=f"second seed ({seed})",
+                changes={"t_end": scale["t_end"], "dem": {"seeds": [seed], **SHORT_RUN}},
+            )
         # the terms of the verdicts' budget: each run with the model matched to it (the
         # model carries what the change does to the physics; analysis.accuracy.small_scale_terms)
         matched = dict(base, seeds=[facts["seeds"][0]], matched_model=True)

@@ -91,7 +91,7 @@ properties:
           t_end: {type: number, default: 150, description: "duration of the extra runs (compared over the times both cover)"}
           t_min: {type: number, default: 0, minimum: 0, description: "the small-scale terms compare the model-minus-DEM differences from this time on"}
           larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16]}
-          second_seed: {type: integer, default: 2}
+          second_seed: {type: integer, default: 2, description: "a run of the reference with this seed, unless the reference runs it itself (its own seeds then give the seed spread)"}
           paper_depth: {type: boolean, default: true, description: "a run at the scene's paper depth (small base, start-up shear kept): the depth term of the verdicts"}
           no_start_shear: {type: boolean, default: true, description: "the paper-depth run again without start-up shear (the start-shear term, where that layer flows without it); needs paper_depth"}
       base_roughness:
