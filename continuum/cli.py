@@ -9,7 +9,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from scene import atomic_output_dir, check_model_run, check_output_dir, load_scene, parse_overrides, write_scene
+from scene import (atomic_output_dir, check_model_run, check_output_dir, load_case, load_scene, parse_overrides,
+                   write_scene)
 from scene.cli import ArgumentParser, guarded, positive_float, refuse
 
 from .solver import IntegrationError, ModelError, run, write_outputs
@@ -37,9 +38,11 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
-    scene = load_scene(args.scene, case=args.case, overrides=parse_overrides(args.overrides))
+    overrides = parse_overrides(args.overrides)
+    scene = load_scene(args.scene, case=args.case, overrides=overrides)
     if args.variant:
-        scene = scene.at_variant(args.variant)
+        # the variant's depth and duration, then the user's overrides on top of them
+        scene = load_case(args.scene, scene.name, args.variant, overrides)
     check_model_run(scene, h_min=args.h_min)
     out = check_output_dir(args.out, OUTPUTS)
     for note in scene.notes:

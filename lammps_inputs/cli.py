@@ -46,10 +46,12 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
-    sc = scene.load_scene(args.scene, case=args.case, overrides=scene.parse_overrides(args.set))
+    overrides = scene.parse_overrides(args.set)
+    sc = scene.load_scene(args.scene, case=args.case, overrides=overrides)
     if sc.kind == "shear":
         return _shear_main(args, sc)
-    sc = sc.at_variant(args.variant)
+    # the variant's box, depth and duration, then the user's overrides on top of them
+    sc = scene.load_case(args.scene, sc.name, args.variant, overrides)
     check_scene(sc)
     _require_lmp(args.lmp)
     out = scene.check_output_dir(args.out, OUTPUTS)

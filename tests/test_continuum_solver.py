@@ -299,3 +299,18 @@ def test_warm_started_dilatancy_keeps_the_layer_height_of_cold_sweeps(monkeypatc
         assert np.max(np.abs(result.h - cold.h)) < 1e-4
         assert np.max(np.abs(result.y_com() - cold.y_com())) < 1e-4
         assert result.stats["rhs_evaluations"] < 2 * cold.stats["rhs_evaluations"]
+
+
+def test_cli_overrides_win_over_the_variant(tmp_path):
+    """``--variant small`` sets the small run's depth and duration; a ``--set`` on top of it is
+    what runs (the user asked for it), not silently the variant's value."""
+    from continuum.cli import main
+
+    out = tmp_path / "run"
+    assert main(["config/scenes/tern-1.5.yaml", "--variant", "small", "--set", "t_end=40",
+                 "--set", "model.numerics.cells=24", "-o", str(out)]) == 0
+    ts = pd.read_csv(out / "timeseries.csv")
+    small = load_scene("config/scenes/tern-1.5.yaml").at_variant("small")
+    assert ts["t"].iloc[-1] == pytest.approx(40.0) and small.t_end != 40
+    assert ts["h"].iloc[0] == pytest.approx(small.depth, rel=0.1) and small.depth != load_scene(
+        "config/scenes/tern-1.5.yaml").depth
