@@ -258,8 +258,8 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
 
 def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t_min: float = 0.0) -> pd.DataFrame:
     """The base's systematic term of the verdicts: the change of the model-minus-DEM difference
-    from the scene's own base (the first row of ``effects``) to the rougher base that slips
-    least (lowest ``slip_excess_mean``), every run with the model matched to it.
+    from the base that slips most to the one that slips least (``slip_excess_mean`` of
+    ``effects``), every run with the model matched to it.
 
     Parameters
     ----------
@@ -271,24 +271,26 @@ def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t
     Returns
     -------
     DataFrame
-        :func:`small_scale_terms_of`'s columns, term ``slip`` (:data:`BASE_TERMS`); ``note``
-        gives both runs' slip.
+        :func:`small_scale_terms_of`'s columns, term ``slip`` (:data:`BASE_TERMS`), variant the
+        least-slipping base, baseline the most-slipping one; ``slip_excess`` the baseline's slip
+        excess (a verdict scales the term by its own case's slip excess over it) and ``note``
+        both runs' slip.
     """
     from .compare import model_at_dem
 
-    own = effects.iloc[0]
-    rougher = effects.iloc[1:]
-    if rougher.empty:
-        raise ValueError("the base term needs at least one rougher base")
-    best = rougher.loc[rougher["slip_excess_mean"].idxmin()]
+    if len(effects) < 2:
+        raise ValueError("the base term needs runs on at least two bases")
+    most = effects.loc[effects["slip_excess_mean"].idxmax()]
+    least = effects.loc[effects["slip_excess_mean"].idxmin()]
     differences = {}
-    for label in (own["label"], best["label"]):
+    for label in (most["label"], least["label"]):
         (dem_ts, dem_prof), (model_ts, model_prof) = tables[label]
         at, _ = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
         differences[label] = _minus(at, dem_ts)
-    out = small_scale_terms_of(differences, [("slip", best["label"], own["label"])], t_min, known=BASE_TERMS)
-    out["note"] = ["; ".join(filter(None, [n, f"slip excess {own['slip_excess_mean']:.3f} -> "
-                                              f"{best['slip_excess_mean']:.3f} of v_avg"])) for n in out["note"]]
+    out = small_scale_terms_of(differences, [("slip", least["label"], most["label"])], t_min, known=BASE_TERMS)
+    out["slip_excess"] = float(most["slip_excess_mean"])
+    out["note"] = ["; ".join(filter(None, [n, f"slip excess {most['slip_excess_mean']:.3f} -> "
+                                              f"{least['slip_excess_mean']:.3f} of v_avg"])) for n in out["note"]]
     return out
 
 

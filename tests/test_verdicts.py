@@ -231,7 +231,7 @@ def test_small_scale_systematics_carry_each_term_in_the_case_units():
     assert np.isnan(sys_["small_scale_start_shear"]["v_avg"]) and np.isnan(sys_["small_scale_box"]["v_avg"])
 
 
-def test_the_base_term_is_what_the_least_slipping_rougher_base_changes(tmp_path):
+def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
     """Own base: the DEM slides, v_avg 30 % above the no-slip model's; a rough base that still
     slips: 20 %; the roughest: the model within 5 % (the DEM slowed, the model unchanged). The
     term is taken against the roughest (the lowest slip excess): the change of the relative
@@ -260,8 +260,12 @@ def test_the_base_term_is_what_the_least_slipping_rougher_base_changes(tmp_path)
     assert carried["base_slip"]["y_com_L"] == pytest.approx(0.1)
     with pytest.raises(ValueError, match="unknown systematic term"):
         vd.small_scale_systematics(term.reset_index(), dem, ["v_avg"])  # a base term is no small-scale one
-    with pytest.raises(ValueError, match="at least one rougher base"):
+    assert np.allclose(term["slip_excess"], 0.3)        # the baseline's: a verdict scales by its own over it
+    with pytest.raises(ValueError, match="at least two bases"):
         base_roughness_term_of(tables, effects.iloc[:1])
+    # the order of the runs does not matter: the most- against the least-slipping base
+    shuffled = base_roughness_term_of(tables, effects.iloc[[2, 0, 1]].reset_index(drop=True)).set_index("observable")
+    assert shuffled.loc["v_avg", "value"] == pytest.approx(term.loc["v_avg", "value"], rel=1e-12)
 
 
 def test_profile_verdicts_judge_the_last_concentration_profile_against_the_seed_error():

@@ -255,10 +255,12 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         assert verdicts.loc["v_avg", "sigma_small_scale_box"] == pytest.approx(box.loc["v_avg", "value"] * level, rel=0.05)
     # the no-slip check's base term: carried where this case's DEM slips beyond the threshold, else 0
     base = pd.read_csv(res / "accuracy/base_roughness/base_term.csv").set_index("observable")
-    assert set(base["term"]) == {"slip"} and set(base["variant"]) == {rough["label"].iloc[1]}
+    least, most = (rough.loc[rough["slip_excess_mean"].idxmin(), "label"], rough.loc[rough["slip_excess_mean"].idxmax(), "label"])
+    assert set(base["term"]) == {"slip"} and set(base["variant"]) == {least} and set(base["baseline"]) == {most}
     excess = float(verdicts["base_slip_excess"].iloc[0])
     if excess > 0.05:
-        assert verdicts.loc["y_com_L", "sigma_base_slip"] == pytest.approx(base.loc["y_com_L", "value"], rel=1e-5)
+        scale = min(1.0, excess / float(base["slip_excess"].iloc[0]))
+        assert verdicts.loc["y_com_L", "sigma_base_slip"] == pytest.approx(scale * base.loc["y_com_L", "value"], rel=1e-4)
     else:
         assert verdicts.loc["y_com_L", "sigma_base_slip"] == 0 and "no base term" in verdicts.loc["y_com_L", "note"]
 
@@ -275,8 +277,8 @@ def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
                     {"t_end": 150, "dem": {"restart_model_at": None, "base_roughness": {"d": 2.0, "layers": 2.0}}})
     assert lnb.t_end == 150 and lnb.dem["restart_model_at"] is None
     text = snakemake("-n", "-F", "--cores", "1").stdout
+    assert "results/tern-2-lnb.small-base1x1/dem/seed1/in.chute" in text      # the paper's base
     assert "results/tern-2-lnb.small-base2x1/dem/seed1/in.chute" in text
-    assert "results/tern-2-lnb.small-base2x2/dem/seed1/in.chute" in text
     assert "results/tern-1.5.small-depth28-noshear/dem/seed1/in.chute" in text
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"accuracy": {"base_roughness": {"bases": [{"d": 3.0, "layers": 1}]}}}))

@@ -12,4 +12,8 @@ init: lnb
 depth: 28
 t_end: 5000
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000, small: {restart_model_at: 200, seeds: [1, 2, 3]}}   # 3 small seeds: the verdicts' DEM uncertainty
+# the base: two layers of spheres as large as the largest species, not the paper's single layer
+# of d_s spheres, on which this layer (large spheres on the base) slid at 32 % of v_avg against
+# the no-slip model's 2 % (the no-slip check, README "Verdicts"); 3 small seeds: the verdicts' DEM uncertainty
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000, base_roughness: {d: 2.0, layers: 2.0},
+      small: {restart_model_at: 200, seeds: [1, 2, 3]}}

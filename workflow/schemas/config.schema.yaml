@@ -101,13 +101,13 @@ properties:
         description: "the no-slip check: one DEM scene on rougher bases (small variant only), each run with its matched model: slip at the base and the comparison (results/accuracy/base_roughness/)"
         properties:
           enabled: {type: boolean, default: true}
-          scene: {type: string, default: tern-2-lnb, description: "DEM scene (case name) whose large spheres lie on the base (the largest slip)"}
-          t_end: {type: number, default: 150, description: "duration of the rougher-base runs (compared with the scene's own run over the times both cover)"}
+          scene: {type: string, default: tern-2-lnb, description: "DEM scene (case name) whose large spheres lie on the base (the largest slip); it runs on its own base (tern-2-lnb: two layers of its largest spheres)"}
+          t_end: {type: number, default: 150, description: "duration of the other-base runs (compared with the scene's own run over the times both cover)"}
           bases:
             type: array
             minItems: 1
-            default: [{d: largest, layers: 1.0}, {d: largest, layers: 2.0}]
-            description: "each a dem.base_roughness: d in d_s or 'largest' (the largest species' diameter), layers in base diameters"
+            default: [{d: 1.0, layers: 1.0}, {d: largest, layers: 1.0}]
+            description: "the other bases the scene runs on, each a dem.base_roughness: d in d_s or 'largest' (the largest species' diameter), layers in base diameters; default the paper's single layer of d_s spheres and one layer of the largest"
             items:
               type: object
               additionalProperties: false

@@ -38,13 +38,17 @@ excess = (slip["slip_fraction"] - slip["model_fraction"]).to_numpy() if len(slip
 slip_excess = float(np.nanmax(excess))
 base_note = ""
 if "base" in inp.keys():
-    base_terms = vd.small_scale_systematics(pd.read_csv(inp.base), dem_ts, observables, family="base",
-                                            known=BASE_TERMS)
+    base_table = pd.read_csv(inp.base)
+    base_terms = vd.small_scale_systematics(base_table, dem_ts, observables, family="base", known=BASE_TERMS)
     if not slip_excess > snakemake.params.slip_threshold:
-        base_terms = {name: {obs: 0.0 for obs in values} for name, values in base_terms.items()}
+        scale = 0.0
         base_note = (f"base slip excess {slip_excess:.3f} of v_avg <= {snakemake.params.slip_threshold:g}: "
                      "no base term")
-    systematic.update(base_terms)
+    else:
+        # the no-slip check's change, in proportion to how much this case slips (stated assumption)
+        scale = min(1.0, slip_excess / float(base_table["slip_excess"].iloc[0]))
+        base_note = f"base term x {scale:.2f} (slip excess {slip_excess:.3f} of v_avg)"
+    systematic.update({name: {obs: scale * v for obs, v in values.items()} for name, values in base_terms.items()})
 table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, systematic, observables,
                          threshold=snakemake.params.threshold)
 if base_note:
