@@ -9,8 +9,9 @@ Each compared observable ``q(t)`` (``y_com`` of a species, ``v_avg``, ``phi_avg`
   ``small_scale_box``, ``small_scale_depth``, ``small_scale_start_shear`` (measured systematics
   of the small DEM variant: what a larger base, the paper's depth and no start-up shear change in
   the model-minus-DEM difference, :func:`analysis.accuracy.small_scale_terms`) and ``base_slip``
-  (what the least-slipping rougher base changes in it, where the DEM slips at its base:
-  :func:`analysis.accuracy.base_roughness_term_of`); the combined sigma is
+  (what going from the most- to the least-slipping base changes in it, carried where the DEM
+  slips at its base, in proportion to that slip: :func:`analysis.accuracy.base_roughness_term_of`);
+  the combined sigma is
   their root sum of squares, ``sigma(t) = sqrt(sum_k s_k(t)^2)`` (terms taken as independent);
 - ``z = RMS_t d / RMS_t sigma``: about 1 for a model that differs from the DEM by noise of
   the stated size, growing with a real discrepancy. RMS over the run, not the maximum, so that
