@@ -24,13 +24,18 @@ COLOURS = {AGREES: "#c8e6c9", DEVIATES: "#ffcdd2", INCONCLUSIVE: "#fff3c4"}
 
 
 def band_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame, model: pd.DataFrame,
-                band: pd.DataFrame | None, title: str = ""):
+                band: pd.DataFrame | None, title: str = "", dem_prof: pd.DataFrame | None = None,
+                model_prof_at: pd.DataFrame | None = None, band_prof: pd.DataFrame | None = None):
     """y_com(t) of every species and v_avg(t): DEM seed mean +- one standard error (symbols),
-    model (line) +- its one-sigma calibration band (shaded), one colour per species."""
+    model (line) +- its one-sigma calibration band (shaded), one colour per species; given the
+    profiles (DEM, the model at the DEM's bins and its band there), a third panel with f_i(y) at
+    the last DEM profile time, the one the profile verdicts judge."""
     import matplotlib.pyplot as plt
 
     colours = fg.species_colours(list(species), list(diameters))
-    fig, (ax_y, ax_v) = plt.subplots(1, 2, figsize=(9.5, 3.8))
+    with_profiles = dem_prof is not None and model_prof_at is not None
+    fig, axes = plt.subplots(1, 3 if with_profiles else 2, figsize=(14 if with_profiles else 9.5, 3.8))
+    ax_y, ax_v = axes[0], axes[1]
     n = np.maximum(dem["n_seeds"].to_numpy(float), 1) if "n_seeds" in dem else np.ones(len(dem))
     every = fg._thin(len(dem))
     for k, s in enumerate(species):
@@ -55,8 +60,36 @@ def band_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.Data
     ax_v.set(xlabel=fg.LABEL_T, ylabel=fg.LABEL_V)
     ax_y.legend(fontsize=7, ncol=2)
     ax_v.legend(fontsize=7)
+    if with_profiles:
+        _profile_panel(axes[2], species, colours, dem, dem_prof, model_prof_at, band_prof)
     fig.tight_layout()
     return fig
+
+
+def _profile_panel(ax, species, colours, dem_ts, dem_prof, model_prof_at, band_prof) -> None:
+    """f_i(y) at the last DEM profile time inside the DEM layer: DEM seed mean +- one standard
+    error (symbols), the model at the same bins (line) +- its calibration band (shaded)."""
+    t = float(dem_prof["t"].max())
+    h = float(np.interp(t, dem_ts["t"], dem_ts["h"]))
+    d = dem_prof[np.isclose(dem_prof["t"], t) & (dem_prof["y"] > 0) & (dem_prof["y"] < h)].sort_values("y")
+    m = model_prof_at[np.isclose(model_prof_at["t"], t)].set_index("y").reindex(d["y"])
+    b = (band_prof[np.isclose(band_prof["t"], t)].set_index("y").reindex(d["y"])
+         if band_prof is not None else None)
+    n = np.maximum(d["n_seeds"].to_numpy(float), 1) if "n_seeds" in d else np.ones(len(d))
+    y = d["y"].to_numpy()
+    for k, s in enumerate(species):
+        c = colours[s]
+        se = d[f"f_{s}_sd"].to_numpy() / np.sqrt(n) if f"f_{s}_sd" in d else None
+        ax.errorbar(d[f"f_{s}"], y, xerr=se, fmt=fg.MARKERS[k % len(fg.MARKERS)], ms=3.5, mfc="none", color=c,
+                    lw=0.8, capsize=1.5, label=f"{s} DEM")
+        if f"f_{s}" in m:
+            f = m[f"f_{s}"].to_numpy(float)
+            ax.plot(f, y, color=c, lw=1.4, label=f"{s} model")
+            if b is not None and f"f_{s}" in b:
+                sd = b[f"f_{s}"].to_numpy(float)
+                ax.fill_betweenx(y, f - sd, f + sd, color=c, alpha=0.2, lw=0)
+    ax.set(xlabel=r"$f_i$", ylabel=r"$y/d_s$", xlim=(-0.02, 1.02), title=f"t = {t:g}")
+    ax.legend(fontsize=7, ncol=2)
 
 
 def worst_verdict(verdicts: Sequence[str]) -> str:

@@ -331,9 +331,9 @@ fix             freeze base freeze
 neigh_modify    exclude none
 neigh_modify    exclude type {base} {base}
 
-# the flowing spheres' floor at the base spheres' mean centre height (floor_y, from the
-# settling): a sphere over a gap of the one-layer base rests about level with the base
-# surface instead of sinking into the base (or leaving the box: "Lost atoms")
+# the flowing spheres' floor at the base's top-layer mean centre height (floor_y, from the
+# settling): a sphere over a gap of the base rests about level with the base surface
+# instead of sinking into the base (or leaving the box: "Lost atoms")
 fix             floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane ${{floor_y}} NULL
 
 # the tilt: gravity g = 1 turned by theta (x downhill, y into the base), applied to the flow
@@ -458,12 +458,17 @@ group           base_extra delete
 fix             freeze base freeze
 neigh_modify    exclude type {base} {base}
 velocity        base set 0 0 0
-# the model's y = 0: mean top of the base spheres
-variable        base_surface_y equal $(xcm(base,y)+{0.5 * plan.base_d:.10g})
-{comment("the flowing spheres' floor: a flat wall at the base spheres' mean centre height, so a "
-         "sphere over a gap of the one-layer base rests about level with the base surface instead of "
-         "sinking to y = 0 inside the base", "")}\
-variable        floor_y equal $(xcm(base,y))
+# the top layer of the base: centres within one base diameter of the cut (a one-layer base: all)
+region          base_top_layer block INF INF {layout.base_cut - plan.base_d:.6g} INF INF INF
+group           base_top_region region base_top_layer
+group           base_top intersect base base_top_region
+group           base_top_region delete
+# the model's y = 0: mean top of the top layer's spheres
+variable        base_surface_y equal $(xcm(base_top,y)+{0.5 * plan.base_d:.10g})
+{comment("the flowing spheres' floor: a flat wall at the top layer's mean centre height, so a "
+         "sphere over a gap of the base rests about level with the base surface instead of "
+         "sinking inside the base", "")}\
+variable        floor_y equal $(xcm(base_top,y))
 print           "base: $(count(base)) frozen particles, surface at y = ${{base_surface_y}}"
 
 {comment(f"-- 2. settle the flowing spheres at theta = 0. The lattice is lowered onto the frozen base "

@@ -259,3 +259,18 @@ def test_a_contact_law_is_one_class(tmp_path):
     assert "timestep        0.0001" in contact and info.dt == 1e-4
     flow = (tmp_path / "in.flow").read_text()
     assert "wall/gran granular hertz/material 100000" in flow and "hooke" not in flow
+
+
+@pytest.mark.parametrize("d, layers, top_from", [(1.0, 1.0, 0.0), (1.5, 2.0, 1.5), (2.0, 2.0, 2.0)])
+def test_base_surface_is_the_top_layers_mean_top(tmp_path, d, layers, top_from):
+    """The model's y = 0 and the flowing spheres' floor come from the base's top layer only
+    (centres within one base diameter of the cut at layers x d): a two-layer base's surface is
+    its upper layer's, not the mean of both layers (which put y = 0 about one d_s too low)."""
+    sc = dem_scene(dem={"base_roughness": {"d": d, "layers": layers}}).at_variant("small")
+    li.build_deck(sc, 1, tmp_path)
+    settle = (tmp_path / "in.settle").read_text()
+    assert f"region          base_top_layer block INF INF {top_from:g} INF INF INF" in settle
+    assert f"region          above_base block INF INF {layers * d:g} INF INF INF" in settle
+    assert f"variable        base_surface_y equal $(xcm(base_top,y)+{0.5 * d:g})" in settle
+    assert "variable        floor_y equal $(xcm(base_top,y))" in settle
+    assert "xcm(base,y)" not in settle

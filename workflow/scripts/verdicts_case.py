@@ -24,6 +24,7 @@ at_dem, prof_at = (pd.read_csv(p) for p in (inp.model_at_dem_timeseries, inp.mod
 dem_ts = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
 band_at = pd.DataFrame({"t": at_dem["t"], **{c: np.interp(at_dem["t"], band["t"], band[c])
                                               for c in band.columns if c != "t"}})
+band_prof = pd.read_csv(inp.band_profiles)
 observables = vd.compared_observables(at_dem, dem_ts)
 # the small-scale terms, each measured once (the DEM scale study) and carried separately; all
 # NaN (not measured) where the study does not cover this case
@@ -55,7 +56,7 @@ if base_note:
     table["note"] = ["; ".join(filter(None, [n, base_note])) for n in table["note"]]
 # the concentration profiles at the last profile time (the steady profiles of a long run)
 table = pd.concat([table, vd.profile_verdicts(snakemake.wildcards.case, prof_at, dem_prof, dem_ts,
-                                             pd.read_csv(inp.band_profiles),
+                                             band_prof,
                                              threshold=snakemake.params.threshold)], ignore_index=True)
 table["base_slip_fraction"] = float(np.nanmax(slip["slip_fraction"])) if len(slip) else float("nan")
 table["base_slip_excess"] = slip_excess
@@ -63,6 +64,7 @@ band_note = json.loads(open(inp.band_facts).read())["note"]
 if band_note:
     table["note"] = [f"{n}; calibration band: {band_note}" if n else f"calibration band: {band_note}" for n in table["note"]]
 table.to_csv(out.table, index=False, float_format="%.6g")
-fig = band_figure(sc.species_names, sc.diameters, dem_ts, model_ts, band, title=snakemake.wildcards.case)
+fig = band_figure(sc.species_names, sc.diameters, dem_ts, model_ts, band, title=snakemake.wildcards.case,
+                  dem_prof=dem_prof, model_prof_at=prof_at, band_prof=band_prof)
 fg.save(fig, out.figure[:-4], ["png"])
 print(table[["observable", "difference_rms", "sigma", "z", "verdict"]].to_string(), file=sys.stderr)
