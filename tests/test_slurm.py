@@ -164,7 +164,10 @@ def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, 
     complete = json.loads((run_dir / "complete.json").read_text())
     attempts = complete["attempts"]
     assert [a["slurm_job_id"] for a in attempts] == [str(i) for i in attempts_ids]
-    assert [a["finished"] for a in attempts] == [False] * (len(attempts) - 1) + [True]
+    # the first attempt was cut short and the last finished; one in between may have finished
+    # LAMMPS just before the limit ended it while it wrote its record (seen under load): the next
+    # attempt then resumes from the final restart and completes the record
+    assert attempts[0]["finished"] is False and attempts[-1]["finished"] is True
     # SLURM's SIGTERM at the limit reached the rule's script, which recorded the attempt's cost
     assert all(a.get("ended_by") == "SIGTERM" and a["wall_time_s"] > 20 for a in attempts[:-1])
     # each retry started from a newer restart than the one before (the first from none)

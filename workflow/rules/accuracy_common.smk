@@ -87,7 +87,10 @@ def _accuracy_cases():
                 base,
                 seeds=[seed],
                 label=f"second seed ({seed})",
-                changes={"t_end": scale["t_end"], "dem": {"seeds": [seed], **SHORT_RUN}},
+                changes={
+                    "t_end": scale["t_end"],
+                    "dem": {"seeds": [seed], **SHORT_RUN},
+                },
             )
         # the terms of the verdicts' budget: each run with the model matched to it (the
         # model carries what the change does to the physics; analysis.accuracy.small_scale_terms)

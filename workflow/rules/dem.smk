@@ -59,10 +59,10 @@ rule dem_run:
         "logs/{case}/dem_run_seed{seed}.log",
     benchmark:
         "results/benchmarks/{case}/dem_run_seed{seed}.tsv"
+    priority: dem_priority
     conda:
         "../envs/segbench.yaml"
     threads: dem_ranks
-    priority: dem_priority
     resources:
         tasks=dem_ranks,
         # one CPU per MPI rank: the SLURM executor asks for tasks x cpus_per_task CPUs
