@@ -276,7 +276,7 @@ def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t
         excess (a verdict scales the term by its own case's slip excess over it) and ``note``
         both runs' slip.
     """
-    from .compare import model_at_dem
+    from .compare import model_at_dem_times
 
     if len(effects) < 2:
         raise ValueError("the base term needs runs on at least two bases")
@@ -284,9 +284,8 @@ def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t
     least = effects.loc[effects["slip_excess_mean"].idxmin()]
     differences = {}
     for label in (most["label"], least["label"]):
-        (dem_ts, dem_prof), (model_ts, model_prof) = tables[label]
-        at, _ = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
-        differences[label] = _minus(at, dem_ts)
+        (dem_ts, _), (model_ts, _) = tables[label]
+        differences[label] = _minus(model_at_dem_times(model_ts, dem_ts), dem_ts)
     out = small_scale_terms_of(differences, [("slip", least["label"], most["label"])], t_min, known=BASE_TERMS)
     out["slip_excess"] = float(most["slip_excess_mean"])
     out["note"] = ["; ".join(filter(None, [n, f"slip excess {most['slip_excess_mean']:.3f} -> "

@@ -146,6 +146,16 @@ def _profile_at(model: pd.DataFrame, t: float, y: np.ndarray, columns: Sequence[
     return out
 
 
+def model_at_dem_times(model_ts: pd.DataFrame, dem_ts: pd.DataFrame) -> pd.DataFrame:
+    """The model's timeseries at the DEM's times (the timeseries half of :func:`model_at_dem`);
+    DEM times outside the model's range are left out."""
+    ts_cols = [c for c in model_ts.columns if c != "t" and c in dem_ts.columns]
+    tm = model_ts["t"].to_numpy()
+    t = dem_ts["t"].to_numpy()
+    t = t[(t >= tm.min() - 1e-9) & (t <= tm.max() + 1e-9)]
+    return pd.DataFrame({"t": t, **{c: np.interp(t, tm, model_ts[c].to_numpy()) for c in ts_cols}})
+
+
 def model_at_dem(model_ts: pd.DataFrame, model_prof: pd.DataFrame, dem_ts: pd.DataFrame,
                  dem_prof: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The model evaluated at the DEM's times (timeseries) and bins and profile times (profiles).
@@ -153,11 +163,7 @@ def model_at_dem(model_ts: pd.DataFrame, model_prof: pd.DataFrame, dem_ts: pd.Da
     Returns tables with the DEM's ``t`` (and ``y``) and the model's values; rows outside the
     model's time range are left out, profile bins outside the model's layer are NaN.
     """
-    ts_cols = [c for c in model_ts.columns if c != "t" and c in dem_ts.columns]
-    tm = model_ts["t"].to_numpy()
-    t = dem_ts["t"].to_numpy()
-    t = t[(t >= tm.min() - 1e-9) & (t <= tm.max() + 1e-9)]
-    ts = pd.DataFrame({"t": t, **{c: np.interp(t, tm, model_ts[c].to_numpy()) for c in ts_cols}})
+    ts = model_at_dem_times(model_ts, dem_ts)
     prof_cols = [c for c in ("phi", "v", *[f"f_{s}" for s in species_of(model_prof, "f_")]) if c in dem_prof]
     parts = []
     for t_p, rows in dem_prof.groupby("t", sort=True):

@@ -297,6 +297,28 @@ def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame, observabl
     return out
 
 
+def base_slip_systematics(base_terms: pd.DataFrame, dem_ts: pd.DataFrame, observables: Sequence[str],
+                          slip_excess: float, threshold: float) -> tuple[dict[str, dict[str, float]], str]:
+    """The no-slip check's base term as one case carries it, and the note saying how.
+
+    ``base_terms`` is :func:`analysis.accuracy.base_roughness_term_of`' table (its
+    ``slip_excess`` the check's most-slipping run's). A case whose own ``slip_excess`` (its DEM
+    velocity next to the base over v_avg, beyond the no-slip model's, :func:`base_slip`) is not
+    above ``threshold`` carries 0; one above it the term times its excess over the check's, at
+    most 1 (a stated assumption: the effect in proportion to the slip).
+    """
+    from .accuracy import BASE_TERMS
+
+    terms = small_scale_systematics(base_terms, dem_ts, observables, family="base", known=BASE_TERMS)
+    if not slip_excess > threshold:
+        scale = 0.0
+        note = f"base slip excess {slip_excess:.3f} of v_avg <= {threshold:g}: no base term"
+    else:
+        scale = min(1.0, slip_excess / float(base_terms["slip_excess"].iloc[0]))
+        note = f"base term x {scale:.2f} (slip excess {slip_excess:.3f} of v_avg)"
+    return {name: {obs: scale * v for obs, v in values.items()} for name, values in terms.items()}, note
+
+
 def base_slip(dem_prof: pd.DataFrame, dem_ts: pd.DataFrame, model_prof_at: pd.DataFrame | None = None) -> pd.DataFrame:
     """The velocity next to the base, DEM and model, at each DEM profile time after ``t = 0``.
 

@@ -1,4 +1,6 @@
 # Resources of the DEM runs: how long a LAMMPS job asks for (rule dem_run in dem.smk).
+import functools
+
 
 #: wall time per atom and step of these decks on one idle core (LAMMPS_NOTES.md: 56-62 ns)
 DEM_NS_PER_ATOM_STEP = 62.0
@@ -14,11 +16,16 @@ DEM_RUNTIME_BOUNDS = (15, 24 * 60)
 def dem_cost_seconds(wildcards):
     """Estimated wall time (s) of one whole DEM run (settling and the tilted run; flowing
     spheres only) on one idle core."""
+    return _dem_cost_of_case(wildcards.case)
 
+
+@functools.cache
+def _dem_cost_of_case(case):
+    """:func:`dem_cost_seconds` of a case, once per case (every seed's runtime and priority ask)."""
     from lammps_inputs import contact
     from lammps_inputs.layout import flowing_counts
 
-    facts = CASES[wildcards.case]
+    facts = CASES[case]
     sc = scenes.load_scene(facts["file"], case=facts["name"]).at_variant(
         facts["variant"]
     )

@@ -10,7 +10,6 @@ import pandas as pd  # noqa: E402
 
 from analysis import figures as fg  # noqa: E402
 from analysis import verdicts as vd  # noqa: E402
-from analysis.accuracy import BASE_TERMS  # noqa: E402
 from analysis.verdict_report import band_figure  # noqa: E402
 from scene import load_scene  # noqa: E402
 
@@ -39,17 +38,9 @@ excess = (slip["slip_fraction"] - slip["model_fraction"]).to_numpy() if len(slip
 slip_excess = float(np.nanmax(excess))
 base_note = ""
 if "base" in inp.keys():
-    base_table = pd.read_csv(inp.base)
-    base_terms = vd.small_scale_systematics(base_table, dem_ts, observables, family="base", known=BASE_TERMS)
-    if not slip_excess > snakemake.params.slip_threshold:
-        scale = 0.0
-        base_note = (f"base slip excess {slip_excess:.3f} of v_avg <= {snakemake.params.slip_threshold:g}: "
-                     "no base term")
-    else:
-        # the no-slip check's change, in proportion to how much this case slips (stated assumption)
-        scale = min(1.0, slip_excess / float(base_table["slip_excess"].iloc[0]))
-        base_note = f"base term x {scale:.2f} (slip excess {slip_excess:.3f} of v_avg)"
-    systematic.update({name: {obs: scale * v for obs, v in values.items()} for name, values in base_terms.items()})
+    base_terms, base_note = vd.base_slip_systematics(pd.read_csv(inp.base), dem_ts, observables, slip_excess,
+                                                     snakemake.params.slip_threshold)
+    systematic.update(base_terms)
 table = vd.case_verdicts(snakemake.wildcards.case, at_dem, dem_ts, band_at, systematic, observables,
                          threshold=snakemake.params.threshold)
 if base_note:
