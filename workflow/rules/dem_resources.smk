@@ -26,8 +26,9 @@ def _dem_cost_of_case(case):
     from lammps_inputs.layout import flowing_counts
 
     facts = CASES[case]
-    sc = scenes.load_scene(facts["file"], case=facts["name"]).at_variant(
-        facts["variant"]
+    # the case as resolve_scene makes it: a derived case's changes (box, depth, t_end) count
+    sc = scenes.load_case(
+        facts["file"], facts["name"], facts["variant"], facts.get("changes")
     )
     dem = sc.dem
     pairs = contact.pair_table(
