@@ -1,7 +1,6 @@
 # Resources of the DEM runs: how long a LAMMPS job asks for (rule dem_run in dem.smk).
 import functools
 
-
 #: wall time per atom and step of these decks on one idle core (LAMMPS_NOTES.md: 56-62 ns)
 DEM_NS_PER_ATOM_STEP = 62.0
 #: parallel efficiency assumed when sizing a job (LAMMPS_NOTES.md, 2 ranks: 0.9 at 5000-11000
