@@ -66,6 +66,23 @@ def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: in
     return paths
 
 
+def fixed_layout(fig, left: float = 0.8, right: float = 0.15, bottom: float = 0.55, top: float = 0.35,
+                 wspace: float = 0.7, hspace: float = 0.85):
+    """Lay out a figure's grid of panels with margins and gaps in inches.
+
+    What ``tight_layout`` finds for these panels (tick labels, one axis label, a title per
+    panel), without its extra draw of the whole figure: that draw was a third of the
+    many-panel figures' cost (reduced-quat: 48 panels of profiles, 16.5 s of CPU with
+    ``tight_layout``, 10.8 s without). ``left`` leaves room for a two-line y label.
+    """
+    width, height = fig.get_size_inches()
+    nrows, ncols = fig.axes[0].get_subplotspec().get_gridspec().get_geometry()
+    panel_w = (width - left - right - (ncols - 1) * wspace) / ncols
+    panel_h = (height - bottom - top - (nrows - 1) * hspace) / nrows
+    fig.subplots_adjust(left=left / width, right=1.0 - right / width, bottom=bottom / height,
+                        top=1.0 - top / height, wspace=wspace / panel_w, hspace=hspace / panel_h)
+
+
 def _times(table: pd.DataFrame | None) -> list[float]:
     return [] if table is None or table.empty else sorted(table["t"].unique())
 
@@ -220,7 +237,7 @@ def cases_figure(kind: str, cases: Sequence[Mapping]):
                 draw_vavg(ax, model=case["timeseries"], title=case["name"])
     else:
         raise ValueError(f"unknown kind '{kind}': use ycom, vavg or profiles")
-    fig.tight_layout()
+    fixed_layout(fig)
     return fig
 
 
@@ -237,7 +254,7 @@ def overlays_figure(pairs: Sequence[Mapping]):
         draw_ycom(ax, pair["species"], pair["diameters"], dem=pair["second"], model=pair["first"],
                   symbol_label=symbol_label, line_label=line_label,
                   title=f"{pair['label']}: max $|\\Delta y_{{com}}|$ = {pair['worst']:.1e}")
-    fig.tight_layout()
+    fixed_layout(fig)
     return fig
 
 

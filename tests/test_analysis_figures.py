@@ -68,6 +68,30 @@ t_end: 100
     assert image.shape[0] > 200 and image[..., :3].std() > 0.05          # a drawn map, not a blank page
 
 
+@pytest.mark.parametrize("kind", ["ycom", "profiles", "vavg"])
+def test_fixed_layout_keeps_every_panel_inside_and_apart(tables, kind):
+    """The many-panel figures skip tight_layout's extra draw: their fixed margins must still hold
+    every panel's tick labels, axis labels (two lines in the profiles' first column) and title
+    inside the figure, without two panels overlapping."""
+    ts, prof = tables.model()
+    cases = [{"name": f"tern-1.5-case{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts,
+              "profiles": prof} for k in range(5)]
+    fig = fg.cases_figure(kind, cases)
+    renderer = fig.canvas.get_renderer()
+    outer = fig.bbox
+    boxes = [ax.get_tightbbox(renderer) for ax in fig.axes if ax.get_visible() and ax.get_subplotspec() is not None]
+    assert len(boxes) == (10 if kind == "profiles" else 5)
+    for box in boxes:
+        assert box.x0 >= outer.x0 - 0.5 and box.y0 >= outer.y0 - 0.5, box
+        assert box.x1 <= outer.x1 + 0.5 and box.y1 <= outer.y1 + 0.5, box
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            overlap_x = min(a.x1, b.x1) - max(a.x0, b.x0)
+            overlap_y = min(a.y1, b.y1) - max(a.y0, b.y0)
+            assert overlap_x <= 0.5 or overlap_y <= 0.5, (a, b)
+    plt.close(fig)
+
+
 def test_cases_figure_one_panel_per_case_and_overlays(tables, tmp_path):
     ts, prof = tables.model()
     cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}

@@ -13,14 +13,16 @@ import pandas as pd  # noqa: E402
 from analysis import figures as fg  # noqa: E402
 from analysis.compare import formulation_differences, size_classes  # noqa: E402
 from continuum import run, write_outputs  # noqa: E402
-from scene import load_case, write_scene  # noqa: E402
+from scene import read_scene_file, write_scene  # noqa: E402
 
 _clock["imported"] = time.process_time()
 out = snakemake.output
 formats = snakemake.config["figure_formats"]
 panels = {}
+# the file read and checked once (load_case per case re-read it: 0.11 s a case)
+scenes = {sc.name: sc for sc in read_scene_file(snakemake.input.scene_file)}
 for k, name in enumerate(snakemake.params.cases):
-    sc = load_case(snakemake.input.scene_file, name)
+    sc = scenes[name]
     write_scene(sc, out.scenes[k])
     result = run(sc)
     write_outputs(result, sc, Path(out.runs[k]).parent)
