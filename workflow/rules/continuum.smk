@@ -110,15 +110,15 @@ for _stem, _entry in MODEL_FILES.items():
             f"logs/figures/{_stem}/model.log",
         benchmark:
             f"results/benchmarks/figures/{_stem}/model.tsv"
+        # the files with most cases first, so that the last seconds of `snakemake continuum`
+        # are not one 12-case file on one core; below every DEM run's priority (>= 0.3)
+        priority: model_file_priority(_stem)
         conda:
             "../envs/segbench.yaml"
         threads: 1
         resources:
             mem_mb=1000,
             runtime=30,
-        # the files with most cases first, so that the last seconds of `snakemake continuum`
-        # are not one 12-case file on one core; below every DEM run's priority (>= 0.3)
-        priority: model_file_priority(_stem)
         params:
             stem=_stem,
             cases=_entry["cases"],
