@@ -11,6 +11,10 @@ init: mixed
 depth: 50
 t_end: 5000
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
+# 288 cells instead of the default 224: the 50 d_s layer's y_com error against a 576-cell rtol-1e-7
+# run is 3.7e-4 d_s (6.8e-4 at 224, above the 5e-4 aim), for 15 % more CPU than 224 and less
+# than the old default (144 cells, refinement 4, rtol 1e-5, old code); README "Speed and accuracy"
+model: {numerics: {cells: 288}}
 # No small variant: the well-mixed 3:2:1 layer does not flow at 25 deg in a small box. Measured
 # on a 12 x 12 base: 15, 22 and 30 d_s deep, with and without the start-up shear, v_avg fell to
 # 0.01-0.1 sqrt(g d_s) within 20 time units (the paper's layer is 50 d_s deep). The same mixture
