@@ -292,7 +292,7 @@ MODEL_FILES = model_scene_files()
 
 def model_file_priority(stem):
     """Scheduling priority of a scene file's model job: 0.01 per case (its cost is about one
-    solve and three panels per case), below any DEM run's (:func:`dem_priority`, >= 0.3).
+    solve and three panels per case), below the DEM runs of the default set (:func:`dem_priority`: 0.3 and up).
     """
     return round(0.01 * len(MODEL_FILES[stem]["cases"]), 2)
 

@@ -111,7 +111,7 @@ for _stem, _entry in MODEL_FILES.items():
         benchmark:
             f"results/benchmarks/figures/{_stem}/model.tsv"
         # the files with most cases first, so that the last seconds of `snakemake continuum`
-        # are not one 12-case file on one core; below every DEM run's priority (>= 0.3)
+        # are not one 12-case file on one core; below the default set's DEM runs (0.3 and up)
         priority: model_file_priority(_stem)
         conda:
             "../envs/segbench.yaml"
