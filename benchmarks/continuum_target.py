@@ -1,0 +1,109 @@
+"""Wall time of `snakemake continuum` from scratch, optionally alternating with another commit.
+
+Issue #16 asks for the continuum target (every model scene at the paper's size, its figures and
+overlays, the alpha_M map) in under 25 s from scratch on 2 cores. Each run works in a git
+worktree of the commit (results, logs and .snakemake removed first), with that worktree's
+packages first on PYTHONPATH (so its jobs import its own code, not an installed one), and
+prints the wall time, the load average and the model jobs' CPU split from their logs
+(imports, cases, figures). With ``--against REF`` the runs alternate between HEAD and REF,
+so that a machine whose speed drifts affects both alike; the medians are printed last.
+
+The time a `snakemake` start spends importing the SLURM executor plugin is printed once:
+the plugin runs `scontrol show config` as it is imported, which waits for the SLURM daemons
+where slurm-wlm is installed but not running (about MessageTimeout - 1 s; see
+scripts/slurm_start.sh).
+
+    python3 benchmarks/continuum_target.py [--repeats 3] [--against REF] [--cores 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SPLIT = re.compile(r"CPU: imports ([\d.]+) s, cases ([\d.]+) s, figures ([\d.]+) s")
+
+
+def load_average() -> str:
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def worktree(ref: str, where: Path) -> Path:
+    """A detached worktree of ``ref`` (a commit, branch or HEAD) under ``where``."""
+    sha = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", ref], check=True, capture_output=True,
+                         text=True).stdout.strip()
+    path = where / sha
+    if not path.exists():
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(path), sha], check=True)
+    return path
+
+
+def cpu_split(tree: Path) -> tuple[float, float, float]:
+    """Sum over the model jobs' logs of their imports, cases and figures CPU (s)."""
+    totals = [0.0, 0.0, 0.0]
+    for log in (tree / "logs" / "figures").glob("*/model.log"):
+        match = SPLIT.search(log.read_text())
+        if match:
+            totals = [a + float(b) for a, b in zip(totals, match.groups())]
+    return tuple(totals)
+
+
+def one_run(tree: Path, cores: int) -> dict:
+    for name in ("results", "logs", ".snakemake"):
+        shutil.rmtree(tree / name, ignore_errors=True)
+    env = dict(os.environ, PYTHONPATH=str(tree), MPLBACKEND="Agg")
+    load = load_average()
+    start = time.perf_counter()
+    done = subprocess.run(["snakemake", "continuum", "--cores", str(cores)], cwd=tree, env=env,
+                          capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    if done.returncode != 0:
+        sys.exit(f"snakemake continuum failed in {tree} (exit {done.returncode}):\n{done.stderr[-2000:]}")
+    return {"wall": wall, "load": load, "split": cpu_split(tree)}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--repeats", type=int, default=3, help="runs per commit (alternating with --against)")
+    p.add_argument("--against", default=None, help="another commit to alternate with (e.g. the one before a change)")
+    p.add_argument("--cores", type=int, default=2)
+    args = p.parse_args(argv)
+
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import snakemake_executor_plugin_slurm"], capture_output=True)
+    print(f"importing the SLURM executor plugin: {time.perf_counter() - start:.1f} s "
+          f"(part of every snakemake start)")
+    refs = ["HEAD"] + ([args.against] if args.against else [])
+    with tempfile.TemporaryDirectory(prefix="continuum-target-") as tmp:
+        trees = {ref: worktree(ref, Path(tmp)) for ref in refs}
+        walls = {ref: [] for ref in refs}
+        try:
+            for k in range(args.repeats):
+                for ref in refs:
+                    r = one_run(trees[ref], args.cores)
+                    walls[ref].append(r["wall"])
+                    imports, cases, figures = r["split"]
+                    print(f"{ref:>12s} ({trees[ref].name}) run {k + 1}: {r['wall']:.1f} s wall; model jobs' CPU: "
+                          f"imports {imports:.1f} s, cases {cases:.1f} s, figures {figures:.1f} s; "
+                          f"load before {r['load']}", flush=True)
+        finally:
+            for tree in trees.values():
+                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
+                               capture_output=True)
+    for ref in refs:
+        print(f"median {ref} ({trees[ref].name}): {statistics.median(walls[ref]):.1f} s wall over "
+              f"{len(walls[ref])} runs (target: under 25 s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
