@@ -89,6 +89,10 @@ AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
 # finished jobs stay visible to squeue (the executor's status command) and scontrol for 30 min
 MinJobAge=1800
+# a client waits about MessageTimeout - 1 s for a daemon that is not running; the SLURM
+# executor plugin runs 'scontrol show config' as it is imported, at every snakemake start,
+# so with the default 10 s each local run paid 9 s once these daemons were stopped (2 s now)
+MessageTimeout=3
 # a job at its time limit gets SIGTERM, SIGKILL 10 s later; no grace beyond the limit
 KillWait=10
 OverTimeLimit=0
