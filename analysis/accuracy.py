@@ -33,7 +33,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .compare import compare, read_tables, species_of
+from .compare import compare, read_tables, rms, species_of
 
 
 def _run_cost(complete_jsons: Sequence[str | Path]) -> dict:
@@ -191,10 +191,10 @@ def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[
                 continue
             # relative observables: each run's difference over its own DEM level (a deeper layer
             # flows faster; what matters is the model's relative error)
-            scales = [_rms(t.loc[times, f"dem_{obs}"].to_numpy(dtype=float)) if row["unit"] == "relative" else 1.0
+            scales = [rms(t.loc[times, f"dem_{obs}"].to_numpy(dtype=float)) if row["unit"] == "relative" else 1.0
                       for t in (var, base)]
-            value = _rms((var.loc[times, obs] / scales[0] - base.loc[times, obs] / scales[1]).to_numpy(dtype=float))
-            noise = _rms(_seed_noise(var, base, obs, times, fallback)) / scales[1]
+            value = rms((var.loc[times, obs] / scales[0] - base.loc[times, obs] / scales[1]).to_numpy(dtype=float))
+            noise = rms(_seed_noise(var, base, obs, times, fallback)) / scales[1]
             if not flowing:
                 value = np.nan
                 row["note"] = f"{label}: the layer did not flow (v_avg < {flowing_v_avg:g} sqrt(g d_s))"
@@ -249,9 +249,9 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
                "slip_fraction_max": float(slip["slip_fraction"].max()) if len(slip) else np.nan,
                "model_fraction_mean": float(slip["model_fraction"].mean()) if len(slip) else np.nan}
         row["slip_excess_mean"] = row["slip_fraction_mean"] - row["model_fraction_mean"]
-        row["v_avg_rel"] = _rms(at["v_avg"].to_numpy() - dem["v_avg"].to_numpy()) / _rms(dem["v_avg"].to_numpy())
+        row["v_avg_rel"] = rms(at["v_avg"].to_numpy() - dem["v_avg"].to_numpy()) / rms(dem["v_avg"].to_numpy())
         for c in [c for c in at.columns if c.startswith("y_com_")]:
-            row[f"ycom_rms_{c[6:]}"] = _rms(at[c].to_numpy() - dem[c].to_numpy())
+            row[f"ycom_rms_{c[6:]}"] = rms(at[c].to_numpy() - dem[c].to_numpy())
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -292,11 +292,6 @@ def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t
                                               f"{least['slip_excess_mean']:.3f} of v_avg"])) for n in out["note"]]
     return out
 
-
-def _rms(x: np.ndarray) -> float:
-    x = np.asarray(x, dtype=float)
-    x = x[np.isfinite(x)]
-    return float(np.sqrt(np.mean(x ** 2))) if x.size else float("nan")
 
 
 def dem_suite_row(case: str, run_json: str | Path | None, tables_dir: str | Path | None, expected: Mapping | None = None) -> dict:

@@ -175,7 +175,10 @@ def model_at_dem(model_ts: pd.DataFrame, model_prof: pd.DataFrame, dem_ts: pd.Da
     return ts, prof
 
 
-def _rms(x: np.ndarray) -> float:
+def rms(x) -> float:
+    """Root mean square of the finite entries of ``x`` (nan when none is finite): the one RMS of
+    every comparison, verdict and accuracy table."""
+    x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
     return float(np.sqrt(np.mean(x ** 2))) if x.size else float("nan")
 
@@ -193,9 +196,9 @@ def profile_errors(model_prof_at: pd.DataFrame, dem_prof: pd.DataFrame, dem_ts: 
         row = {"t": float(t_p), "n_bins": int(inside.sum()), "h_used": float(h)}
         for s in species:
             d = mod_rows[f"f_{s}"].to_numpy() - dem_rows[f"f_{s}"].to_numpy()
-            row[f"rms_f_{s}"] = _rms(d[inside])
+            row[f"rms_f_{s}"] = rms(d[inside])
         if "phi" in mod_rows:
-            row["rms_phi"] = _rms((mod_rows["phi"].to_numpy() - dem_rows["phi"].to_numpy())[inside])
+            row["rms_phi"] = rms((mod_rows["phi"].to_numpy() - dem_rows["phi"].to_numpy())[inside])
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -207,15 +210,15 @@ def timeseries_errors(model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame, species: 
     for s in species:
         d = np.abs(model_ts_at[f"y_com_{s}"].to_numpy() - dem[f"y_com_{s}"].to_numpy())
         out[f"ycom_max_{s}"] = float(np.nanmax(d)) if d.size else float("nan")
-        out[f"ycom_rms_{s}"] = _rms(d)
+        out[f"ycom_rms_{s}"] = rms(d)
         if f"y_com_{s}_sd" in dem:
             out[f"ycom_sd_{s}"] = float(np.nanmean(dem[f"y_com_{s}_sd"]))
     for col in ("v_avg", "phi_avg", "h"):
         if col in model_ts_at and col in dem:
-            ref = _rms(dem[col].to_numpy())
-            out[f"{col}_rel"] = _rms(model_ts_at[col].to_numpy() - dem[col].to_numpy()) / ref if ref else float("nan")
+            ref = rms(dem[col].to_numpy())
+            out[f"{col}_rel"] = rms(model_ts_at[col].to_numpy() - dem[col].to_numpy()) / ref if ref else float("nan")
             if f"{col}_sd" in dem:
-                out[f"{col}_sd_rel"] = _rms(dem[f"{col}_sd"].to_numpy()) / ref if ref else float("nan")
+                out[f"{col}_sd_rel"] = rms(dem[f"{col}_sd"].to_numpy()) / ref if ref else float("nan")
     return out
 
 

@@ -35,6 +35,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from .compare import rms
+
 AGREES, DEVIATES, INCONCLUSIVE = "agrees", "deviates", "inconclusive"
 Z_THRESHOLD = 2.0   # "within 2 sigma"
 
@@ -63,11 +65,6 @@ class Verdict:
                     "verdict": self.verdict, "largest_term": self.largest_term, "note": self.note})
         return row
 
-
-def _rms(x: np.ndarray) -> float:
-    x = np.asarray(x, dtype=float)
-    x = x[np.isfinite(x)]
-    return float(np.sqrt(np.mean(x ** 2))) if x.size else float("nan")
 
 
 def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequence[float] | float],
@@ -109,11 +106,11 @@ def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequ
             continue
         s = np.where(np.isfinite(s), s, 0.0)
         sq += s ** 2
-        rms_terms[name] = _rms(s)
+        rms_terms[name] = rms(s)
         known.append(name)
     sigma = np.sqrt(sq)
     largest = max(known, key=lambda k: rms_terms[k]) if known else ""
-    diff_rms, diff_max = _rms(d), float(np.max(np.abs(d)))
+    diff_rms, diff_max = rms(d), float(np.max(np.abs(d)))
     if not math.isfinite(signal_sigma):
         notes.append("DEM signal uncertainty not measured")
     if math.isfinite(signal_sigma) and not abs(signal) > threshold * signal_sigma:
@@ -123,13 +120,13 @@ def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequ
         verdict, z = INCONCLUSIVE, float("nan")
         missing = ", ".join(name for name in required if name not in known)
         notes.insert(0, f"no verdict without {missing}")
-    elif not known or not _rms(sigma) > 0:
+    elif not known or not rms(sigma) > 0:
         verdict, z = INCONCLUSIVE, float("nan")
         notes.insert(0, "no uncertainty measured")
     else:
-        z = diff_rms / _rms(sigma)
+        z = diff_rms / rms(sigma)
         verdict = AGREES if z <= threshold else DEVIATES
-    return Verdict(observable, diff_rms, diff_max, rms_terms, _rms(sigma), z, float(signal), float(signal_sigma),
+    return Verdict(observable, diff_rms, diff_max, rms_terms, rms(sigma), z, float(signal), float(signal_sigma),
                    verdict, largest, "; ".join(notes))
 
 
@@ -155,10 +152,10 @@ def dem_signal(values: np.ndarray, standard_error: np.ndarray, change: bool) -> 
     q = np.asarray(values, dtype=float)
     se = np.asarray(standard_error, dtype=float)
     if not np.any(np.isfinite(se)):
-        return (_rms(q - q[0]) if change else _rms(q)), float("nan")
+        return (rms(q - q[0]) if change else rms(q)), float("nan")
     if change:
-        return _rms(q - q[0]), _rms(np.hypot(se, se[0]))
-    return _rms(q), _rms(se)
+        return rms(q - q[0]), rms(np.hypot(se, se[0]))
+    return rms(q), rms(se)
 
 
 def compared_observables(model_ts: pd.DataFrame, dem_ts: pd.DataFrame) -> list[str]:
@@ -256,8 +253,8 @@ def profile_verdicts(case: str, model_prof_at: pd.DataFrame, dem_prof: pd.DataFr
         f0 = dem_0.reindex(dem_t["y"])[f"f_{sp}"].to_numpy(dtype=float)
         se0 = (dem_0.reindex(dem_t["y"])[f"f_{sp}_sd"].to_numpy(dtype=float) / np.sqrt(n)
                if f"f_{sp}_sd" in dem_0 and n.max() >= 2 else np.full(len(dem_t), np.nan))
-        signal = _rms((f_dem - f0)[ok])
-        signal_sigma = _rms(np.hypot(se, se0)[ok]) if np.isfinite(se).any() else float("nan")
+        signal = rms((f_dem - f0)[ok])
+        signal_sigma = rms(np.hypot(se, se0)[ok]) if np.isfinite(se).any() else float("nan")
         calibration = (band_t.reindex(dem_t["y"])[f"f_{sp}"].to_numpy(dtype=float)[ok]
                        if f"f_{sp}" in band_t else np.nan)
         verdict = judge(f"f_{sp}(y) at t={t:g}", d[ok], {"dem_seeds": se[ok], "calibration": calibration},
@@ -290,7 +287,7 @@ def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame, observabl
             continue
         value = float(row["value"])
         if row["unit"] == "relative":
-            value *= _rms(dem_ts[obs].to_numpy(dtype=float))
+            value *= rms(dem_ts[obs].to_numpy(dtype=float))
         if row["term"] not in known:
             raise ValueError(f"unknown systematic term {row['term']!r} for {family}; known: {sorted(known)}")
         out[f"{family}_{row['term']}"][obs] = value
