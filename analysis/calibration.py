@@ -51,11 +51,15 @@ class Fit:
     # correlation matrix of the parameters in the order of ``values`` (None for one parameter);
     # mu_m and I0 are strongly correlated, which a band from the sd alone would overstate
     correlation: list[list[float]] | None = None
+    # weighted fits: chi-square per degree of freedom (about 1 when the form and the errors hold)
+    reduced_chi2: float | None = None
 
     def as_dict(self) -> dict:
         out = {"values": self.values, "sd": self.sd, "rms_residual": self.rms_residual, "n_points": self.n_points}
         if self.correlation is not None:
             out["correlation"] = self.correlation
+        if self.reduced_chi2 is not None:
+            out["reduced_chi2"] = self.reduced_chi2
         return out
 
 
@@ -195,7 +199,9 @@ class Settings:
     ``steady_fraction``: the last fraction of each run (steady test and averages);
     ``tolerance``: largest relative change of v_avg between the halves of that window;
     ``v_arrest``: below this v_avg (sqrt(g d_s)) a run has stopped; ``bin_width``: stress
-    bins (d_s); ``min_steady_angles``: fewer steady angles give no parameter set.
+    bins (d_s); ``min_steady_angles``: fewer steady angles give no parameter set;
+    ``blocks_per_seed``: time blocks of each seed's window behind a case point's standard
+    errors (:func:`case_point`).
     """
 
     steady_fraction: float = _config_default("steady_fraction")
@@ -203,12 +209,14 @@ class Settings:
     v_arrest: float = _config_default("v_arrest")
     bin_width: float = _config_default("bin_width")
     min_steady_angles: int = _config_default("min_steady_angles")
+    blocks_per_seed: int = _config_default("blocks_per_seed")
 
     @classmethod
     def from_config(cls, calibration: Mapping) -> "Settings":
         """From the config's ``calibration`` mapping (keys as there: ``steady_tolerance`` ...)."""
         names = {"steady_fraction": "steady_fraction", "steady_tolerance": "tolerance", "v_arrest": "v_arrest",
-                 "bin_width": "bin_width", "min_steady_angles": "min_steady_angles"}
+                 "bin_width": "bin_width", "min_steady_angles": "min_steady_angles",
+                 "blocks_per_seed": "blocks_per_seed"}
         return cls(**{field: calibration[key] for key, field in names.items() if key in calibration})
 
 
@@ -237,10 +245,14 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
         check_same_deck(infos[0], other)
     t_start = t_end * (1.0 - settings.steady_fraction)
     window = t_end - t_start
-    frames, states, changes, series, ys = [], [], [], [], None
-    for run_dir in run_dirs:
-        bins, fr = stress_frames(run_dir, settings.bin_width)
-        ys = bins.centres
+    frames, seed_frames, states, changes, series = [], [], [], [], []
+    read = [stress_frames(run_dir, settings.bin_width) for run_dir in run_dirs]
+    # seeds may cover different heights (a shear cell's lid settles per seed): the same bins
+    # from y = 0, the shorter ones padded with empty bins
+    ys = max((bins.centres for bins, _ in read), key=len)
+    for run_dir, (_, fr) in zip(run_dirs, read):
+        fr = [_padded(f, len(ys)) for f in fr]
+        seed_frames.append([f for f in fr if f.t >= t_start - 1e-9])
         t, v = frame_v_avg(fr)
         state, change = steady_state(t, v, window, settings.tolerance, settings.v_arrest)
         states.append(state)
@@ -264,28 +276,103 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
                "window": [t_start, t_end], "v_avg_end": float(series[0]["v_avg"].iloc[-1])}
     if bulk.bulk.sum() >= 2:
         summary.update(angle_summary(bulk, theta_deg))
+        summary["point"] = case_point(seed_frames, ys, diameters, bulk.bulk, settings.blocks_per_seed)
     return summary, pd.DataFrame(prof), pd.concat(series, ignore_index=True)
 
 
-def rheology_points(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], source: str) -> "pd.DataFrame":
-    """The bulk bins of the steady cases as fit points: ``source, case, I, mu, phi`` (one row a bin).
+def _padded(frame: StressFrame, n: int) -> StressFrame:
+    """``frame`` with empty bins (no material, no stress) appended up to ``n`` bins."""
+    extra = n - frame.phi.shape[-1]
+    if extra <= 0:
+        return frame
+    pad = lambda a: np.concatenate([a, np.zeros(a.shape[:-1] + (extra,))], axis=-1)  # noqa: E731
+    return dataclasses.replace(frame, phi=pad(frame.phi), phi_species=pad(frame.phi_species), v=pad(frame.v),
+                               stress=pad(frame.stress), contact=pad(frame.contact))
 
-    ``source`` labels where they come from (``chute``, ``shear``); ``case`` is the case's
-    ``case`` (or ``scene``, or its angle) entry.
+
+def _bulk_means(frames: Sequence[StressFrame], y: np.ndarray, diameters: Sequence[float], mask: np.ndarray) -> dict:
+    """Bulk means (over the bins ``mask``) of mu, I (on the local mean diameter) and phi of averaged frames."""
+    state = bulk_state(frames, y, -math.inf, diameters)
+    phi_sp = np.mean([f.phi_species for f in frames], axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d_mix = np.tensordot(np.asarray(diameters, float), phi_sp, axes=1) / state.phi
+    m = mask & (state.pressure > 0) & (state.phi > 0)
+    return {"mu": float(np.mean(state.mu[m])), "I": float(np.mean(state.inertial_number(d_mix)[m])),
+            "phi": float(np.mean(state.phi[m]))}
+
+
+def case_point(seed_frames: Sequence[Sequence[StressFrame]], y: np.ndarray, diameters: Sequence[float],
+               mask: np.ndarray, blocks_per_seed: int) -> dict:
+    """One steady case as one point of mu(I) and phi(I), with standard errors from time blocks.
+
+    Each seed's window (``seed_frames``: its frames at ``t >= t_start``) is cut into
+    ``blocks_per_seed`` consecutive blocks (fewer if it has fewer frames); each block's frames
+    are averaged and reduced to the bulk means (bins ``mask``, the whole window's bulk) of mu,
+    I and phi, as the window's summary is. The point is the mean over all blocks of all
+    seeds; its standard errors are the blocks' standard deviation over sqrt(blocks). Blocks
+    of one seed are consecutive and may be correlated where a block spans little strain, so
+    where a case has several seeds their spread is reported beside it (``seed_values``).
+
+    Returns
+    -------
+    dict
+        ``mu, I, phi`` and ``mu_se, I_se, phi_se`` (NaN with one block), ``n_blocks``,
+        ``seed_values`` (per seed: ``mu, I, phi`` over its whole window).
+    """
+    blocks, per_seed = [], []
+    for frames in seed_frames:
+        if not frames:
+            continue
+        per_seed.append(_bulk_means(frames, y, diameters, mask))
+        for part in np.array_split(np.arange(len(frames)), min(blocks_per_seed, len(frames))):
+            blocks.append(_bulk_means([frames[i] for i in part], y, diameters, mask))
+    return point_from_blocks(blocks, per_seed)
+
+
+def point_from_blocks(blocks: Sequence[Mapping[str, float]], seed_values: Sequence[Mapping[str, float]]) -> dict:
+    """A case point from its time blocks' ``mu, I, phi``: their means, and standard errors from
+    their spread (NaN with one block); ``seed_values`` (each seed's whole window) kept beside."""
+    if not blocks:
+        raise CalibrationError("no sample in the steady window: no case point")
+    out: dict = {}
+    for key in ("mu", "I", "phi"):
+        values = np.array([b[key] for b in blocks], float)
+        out[key] = float(values.mean())
+        out[f"{key}_se"] = float(values.std(ddof=1) / math.sqrt(values.size)) if values.size > 1 else float("nan")
+    out["n_blocks"] = len(blocks)
+    out["seed_values"] = [dict(v) for v in seed_values]
+    return out
+
+
+POINT_COLUMNS = ("source", "case", "I", "I_se", "mu", "mu_se", "phi", "phi_se")
+
+
+def case_points(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], source: str) -> "pd.DataFrame":
+    """The steady cases as fit points (one row a case, :func:`case_point`): ``source, case, I,
+    I_se, mu, mu_se, phi, phi_se``.
+
+    ``source`` labels where they come from (``chute``, ``shear``, ``mixture``); ``case`` is
+    the case's ``case`` (or ``scene``, or its angle) entry. A steady case without a point
+    with finite standard errors is refused (:class:`CalibrationError`, naming it): its
+    weight in the fit would be a guess.
     """
     import pandas as pd
 
     rows = []
-    for s, p in cases:
+    for s, _ in cases:
         if s["state"] != "steady":
             continue
-        b = p["bulk"].to_numpy(bool)
         label = s.get("case") or s.get("scene") or (f"{s['theta']:g} deg" if s.get("theta") is not None else "")
-        rows.append(pd.DataFrame({"source": source, "case": str(label), "I": p["I"].to_numpy()[b],
-                                  "mu": p["mu"].to_numpy()[b], "phi": p["phi"].to_numpy()[b]}))
-    if not rows:
-        return pd.DataFrame({"source": [], "case": [], "I": [], "mu": [], "phi": []})
-    return pd.concat(rows, ignore_index=True)
+        point = s.get("point")
+        if not point:
+            raise CalibrationError(f"case {label}: no case point in its bulk summary (binned by an older "
+                                   "analysis: bin it again)")
+        se = [point.get(k, float("nan")) for k in ("I_se", "mu_se", "phi_se")]
+        if not all(np.isfinite(se)) or min(se) <= 0:
+            raise CalibrationError(f"case {label}: standard errors {se} of I, mu, phi are not finite and "
+                                   f"positive ({point.get('n_blocks')} time block(s)): no weight for the fit")
+        rows.append({"source": source, "case": str(label), **{k: float(point[k]) for k in POINT_COLUMNS[2:]}})
+    return pd.DataFrame(rows, columns=list(POINT_COLUMNS))
 
 
 #: edges (in I) of the ranges over which the residuals of the joint fit are summarised
@@ -295,12 +382,17 @@ RESIDUAL_EDGES = (1e-4, 3e-3, 1e-2, 3e-2, 0.1, 0.2, 0.3, 0.45, 0.7, 1.0, 10.0)
 def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Sequence[float] = RESIDUAL_EDGES) -> list[dict]:
     """Mean residuals (data - fit) of mu and phi per range of I and source, with their standard errors.
 
-    A range whose mean mu residual is more than twice its standard error and 0.02 away from
-    zero is where the fitted form misses the data (``misfit: true``).
+    The points are :func:`case_points`; a range's standard error combines its points' own
+    (mu's with I's carried through the curve's slope). A range whose mean mu residual is more
+    than twice its standard error and 0.02 away from zero is where the fitted form misses the
+    data (``misfit: true``).
     """
     v, w = fit_mu.values, fit_phi.values
-    r_mu = points["mu"].to_numpy() - mu_of_I(points["I"].to_numpy(), v["mu_s"], v["mu_m"], v["I0"])
-    r_phi = points["phi"].to_numpy() - (w["phi_max"] - w["beta"] * points["I"].to_numpy())
+    I = points["I"].to_numpy(float)
+    r_mu = points["mu"].to_numpy(float) - mu_of_I(I, v["mu_s"], v["mu_m"], v["I0"])
+    r_phi = points["phi"].to_numpy(float) - (w["phi_max"] - w["beta"] * I)
+    se_mu = np.hypot(points["mu_se"].to_numpy(float), _mu_slope(I, v) * points["I_se"].to_numpy(float))
+    se_phi = np.hypot(points["phi_se"].to_numpy(float), w["beta"] * points["I_se"].to_numpy(float))
     out = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         for source in sorted(points["source"].unique()):
@@ -308,23 +400,32 @@ def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Seq
             n = int(sel.sum())
             if n == 0:
                 continue
-            se_mu = float(np.std(r_mu[sel], ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
-            se_phi = float(np.std(r_phi[sel], ddof=1) / math.sqrt(n)) if n > 1 else float("nan")
-            mean_mu = float(np.mean(r_mu[sel]))
+            mean_mu, err_mu = float(np.mean(r_mu[sel])), float(np.sqrt(np.sum(se_mu[sel] ** 2)) / n)
             out.append({"I_low": lo, "I_high": hi, "source": source, "n": n, "mu_residual": mean_mu,
-                        "mu_residual_se": se_mu, "phi_residual": float(np.mean(r_phi[sel])), "phi_residual_se": se_phi,
-                        "misfit": bool(n > 1 and abs(mean_mu) > max(2 * se_mu, 0.02))})
+                        "mu_residual_se": err_mu, "phi_residual": float(np.mean(r_phi[sel])),
+                        "phi_residual_se": float(np.sqrt(np.sum(se_phi[sel] ** 2)) / n),
+                        "misfit": bool(abs(mean_mu) > max(2 * err_mu, 0.02))})
     return out
+
+
+def _mu_slope(I: np.ndarray, values: Mapping[str, float]) -> np.ndarray:
+    """d mu / d I of ``mu_s + (mu_m - mu_s)/(1 + I0/I)``."""
+    I = np.asarray(I, float)
+    return (values["mu_m"] - values["mu_s"]) * values["I0"] / (I + values["I0"]) ** 2
 
 
 def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_steady: int,
                        shear_cases: Sequence[tuple[Mapping, "pd.DataFrame"]] = (), mu_I_max: float | None = None) -> dict:
-    """Fit mu(I), phi(I) and a from the monodisperse cases' bulk bins (steady cases only).
+    """Fit mu(I), phi(I) and a from the monodisperse cases, one point per steady case.
 
     ``cases``: ``(summary, profiles)`` of :func:`analyse_calibration_run` (the chutes);
     ``shear_cases``: the same of :func:`analysis.shear.analyse_shear_run` (plane shear at
-    imposed pressure). With shear cases, mu(I) and phi(I) are fitted to the chute and shear
-    bins together (``a`` needs an inclination: chutes only), the chutes' own fit is kept
+    imposed pressure). Each steady case is one point (:func:`case_points`: its bulk means with
+    standard errors from time blocks), weighted by those errors, I's carried through the
+    curve's slope; the covariance is scaled by the reduced chi-square where that exceeds 1
+    (the scatter then says the errors are too small or the form misses: ``reduced_chi2``).
+    With shear cases, mu(I) and phi(I) are fitted to the chute and shear
+    points together (``a`` needs an inclination: chutes only), the chutes' own fit is kept
     under ``chutes_only`` and the joint fit's residuals per range of I under
     ``residuals_by_I``. Returns the fits (:meth:`Fit.as_dict`, with their correlation
     matrices), the angles used and rejected (with their state), and the data points. Raises
@@ -339,14 +440,15 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     summaries = [c[0] for c in cases]
     check_angles(summaries, min_steady)
     used = [(s, p) for s, p in cases if s["state"] == "steady"]
-    chute = rheology_points(used, "chute")
-    shear = rheology_points(shear_cases, "shear")
+    chute = case_points(used, "chute")
+    shear = case_points(shear_cases, "shear")
     points = pd.concat([chute, shear], ignore_index=True) if len(shear) else chute
     I, mu, phi = (points[k].to_numpy(float) for k in ("I", "mu", "phi"))
+    I_se, mu_se, phi_se = (points[k].to_numpy(float) for k in ("I_se", "mu_se", "phi_se"))
     in_range = I <= mu_I_max if mu_I_max is not None else np.ones(I.size, bool)
-    fit_mu = fit_mu_of_I(I[in_range], mu[in_range])
+    fit_mu = fit_mu_of_I(I[in_range], mu[in_range], mu_se[in_range], I_se[in_range])
     weak = check_conditioning(fit_mu, [s["theta"] for s, _ in used])
-    fit_phi = fit_phi_of_I(I, phi)
+    fit_phi = fit_phi_of_I(I, phi, phi_se, I_se)
     tan = np.array([s["tan_theta"] for s, _ in used])
     ratio = np.array([s["P_over_sigma_yy"] for s, _ in used])
     ratio_se = np.array([s["P_over_sigma_yy_sd"] / math.sqrt(max(s["n_bulk_bins"], 1)) for s, _ in used])
@@ -371,14 +473,14 @@ def _joint_block(chute, shear, shear_cases, fit_mu: Fit, fit_phi: Fit, points) -
     """What a joint chute + shear fit adds to :func:`calibrate_rheology`'s result."""
     chutes_only = {}
     try:
-        chutes_only = {"mu_of_I": fit_mu_of_I(chute["I"], chute["mu"]).as_dict(),
-                       "phi_of_I": fit_phi_of_I(chute["I"], chute["phi"]).as_dict(),
+        chutes_only = {"mu_of_I": fit_mu_of_I(chute["I"], chute["mu"], chute["mu_se"], chute["I_se"]).as_dict(),
+                       "phi_of_I": fit_phi_of_I(chute["I"], chute["phi"], chute["phi_se"], chute["I_se"]).as_dict(),
                        "I_range": [float(chute["I"].min()), float(chute["I"].max())]}
     except (CalibrationError, RuntimeError, ValueError) as exc:      # too few chute points alone
         chutes_only = {"error": str(exc)}
     keep = ("case", "state", "mu", "I", "I_sd", "phi", "P_over_sigma_yy", "target_I", "pressure", "velocity", "wall",
             "linearity", "wall_state", "mu_wall_change", "gap_state", "gap_change", "v_avg_change", "n_bulk_bins",
-            "seeds", "species")
+            "seeds", "species", "point")
     return {
         "sources": {"chute": int(len(chute)), "shear": int(len(shear))},
         "chutes_only": chutes_only,
@@ -390,35 +492,59 @@ def _joint_block(chute, shear, shear_cases, fit_mu: Fit, fit_phi: Fit, points) -
             "per_case": [{k: s[k] for k in keep if k in s} for s, _ in shear_cases],
         },
         "residuals_by_I": residuals_by_I(points, fit_mu, fit_phi),
+        "points": points.to_dict(orient="records"),
     }
 
 
 # ----------------------------------------------------------------------------------------
 # fits
 # ----------------------------------------------------------------------------------------
-def _fit(model, x, y, p0, names, bounds=(-np.inf, np.inf), sigma=None) -> Fit:
+def _fit(model, x, y, p0, names, bounds=(-np.inf, np.inf), sigma=None, x_sd=None) -> Fit:
+    """Least squares of ``model(x, *p)`` to ``y``.
+
+    Without ``sigma``: unweighted, the covariance scaled by the residuals. With ``sigma`` (the
+    points' one-sigma): weighted, ``x_sd`` (the x's one-sigma) carried through the model's
+    slope (effective variance, iterated), the covariance the absolute one scaled by the
+    reduced chi-square where that exceeds 1 (``Fit.reduced_chi2``).
+    """
     x, y = np.asarray(x, float), np.asarray(y, float)
     if x.size <= len(p0):
         raise CalibrationError(f"{x.size} data points cannot fit {len(p0)} parameters ({', '.join(names)})")
-    popt, pcov = curve_fit(model, x, y, p0=p0, bounds=bounds, sigma=sigma, absolute_sigma=False, maxfev=20000)
+    chi2 = None
+    if sigma is None:
+        popt, pcov = curve_fit(model, x, y, p0=p0, bounds=bounds, absolute_sigma=False, maxfev=20000)
+    else:
+        sigma = np.asarray(sigma, float)
+        effective = sigma
+        for _ in range(3):
+            popt, pcov = curve_fit(model, x, y, p0=p0, bounds=bounds, sigma=effective, absolute_sigma=True,
+                                   maxfev=20000)
+            if x_sd is None:
+                break
+            dx = 1e-6 * np.maximum(np.abs(x), 1e-12)
+            slope = (model(x + dx, *popt) - model(x - dx, *popt)) / (2 * dx)
+            effective, p0 = np.hypot(sigma, slope * np.asarray(x_sd, float)), list(popt)
+        chi2 = float(np.sum(((y - model(x, *popt)) / effective) ** 2) / (x.size - len(p0)))
+        pcov = pcov * max(1.0, chi2)
     resid = y - model(x, *popt)
     sd = np.sqrt(np.clip(np.diag(pcov), 0, np.inf))
     correlation = None
     if len(names) > 1 and np.all(sd > 0) and np.all(np.isfinite(pcov)):
         correlation = [[float(v) for v in row] for row in pcov / np.outer(sd, sd)]
     return Fit({n: float(v) for n, v in zip(names, popt)}, {n: float(s) for n, s in zip(names, sd)},
-               float(np.sqrt(np.mean(resid ** 2))), int(x.size), correlation)
+               float(np.sqrt(np.mean(resid ** 2))), int(x.size), correlation, chi2)
 
 
-def fit_mu_of_I(I, mu, p0=(0.35, 0.6, 0.3)) -> Fit:
-    """Fit ``mu_s, mu_m, I0`` of ``mu(I) = mu_s + (mu_m - mu_s)/(1 + I0/I)``."""
+def fit_mu_of_I(I, mu, mu_sd=None, I_sd=None, p0=(0.35, 0.6, 0.3)) -> Fit:
+    """Fit ``mu_s, mu_m, I0`` of ``mu(I) = mu_s + (mu_m - mu_s)/(1 + I0/I)`` (weighted with
+    ``mu_sd``, ``I_sd`` where given: :func:`_fit`)."""
     return _fit(lambda x, ms, mm, i0: mu_of_I(x, ms, mm, i0), I, mu, list(p0), FIT_BLOCKS["mu_of_I"],
-                bounds=([0.0, 0.0, 1e-4], [2.0, 3.0, 10.0]))
+                bounds=([0.0, 0.0, 1e-4], [2.0, 3.0, 10.0]), sigma=mu_sd, x_sd=I_sd)
 
 
-def fit_phi_of_I(I, phi) -> Fit:
-    """Fit ``phi_max, beta`` of ``phi = phi_max - beta I``."""
-    return _fit(lambda x, pm, b: pm - b * x, I, phi, [0.6, 0.2], FIT_BLOCKS["phi_of_I"])
+def fit_phi_of_I(I, phi, phi_sd=None, I_sd=None) -> Fit:
+    """Fit ``phi_max, beta`` of ``phi = phi_max - beta I`` (weighted as :func:`fit_mu_of_I`)."""
+    return _fit(lambda x, pm, b: pm - b * x, I, phi, [0.6, 0.2], FIT_BLOCKS["phi_of_I"], sigma=phi_sd, x_sd=I_sd)
 
 
 def fit_pressure_ratio(tan_theta, ratio, sigma=None) -> Fit:

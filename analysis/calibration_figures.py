@@ -138,7 +138,8 @@ def phi_composition_figure(names: Sequence[str], diameters: Sequence[float], dem
 
 
 #: marker and colour of each source of rheology points
-SOURCE_STYLE = {"chute": ("o", "tab:blue", "chutes (bulk bins)"), "shear": ("s", "tab:red", "plane shear (bulk bins)"),
+SOURCE_STYLE = {"chute": ("o", "tab:blue", "chutes (one point an angle)"),
+                "shear": ("s", "tab:red", "plane shear (one point a cell)"),
                 "mixture": ("^", "tab:green", "mixtures, plane shear (not fitted)")}
 
 
@@ -147,7 +148,8 @@ def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mappin
     """mu(I) and phi(I) over every fitted point, chute and shear points distinguished, the joint
     fits, and the residuals (data - fit) below each; log I axis.
 
-    ``points``: ``source, I, mu, phi`` (:func:`analysis.calibration.rheology_points`);
+    ``points``: ``source, I, I_se, mu, mu_se, phi, phi_se`` (:func:`analysis.calibration.case_points`,
+    drawn with their one-sigma bars);
     ``extra``: points drawn but not fitted (e.g. mixtures, ``source`` = ``mixture``);
     ``mu_I_max``: mu(I) was fitted to I <= this (a dashed line marks it).
     """
@@ -164,17 +166,19 @@ def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mappin
         for source, group in shown.groupby("source"):
             marker, colour, label = SOURCE_STYLE.get(source, ("x", "k", source))
             fitted = source != "mixture"
-            ax.plot(group["I"], group[key], marker, ms=3.5, color=colour, mfc=colour if fitted else "none",
-                    alpha=0.75, label=f"{label}, n = {len(group)}")
+            style = dict(fmt=marker, ms=3.5, color=colour, mfc=colour if fitted else "none", elinewidth=0.8,
+                         capsize=1.5, alpha=0.85)
+            ax.errorbar(group["I"], group[key], xerr=group["I_se"], yerr=group[f"{key}_se"],
+                        label=f"{label}, n = {len(group)}", **style)
             model = (mu_of_I(group["I"], v["mu_s"], v["mu_m"], v["I0"]) if key == "mu"
                      else w["phi_max"] - w["beta"] * group["I"])
-            res.plot(group["I"], group[key] - model, marker, ms=3, color=colour, mfc=colour if fitted else "none",
-                     alpha=0.75)
+            res.errorbar(group["I"], group[key] - model, yerr=group[f"{key}_se"], **style)
         ax.plot(grid, curve, "k-", lw=1.4, label=(
             f"joint fit: $\\mu_s$ = {v['mu_s']:.3f}$\\pm${sd['mu_s']:.3f}, $\\mu_m$ = {v['mu_m']:.3f}$\\pm${sd['mu_m']:.3f},"
-            f"\n$I_0$ = {v['I0']:.3f}$\\pm${sd['I0']:.3f} (rms {fit_mu['rms_residual']:.3g})" if key == "mu" else
+            f"\n$I_0$ = {v['I0']:.3f}$\\pm${sd['I0']:.3f} ($\\chi^2_\\nu$ = {fit_mu.get('reduced_chi2', float('nan')):.2g})"
+            if key == "mu" else
             f"joint fit: $\\phi_{{max}}$ = {w['phi_max']:.4f}$\\pm${sw['phi_max']:.4f},\n$\\beta$ = {w['beta']:.3f}"
-            f"$\\pm${sw['beta']:.3f} (rms {fit_phi['rms_residual']:.3g})"))
+            f"$\\pm${sw['beta']:.3f} ($\\chi^2_\\nu$ = {fit_phi.get('reduced_chi2', float('nan')):.2g})"))
         res.axhline(0.0, color="k", lw=0.8)
         if key == "mu" and mu_I_max is not None:
             for a in (ax, res):

@@ -16,17 +16,45 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
-from .calibration import CalibrationError, Settings, analyse_calibration_run, steady_state
+from .calibration import CalibrationError, Settings, analyse_calibration_run, point_from_blocks, steady_state
 from .runs import RunError, RunInfo, check_complete
 
 #: columns of the deck's ``wall.txt`` (LAMMPS fix ave/time) after its TimeStep
 WALL_COLUMNS = ("t", "fx", "fy", "y_top", "vx_top", "vy_top")
+#: columns of a Lees-Edwards cell's ``shear.txt`` after its TimeStep (stresses in LAMMPS units)
+LEES_EDWARDS_COLUMNS = ("t", "pxx", "pyy", "pzz", "pxy", "volume", "height", "gammadot")
+
+
+def _shear_block(run_dir: str | Path) -> tuple[RunInfo, Mapping]:
+    info = RunInfo.read(run_dir)
+    check_complete(info)
+    shear = info.raw.get("shear")
+    if not shear:
+        raise RunError(info.meta_path, "shear", "not a shear run (no shear block in dem.json)")
+    return info, shear
+
+
+def _read_record(run_dir: str | Path, file_key: str, columns: Sequence[str]) -> tuple[RunInfo, dict[str, np.ndarray]]:
+    """A complete shear run's LAMMPS ``fix ave/time`` record named by ``shear.<file_key>`` in
+    dem.json, as columns (the TimeStep dropped); a short, misshapen or non-finite one is refused."""
+    info, shear = _shear_block(run_dir)
+    path = Path(run_dir) / shear[file_key]
+    try:
+        rows = np.loadtxt(path, comments="#", ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise RunError(path, "<file>", f"unreadable record ({exc})") from None
+    if rows.shape[0] < 4 or rows.shape[1] != len(columns) + 1:
+        raise RunError(path, "<file>", f"{rows.shape[0]} rows of {rows.shape[1]} columns: not the deck's record")
+    if not np.all(np.isfinite(rows)):
+        raise RunError(path, "<file>", "non-finite values: a damaged record")
+    return info, dict(zip(columns, rows[:, 1:].T))
 
 
 def read_wall_record(run_dir: str | Path) -> pd.DataFrame:
@@ -40,19 +68,7 @@ def read_wall_record(run_dir: str | Path) -> pd.DataFrame:
         wall's motion), ``mu_wall``, ``y_top`` (the wall's centre height above the bottom
         wall's surface), ``v_top`` (its x velocity).
     """
-    info = RunInfo.read(run_dir)
-    check_complete(info)
-    shear = info.raw.get("shear")
-    if not shear:
-        raise RunError(info.meta_path, "shear", "not a shear run (no shear block in dem.json)")
-    path = Path(run_dir) / shear["wall_file"]
-    try:
-        rows = np.loadtxt(path, comments="#", ndmin=2)
-    except (OSError, ValueError) as exc:
-        raise RunError(path, "<file>", f"unreadable wall record ({exc})") from None
-    if rows.shape[0] < 4 or rows.shape[1] != len(WALL_COLUMNS) + 1:
-        raise RunError(path, "<file>", f"{rows.shape[0]} rows of {rows.shape[1]} columns: not the deck's wall record")
-    rec = dict(zip(WALL_COLUMNS, rows[:, 1:].T))
+    info, rec = _read_record(run_dir, "wall_file", WALL_COLUMNS)
     area = info.box[0] * info.box[2]
     density = float(info.raw["density"])
     sigma = rec["fy"] / (area * density)
@@ -95,6 +111,110 @@ def velocity_linearity(y: np.ndarray, v: np.ndarray, bulk: np.ndarray, velocity:
             "max_deviation": float(np.max(np.abs(resid)) / velocity)}
 
 
+def is_lees_edwards(run_dir: str | Path) -> bool:
+    """Whether a complete shear run is a Lees-Edwards cell (no walls)."""
+    return _shear_block(run_dir)[1].get("boundaries", "walls") == "lees-edwards"
+
+
+def read_lees_edwards_record(run_dir: str | Path) -> pd.DataFrame:
+    """The record of a complete Lees-Edwards run, in model units.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``t`` (since the shear started), ``P`` (mean pressure), ``sigma_yy``, ``tau`` (= -Pxy,
+        positive for the imposed shear), ``mu = tau/P``, ``phi`` (solid volume / box volume),
+        ``gammadot`` (the box's shear rate), ``height`` (box height, d_s).
+    """
+    info, rec = _read_record(run_dir, "record_file", LEES_EDWARDS_COLUMNS)
+    shear = info.raw["shear"]
+    if np.any(rec["volume"] <= 0):
+        raise RunError(Path(run_dir) / shear["record_file"], "<file>", "a non-positive volume: a damaged record")
+    density = float(info.raw["density"])
+    pressure = (rec["pxx"] + rec["pyy"] + rec["pzz"]) / (3.0 * density)
+    tau = -rec["pxy"] / density
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mu = tau / pressure
+    return pd.DataFrame({"t": rec["t"], "P": pressure, "sigma_yy": rec["pyy"] / density, "tau": tau, "mu": mu,
+                         "phi": float(shear["solid_volume"]) / rec["volume"], "gammadot": rec["gammadot"],
+                         "height": rec["height"]})
+
+
+def _record_means(rec: pd.DataFrame, d_mix: float) -> dict[str, float]:
+    """``mu, I, phi`` of a stretch of a Lees-Edwards record (ratios of its means)."""
+    P = float(rec["P"].mean())
+    return {"mu": float(rec["tau"].mean()) / P, "I": float(rec["gammadot"].mean()) * d_mix / math.sqrt(P),
+            "phi": float(rec["phi"].mean())}
+
+
+def analyse_lees_edwards_run(run_dirs: Sequence[str | Path], species: Sequence[str], diameters: Sequence[float],
+                             t_end: float, settings: Settings):
+    """Steady state and case point of one Lees-Edwards case (its seeds pooled).
+
+    The cell is homogeneous: its point is the global stress over the steady window (the last
+    ``settings.steady_fraction``), ``mu = tau/P``, ``I = gammadot d_mix / sqrt(P/rho_p)`` on
+    the whole mixture's volume-weighted mean diameter, ``phi`` the solid volume over the box's,
+    with standard errors from ``settings.blocks_per_seed`` time blocks per seed
+    (:func:`analysis.calibration.point_from_blocks`). Steady as in the chutes
+    (:func:`analysis.calibration.steady_state`), judged on what the cell responds with: mu
+    and phi.
+
+    Returns
+    -------
+    summary : dict
+        ``state``, ``kind: shear``, ``boundaries``, ``pressure``, ``velocity``, ``target_I``,
+        ``gap``, ``point``, ``mu``, ``I``, ``phi`` (the point's), ``P_over_sigma_yy``,
+        ``sigma_yy_rel`` (window mean sigma_yy / P - 1: what the barostat held),
+        ``shear_rate_rel`` (mean gammadot / the imposed - 1), per-seed ``mu_change``,
+        ``phi_change``, ``seed_states``, ``window``.
+    profiles : pandas.DataFrame
+        One row (the whole cell as one bulk bin) in the columns of a calibration profile.
+    series : pandas.DataFrame
+        Every seed's record (column ``seed``).
+    """
+    t_start = t_end * (1.0 - settings.steady_fraction)
+    blocks, per_seed, states, records = [], [], [], []
+    shear, fractions = None, None
+    for run_dir in run_dirs:
+        info, shear = _shear_block(run_dir)
+        fractions = np.array([float(s["fraction_placed"]) for s in info.raw["species"]])
+        d_mix = float(np.dot(fractions, np.asarray(diameters, float)))
+        rec = read_lees_edwards_record(run_dir)
+        records.append(rec.assign(seed=str(run_dir)))
+        t = rec["t"].to_numpy()
+        mu_state, mu_change = steady_state(t, rec["mu"].to_numpy(), t_end - t_start, settings.tolerance, 0.0)
+        phi_state, phi_change = steady_state(t, rec["phi"].to_numpy(), t_end - t_start, settings.tolerance, 0.0)
+        states.append({"mu": (mu_state, mu_change), "phi": (phi_state, phi_change)})
+        window = rec[rec["t"] >= t_start - 1e-9]
+        if len(window) < 2:
+            raise CalibrationError(f"{run_dir}: no record after t = {t_start:g}")
+        per_seed.append(_record_means(window, d_mix))
+        for part in np.array_split(np.arange(len(window)), min(settings.blocks_per_seed, len(window))):
+            blocks.append(_record_means(window.iloc[part], d_mix))
+    point = point_from_blocks(blocks, per_seed)
+    bad = [(k, s[k][0]) for s in states for k in ("mu", "phi") if s[k][0] != "steady"]
+    series = pd.concat(records, ignore_index=True)
+    win = series[series["t"] >= t_start - 1e-9]
+    P, syy = float(win["P"].mean()), float(win["sigma_yy"].mean())
+    gd = float(win["gammadot"].mean())
+    summary = {
+        "state": "steady" if not bad else f"{bad[0][0]} {bad[0][1]}", "kind": "shear", "theta": None,
+        "boundaries": "lees-edwards", "pressure": float(shear["pressure"]), "velocity": float(shear["velocity"]),
+        "target_I": float(shear["target_I"]), "gap": float(shear["gap"]), "window": [t_start, t_end],
+        "point": point, "mu": point["mu"], "I": point["I"], "phi": point["phi"],
+        "P_over_sigma_yy": P / syy, "sigma_yy_rel": syy / float(shear["pressure"]) - 1.0,
+        "shear_rate_rel": gd / float(shear["shear_rate"]) - 1.0,
+        "mu_change": [s["mu"][1] for s in states], "phi_change": [s["phi"][1] for s in states],
+        "seed_states": [{k: s[k][0] for k in s} for s in states], "n_bulk_bins": 1,
+    }
+    d_mix = float(np.dot(fractions, np.asarray(diameters, float)))
+    row = {"y": float(win["height"].mean()) / 2, "phi": point["phi"]}
+    row.update({f"phi_{n}": point["phi"] * f for n, f in zip(species, fractions)})
+    row.update(v=float("nan"), shear_rate=gd, P=P, sigma_yy=syy, tau=float(win["tau"].mean()), mu=point["mu"],
+               I=point["I"], d_mix=d_mix, bulk=True)
+    return summary, pd.DataFrame([row]), series
+
+
 def analyse_shear_run(run_dirs: Sequence[str | Path], species: Sequence[str], diameters: Sequence[float],
                       t_end: float, settings: Settings):
     """Steady state, bulk profiles and wall measurements of one shear case (its seeds pooled).
@@ -117,6 +237,8 @@ def analyse_shear_run(run_dirs: Sequence[str | Path], species: Sequence[str], di
         As :func:`analysis.calibration.analyse_calibration_run`; ``series`` also holds the
         wall record (``mu_wall``, ``sigma_wall``, ``y_top`` per time, column ``seed``).
     """
+    if is_lees_edwards(run_dirs[0]):
+        return analyse_lees_edwards_run(run_dirs, species, diameters, t_end, settings)
     infos = [RunInfo.read(r) for r in run_dirs]
     shear = infos[0].raw.get("shear")
     if not shear:
@@ -230,12 +352,15 @@ def mixture_deviation(cases: Sequence[tuple[Mapping, pd.DataFrame]], fit_mu: Map
             dmu, dphi = b["mu"].to_numpy() - mu_mono, phi - phi_mono
             pooled.setdefault(mean, []).append((dmu, dphi, dmu / mu_mono))
             n = len(b)
+            point = summary.get("point") or {}
+            # a Lees-Edwards cell is one bin: its errors are its point's (time blocks)
+            dmu_se = float(dmu.std(ddof=1) / np.sqrt(n)) if n > 1 else float(point.get("mu_se", float("nan")))
+            dphi_se = float(dphi.std(ddof=1) / np.sqrt(n)) if n > 1 else float(point.get("phi_se", float("nan")))
             rows.append({"case": case, "species": ":".join(f"{x:g}" for x in diameters), "mean": mean,
                          "target_I": summary.get("target_I"), "I": float(I.mean()), "mu": float(b["mu"].mean()),
-                         "mu_mono": float(mu_mono.mean()), "dmu": float(dmu.mean()),
-                         "dmu_se": float(dmu.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan"),
+                         "mu_mono": float(mu_mono.mean()), "dmu": float(dmu.mean()), "dmu_se": dmu_se,
                          "phi": float(phi.mean()), "phi_mono": float(phi_mono.mean()), "dphi": float(dphi.mean()),
-                         "dphi_se": float(dphi.std(ddof=1) / np.sqrt(n)) if n > 1 else float("nan"), "n_bins": n})
+                         "dphi_se": dphi_se, "n_bins": n})
     table = pd.DataFrame(rows)
     out = {"cases_rejected": rejected, "means": {}}
     for mean, parts in pooled.items():

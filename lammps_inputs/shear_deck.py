@@ -21,6 +21,15 @@ Files of a run directory (the chute deck's names where they mean the same):
                 wall's surface, known when the deck is written); ``complete`` after a clean run.
 ``dump/``       frames ``flow.<step>[.gz]`` with the per-atom stress columns when asked.
 
+A Lees-Edwards cell (``shear.boundaries: lees-edwards``) has no walls: periodic in x, y and z,
+the spheres start on a loose lattice filling the box; 1. a barostat on the box height (``fix nph/sphere y``)
+compresses them to ``sigma_yy = P``; 2. the box tilts at the shear rate (``fix deform xy erate``,
+velocities remapped across y, the spheres given the linear profile) while the barostat holds
+``sigma_yy = P`` on the box height alone. Its record ``shear.txt`` (every ``thermo_interval``)
+holds the global stress (contact plus kinetic, the streaming profile removed: ``compute
+temp/deform``), the volume, the box height and the shear rate; no frames are written (the cell
+is homogeneous: its global stress is the measurement).
+
 As the chute deck, planning is apart from writing: :func:`plan_shear_deck` checks the scene
 and derives every number into a :class:`ShearPlan`; :func:`write_shear_deck` writes the files;
 :func:`run_shear_deck` runs LAMMPS and marks ``dem.json`` complete.
@@ -48,6 +57,11 @@ from .layout import LATTICE_GAP, LATTICE_VELOCITY, MIN_PER_SPECIES, particle_cou
 
 DECK_FILE = "in.shear"
 WALL_FILE = "wall.txt"
+#: a Lees-Edwards cell's record (LAMMPS fix ave/time): t, Pxx, Pyy, Pzz, Pxy, volume, Ly, gammadot
+LE_RECORD_FILE = "shear.txt"
+#: Nose-Hoover barostat period of a Lees-Edwards cell, sqrt(d_s/g): ~100 collision times, short
+#: beside a run (a 2197-sphere cell held sigma_yy at P to 2 % with it)
+BAROSTAT_PERIOD = 0.5
 #: the wall's contact force is averaged over samples this many steps apart
 WALL_SAMPLE_STEPS = 10
 
@@ -180,6 +194,34 @@ def build_shear_layout(scene: Scene, seed: int) -> ShearLayout:
                        top_surface_y=float(np.mean(top[:, 1] - r_w)))
 
 
+def build_lees_edwards_layout(scene: Scene, seed: int) -> ShearLayout:
+    """The spheres of a Lees-Edwards cell, filling a periodic box: a monodisperse packing on a
+    loose cubic lattice (spacing 1.05 d), a mixture inserted at random at solids fraction
+    :data:`MIXTURE_SLAB_FRACTION`, mixed at random either way; no walls."""
+    cell = scene.shear
+    rng = np.random.default_rng(seed)
+    lx, lz = cell.box
+    d = np.asarray(scene.diameters)
+    counts = shear_counts(scene)
+    species = np.repeat(np.arange(len(d)), counts)
+    rng.shuffle(species)
+    if len(d) > 1:
+        flow = random_mixture_slab(d[species], cell.box, 0.0, MIXTURE_SLAB_FRACTION, rng)
+        height = float(np.max(flow[:, 1] + 0.5 * d[species])) + 0.05
+    else:
+        a_min = LATTICE_GAP * d.max()
+        nx, nz = int(lx // a_min), int(lz // a_min)
+        sx, sz = lx / nx, lz / nz
+        sy = max(sx, sz, a_min)
+        sites = np.arange(len(species))
+        layer, in_layer = sites // (nx * nz), sites % (nx * nz)
+        flow = np.column_stack([(in_layer % nx + 0.5) * sx, (layer + 0.5) * sy, (in_layer // nx + 0.5) * sz])
+        height = float((layer.max() + 1) * sy)       # periodic in y: the top layer clears the bottom's image
+    vel = rng.uniform(-LATTICE_VELOCITY, LATTICE_VELOCITY, (len(species), 3))
+    return ShearLayout(box=(lx, height, lz), types=species + 1, diameters=d[species], positions=flow, velocities=vel,
+                       counts=tuple(counts), n_bottom=0, n_top=0, bottom_surface_y=0.0, top_surface_y=height)
+
+
 def check_shear_scene(scene: Scene) -> None:
     """The deck's checks of a shear scene (beyond :mod:`scene.shear`): a DEM shear scene with
     enough spheres of every species and sampling intervals of at least one time step."""
@@ -225,7 +267,7 @@ class ShearPlan:
     dump_pattern: str
     columns: tuple[str, ...]
     stress: bool
-    load_per_sphere: float       # force on each top-wall sphere, m_s g (LAMMPS units), pointing down
+    load_per_sphere: float       # force on each top-wall sphere, m_s g (LAMMPS units), pointing down (0: no walls)
     velocity: float              # top-wall velocity in x, sqrt(g d_s)
     v_limit: float               # a sphere faster than this is a blow-up
 
@@ -254,7 +296,7 @@ def plan_shear_deck(scene: Scene, seed: int, lmp: str = "lmp", law: ct.ContactLa
     """
     check_shear_scene(scene)
     cell = scene.shear
-    layout = build_shear_layout(scene, seed)
+    layout = (build_lees_edwards_layout if cell.lees_edwards else build_shear_layout)(scene, seed)
     law = law or ct.contact_law(scene.dem["contact"])
     pairs = tuple(law.pairs(scene.diameters, cell.wall_d))
     dt = law.time_step(pairs)
@@ -264,27 +306,40 @@ def plan_shear_deck(scene: Scene, seed: int, lmp: str = "lmp", law: ct.ContactLa
     gz = "custom/gz" in styles or not styles
     stress = bool(scene.dem["sampling"]["stress"])
     # P in rho_p g d_s; LAMMPS's density is 6/pi m_s/d_s^3, so its stress unit m_s g/d_s^2 is (pi/6) rho_p g d_s
-    load = cell.pressure * ct.DENSITY * cell.box[0] * cell.box[1] / layout.n_top
+    load = cell.pressure * ct.DENSITY * cell.box[0] * cell.box[1] / layout.n_top if layout.n_top else 0.0
+    # a Lees-Edwards cell writes no frames: its stage ends on a whole number of records
+    end = thermo * max(1, round(steps(cell.t_end, dt) / thermo)) if cell.lees_edwards else dump * cell.frames
     return ShearPlan(scene=scene, seed=int(seed), layout=layout, law=law, pairs=pairs, dt=dt,
-                     steps=ShearSteps(thermo=thermo, compress=steps(cell.t_compress, dt), dump=dump,
-                                      end=dump * cell.frames),
+                     steps=ShearSteps(thermo=thermo, compress=steps(cell.t_compress, dt), dump=dump, end=end),
                      dump_style="custom/gz" if gz else "custom", dump_pattern=dump_pattern(gz),
                      columns=dump_columns(stress), stress=stress, load_per_sphere=load, velocity=cell.velocity,
                      v_limit=max(100.0, 4.0 * cell.velocity))
 
 
+def _species_comment(plan: ShearPlan) -> str:
+    """The deck's header lines naming each atom type's species."""
+    return "".join(f"#   type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {plan.layout.counts[k]} spheres)\n"
+                   for k, s in enumerate(plan.scene.species))
+
+
+def _cell_styles(boundary: str, note: str) -> str:
+    """The chute deck's styles with the cell's ``boundary`` (a note on it added to their comment)."""
+    if "boundary        p fm p" not in STYLES:      # the chute deck's styles changed: say so, do not guess
+        raise RuntimeError("lammps_inputs.deck.STYLES no longer reads 'boundary p fm p'; update shear_deck")
+    return STYLES.replace("boundary        p fm p", f"boundary        {boundary}").replace(
+        "# y = 0 and the top shrink-wrapped", f"# y = 0 and the top shrink-wrapped {note}")
+
+
 def shear_text(plan: ShearPlan) -> str:
     """``in.shear``: styles, atoms, contact law, walls, compression, the sheared stage."""
+    if plan.scene.shear.lees_edwards:
+        return lees_edwards_text(plan)
     sc, lay, n = plan.scene, plan.layout, plan.steps
     cell = sc.shear
     wall = plan.wall_type
     first, last = lay.top_ids
-    species = "".join(f"#   type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {lay.counts[k]} spheres)\n"
-                      for k, s in enumerate(sc.species))
-    if "boundary        p fm p" not in STYLES:      # the chute deck's styles changed: say so, do not guess
-        raise RuntimeError("lammps_inputs.deck.STYLES no longer reads 'boundary p fm p'; update shear_text")
-    styles = STYLES.replace("boundary        p fm p", "boundary        p s p").replace(
-        "# y = 0 and the top shrink-wrapped", "# y = 0 and the top shrink-wrapped (here both ends: the top wall moves)")
+    species = _species_comment(plan)
+    styles = _cell_styles("p s p", "(here both ends: the top wall moves)")
     return f"""\
 # LAMMPS deck for shear scene '{sc.name}', seed {plan.seed}. Written by lammps_inputs.shear_deck.
 # Plane shear at imposed normal pressure: periodic in x and z, no gravity, between two rough
@@ -355,6 +410,77 @@ print           "finished step $(step) time $(step*dt)" file {FINISHED_FILE}
 """
 
 
+def lees_edwards_text(plan: ShearPlan) -> str:
+    """``in.shear`` of a Lees-Edwards cell: styles, atoms, contact law, barostat compression,
+    the homogeneous sheared stage under the barostat on the box height."""
+    sc, lay, n = plan.scene, plan.layout, plan.steps
+    cell = sc.shear
+    species = _species_comment(plan)
+    styles = _cell_styles("p p p", "(here: periodic in y too, Lees-Edwards)")
+    p_lammps = cell.pressure * ct.DENSITY     # stress unit m_s g/d_s^2 = (pi/6) rho_p g d_s
+    return f"""\
+# LAMMPS deck for shear scene '{sc.name}', seed {plan.seed}. Written by lammps_inputs.shear_deck.
+# Homogeneous plane shear (Lees-Edwards: the box tilts, velocities remapped across y) at the
+# shear rate {cell.shear_rate:.8g} / sqrt(d_s/g) (target I = {cell.target_I:g}), no gravity, no walls; the
+# box height under a barostat holding sigma_yy = P = {cell.pressure:g} rho_p g d_s ({p_lammps:.8g} m_s g/d_s^2).
+# Species:
+{species}\
+# Run by hand:   lmp -in {DECK_FILE}
+# Files: in.contact (pair coefficients, time step), data.init (atoms).
+
+log             log.lammps
+{styles}
+# -- atoms on a loose lattice filling the periodic box {lay.box[0]:g} x {lay.box[1]:.6g} x {lay.box[2]:g}; the box made
+#    triclinic (tilt 0) so that it can shear
+read_data       data.init
+change_box      all triclinic
+group           flow type {plan.flow_types}
+
+# -- contact law, neighbour lists, time step (the chutes' law)
+pair_style      granular
+include         in.contact
+
+variable        t equal step*dt
+variable        speed atom sqrt(vx*vx+vy*vy+vz*vz)
+compute         vmax all reduce max v_speed
+variable        vmax equal c_vmax
+thermo_style    custom step v_t atoms press pxy vol v_vmax cpuremain
+thermo_modify   lost error norm no flush yes
+thermo          {n.thermo}
+fix             blowup all halt {n.thermo} v_vmax > {plan.v_limit:g} error hard
+
+# -- 1. compression: a Nose-Hoover barostat (period {BAROSTAT_PERIOD:g}) presses the box height to
+#    sigma_yy = P (x and z keep the scene's box, as between walls) for {cell.t_compress:g} time units, no
+#    shear; it integrates the spheres (translation and rotation)
+fix             press all nph/sphere y {p_lammps:.10g} {p_lammps:.10g} {BAROSTAT_PERIOD:g}
+run             {n.compress}
+unfix           press
+
+# -- 2. the sheared stage (step 0 = its start): the box tilts at the shear rate (tilt rate = rate x
+#    the height now; gammadot = that / the height, recorded as it breathes), velocities remapped
+#    across y, the spheres given the linear profile; the barostat holds sigma_yy = P on the height
+#    alone. Stresses with the streaming profile removed from the kinetic part (temp/deform).
+reset_timestep  0
+variable        height0 equal $(ly)
+variable        gammadot equal {cell.shear_rate:.12g}*v_height0/ly
+velocity        all ramp vx 0.0 $({cell.shear_rate:.12g}*ly) y $(ylo) $(yhi) sum yes units box
+fix             shear all deform 1 xy erate {cell.shear_rate:.12g} remap v flip yes
+compute         peculiar all temp/deform
+compute         stress all pressure peculiar
+fix             press all nph/sphere y {p_lammps:.10g} {p_lammps:.10g} {BAROSTAT_PERIOD:g}
+fix_modify      press temp peculiar
+variable        pxx equal c_stress[1]
+variable        pyy equal c_stress[2]
+variable        pzz equal c_stress[3]
+variable        pxy equal c_stress[4]
+variable        volume equal vol
+variable        height equal ly
+fix             record all ave/time {WALL_SAMPLE_STEPS} {n.thermo // WALL_SAMPLE_STEPS} {n.thermo} v_t v_pxx v_pyy v_pzz v_pxy v_volume v_height v_gammadot file {LE_RECORD_FILE}
+run             {n.end}
+print           "finished step $(step) time $(step*dt)" file {FINISHED_FILE}
+"""
+
+
 def shear_meta(plan: ShearPlan) -> dict[str, Any]:
     """``dem.json`` of a fresh shear deck: the chute's fields the analysis reads, plus ``shear``."""
     sc, lay = plan.scene, plan.layout
@@ -375,12 +501,17 @@ def shear_meta(plan: ShearPlan) -> dict[str, Any]:
         "solid_volume_per_area": float(placed.sum() / plan.area), "density": ct.DENSITY,
         "contact": {**dict(sc.dem["contact"]), "collision_time_min": min(p.collision_time for p in plan.pairs),
                     "damping": {f"{p.i}-{p.j}": p.damping for p in plan.pairs}},
-        "dump": {"pattern": plan.dump_pattern, "interval_steps": plan.steps.dump, "columns": list(plan.columns),
-                 "stress": plan.stress},
+        "dump": ({"pattern": None, "interval_steps": plan.steps.end, "columns": [], "stress": False, "frames": 0}
+                 if cell.lees_edwards else
+                 {"pattern": plan.dump_pattern, "interval_steps": plan.steps.dump, "columns": list(plan.columns),
+                  "stress": plan.stress}),
         "shear": {"pressure": cell.pressure, "velocity": cell.velocity, "target_I": cell.target_I,
                   "gap": cell.gap, "strain": cell.strain, "t_compress": cell.t_compress,
-                  "wall_file": WALL_FILE, "top_ids": list(lay.top_ids), "load_per_sphere": plan.load_per_sphere,
-                  "placed_gap": lay.top_surface_y - lay.bottom_surface_y},
+                  "boundaries": cell.boundaries, "shear_rate": cell.shear_rate,
+                  "solid_volume": float(placed.sum()),
+                  **({"record_file": LE_RECORD_FILE} if cell.lees_edwards else
+                     {"wall_file": WALL_FILE, "top_ids": list(lay.top_ids), "load_per_sphere": plan.load_per_sphere})
+                  , "placed_gap": lay.top_surface_y - lay.bottom_surface_y},
         "mpi_ranks": 1,
         "complete": False,
     }
@@ -392,7 +523,7 @@ def write_shear_deck(plan: ShearPlan, workdir: str | Path) -> dict[str, Any]:
     workdir.mkdir(parents=True, exist_ok=True)
     shutil.rmtree(workdir / DUMP_DIR, ignore_errors=True)
     (workdir / DUMP_DIR).mkdir()
-    for name in ("log.lammps", WALL_FILE, FINISHED_FILE):
+    for name in ("log.lammps", WALL_FILE, LE_RECORD_FILE, FINISHED_FILE):
         (workdir / name).unlink(missing_ok=True)
     write_data(workdir / "data.init", plan.layout, plan.wall_type, title=f"{plan.scene.name} seed {plan.seed}")
     (workdir / "in.contact").write_text(contact_text(plan.law, plan.pairs, plan.dt))

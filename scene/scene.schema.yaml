@@ -37,6 +37,16 @@ properties:
       - type: object
         additionalProperties: false
         properties:
+          boundaries:
+            type: string
+            enum: [walls, lees-edwards]
+            default: walls
+            description: >
+              walls: between two rough walls of frozen spheres, the top one under the load and moved at
+              V (the flow may localise in a thin cell); lees-edwards: periodic in all three directions,
+              sheared homogeneously by the box's tilt (fix deform, remapped velocities) at gammadot =
+              V / gap, the normal stress sigma_yy held at P by a barostat on the box height (fix
+              nph/sphere): mu, I and phi from the global stress, no walls, no bins
           pressure:
             type: number
             default: 10.0
@@ -48,7 +58,8 @@ properties:
             default: 10.0
             description: >
               nominal gap between the wall surfaces, d_s: the flowing solid volume is gap x phi_max x Lx x Lz
-              (phi_max of the scene's parameter set), so the gap under load dilates with I
+              (phi_max of the scene's parameter set), so the gap under load dilates with I (lees-edwards:
+              the box height at phi_max)
           box:
             type: array
             items: {type: number}

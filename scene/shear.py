@@ -3,7 +3,9 @@
 A shear scene (``scene.schema.yaml``, field ``shear``) is a DEM cell, periodic in x and z,
 without gravity, between two rough walls of frozen spheres: the bottom wall fixed, the top
 wall free in y under the constant normal load ``P`` and moved in x at the imposed velocity
-``V`` (given, or from a target inertial number). Units as everywhere: lengths in d_s, time in
+``V`` (given, or from a target inertial number); or (``boundaries: lees-edwards``) a cell
+periodic in all three directions, sheared homogeneously at ``gammadot = V / gap`` by the box's
+tilt, its height under a barostat holding ``sigma_yy = P``. Units as everywhere: lengths in d_s, time in
 sqrt(d_s/g), stress in rho_p g d_s (rho_p = 1), velocity in sqrt(g d_s).
 
 Everything here is a pure function of the resolved mapping; :func:`check_shear` is called by
@@ -69,6 +71,16 @@ class ShearCell:
     frames: int
     wall_d: float
     roughness: float
+    boundaries: str = "walls"     # or "lees-edwards" (the scene schema's shear.boundaries)
+
+    @property
+    def lees_edwards(self) -> bool:
+        return self.boundaries == "lees-edwards"
+
+    @property
+    def shear_rate(self) -> float:
+        """Imposed shear rate ``V / gap`` (1/sqrt(d_s/g)): exact in a Lees-Edwards cell."""
+        return self.velocity / self.gap
 
     @property
     def dump_interval(self) -> float:
@@ -88,7 +100,9 @@ class ShearCell:
                    box=(float(s["box"][0]), float(s["box"][1])), velocity=v, target_I=target,
                    strain=float(s["strain"]), t_end=sheared_time(v, s["gap"], s["strain"], s["t_min"]),
                    t_compress=float(s["t_compress"]), frames=int(s["frames"]),
-                   wall_d=float(s["walls"]["d"]), roughness=float(s["walls"]["roughness"]))
+                   wall_d=float(s["walls"]["d"]) if s["walls"] else 1.0,
+                   roughness=float(s["walls"]["roughness"]) if s["walls"] else 0.0,
+                   boundaries=str(s.get("boundaries", "walls")))
 
 
 def check_shear(data: dict, origin: str) -> None:
@@ -121,15 +135,18 @@ def check_shear(data: dict, origin: str) -> None:
         if width < MIN_BOX_DIAMETERS * dmax:
             raise SceneError(origin, f"shear.box[{k}]", f"{width:g} is narrower than {MIN_BOX_DIAMETERS:g} largest "
                                                         f"diameters ({MIN_BOX_DIAMETERS * dmax:g} d_s)")
-    if s["walls"] is None:
-        raise SceneError(origin, "shear.walls", "a shear cell needs its two rough walls (give `walls: {}`)")
-    walls = s["walls"]
-    if not walls["d"] > 0:
-        raise SceneError(origin, "shear.walls.d", f"must be positive, got {walls['d']:g}")
-    if walls["d"] > min(s["box"]) / 4:
-        raise SceneError(origin, "shear.walls.d", f"{walls['d']:g} is wider than a quarter of the box")
-    if not 0 <= walls["roughness"] <= 1:
-        raise SceneError(origin, "shear.walls.roughness", f"must lie in [0, 1] wall diameters, got {walls['roughness']:g}")
+    if s.get("boundaries", "walls") == "walls":     # a Lees-Edwards cell has no walls to check
+        if s["walls"] is None:
+            raise SceneError(origin, "shear.walls", "a shear cell between walls needs its two rough walls "
+                                                    "(give `walls: {}`, or `boundaries: lees-edwards`)")
+        walls = s["walls"]
+        if not walls["d"] > 0:
+            raise SceneError(origin, "shear.walls.d", f"must be positive, got {walls['d']:g}")
+        if walls["d"] > min(s["box"]) / 4:
+            raise SceneError(origin, "shear.walls.d", f"{walls['d']:g} is wider than a quarter of the box")
+        if not 0 <= walls["roughness"] <= 1:
+            raise SceneError(origin, "shear.walls.roughness",
+                             f"must lie in [0, 1] wall diameters, got {walls['roughness']:g}")
     given = [k for k in ("inertial_number", "wall_velocity") if s[k] is not None]
     if len(given) != 1:
         raise SceneError(origin, "shear.inertial_number",

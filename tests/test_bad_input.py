@@ -543,6 +543,12 @@ LAMMPS_CASES = [
     ("shear-no-dem", SHEAR, {"dem": None}, [], "SCENE", "dem", "a shear cell is a DEM scene"),
     ("shear-field-on-a-chute", DEM, {"shear": {"gap": 8}}, [], "SCENE", "shear", "only a `kind: shear` scene"),
     ("shear-frames-few", SHEAR, {"shear": {"frames": 3}}, [], "SCENE", "shear.frames", "at least 8 frames"),
+    ("shear-boundaries-unknown", SHEAR, {"shear": {"boundaries": "slip"}}, [], "SCENE", "shear.boundaries",
+     "is not one of"),
+    ("shear-le-pressure-negative", SHEAR, {"shear": {"boundaries": "lees-edwards", "walls": None, "pressure": -1}},
+     [], "SCENE", "shear.pressure", "normal load must be positive"),
+    ("shear-le-gap-zero", SHEAR, {"shear": {"boundaries": "lees-edwards", "gap": 0}}, [], "SCENE", "shear.gap",
+     "must be positive, got 0"),
 ]
 
 

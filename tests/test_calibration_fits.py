@@ -96,6 +96,9 @@ def synthetic_case(theta, state, rng, mu_s=0.36, mu_m=0.62, I0=0.3, phi_max=0.6,
                          "phi": phi_max - beta * I + rng.normal(0, 0.002, n), "bulk": True})
     summary = {"theta": theta, "state": state, "tan_theta": tan, "P_over_sigma_yy": 1 - a * tan + rng.normal(0, 0.002),
                "P_over_sigma_yy_sd": 0.01, "n_bulk_bins": n, "tau_over_sigma_yy": tan}
+    # its case point: the bins' means, their spread / sqrt(bins) as the one-sigma
+    summary["point"] = {k: float(prof[k].mean()) for k in ("I", "mu", "phi")} | {
+        f"{k}_se": float(prof[k].std(ddof=1) / math.sqrt(n)) for k in ("I", "mu", "phi")}
     return summary, prof
 
 
@@ -136,3 +139,45 @@ def test_angles_that_do_not_determine_mu_s_are_reported_not_fitted():
         cases.append((summary, prof))
     with pytest.raises(cal.CalibrationError, match="do not determine"):
         cal.calibrate_rheology(cases, 4)
+
+
+def _frames(rng, n_frames, mu=0.45, gammadot=0.3, pressure=10.0, phi=0.58, noise=0.05):
+    """Frames of a uniform plane shear (20 bins of 1 d): per frame, tau, P, the shear rate and
+    phi each off by an independent relative ``noise`` (what a frame-to-frame DEM scatter is)."""
+    from analysis.stress import StressFrame
+
+    y = np.arange(20) + 0.5
+    frames = []
+    for k in range(n_frames):
+        p, g, f, m = (x * (1 + rng.normal(0, noise)) for x in (pressure, gammadot, phi, mu))
+        stress = np.array([np.full(20, p), np.full(20, p), np.full(20, p), np.full(20, m * p)])
+        frames.append(StressFrame(t=float(k), phi=np.full(20, f), phi_species=np.full((1, 20), f), v=g * y,
+                                  stress=stress, contact=stress))
+    return y, frames
+
+
+def test_case_point_standard_errors_are_the_scatter_of_independent_windows():
+    """A case point's time-block standard errors match the spread of its values over 200
+    independent windows of the same cell (frames with independent noise), and its values
+    are the cell's (mu = tau/P, I = gammadot d/sqrt(P), phi) to within that."""
+    rng = np.random.default_rng(21)
+    mask = np.zeros(20, bool)
+    mask[3:17] = True
+    points = []
+    for _ in range(200):
+        seeds = [_frames(rng, 12) for _ in range(2)]
+        points.append(cal.case_point([f for _, f in seeds], seeds[0][0], [1.0], mask, blocks_per_seed=4))
+    for key, truth in (("mu", 0.45), ("I", 0.3 / math.sqrt(10.0)), ("phi", 0.58)):
+        values = np.array([p[key] for p in points])
+        reported = np.mean([p[f"{key}_se"] for p in points])
+        assert np.std(values, ddof=1) == pytest.approx(reported, rel=0.2), key
+        assert np.mean(values) == pytest.approx(truth, rel=0.01), key
+    assert points[0]["n_blocks"] == 8 and len(points[0]["seed_values"]) == 2
+
+
+def test_a_case_without_standard_errors_is_refused_by_name():
+    rng = np.random.default_rng(22)
+    summary, prof = synthetic_case(24, "steady", rng)
+    summary["point"] |= {"mu_se": float("nan")}
+    with pytest.raises(cal.CalibrationError, match="case 24 deg: standard errors"):
+        cal.case_points([(summary, prof)], "chute")

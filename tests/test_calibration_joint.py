@@ -12,33 +12,40 @@ from analysis import calibration as cal
 from continuum.closures import mu_of_I
 
 TRUE = {"mu_s": 0.36, "mu_m": 0.95, "I0": 0.45, "phi_max": 0.60, "beta": 0.20}
-NOISE_MU, NOISE_PHI = 0.01, 0.004
+# one case point's one-sigma: mu and phi absolute, I relative (time blocks of a DEM run give about these)
+NOISE_MU, NOISE_PHI, NOISE_I = 0.006, 0.002, 0.02
+
+
+def _point(I_true, rng, shift_mu=0.0):
+    """A case point at the true I: measured I, mu, phi with the noise above and its one-sigma."""
+    return {"I": I_true * (1 + rng.normal(0, NOISE_I)), "I_se": NOISE_I * I_true,
+            "mu": mu_of_I(I_true, TRUE["mu_s"], TRUE["mu_m"], TRUE["I0"]) + shift_mu + rng.normal(0, NOISE_MU),
+            "mu_se": NOISE_MU, "phi": TRUE["phi_max"] - TRUE["beta"] * I_true + rng.normal(0, NOISE_PHI),
+            "phi_se": NOISE_PHI, "n_blocks": 4}
+
+
+def _bins(point, n):
+    """Bulk bins drawn around a point (only the figure and the chutes-only bins use them)."""
+    return pd.DataFrame({"y": np.arange(n) + 2.5, "I": point["I"], "mu": point["mu"], "phi": point["phi"], "bulk": True})
 
 
 def chute_case(theta, rng, a=0.1, n=10):
-    """A steady chute obeying TRUE (I in its bulk bins about 5 % apart, noise as given)."""
+    """A steady chute obeying TRUE: its case point at the I where mu(I) = tan(theta)/(1 - a tan)."""
     tan = math.tan(math.radians(theta))
     mu = tan / (1 - a * tan)
-    I_ss = TRUE["I0"] * (mu - TRUE["mu_s"]) / (TRUE["mu_m"] - mu)
-    I = I_ss * (1 + rng.normal(0, 0.05, n))
-    prof = pd.DataFrame({"y": np.arange(n) + 2.5, "I": I,
-                         "mu": mu_of_I(I, TRUE["mu_s"], TRUE["mu_m"], TRUE["I0"]) + rng.normal(0, NOISE_MU, n),
-                         "phi": TRUE["phi_max"] - TRUE["beta"] * I + rng.normal(0, NOISE_PHI, n), "bulk": True})
+    point = _point(TRUE["I0"] * (mu - TRUE["mu_s"]) / (TRUE["mu_m"] - mu), rng)
     summary = {"theta": theta, "state": "steady", "tan_theta": tan, "P_over_sigma_yy": 1 - a * tan,
-               "P_over_sigma_yy_sd": 0.01, "n_bulk_bins": n, "tau_over_sigma_yy": tan}
-    return summary, prof
+               "P_over_sigma_yy_sd": 0.01, "n_bulk_bins": n, "tau_over_sigma_yy": tan, "point": point}
+    return summary, _bins(point, n)
 
 
-def shear_case(I_target, rng, n=12, state="steady"):
-    I = I_target * (1 + rng.normal(0, 0.05, n))
-    prof = pd.DataFrame({"y": np.arange(n) + 2.25, "I": I, "d_mix": 1.0,
-                         "mu": mu_of_I(I, TRUE["mu_s"], TRUE["mu_m"], TRUE["I0"]) + rng.normal(0, NOISE_MU, n),
-                         "phi": TRUE["phi_max"] - TRUE["beta"] * I + rng.normal(0, NOISE_PHI, n), "bulk": True})
-    return {"case": f"shear-I{I_target:g}", "state": state, "kind": "shear", "theta": None}, prof
+def shear_case(I_target, rng, n=12, state="steady", shift_mu=0.0):
+    point = _point(I_target, rng, shift_mu)
+    return {"case": f"shear-I{I_target:g}", "state": state, "kind": "shear", "theta": None, "point": point}, _bins(point, n)
 
 
 CHUTE_ANGLES = (21, 22, 23, 24, 25, 26)
-SHEAR_I = (1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 0.6, 1.0)
+SHEAR_I = (2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 0.1, 0.2, 0.3, 0.45, 0.6, 1.0)
 
 
 def joint(rng, shear=True):
@@ -49,7 +56,7 @@ def joint(rng, shear=True):
 
 def test_joint_fit_recovers_parameters_within_their_one_sigma():
     res = joint(np.random.default_rng(11))
-    assert res["sources"] == {"chute": 60, "shear": 96}
+    assert res["sources"] == {"chute": 6, "shear": 11}
     for fit_name, names in (("mu_of_I", ("mu_s", "mu_m", "I0")), ("phi_of_I", ("phi_max", "beta"))):
         fit = res[fit_name]
         for k in names:
@@ -61,9 +68,11 @@ def test_joint_fit_recovers_parameters_within_their_one_sigma():
         assert np.allclose(corr, corr.T) and np.allclose(np.diag(corr), 1.0)
     # mu_m and I0 trade off: strongly positively correlated even with the shear points
     assert res["mu_of_I"]["correlation"][1][2] > 0.5
-    assert res["mu_of_I"]["rms_residual"] == pytest.approx(NOISE_MU, rel=0.15)
-    assert res["phi_of_I"]["rms_residual"] == pytest.approx(NOISE_PHI, rel=0.15)
-    assert res["I_range"][0] < 1.2e-3 and res["I_range"][1] > 0.9
+    # the errors are what the points carry: chi-square per degree of freedom about 1
+    for fit_name in ("mu_of_I", "phi_of_I"):
+        assert 0.3 < res[fit_name]["reduced_chi2"] < 2.0, fit_name
+    assert res["I_range"][0] < 2.2e-3 and res["I_range"][1] > 0.9
+    assert [p["source"] for p in res["points"]].count("shear") == 11
     # the chutes' own fit kept beside it; a on the chutes alone
     assert res["chutes_only"]["I_range"][1] < 0.4
     assert res["pressure_ratio"]["values"]["a"] == pytest.approx(0.1, abs=0.01)
@@ -83,12 +92,16 @@ def test_reported_one_sigma_is_the_scatter_of_refits():
 
 
 def test_shear_points_pin_what_the_chutes_leave_open():
+    """Over ten draws (the chutes alone scatter widely in how well they pin mu_m and I0)."""
     rng = np.random.default_rng(13)
-    chutes = [chute_case(th, rng) for th in CHUTE_ANGLES]
-    alone = cal.fit_mu_of_I(*(np.concatenate([p["I"] for _, p in chutes]), np.concatenate([p["mu"] for _, p in chutes])))
-    res = cal.calibrate_rheology(chutes, 4, [shear_case(i, rng) for i in SHEAR_I])
+    alone, joint_sd = [], []
+    for _ in range(10):
+        chutes = [chute_case(th, rng) for th in CHUTE_ANGLES]
+        pts = cal.case_points(chutes, "chute")
+        alone.append(cal.fit_mu_of_I(pts["I"], pts["mu"], pts["mu_se"], pts["I_se"]).sd)
+        joint_sd.append(cal.calibrate_rheology(chutes, 4, [shear_case(i, rng) for i in SHEAR_I])["mu_of_I"]["sd"])
     for k in ("mu_m", "I0"):
-        assert res["mu_of_I"]["sd"][k] < 0.3 * alone.sd[k], k
+        assert np.median([j[k] for j in joint_sd]) < 0.3 * np.median([a[k] for a in alone]), k
 
 
 def test_unsteady_shear_cases_are_left_out_and_named():
@@ -96,37 +109,30 @@ def test_unsteady_shear_cases_are_left_out_and_named():
     shears = [shear_case(i, rng) for i in SHEAR_I[:-1]] + [shear_case(1.0, rng, state="wall accelerating")]
     res = cal.calibrate_rheology([chute_case(th, rng) for th in CHUTE_ANGLES], 4, shears)
     assert res["shear"]["cases_rejected"] == {"shear-I1": "wall accelerating"}
-    assert "shear-I1" not in res["shear"]["cases_used"] and res["sources"]["shear"] == 84
+    assert "shear-I1" not in res["shear"]["cases_used"] and res["sources"]["shear"] == 10
 
 
 def test_residuals_flag_a_form_that_misses():
     """Data that do not saturate (mu keeps rising beyond I = 0.3, as DEM is known to): the fit
     bends to follow them and misses around the bend; the ranges flagged lie there, none below I = 0.1."""
     rng = np.random.default_rng(15)
-    shears = []
-    for i in SHEAR_I:
-        s, p = shear_case(i, rng)
-        p["mu"] += 0.5 * np.clip(p["I"] - 0.3, 0, None)     # a rise beyond I = 0.3
-        shears.append((s, p))
+    shears = [shear_case(i, rng, shift_mu=0.5 * max(i - 0.3, 0.0)) for i in SHEAR_I]     # a rise beyond I = 0.3
     res = cal.calibrate_rheology([chute_case(th, rng) for th in CHUTE_ANGLES], 4, shears)
     flagged = {(r["I_low"], r["source"]) for r in res["residuals_by_I"] if r["misfit"]}
     assert flagged and min(lo for lo, _ in flagged) >= 0.1
+    assert res["mu_of_I"]["reduced_chi2"] > 2.0          # the scatter says so too (p ~ 0.01 for a form that holds)
 
 
 def test_mu_fit_range_leaves_out_what_the_form_cannot_follow():
     """A rise beyond I = 0.5 that mu(I) cannot follow: fitted to I <= 0.5 the parameters come
     back; the residuals (over every point) flag the ranges left out."""
     rng = np.random.default_rng(16)
-    shears = []
-    for i in SHEAR_I:
-        s, p = shear_case(i, rng)
-        p["mu"] += 0.5 * np.clip(p["I"] - 0.5, 0, None)
-        shears.append((s, p))
+    shears = [shear_case(i, rng, shift_mu=0.5 * max(i - 0.5, 0.0)) for i in SHEAR_I]
     res = cal.calibrate_rheology([chute_case(th, rng) for th in CHUTE_ANGLES], 4, shears, mu_I_max=0.5)
     fit = res["mu_of_I"]
     assert res["mu_I_range"][1] <= 0.5 and res["I_range"][1] > 0.9
     for k in ("mu_s", "mu_m", "I0"):
         assert fit["values"][k] == pytest.approx(TRUE[k], abs=3 * fit["sd"][k]), k
-    assert fit["rms_residual"] == pytest.approx(NOISE_MU, rel=0.2)
+    assert fit["reduced_chi2"] < 2.0
     flagged = {r["I_low"] for r in res["residuals_by_I"] if r["misfit"]}
     assert flagged and min(flagged) >= 0.45

@@ -50,8 +50,8 @@ def test_calibration_chutes_of_one_composition_share_one_settled_bed():
 
 
 def test_calibration_runs_the_shear_sweep_and_fits_it_with_the_chutes(tmp_path):
-    """`snakemake calibration` with the shear cells on: one shear_run per shear case
-    (config/calibration/shear/), each mono case's bulk an input of the joint fit, mixtures
+    """`snakemake calibration` with the shear cells on: one shear_run per seed of each shear
+    case (config/calibration/shear/), each mono case's bulk an input of the joint fit, mixtures
     compared; off (the default), none."""
     from pathlib import Path
 
@@ -64,7 +64,8 @@ def test_calibration_runs_the_shear_sweep_and_fits_it_with_the_chutes(tmp_path):
     on.write_text("calibration: {shear: {enabled: true}}\n")
     text = snakemake("-n", "-F", "calibration", "--configfile", "config/config.yaml", str(on)).stdout
     counts = jobs(text)
-    assert counts["shear_run"] == counts["shear_bulk"] == len(shear_cases) > len(mono) >= 8
+    assert counts["shear_bulk"] == len(shear_cases) > len(mono) >= 8
+    assert counts["shear_run"] == sum(len(sc.dem["seeds"]) for sc in shear_cases) > len(shear_cases)
     assert counts["shear_rheology_figure"] == 1 and counts["shear_mixtures"] == 1
     fit_block = text.split("rule calibration_rheology:", 1)[1].split("\n\n", 1)[0]
     assert all(f"results/shear/{name}/calibration/bulk.json" in fit_block for name in mono)

@@ -17,8 +17,9 @@ import scene
 from analysis.calibration import Settings
 from analysis.shear import analyse_shear_run, read_wall_record
 from lammps_inputs import contact as ct
-from lammps_inputs.shear_deck import (build_shear_deck, build_shear_layout, plan_shear_deck, run_shear_deck,
-                                       wall_monolayer)
+from analysis.shear import read_lees_edwards_record
+from lammps_inputs.shear_deck import (build_lees_edwards_layout, build_shear_deck, build_shear_layout, plan_shear_deck,
+                                       run_shear_deck, wall_monolayer)
 from scene.shear import mixture_diameter, wall_velocity
 
 TINY = {"name": "tiny", "kind": "shear", "species": [{"name": "S", "d": 1.0, "fraction": 1.0}],
@@ -124,3 +125,106 @@ def test_deck_text_has_the_cell_boundaries_and_the_load(tmp_path):
     assert "fix             load top aveforce NULL -23.87324146" in text
     assert "fix             slide top setforce 0.0 NULL 0.0" in text
     assert "velocity        top set 2.52982212813" in text
+
+
+# -- Lees-Edwards cells (boundaries: lees-edwards): periodic in x, y, z, no walls
+TINY_LE = {**TINY, "name": "tiny-le",
+           "shear": {"boundaries": "lees-edwards", "walls": None, "pressure": 10, "gap": 5, "box": [5, 5],
+                     "inertial_number": 0.1, "strain": 2.5, "t_min": 6, "t_compress": 3},
+           "dem": {"sampling": {"stress": False, "thermo_interval": 0.1}}}
+
+
+def _periodic_overlaps(pos, d, box):
+    delta = pos[:, None, :] - pos[None, :, :]
+    for k in range(3):
+        delta[..., k] -= box[k] * np.round(delta[..., k] / box[k])
+    dist = np.sqrt(np.einsum("ijk,ijk->ij", delta, delta)) + np.eye(len(pos)) * 1e9
+    return int((dist < 0.5 * (d[:, None] + d[None, :]) - 1e-9).sum())
+
+
+@pytest.mark.parametrize("species", [[{"name": "S", "d": 1.0, "fraction": 1.0}],
+                                     [{"name": "L", "d": 2.0, "fraction": 0.5}, {"name": "S", "d": 1.0, "fraction": 0.5}]])
+def test_lees_edwards_layout_fills_a_periodic_box_without_overlap(species):
+    data = {**TINY_LE, "species": species, "shear": {**TINY_LE["shear"], "box": [8, 8], "gap": 8}}
+    sc = scene.load_scene(data)
+    lay = build_lees_edwards_layout(sc, 4)
+    assert lay.n_bottom == lay.n_top == 0 and lay.box[0] == 8 and lay.box[2] == 8
+    assert sum(lay.counts) == len(lay.positions)
+    # no overlap across any periodic face, y included (the top layer clears the bottom's image)
+    assert _periodic_overlaps(lay.positions, lay.diameters, lay.box) == 0
+    # everything inside the box, loose: the barostat compresses it to about phi_max x gap
+    assert (lay.positions >= 0).all() and (lay.positions < np.array(lay.box)).all()
+    assert lay.box[1] > sc.shear.gap
+
+
+@pytest.mark.lammps
+def test_tiny_lees_edwards_cell_imposes_its_shear_rate_and_normal_stress(tmp_path):
+    """A 143-sphere Lees-Edwards cell (about 90 000 steps): the barostat holds sigma_yy = P, the
+    box shears at the deck's rate (to the box's breathing), and the cell's mu, I and phi are
+    finite and near what the chutes find at I ~ 0.1."""
+    sc = scene.load_scene(TINY_LE)
+    meta = build_shear_deck(sc, 1, tmp_path)
+    assert meta["n_atoms"]["flowing"] == 143 and meta["n_atoms"]["base"] == 0
+    text = (tmp_path / "in.shear").read_text()
+    assert "boundary        p p p" in text and "fix             grav" not in text
+    assert "fix             shear all deform 1 xy erate 0.316227766017 remap v flip yes" in text
+    run_shear_deck(tmp_path, out=io.StringIO())
+    rec = read_lees_edwards_record(tmp_path)
+    late = rec[rec["t"] >= 0.5 * sc.t_end]
+    # the barostat: sigma_yy = P over the sheared stage's second half, each row within 5 %
+    assert late["sigma_yy"].mean() == pytest.approx(10.0, rel=2e-3)
+    assert (late["sigma_yy"] / 10.0 - 1).abs().max() < 0.05
+    # the shear rate: the deck's, times height0/height (the tilt rate is fixed, the height breathes)
+    assert late["gammadot"].mean() == pytest.approx(sc.shear.shear_rate, rel=0.03)
+    summary, prof, _ = analyse_shear_run([tmp_path], ["S"], [1.0], sc.t_end, Settings())
+    assert summary["boundaries"] == "lees-edwards" and abs(summary["sigma_yy_rel"]) < 2e-3
+    pt = summary["point"]
+    assert 0.3 < pt["mu"] < 0.6 and 0 < pt["mu_se"] < 0.05
+    assert pt["I"] == pytest.approx(sc.shear.target_I, rel=0.15)
+    assert 0.5 < pt["phi"] < 0.62 and pt["n_blocks"] == 4
+    # normal stress differences: P below sigma_yy, as in the chutes (P/sigma_yy = 1 - a tan(theta))
+    assert 0.85 < summary["P_over_sigma_yy"] < 1.0
+    assert len(prof) == 1 and bool(prof["bulk"].iloc[0])
+
+
+def _fake_lees_edwards_run(tmp_path, mu_of_t, rows=200, nan_row=None):
+    """A Lees-Edwards deck written for real, its record made up: sigma_yy = P, mu(t) as given."""
+    import json
+
+    sc = scene.load_scene(TINY_LE)
+    meta = build_shear_deck(sc, 1, tmp_path)
+    t = np.linspace(0.0, sc.t_end, rows)
+    p_lammps = 10.0 * ct.DENSITY
+    pxy = -np.array([mu_of_t(x) for x in t]) * p_lammps
+    volume = meta["shear"]["solid_volume"] / 0.58
+    record = np.column_stack([np.arange(rows), t, np.full(rows, p_lammps), np.full(rows, p_lammps),
+                              np.full(rows, p_lammps), pxy, np.full(rows, volume), np.full(rows, 5.0),
+                              np.full(rows, sc.shear.shear_rate)])
+    if nan_row is not None:
+        record[nan_row, 5] = np.nan
+    np.savetxt(tmp_path / "shear.txt", record, header="TimeStep v_t ...")
+    meta["complete"] = True
+    (tmp_path / "dem.json").write_text(json.dumps(meta))
+    (tmp_path / "finished.txt").write_text(f"finished step {meta['end_step']} time {sc.t_end}\n")
+    return sc
+
+
+def test_lees_edwards_point_is_the_records_stress_and_a_drift_is_not_steady(tmp_path):
+    sc = _fake_lees_edwards_run(tmp_path / "flat", lambda t: 0.45)
+    summary, _, _ = analyse_shear_run([tmp_path / "flat"], ["S"], [1.0], sc.t_end, Settings())
+    pt = summary["point"]
+    assert summary["state"] == "steady"
+    assert pt["mu"] == pytest.approx(0.45, rel=1e-9) and pt["phi"] == pytest.approx(0.58, rel=1e-9)
+    assert pt["I"] == pytest.approx(sc.shear.shear_rate / math.sqrt(10.0), rel=1e-9)
+    # mu falling by half over the window: not steady, named by what drifted
+    sc = _fake_lees_edwards_run(tmp_path / "drift", lambda t: 0.45 * (1 - 0.9 * t / sc.t_end))
+    summary, _, _ = analyse_shear_run([tmp_path / "drift"], ["S"], [1.0], sc.t_end, Settings())
+    assert summary["state"].startswith("mu ") and summary["state"] != "steady"
+
+
+def test_a_damaged_lees_edwards_record_is_refused_not_averaged(tmp_path):
+    from analysis.runs import RunError
+
+    sc = _fake_lees_edwards_run(tmp_path, lambda t: 0.45, nan_row=150)
+    with pytest.raises(RunError, match="shear.txt: <file>: non-finite values"):
+        analyse_shear_run([tmp_path], ["S"], [1.0], sc.t_end, Settings())

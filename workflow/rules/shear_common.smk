@@ -16,11 +16,13 @@ def _shear_table():
         try:
             for sc in scenes.read_scene_file(path):
                 check_shear_scene(sc)
-                if not sc.dem["sampling"]["stress"]:
+                # between walls the cell is binned like a chute (per-atom stress); a
+                # Lees-Edwards cell records its global stress instead
+                if not (sc.shear.lees_edwards or sc.dem["sampling"]["stress"]):
                     raise scenes.SceneError(
                         str(path),
                         "dem.sampling.stress",
-                        "a calibration scene needs the stress output",
+                        "a calibration shear cell between walls needs the stress output",
                     )
                 table[sc.name] = {
                     "file": str(path),

@@ -1,4 +1,5 @@
-"""Bin one shear case over its steady window (as a calibration chute) and read its wall record."""
+"""One shear case over its steady window: binned as a calibration chute with its wall record, or
+(Lees-Edwards) its global stress record."""
 
 import sys
 from pathlib import Path
@@ -16,5 +17,6 @@ summary, profiles, series = analyse_shear_run(run_dirs, sc.species_names, sc.dia
 summary.update(case=sc.name, scene=sc.name, seeds=[int(s) for s in sc.dem["seeds"]], species=sc.species_names,
                diameters=sc.diameters)
 cal.write_bulk(Path(snakemake.output.bulk).parent, summary, profiles, series)
-print(f"{sc.name}: {summary['state']}, I = {summary.get('I')}, mu = {summary.get('mu')}, wall {summary['wall']}",
+print(f"{sc.name}: {summary['state']}, point {summary.get('point')}, "
+      f"{'wall ' + str(summary['wall']) if 'wall' in summary else 'sigma_yy/P - 1 = ' + str(summary.get('sigma_yy_rel'))}",
       file=sys.stderr)

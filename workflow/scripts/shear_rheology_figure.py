@@ -1,4 +1,4 @@
-"""The joint fit's figure: chute and shear points (mixtures drawn, not fitted), residuals below."""
+"""The joint fit's figure: chute and shear case points (mixtures drawn, not fitted), residuals below."""
 
 import sys
 from pathlib import Path
@@ -15,8 +15,8 @@ fit = snakemake.params.fit
 chutes = [cal.read_bulk(Path(p).parent) for p in snakemake.input.chutes]
 shear = [cal.read_bulk(Path(p).parent) for p in snakemake.input.shear]
 mixtures = [cal.read_bulk(Path(p).parent) for p in snakemake.input.mixtures]
-points = pd.concat([cal.rheology_points(chutes, "chute"), cal.rheology_points(shear, "shear")], ignore_index=True)
-extra = cal.rheology_points(mixtures, "mixture")
+points = pd.concat([cal.case_points(chutes, "chute"), cal.case_points(shear, "shear")], ignore_index=True)
+extra = cal.case_points(mixtures, "mixture")
 pd.concat([points, extra], ignore_index=True).to_csv(snakemake.output.points, index=False)
 out = snakemake.output.figure
 save(joint_rheology_figure(points, fit["mu_of_I"], fit["phi_of_I"], extra, fit.get("mu_I_max")), out[:-4],
