@@ -51,15 +51,16 @@ properties:
           plane-shear cells at imposed pressure (kind: shear scenes, workflow/rules/shear.smk): the
           monodisperse ones join the chutes in the fit of mu(I) and phi(I); mixtures are compared with it
         properties:
-          enabled: {type: boolean, default: false, description: "true: the shear sweep joins the calibration (about +10 min on 2 cores, measured under load); off by default until it pins I0 (93 % one-sigma in the 2026-12-15 sweep) and fits the default run's 100-minute budget. false: mu(I) and phi(I) from the chutes alone"}
+          enabled: {type: boolean, default: false, description: "true: the shear sweep joins the calibration (with it `snakemake calibration` took 73 min on 2 cores on 2026-12-15, a machine 1.35-1.8x slower than the anchors; 37 core-minutes of it the cells). Off by default: I0 is at 19 % one-sigma (the issue asks 15 %) and the cost is far above 20 min. false: mu(I) and phi(I) from the chutes alone"}
           scenes_dir: {type: string, default: config/calibration/shear}
           mu_I_max:
             type: [number, "null"]
-            default: 0.5
+            default: null
             description: >
-              fit mu(I) to the points at I <= this (chutes and shear): the DEM's mu keeps rising beyond
-              I ~ 0.5 (0.68 at I = 1 in the 2026-12-15 sweep) where the form saturates; phi(I) and the
-              residuals cover every point. null: every point
+              fit mu(I) to the points at I <= this only (chutes and shear); phi(I) and the residuals
+              cover every point. null (default): every point: the Lees-Edwards cells saturate (mu 0.58
+              at I = 0.53, 0.60-0.61 at 0.66-0.94) and the form follows them to I = 0.94 within 0.02
+              (the walls cells of the first design kept rising beyond 0.5, from their localised flow)
   accuracy:
     type: object
     default: {}
