@@ -426,8 +426,8 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     (the scatter then says the errors are too small or the form misses: ``reduced_chi2``).
     With shear cases, mu(I) and phi(I) are fitted to the chute and shear
     points together (``a`` needs an inclination: chutes only), the chutes' own fit is kept
-    under ``chutes_only`` and the joint fit's residuals per range of I under
-    ``residuals_by_I``. Returns the fits (:meth:`Fit.as_dict`, with their correlation
+    under ``chutes_only``, the cells' own under ``shear_only`` and the joint fit's residuals
+    per range of I under ``residuals_by_I``. Returns the fits (:meth:`Fit.as_dict`, with their correlation
     matrices), the angles used and rejected (with their state), and the data points. Raises
     :class:`CalibrationError` with fewer than ``min_steady`` steady angles.
 
@@ -478,12 +478,19 @@ def _joint_block(chute, shear, shear_cases, fit_mu: Fit, fit_phi: Fit, points) -
                        "I_range": [float(chute["I"].min()), float(chute["I"].max())]}
     except (CalibrationError, RuntimeError, ValueError) as exc:      # too few chute points alone
         chutes_only = {"error": str(exc)}
+    # the cells alone: the homogeneous (local) rheology, without the chutes' layers
+    try:
+        shear_only = {"mu_of_I": fit_mu_of_I(shear["I"], shear["mu"], shear["mu_se"], shear["I_se"]).as_dict(),
+                      "phi_of_I": fit_phi_of_I(shear["I"], shear["phi"], shear["phi_se"], shear["I_se"]).as_dict()}
+    except (CalibrationError, RuntimeError, ValueError) as exc:
+        shear_only = {"error": str(exc)}
     keep = ("case", "state", "mu", "I", "I_sd", "phi", "P_over_sigma_yy", "target_I", "pressure", "velocity", "wall",
             "linearity", "wall_state", "mu_wall_change", "gap_state", "gap_change", "v_avg_change", "n_bulk_bins",
             "seeds", "species", "point")
     return {
         "sources": {"chute": int(len(chute)), "shear": int(len(shear))},
         "chutes_only": chutes_only,
+        "shear_only": shear_only,
         "shear": {
             "cases_used": sorted(str(c) for c in shear["case"].unique()),
             "cases_rejected": {str(s.get("case", s.get("scene"))): s["state"] for s, _ in shear_cases

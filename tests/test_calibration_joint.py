@@ -73,8 +73,12 @@ def test_joint_fit_recovers_parameters_within_their_one_sigma():
         assert 0.3 < res[fit_name]["reduced_chi2"] < 2.0, fit_name
     assert res["I_range"][0] < 2.2e-3 and res["I_range"][1] > 0.9
     assert [p["source"] for p in res["points"]].count("shear") == 11
-    # the chutes' own fit kept beside it; a on the chutes alone
+    # the chutes' own fit kept beside it, and the cells' own (which recovers TRUE by itself); a on the chutes alone
     assert res["chutes_only"]["I_range"][1] < 0.4
+    cells = res["shear_only"]["mu_of_I"]
+    assert cells["n_points"] == 11
+    for k in ("mu_s", "mu_m", "I0"):
+        assert cells["values"][k] == pytest.approx(TRUE[k], abs=3 * cells["sd"][k]), k
     assert res["pressure_ratio"]["values"]["a"] == pytest.approx(0.1, abs=0.01)
     assert not any(r["misfit"] for r in res["residuals_by_I"])
 

@@ -98,7 +98,8 @@ fit_block = {
              "bounds": list(cfg["drag_bounds"])},
     "phi_composition": chi.as_dict(),
     "per_angle": rheology["per_angle"],
-    **({k: rheology[k] for k in ("sources", "chutes_only", "shear", "residuals_by_I")} if rheology.get("shear") else {}),
+    **({k: rheology[k] for k in ("sources", "chutes_only", "shear_only", "shear", "residuals_by_I")}
+       if rheology.get("shear") else {}),
     "settings": dict(cfg),
     "not_fitted": {k: base[k] for k in PAPER_PARAMETERS},
 }
