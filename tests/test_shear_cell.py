@@ -171,6 +171,9 @@ def test_tiny_lees_edwards_cell_imposes_its_shear_rate_and_normal_stress(tmp_pat
     run_shear_deck(tmp_path, out=io.StringIO())
     rec = read_lees_edwards_record(tmp_path)
     late = rec[rec["t"] >= 0.5 * sc.t_end]
+    print(f"sigma_yy/P - 1: mean {late['sigma_yy'].mean() / 10.0 - 1:.2g}, worst record "
+          f"{(late['sigma_yy'] / 10.0 - 1).abs().max():.2g}; gammadot / the deck's - 1: "
+          f"{late['gammadot'].mean() / sc.shear.shear_rate - 1:.3g}")
     # the barostat: sigma_yy = P over the sheared stage's second half, each row within 5 %
     assert late["sigma_yy"].mean() == pytest.approx(10.0, rel=2e-3)
     assert (late["sigma_yy"] / 10.0 - 1).abs().max() < 0.05
