@@ -387,12 +387,12 @@ def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Seq
     than twice its standard error and 0.02 away from zero is where the fitted form misses the
     data (``misfit: true``).
     """
-    v, w = fit_mu.values, fit_phi.values
-    I = points["I"].to_numpy(float)
-    r_mu = points["mu"].to_numpy(float) - mu_of_I(I, v["mu_s"], v["mu_m"], v["I0"])
-    r_phi = points["phi"].to_numpy(float) - (w["phi_max"] - w["beta"] * I)
-    se_mu = np.hypot(points["mu_se"].to_numpy(float), _mu_slope(I, v) * points["I_se"].to_numpy(float))
-    se_phi = np.hypot(points["phi_se"].to_numpy(float), w["beta"] * points["I_se"].to_numpy(float))
+    mu_p, phi_p = [fit_mu.values[k] for k in FIT_BLOCKS["mu_of_I"]], [fit_phi.values[k] for k in FIT_BLOCKS["phi_of_I"]]
+    I, I_se = points["I"].to_numpy(float), points["I_se"].to_numpy(float)
+    r_mu = points["mu"].to_numpy(float) - mu_of_I(I, *mu_p)
+    r_phi = points["phi"].to_numpy(float) - _phi_model(I, *phi_p)
+    se_mu = _effective_sigma(mu_of_I, I, mu_p, points["mu_se"].to_numpy(float), I_se)
+    se_phi = _effective_sigma(_phi_model, I, phi_p, points["phi_se"].to_numpy(float), I_se)
     out = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         for source in sorted(points["source"].unique()):
@@ -406,12 +406,6 @@ def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Seq
                         "phi_residual_se": float(np.sqrt(np.sum(se_phi[sel] ** 2)) / n),
                         "misfit": bool(abs(mean_mu) > max(2 * err_mu, 0.02))})
     return out
-
-
-def _mu_slope(I: np.ndarray, values: Mapping[str, float]) -> np.ndarray:
-    """d mu / d I of ``mu_s + (mu_m - mu_s)/(1 + I0/I)``."""
-    I = np.asarray(I, float)
-    return (values["mu_m"] - values["mu_s"]) * values["I0"] / (I + values["I0"]) ** 2
 
 
 def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_steady: int,
@@ -471,19 +465,17 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
 
 def _joint_block(chute, shear, shear_cases, fit_mu: Fit, fit_phi: Fit, points) -> dict:
     """What a joint chute + shear fit adds to :func:`calibrate_rheology`'s result."""
-    chutes_only = {}
-    try:
-        chutes_only = {"mu_of_I": fit_mu_of_I(chute["I"], chute["mu"], chute["mu_se"], chute["I_se"]).as_dict(),
-                       "phi_of_I": fit_phi_of_I(chute["I"], chute["phi"], chute["phi_se"], chute["I_se"]).as_dict(),
-                       "I_range": [float(chute["I"].min()), float(chute["I"].max())]}
-    except (CalibrationError, RuntimeError, ValueError) as exc:      # too few chute points alone
-        chutes_only = {"error": str(exc)}
-    # the cells alone: the homogeneous (local) rheology, without the chutes' layers
-    try:
-        shear_only = {"mu_of_I": fit_mu_of_I(shear["I"], shear["mu"], shear["mu_se"], shear["I_se"]).as_dict(),
-                      "phi_of_I": fit_phi_of_I(shear["I"], shear["phi"], shear["phi_se"], shear["I_se"]).as_dict()}
-    except (CalibrationError, RuntimeError, ValueError) as exc:
-        shear_only = {"error": str(exc)}
+    def own_fits(p) -> dict:
+        """mu(I) and phi(I) of one source's points alone (or why they cannot be fitted)."""
+        try:
+            return {"mu_of_I": fit_mu_of_I(p["I"], p["mu"], p["mu_se"], p["I_se"]).as_dict(),
+                    "phi_of_I": fit_phi_of_I(p["I"], p["phi"], p["phi_se"], p["I_se"]).as_dict(),
+                    "I_range": [float(p["I"].min()), float(p["I"].max())]}
+        except (CalibrationError, RuntimeError, ValueError) as exc:      # too few points alone
+            return {"error": str(exc)}
+
+    # the chutes alone, and the cells alone (the homogeneous, local rheology without the chutes' layers)
+    chutes_only, shear_only = own_fits(chute), own_fits(shear)
     keep = ("case", "state", "mu", "I", "I_sd", "phi", "P_over_sigma_yy", "target_I", "pressure", "velocity", "wall",
             "linearity", "wall_state", "mu_wall_change", "gap_state", "gap_change", "v_avg_change", "n_bulk_bins",
             "seeds", "species", "point")
@@ -528,9 +520,7 @@ def _fit(model, x, y, p0, names, bounds=(-np.inf, np.inf), sigma=None, x_sd=None
                                    maxfev=20000)
             if x_sd is None:
                 break
-            dx = 1e-6 * np.maximum(np.abs(x), 1e-12)
-            slope = (model(x + dx, *popt) - model(x - dx, *popt)) / (2 * dx)
-            effective, p0 = np.hypot(sigma, slope * np.asarray(x_sd, float)), list(popt)
+            effective, p0 = _effective_sigma(model, x, popt, sigma, x_sd), list(popt)
         chi2 = float(np.sum(((y - model(x, *popt)) / effective) ** 2) / (x.size - len(p0)))
         pcov = pcov * max(1.0, chi2)
     resid = y - model(x, *popt)
@@ -542,16 +532,28 @@ def _fit(model, x, y, p0, names, bounds=(-np.inf, np.inf), sigma=None, x_sd=None
                float(np.sqrt(np.mean(resid ** 2))), int(x.size), correlation, chi2)
 
 
+def _effective_sigma(model, x, params, sigma, x_sd) -> np.ndarray:
+    """One-sigma of ``y`` with that of ``x`` carried through the model's slope (central difference)."""
+    x = np.asarray(x, float)
+    dx = 1e-6 * np.maximum(np.abs(x), 1e-12)
+    slope = (model(x + dx, *params) - model(x - dx, *params)) / (2 * dx)
+    return np.hypot(np.asarray(sigma, float), slope * np.asarray(x_sd, float))
+
+
+def _phi_model(I, phi_max, beta):
+    return phi_max - beta * np.asarray(I, float)
+
+
 def fit_mu_of_I(I, mu, mu_sd=None, I_sd=None, p0=(0.35, 0.6, 0.3)) -> Fit:
     """Fit ``mu_s, mu_m, I0`` of ``mu(I) = mu_s + (mu_m - mu_s)/(1 + I0/I)`` (weighted with
     ``mu_sd``, ``I_sd`` where given: :func:`_fit`)."""
-    return _fit(lambda x, ms, mm, i0: mu_of_I(x, ms, mm, i0), I, mu, list(p0), FIT_BLOCKS["mu_of_I"],
+    return _fit(mu_of_I, I, mu, list(p0), FIT_BLOCKS["mu_of_I"],
                 bounds=([0.0, 0.0, 1e-4], [2.0, 3.0, 10.0]), sigma=mu_sd, x_sd=I_sd)
 
 
 def fit_phi_of_I(I, phi, phi_sd=None, I_sd=None) -> Fit:
     """Fit ``phi_max, beta`` of ``phi = phi_max - beta I`` (weighted as :func:`fit_mu_of_I`)."""
-    return _fit(lambda x, pm, b: pm - b * x, I, phi, [0.6, 0.2], FIT_BLOCKS["phi_of_I"], sigma=phi_sd, x_sd=I_sd)
+    return _fit(_phi_model, I, phi, [0.6, 0.2], FIT_BLOCKS["phi_of_I"], sigma=phi_sd, x_sd=I_sd)
 
 
 def fit_pressure_ratio(tan_theta, ratio, sigma=None) -> Fit:

@@ -126,6 +126,11 @@ def read_lees_edwards_record(run_dir: str | Path) -> pd.DataFrame:
         positive for the imposed shear), ``mu = tau/P``, ``phi`` (solid volume / box volume),
         ``gammadot`` (the box's shear rate), ``height`` (box height, d_s).
     """
+    return _lees_edwards_record(run_dir)[1]
+
+
+def _lees_edwards_record(run_dir: str | Path) -> tuple[RunInfo, pd.DataFrame]:
+    """:func:`read_lees_edwards_record` with the run's :class:`RunInfo` (dem.json read once)."""
     info, rec = _read_record(run_dir, "record_file", LEES_EDWARDS_COLUMNS)
     shear = info.raw["shear"]
     if np.any(rec["volume"] <= 0):
@@ -135,9 +140,9 @@ def read_lees_edwards_record(run_dir: str | Path) -> pd.DataFrame:
     tau = -rec["pxy"] / density
     with np.errstate(invalid="ignore", divide="ignore"):
         mu = tau / pressure
-    return pd.DataFrame({"t": rec["t"], "P": pressure, "sigma_yy": rec["pyy"] / density, "tau": tau, "mu": mu,
-                         "phi": float(shear["solid_volume"]) / rec["volume"], "gammadot": rec["gammadot"],
-                         "height": rec["height"]})
+    return info, pd.DataFrame({"t": rec["t"], "P": pressure, "sigma_yy": rec["pyy"] / density, "tau": tau, "mu": mu,
+                               "phi": float(shear["solid_volume"]) / rec["volume"], "gammadot": rec["gammadot"],
+                               "height": rec["height"]})
 
 
 def _record_means(rec: pd.DataFrame, d_mix: float) -> dict[str, float]:
@@ -174,12 +179,12 @@ def analyse_lees_edwards_run(run_dirs: Sequence[str | Path], species: Sequence[s
     """
     t_start = t_end * (1.0 - settings.steady_fraction)
     blocks, per_seed, states, records = [], [], [], []
-    shear, fractions = None, None
+    shear, fractions, d_mix = None, None, None
     for run_dir in run_dirs:
-        info, shear = _shear_block(run_dir)
+        info, rec = _lees_edwards_record(run_dir)
+        shear = info.raw["shear"]
         fractions = np.array([float(s["fraction_placed"]) for s in info.raw["species"]])
         d_mix = float(np.dot(fractions, np.asarray(diameters, float)))
-        rec = read_lees_edwards_record(run_dir)
         records.append(rec.assign(seed=str(run_dir)))
         t = rec["t"].to_numpy()
         mu_state, mu_change = steady_state(t, rec["mu"].to_numpy(), t_end - t_start, settings.tolerance, 0.0)
@@ -207,7 +212,6 @@ def analyse_lees_edwards_run(run_dirs: Sequence[str | Path], species: Sequence[s
         "mu_change": [s["mu"][1] for s in states], "phi_change": [s["phi"][1] for s in states],
         "seed_states": [{k: s[k][0] for k in s} for s in states], "n_bulk_bins": 1,
     }
-    d_mix = float(np.dot(fractions, np.asarray(diameters, float)))
     row = {"y": float(win["height"].mean()) / 2, "phi": point["phi"]}
     row.update({f"phi_{n}": point["phi"] * f for n, f in zip(species, fractions)})
     row.update(v=float("nan"), shear_rate=gd, P=P, sigma_yy=syy, tau=float(win["tau"].mean()), mu=point["mu"],

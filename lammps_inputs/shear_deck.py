@@ -149,6 +149,29 @@ def random_mixture_slab(diameters: np.ndarray, box: tuple[float, float], y0: flo
     return out
 
 
+def loose_lattice(n: int, box: tuple[float, float], d_max: float,
+                  rng: np.random.Generator | None = None) -> tuple[np.ndarray, float, int]:
+    """``n`` sites of a loose cubic lattice (spacing at least ``LATTICE_GAP d_max``) fitted to the
+    periodic ``box = (Lx, Lz)``, filled layer by layer from y = sy/2.
+
+    ``rng``: the sites of each layer taken in random order (None: in order). Returns the centres
+    (n, 3), the layer spacing ``sy`` and the number of layers.
+    """
+    lx, lz = box
+    a_min = LATTICE_GAP * d_max
+    nx, nz = int(lx // a_min), int(lz // a_min)
+    sx, sz = lx / nx, lz / nz
+    sy = max(sx, sz)
+    sites = np.arange(n)
+    layer, in_layer = sites // (nx * nz), sites % (nx * nz)
+    if rng is not None:
+        for lay in np.unique(layer):
+            idx = np.flatnonzero(layer == lay)
+            in_layer[idx] = rng.permutation(nx * nz)[: len(idx)]
+    pos = np.column_stack([(in_layer % nx + 0.5) * sx, (layer + 0.5) * sy, (in_layer // nx + 0.5) * sz])
+    return pos, float(sy), int(layer.max()) + 1
+
+
 def build_shear_layout(scene: Scene, seed: int) -> ShearLayout:
     """Walls and flowing spheres above the bottom wall: a monodisperse packing on a loose cubic
     lattice (spacing 1.05 d), a mixture inserted at random (largest first) in a slab at solids
@@ -165,17 +188,8 @@ def build_shear_layout(scene: Scene, seed: int) -> ShearLayout:
     bottom_top = float(bottom[:, 1].max()) + r_w
     species = np.repeat(np.arange(len(d)), counts)
     rng.shuffle(species)
-    a_min = LATTICE_GAP * d.max()
-    nx, nz = int(lx // a_min), int(lz // a_min)
-    sx, sz = lx / nx, lz / nz
-    sy = max(sx, sz)
-    sites = np.arange(len(species))
-    layer, in_layer = sites // (nx * nz), sites % (nx * nz)
-    for lay in np.unique(layer):
-        idx = np.flatnonzero(layer == lay)
-        in_layer[idx] = rng.permutation(nx * nz)[: len(idx)]
-    y0 = bottom_top + 0.5 * sy
-    flow = np.column_stack([(in_layer % nx + 0.5) * sx, y0 + layer * sy, (in_layer // nx + 0.5) * sz])
+    flow, sy, _ = loose_lattice(len(species), cell.box, float(d.max()), rng)
+    flow[:, 1] += bottom_top
     top_low = float(flow[:, 1].max()) + 0.5 * sy         # lowest point of the top wall spheres
     if len(d) > 1:
         flow = random_mixture_slab(d[species], cell.box, bottom_top + 0.05, MIXTURE_SLAB_FRACTION, rng)
@@ -209,14 +223,8 @@ def build_lees_edwards_layout(scene: Scene, seed: int) -> ShearLayout:
         flow = random_mixture_slab(d[species], cell.box, 0.0, MIXTURE_SLAB_FRACTION, rng)
         height = float(np.max(flow[:, 1] + 0.5 * d[species])) + 0.05
     else:
-        a_min = LATTICE_GAP * d.max()
-        nx, nz = int(lx // a_min), int(lz // a_min)
-        sx, sz = lx / nx, lz / nz
-        sy = max(sx, sz, a_min)
-        sites = np.arange(len(species))
-        layer, in_layer = sites // (nx * nz), sites % (nx * nz)
-        flow = np.column_stack([(in_layer % nx + 0.5) * sx, (layer + 0.5) * sy, (in_layer // nx + 0.5) * sz])
-        height = float((layer.max() + 1) * sy)       # periodic in y: the top layer clears the bottom's image
+        flow, sy, layers = loose_lattice(len(species), cell.box, float(d.max()))
+        height = layers * sy          # periodic in y: the top layer clears the bottom's image
     vel = rng.uniform(-LATTICE_VELOCITY, LATTICE_VELOCITY, (len(species), 3))
     return ShearLayout(box=(lx, height, lz), types=species + 1, diameters=d[species], positions=flow, velocities=vel,
                        counts=tuple(counts), n_bottom=0, n_top=0, bottom_surface_y=0.0, top_surface_y=height)

@@ -85,8 +85,6 @@ rule shear_rheology_figure:
     """mu(I) and phi(I) over chute and shear points with the joint fit and its residuals."""
     input:
         fit="results/calibration/rheology.json",
-        chutes=expand("results/{case}/calibration/bulk.json", case=CALIBRATION_RHEOLOGY),
-        shear=shear_bulk_files(),
         mixtures=shear_bulk_files(SHEAR_MIXTURES),
     output:
         figure=report(

@@ -12,10 +12,9 @@ from analysis.calibration_figures import joint_rheology_figure  # noqa: E402
 from analysis.figures import save  # noqa: E402
 
 fit = snakemake.params.fit
-chutes = [cal.read_bulk(Path(p).parent) for p in snakemake.input.chutes]
-shear = [cal.read_bulk(Path(p).parent) for p in snakemake.input.shear]
+# the fitted points as the fit took them (rheology.json); the mixtures, not fitted, from their bulk files
+points = pd.DataFrame(fit["points"], columns=list(cal.POINT_COLUMNS))
 mixtures = [cal.read_bulk(Path(p).parent) for p in snakemake.input.mixtures]
-points = pd.concat([cal.case_points(chutes, "chute"), cal.case_points(shear, "shear")], ignore_index=True)
 extra = cal.case_points(mixtures, "mixture")
 pd.concat([points, extra], ignore_index=True).to_csv(snakemake.output.points, index=False)
 out = snakemake.output.figure
