@@ -119,16 +119,35 @@ def output_times(scene, t0: float = 0.0) -> np.ndarray:
     return np.union1d(times, [scene.t_end])
 
 
+class BandValues:
+    """A Jacobian as its entries on the fixed band pattern of a :class:`BandedIterationMatrix`.
+
+    What :class:`BandBDF` hands scipy's BDF instead of a sparse matrix: BDF only forms
+    ``c * J`` and ``I - c J``, and scipy's sparse scalar product and constructors cost more
+    (~0.1 ms per Newton matrix) than the band LU itself.
+    """
+
+    __slots__ = ("data",)
+
+    def __init__(self, data: np.ndarray):
+        self.data = data
+
+    def __mul__(self, c):
+        return BandValues(c * self.data)
+
+    __rmul__ = __mul__
+
+
 class BandedIterationMatrix:
     """``I - c J`` of a sparse Jacobian with a fixed banded pattern, factorised by LAPACK ``gbtrf``.
 
     Stands in for the identity of scipy's :class:`~scipy.integrate.BDF` (which forms
     ``self.I - c * J`` and hands it to ``self.lu``): ``self - cJ`` scatters the entries of
-    ``cJ`` (csc, the pattern of the first Jacobian) into LAPACK's band storage through an
-    index computed once, so one factorisation costs ``O(n kl (kl + ku))`` and one solve
-    ``O(n (kl + ku))`` instead of SuperLU's general sparse LU (with its ordering and fill-in:
-    4 ms and 0.6 ms on the 896 unknowns of a ternary at 224 cells, against ~0.1 ms and
-    ~0.03 ms here). A Jacobian of another pattern still works (scattered entry by entry).
+    ``cJ`` (:class:`BandValues` on the pattern of the first Jacobian, or any sparse matrix
+    inside its band) into LAPACK's band storage through an index computed once, so one
+    factorisation costs ``O(n kl (kl + ku))`` and one solve ``O(n (kl + ku))`` instead of
+    SuperLU's general sparse LU (with its ordering and fill-in: 4 ms and 0.6 ms on the 896
+    unknowns of a ternary at 224 cells, against ~0.1 ms and ~0.03 ms here).
 
     Parameters
     ----------
@@ -154,19 +173,26 @@ class BandedIterationMatrix:
         """Flat index of entry (row, col) in the transposed (n, ldab) C-order band array."""
         return cols * self.ldab + (self.kl + self.ku + rows - cols)
 
+    def band_values(self, J) -> BandValues:
+        """A Jacobian's entries on the pattern (a sparse matrix of another pattern is rearranged)."""
+        J = sparse.csc_matrix(J)
+        if J.nnz == self.position.size and np.array_equal(J.indices, self.indices) \
+                and np.array_equal(J.indptr, self.indptr):
+            return BandValues(J.data)
+        coo = J.tocoo()
+        if np.any(coo.row - coo.col > self.kl) or np.any(coo.col - coo.row > self.ku):
+            raise ValueError("the Jacobian left the band of the first one")
+        flat = np.zeros(self.n * self.ldab)
+        np.add.at(flat, self._positions(coo.row, coo.col), coo.data)
+        return BandValues(flat[self.position])
+
     def __sub__(self, cJ):
         """Band storage of ``I - cJ`` (the array that :meth:`factor` takes)."""
-        cJ = sparse.csc_matrix(cJ)
+        if not isinstance(cJ, BandValues):
+            cJ = self.band_values(cJ)
         band_t = np.zeros((self.n, self.ldab))
         flat = band_t.reshape(-1)
-        if cJ.nnz == self.position.size and np.array_equal(cJ.indices, self.indices) \
-                and np.array_equal(cJ.indptr, self.indptr):
-            flat[self.position] = -cJ.data
-        else:
-            coo = cJ.tocoo()
-            if np.any(coo.row - coo.col > self.kl) or np.any(coo.col - coo.row > self.ku):
-                raise ValueError("the Jacobian left the band of the first one")
-            np.subtract.at(flat, self._positions(coo.row, coo.col), coo.data)
+        flat[self.position] = -cJ.data
         flat[self.diagonal] += 1.0
         return band_t
 
@@ -188,19 +214,25 @@ class BandedIterationMatrix:
 class BandBDF(BDF):
     """scipy's variable-order BDF whose Newton matrix ``I - c J`` is factorised as a band
     matrix (:class:`BandedIterationMatrix`); the method itself (orders, step control, Newton
-    iterations, Jacobian reuse) is scipy's, unchanged. Needs a callable sparse ``jac``."""
+    iterations, Jacobian reuse) is scipy's, unchanged. Needs a callable sparse ``jac``; the
+    Jacobians reach BDF as :class:`BandValues`."""
 
     def __init__(self, fun, t0, y0, t_bound, **options):
         super().__init__(fun, t0, y0, t_bound, **options)
         if not sparse.issparse(self.J):
             raise ValueError("BandBDF needs a sparse Jacobian")
         band = BandedIterationMatrix(self.J)
+        sparse_jac = self.jac
 
         def lu(A):
             self.nlu += 1
             return band.factor(A)
 
+        def jac(t, y):
+            return band.band_values(sparse_jac(t, y))
+
         self.I, self.lu, self.solve_lu = band, lu, band.solve
+        self.jac, self.J = jac, band.band_values(self.J)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -272,17 +304,23 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     counter = {"rhs": 0, "jac": 0, "t": t0, "steps": 0}
     # phi of the last state evaluated: where the next dilatancy sweeps start (a warm start)
     last = {"phi_c": None}
+    # phi at the first evaluation of each step: where the output states' sweeps start
+    step_phi = {"t": [], "phi_c": []}
     integrator = integrator or BandedBDF()
 
     def fun(t, y):
         counter["rhs"] += 1
-        if t > counter["t"]:
+        new_step = t > counter["t"]
+        if new_step:
             # time steps: attempts past the furthest time reached (the retries of a rejected
             # step stay below it); about the accepted steps, exact when none is rejected
             counter["steps"] += 1
             counter["t"] = t
         out, fl = system.rhs(y, return_fields=True, start=last["phi_c"])
         last["phi_c"] = fl["phi_c"]
+        if new_step and system.field_model.nonlocal_fields:
+            step_phi["t"].append(t)
+            step_phi["phi_c"].append(fl["phi_c"])
         return out
 
     def jac(t, y):
@@ -302,13 +340,23 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     if not np.all(np.isfinite(sol.y)):
         bad = int(np.argmax(~np.all(np.isfinite(sol.y), axis=0)))
         raise IntegrationError(float(sol.t[bad]), "the solution became non-finite")
-    return assemble(scene, system, sol, wall, counter)
+    return assemble(scene, system, sol, wall, counter, step_phi)
 
 
-def assemble(scene, system: System, sol, wall: float, counter: dict) -> Result:
+def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: dict | None = None) -> Result:
+    """The output states' fields and the run's statistics as a :class:`Result`.
+
+    ``step_phi``: ``{"t": [...], "phi_c": [...]}``, phi of states the integration evaluated;
+    each output state's dilatancy sweeps start from the one at or before its time (fewer
+    sweeps; the fields agree to the sweeps' tolerance).
+    """
     Y = sol.y.T                                   # (T, n)
     f, v = system.unpack(Y)
-    fl = system.fields(f, v)
+    start = None
+    if step_phi and step_phi["t"]:
+        k = np.clip(np.searchsorted(step_phi["t"], sol.t, side="right") - 1, 0, len(step_phi["t"]) - 1)
+        start = np.asarray(step_phi["phi_c"])[k]
+    fl = system.fields(f, v, start=start)
     if v is None:
         # prescribed velocity: integrate the face shear rates from the no-slip base
         y_f = fl["h"][:, None] * system.grid.faces[None, :]

@@ -292,70 +292,79 @@ class Dilatant(FieldModel):
         dmix_c, dmix_f = self.mixture_diameters(f)
         dmix_lo = dmix_f[..., :-1]
         dvs = _velocity_gradient(v, geo)
-        gd = np.empty(batch + (nc + 1,))
         if self.chi_phi:
             f_lo = face_average(f)[..., :-1]
             phimax_lo = closures.phi_max_of_composition(np.moveaxis(f_lo, -2, 0), self.diameters, p["phi_max"],
                                                         self.chi_phi)
         else:
             phimax_lo = p["phi_max"]
+        beta, eps = p["beta"], self.eps
 
-        def phi_from(h, P_lo):
-            """Face shear rates, inertial numbers and phi for a height and pressure (faces 0..nc-1)."""
-            np.divide(dvs, h[..., None], out=gd[..., :-1])
-            rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
+        def phi_lo_of(h, P_lo):
+            """Face shear rates, regularised rates, inertial numbers and phi at faces 0..nc-1;
+            ``h`` broadcasts against the faces (shape (..., 1))."""
+            gd_lo = dvs / h
+            rate = closures.regularised_shear_rate(gd_lo, eps)
             I = closures.inertial_number(rate, dmix_lo, P_lo)
-            phi_f = np.empty(batch + (nc + 1,))
-            phi_f[..., :-1] = closures.phi_of_I(I, phimax_lo, p["beta"], self.phi_min)
-            phi_f[..., -1] = phi_f[..., -2]
-            phi_c = phi_f[..., 1:] + phi_f[..., :-1]
-            phi_c *= 0.5
-            return rate, I, phi_f, phi_c
+            return gd_lo, rate, I, closures.phi_of_I(I, phimax_lo, beta, self.phi_min)
 
+        P_f = np.zeros(batch + (nc + 1,))
         if frozen is not None:
-            h, P_f = frozen["h"], frozen["P_f"]
-            rate, I, phi_f, phi_c = phi_from(h, P_f[..., :-1])
+            h = np.asarray(frozen["h"], dtype=float)
+            P_f[...] = frozen["P_f"]
+            gd_lo, rate, I, phi_lo = phi_lo_of(h[..., None], P_f[..., :-1])
+            phi_c = np.empty(batch + (nc,))
+            np.add(phi_lo[..., 1:], phi_lo[..., :-1], out=phi_c[..., :-1])
+            phi_c[..., :-1] *= 0.5
+            phi_c[..., -1] = phi_lo[..., -1]
         else:
             K = self.h_min * p["phi_max"]
             if start is not None and np.shape(start) == batch + (nc,):
                 phi_c = np.array(start, dtype=float)
             else:
                 phi_c = np.full(batch + (nc,), self.initial_phi)
-            P_f = np.zeros(batch + (nc + 1,))
-            widths = geo.widths
+            tolerance = self.sweep_tolerance * p["phi_max"]
             # Anderson(1) acceleration of the sweeps phi_c -> T(phi_c): x+ = T(x) - g (T(x) - T(x-)),
             # g the least-squares step on the residuals r = T(x) - x. The dominant mode of the
             # map (a uniform change of phi) has the multiplier -beta I/phi: plain sweeps
-            # oscillate and converge slowly in fast flows; one secant step removes that mode
-            prev = None
+            # oscillate and converge slowly in fast flows; one secant step removes that mode.
+            # Written with as few array operations per sweep as the closures allow: at 128
+            # cells one sweep is ~40 small numpy calls, and a run makes ~4000 sweeps
+            prev_mapped = prev_residual = None
             for sweep in range(self.max_sweeps):
                 S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
-                h = K / S[..., 0]
-                P_f[..., :-1] = closures.pressure(self.theta, p["a"], h[..., None] * S)
-                rate, I, phi_f, mapped = phi_from(h, P_f[..., :-1])
-                h_next = K / (mapped @ widths)
+                h = K / S[..., :1]
+                P_lo = closures.pressure(self.theta, p["a"], h * S)
+                gd_lo, rate, I, phi_lo = phi_lo_of(h, P_lo)
+                mapped = np.empty(batch + (nc,))
+                np.add(phi_lo[..., 1:], phi_lo[..., :-1], out=mapped[..., :-1])
+                mapped[..., :-1] *= 0.5
+                mapped[..., -1] = phi_lo[..., -1]          # the surface face copies the one below
                 # converged when no face's phi moves by more than the tolerance (times phi_max):
                 # a test on h alone (an integral) passed falsely after an extrapolated sweep
                 # (tern-2-snb: h off by 0.04 d at t = 40, Newton then failing 7900 times)
                 residual = mapped - phi_c
-                change = float(np.max(np.abs(residual)))
-                if change <= self.sweep_tolerance * p["phi_max"]:
+                if np.abs(residual).max() <= tolerance:
                     break
-                if prev is not None and self.acceleration:
-                    dr = residual - prev[1]
-                    den = np.matmul(dr[..., None, :], dr[..., :, None])[..., 0]          # (..., 1)
-                    g = np.matmul(residual[..., None, :], dr[..., :, None])[..., 0]
-                    g /= np.where(den > 0.0, den, 1.0)
+                if prev_mapped is not None and self.acceleration:
+                    dr = residual - prev_residual
+                    den = (dr * dr).sum(axis=-1, keepdims=True)
+                    g = (residual * dr).sum(axis=-1, keepdims=True) / np.where(den > 0.0, den, 1.0)
                     # bounded: g = m/(m - 1) removes a mode of multiplier m; |m| < 0.75 here
-                    np.clip(g, -3.0, 0.75, out=g)
-                    nxt = mapped - g * (mapped - prev[0])
+                    g = np.minimum(np.maximum(g, -3.0), 0.75)
+                    phi_c = mapped - g * (mapped - prev_mapped)
                 else:
-                    nxt = mapped
-                prev = (mapped, residual)
-                phi_c = nxt
+                    phi_c = mapped
+                prev_mapped, prev_residual = mapped, residual
+            P_f[..., :-1] = P_lo
             phi_c = mapped
-            h = h_next
-        gd[..., -1] = gd[..., -2]
+            h = K / (mapped @ geo.widths)
+        gd = np.empty(batch + (nc + 1,))
+        gd[..., :-1] = gd_lo
+        gd[..., -1] = gd_lo[..., -1]
+        phi_f = np.empty(batch + (nc + 1,))
+        phi_f[..., :-1] = phi_lo
+        phi_f[..., -1] = phi_lo[..., -1]
         return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
                 "rate": rate, "I": I, "mu": self.friction(I)}
 
