@@ -366,3 +366,45 @@ def test_verdict_page_states_the_threshold_it_was_judged_at_and_colours_by_the_w
     assert "z &le; 3," in page and "z &gt; 3 " in page
     first_row = page.split("<table id='verdicts'>", 1)[1].split("</tr>", 2)[1]
     assert COLOURS["deviates"] in first_row and "f_L(y) at t=400" in page
+
+
+# --- scripts/verdict_table.py: the table the README and closing notes quote ---------------------------
+def _verdict_table(*args):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "scripts" / "verdict_table.py"
+    return subprocess.run([sys.executable, str(script), *map(str, args)], capture_output=True, text=True)
+
+
+def test_verdict_table_prints_every_row_and_term_and_counts_per_case(rising_layer, tmp_path):
+    t, _ = rising_layer
+    se = np.full(t.size, 0.05)
+    rows = [vd.judge("y_com_L", np.full(t.size, 0.01), {"dem_seeds": se}, 1.0, 0.05).as_row(),
+            vd.judge("v_avg", np.full(t.size, 1.0), {"dem_seeds": se, "calibration": 2 * se}, 1.0, 0.05).as_row(),
+            vd.judge("h", np.full(t.size, 0.01), {"dem_seeds": se}, 0.01, 0.05).as_row()]
+    table = pd.DataFrame([dict(case="c1", **rows[0]), dict(case="c1", **rows[1]), dict(case="c2", **rows[2])])
+    path = tmp_path / "verdicts.csv"
+    table.to_csv(path, index=False)
+    done = _verdict_table(path)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "| case | observable | difference (RMS) | dem_seeds | calibration | z | verdict |"
+    assert len(lines) == 2 + 3
+    # z = 1 / sqrt(0.05^2 + 0.1^2) = 8.94: deviates, the calibration term named
+    assert lines[3] == "| c1 | v_avg | 1 | 0.05 | 0.1 | 8.94 | deviates (calibration) |"
+    assert lines[2].endswith("| 0.2 | agrees |") and lines[4].endswith("| - | inconclusive |")
+    cases = _verdict_table(path, "--cases").stdout.splitlines()
+    assert cases[2:] == ["| c1 | 1 | 1 | 0 | 8.94 (v_avg) |", "| c2 | 0 | 0 | 1 | - |"]
+
+
+def test_verdict_table_refuses_a_missing_or_foreign_table_in_one_line(tmp_path):
+    missing = _verdict_table(tmp_path / "nope.csv")
+    other = tmp_path / "other.csv"
+    pd.DataFrame({"case": ["a"], "observable": ["h"]}).to_csv(other, index=False)
+    foreign = _verdict_table(other)
+    for done, field in ((missing, "file"), (foreign, "difference_rms")):
+        assert done.returncode == 2
+        assert len(done.stderr.strip().splitlines()) == 1 and f": {field}: " in done.stderr
+        assert "Traceback" not in done.stderr
