@@ -294,3 +294,40 @@ def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
     assert refusals == [
         "error: config accuracy (tern-2-lnb.small-base3x1): dem.base_roughness.d: base sphere diameter 3 is wider "
         "than a quarter of the dem.base 8 d_s (the base needs several spheres across)"]
+
+
+# --- benchmarks/run_cost.py: the cost of each part of a run, from the jobs' benchmark files ---------
+def _run_cost(*args):
+    return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "run_cost.py"), *map(str, args)],
+                          capture_output=True, text=True)
+
+
+def test_run_cost_sums_the_jobs_by_part_of_the_run(tmp_path):
+    header = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+    jobs = {"tern-1.5.small/dem_run_seed1.tsv": (600.0, 590.0), "tern-1.5.small/dem_run_seed2.tsv": (300.0, 290.0),
+            "tern-1.5.small-box16x16/dem_run_seed1.tsv": (120.0, 110.0),
+            "calib-mono-th25.small/dem_run_seed1.tsv": (60.0, 59.0),
+            "shear/shear-mono-I0.1/run_seed1.tsv": (30.0, 29.0), "figures/tern-1.5/model.tsv": (6.0, 5.0),
+            "tern-1.5.small/dem_bin.tsv": (12.0, 2.0)}
+    for rel, (wall, cpu) in jobs.items():
+        path = tmp_path / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(header + f"{wall}\t0:00:00\t1\t1\t1\t1\t0\t0\t90\t{cpu}\n")
+    done = _run_cost(tmp_path, "--wall", 600)
+    assert done.returncode == 0, done.stderr
+    rows = {line.split(" | ")[0].lstrip("| "): line for line in done.stdout.splitlines() if line.startswith("| ")}
+    assert rows["DEM: scene runs"].startswith("| DEM: scene runs | 2 | 15.0 | 14.7 | tern-1.5.small/dem_run_seed1.tsv (10.0)")
+    assert "| 1 | 2.0 |" in rows["accuracy: DEM studies"] and "| 1 | 1.0 |" in rows["calibration: chutes"]
+    assert "| 1 | 0.5 |" in rows["calibration: shear cells"] and "| 1 | 0.1 |" in rows["model: scenes, figures, work-precision"]
+    assert rows["all"].startswith("| all | 7 | 18.8 |")
+    assert "fills 94 % of the cores" in done.stdout            # 1128 s of jobs in 2 x 600 s
+
+
+def test_run_cost_refuses_a_missing_folder_and_a_foreign_file(tmp_path):
+    missing = _run_cost(tmp_path / "none")
+    (tmp_path / "x").mkdir()
+    (tmp_path / "x" / "a.tsv").write_text("foo\tbar\n1\t2\n")
+    foreign = _run_cost(tmp_path / "x")
+    for done, field in ((missing, "folder"), (foreign, "s, cpu_time")):
+        assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
+        assert f": {field}: " in done.stderr and "Traceback" not in done.stderr
