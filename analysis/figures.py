@@ -60,7 +60,10 @@ def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: in
     paths = []
     for fmt in formats:
         path = stem.parent / f"{stem.name}.{fmt}"   # not with_suffix: case names hold dots
-        fig.savefig(path, dpi=dpi, bbox_inches="tight" if crop else None)
+        # zlib level 1: the PNG encoding was a third of a many-panel figure's cost at the
+        # default level 6 (2560 x 8160 px: 1.2 s against 0.65 s), for files 16 % larger
+        extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}
+        fig.savefig(path, dpi=dpi, bbox_inches="tight" if crop else None, **extra)
         paths.append(path)
     plt.close(fig)
     return paths

@@ -436,7 +436,7 @@ def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = N
     if cand is not None:
         from .parameter_sets import read_parameter_set_file  # the file format's one owner
 
-        raw = read_parameter_set_file(cand)
+        raw = read_parameter_set_file(cand, copy_document=False)   # read here, not changed
         return ParameterSet(
             name=str(raw.get("name", cand.stem)),
             calibrated=bool(raw.get("calibrated", False)),

@@ -18,7 +18,9 @@ from its own DEM (:data:`FITTED_PARAMETERS`).
 
 from __future__ import annotations
 
+import copy
 import datetime
+import functools
 import math
 import os
 from pathlib import Path
@@ -75,14 +77,37 @@ def check_document(document: Any, origin: str) -> dict:
     return dict(document)
 
 
-def read_parameter_set_file(path: str | Path) -> dict:
-    """Read and check one parameter-set file (module doc); :class:`scene.SceneError` naming the field."""
+def read_parameter_set_file(path: str | Path, copy_document: bool = True) -> dict:
+    """Read and check one parameter-set file (module doc); :class:`scene.SceneError` naming the field.
+
+    A file already read and not changed since (same size and modification time) is not parsed
+    again: building the workflow's DAG resolves ~150 cases, each naming the same ~30 kB set,
+    and its parsing was 40 % of that. The caller gets its own copy unless ``copy_document`` is
+    False (a reader that does not change it: copying the fit block costs ~5 ms).
+    """
     path = Path(path)
+    try:
+        stat = path.stat()
+    except OSError:
+        stat = None
+    if stat is None:
+        return _read_checked(str(path))
+    document = _read_checked_cached(str(path.resolve()), stat.st_mtime_ns, stat.st_size, str(path))
+    return copy.deepcopy(document) if copy_document else document
+
+
+@functools.lru_cache(maxsize=32)
+def _read_checked_cached(resolved: str, mtime_ns: int, size: int, path: str) -> dict:
+    """The checked document of a file as it is now (``path``, as given, names it in errors)."""
+    return _read_checked(path)
+
+
+def _read_checked(path: str) -> dict:
     try:
         document = read_yaml(path)    # the workbench's one YAML reader: 1e-6 is a number
     except YamlError as exc:
-        raise SceneError(str(path), "<file>", exc.reason) from None
-    return check_document(document if document is not None else {}, str(path))
+        raise SceneError(path, "<file>", exc.reason) from None
+    return check_document(document if document is not None else {}, path)
 
 
 def parameter_set_document(name: str, values: Mapping[str, float], provenance: str, calibrated: bool = True,

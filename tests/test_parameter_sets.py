@@ -21,6 +21,27 @@ def test_written_set_reads_back_with_its_values(tmp_path):
     assert not list(tmp_path.glob(".*tmp*"))                     # written through a temporary file
 
 
+def test_a_set_read_again_after_a_change_gives_the_new_values_and_a_copy_each_time(tmp_path):
+    import os
+
+    base = load_parameter_set("calibrated", "test").values
+    values = {k: base[k] for k in PARAMETER_NAMES}
+    path = tmp_path / "set.yaml"
+    write_parameter_set(path, parameter_set_document("s", {**values, "mu_s": 0.371}, "first"))
+    first = read_parameter_set_file(path)
+    first["values"]["mu_s"] = -1.0                               # the caller's copy, not the cache's
+    assert read_parameter_set_file(path)["values"]["mu_s"] == 0.371
+    stat = path.stat()
+    # the same size, another value, the modification time moved on: read again
+    write_parameter_set(path, parameter_set_document("s", {**values, "mu_s": 0.372}, "first"))
+    assert path.stat().st_size == stat.st_size
+    os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000))
+    assert read_parameter_set_file(path)["values"]["mu_s"] == 0.372
+    path.write_text("values: [1, 2\n")                            # a broken file is refused, not served from memory
+    with pytest.raises(SceneError, match="not valid YAML"):
+        read_parameter_set_file(path)
+
+
 def test_paper_and_fitted_names_split_the_parameters():
     assert set(PAPER_PARAMETERS) | set(FITTED_PARAMETERS) == set(PARAMETER_NAMES)
     assert not set(PAPER_PARAMETERS) & set(FITTED_PARAMETERS)
