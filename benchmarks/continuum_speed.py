@@ -22,6 +22,13 @@ Pin to one core for the target: ``taskset -c 0 python3 ...``; on a shared machin
 is the steadier figure, and the script prints ``uptime``'s load with its numbers.
 
     python3 benchmarks/continuum_speed.py [--quick] [--repeats 5] [--cells N] [--rtol R] [--refinement X]
+
+With ``--against REF`` it only times: this tree (with the numerics given) and commit REF (a
+git worktree, at its own scene defaults) alternate, ``--rounds`` times, each a fresh process
+timing 9 runs after a warm-up; it prints each round's minimum and median CPU time and the
+ratio of the medians of the minima. On a machine whose speed drifts (here by up to 1.5x
+within minutes) that ratio is the steady figure: e.g. ``--against d768c00`` compares with the
+code and defaults of when #16 was filed, whose 0.49 s the 0.15 s target is set against.
 """
 
 from __future__ import annotations
@@ -48,6 +55,52 @@ SCENE = ROOT / "config" / "scenes" / "tern-1.5.yaml"
 #: tolerances of the refined reference: its time error (~1e-7 d) is far below the target; the
 #: stiff start-up on a 4x grid makes rtol 1e-8 cost several minutes
 REF_RTOL, REF_ATOL = 1e-7, 1e-10
+
+
+#: one tree's timing, run in a fresh process with that tree first on PYTHONPATH (argv: scene file, numerics as JSON)
+TIMING = """
+import json, sys, time
+from continuum import run
+from scene import read_scene_file
+sc = read_scene_file(sys.argv[1], overrides={"model": {"numerics": json.loads(sys.argv[2])}})[0]
+run(sc)
+cpu = []
+for _ in range(9):
+    start = time.process_time()
+    result = run(sc)
+    cpu.append(time.process_time() - start)
+cpu.sort()
+print(json.dumps({"min": cpu[0], "median": cpu[4], "rhs": int(result.stats["rhs_evaluations"])}))
+"""
+
+
+def alternate(ref: str, numerics: dict, rounds: int) -> int:
+    """Time this tree (``numerics``) and commit ``ref`` (its defaults) in alternation; print the ratio."""
+    import json
+    import statistics
+    import subprocess
+    import tempfile
+
+    from continuum_target import worktree
+
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            trees = {"this tree": (ROOT, numerics), ref: (worktree(ref, Path(tmp)), {})}
+            mins = {label: [] for label in trees}
+            for k in range(rounds):
+                for label, (tree, num) in trees.items():
+                    out = subprocess.run([sys.executable, "-c", TIMING, str(tree / "config" / "scenes" / "tern-1.5.yaml"),
+                                          json.dumps(num)], env=dict(os.environ, PYTHONPATH=str(tree)),
+                                         capture_output=True, text=True, check=True)
+                    t = json.loads(out.stdout.strip().splitlines()[-1])
+                    mins[label].append(t["min"])
+                    print(f"round {k + 1}: {label:>10}: CPU min {t['min']:.4f} s, median {t['median']:.4f} s, "
+                          f"{t['rhs']} RHS (load {load_average()})")
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "prune"], check=False)   # the worktree went with tmp
+    ours, theirs = (statistics.median(mins[label]) for label in trees)
+    print(f"median of the minima: this tree {ours:.4f} s, {ref} {theirs:.4f} s: ratio {ours / theirs:.3f}")
+    return 0
 
 
 def load(t_end: float | None, numerics: dict | None = None):
@@ -107,6 +160,8 @@ def main(argv=None) -> int:
     p.add_argument("--rtol", type=float, default=None, help="override model.numerics.rtol")
     p.add_argument("--refinement", type=float, default=None, help="override model.numerics.surface_refinement")
     p.add_argument("--no-baseline", action="store_true", help="skip the dense-Jacobian baseline")
+    p.add_argument("--against", metavar="REF", help="only time, alternating with commit REF at its own defaults")
+    p.add_argument("--rounds", type=int, default=4, help="alternations with --against")
     args = p.parse_args(argv)
 
     t_end = 300.0 if args.quick else None
@@ -115,6 +170,8 @@ def main(argv=None) -> int:
                                   ("surface_refinement", args.refinement)) if v is not None}
     if args.rtol is not None:
         numerics["atol"] = args.rtol * ATOL_PER_RTOL      # as the scene defaults and the study
+    if args.against:
+        return alternate(args.against, numerics, max(1, args.rounds))
     sc = load(t_end, numerics)
     num = sc.model["numerics"]
     factor = 2 if args.quick else 4
