@@ -28,7 +28,8 @@ git worktree, at its own scene defaults) alternate, ``--rounds`` times, each a f
 timing 9 runs after a warm-up; it prints each round's minimum and median CPU time and the
 ratio of the medians of the minima. On a machine whose speed drifts (here by up to 1.5x
 within minutes) that ratio is the steady figure: e.g. ``--against d768c00`` compares with the
-code and defaults of when #16 was filed, whose 0.49 s the 0.15 s target is set against.
+code and defaults of when #16 was filed, whose 0.49 s the 0.15 s target is set against;
+``--same-numerics`` gives REF the same numerics (a change of code alone).
 """
 
 from __future__ import annotations
@@ -74,8 +75,9 @@ print(json.dumps({"min": cpu[0], "median": cpu[4], "rhs": int(result.stats["rhs_
 """
 
 
-def alternate(ref: str, numerics: dict, rounds: int) -> int:
-    """Time this tree (``numerics``) and commit ``ref`` (its defaults) in alternation; print the ratio."""
+def alternate(ref: str, numerics: dict, rounds: int, same_numerics: bool = False) -> int:
+    """Time this tree (``numerics``) and commit ``ref`` (its defaults, or the same ``numerics``) in
+    alternation; print the ratio."""
     import json
     import statistics
     import subprocess
@@ -85,13 +87,13 @@ def alternate(ref: str, numerics: dict, rounds: int) -> int:
 
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            trees = {"this tree": (ROOT, numerics), ref: (worktree(ref, Path(tmp)), {})}
+            trees = {"this tree": (ROOT, numerics), ref: (worktree(ref, Path(tmp)), numerics if same_numerics else {})}
             mins = {label: [] for label in trees}
             for k in range(rounds):
                 for label, (tree, num) in trees.items():
                     out = subprocess.run([sys.executable, "-c", TIMING, str(tree / "config" / "scenes" / "tern-1.5.yaml"),
                                           json.dumps(num)], env=dict(os.environ, PYTHONPATH=str(tree)),
-                                         capture_output=True, text=True, check=True)
+                                         cwd=tree, capture_output=True, text=True, check=True)   # cwd: -c puts it first on sys.path
                     t = json.loads(out.stdout.strip().splitlines()[-1])
                     mins[label].append(t["min"])
                     print(f"round {k + 1}: {label:>10}: CPU min {t['min']:.4f} s, median {t['median']:.4f} s, "
@@ -162,6 +164,7 @@ def main(argv=None) -> int:
     p.add_argument("--no-baseline", action="store_true", help="skip the dense-Jacobian baseline")
     p.add_argument("--against", metavar="REF", help="only time, alternating with commit REF at its own defaults")
     p.add_argument("--rounds", type=int, default=4, help="alternations with --against")
+    p.add_argument("--same-numerics", action="store_true", help="with --against: REF with these numerics too (a code A/B)")
     args = p.parse_args(argv)
 
     t_end = 300.0 if args.quick else None
@@ -171,7 +174,7 @@ def main(argv=None) -> int:
     if args.rtol is not None:
         numerics["atol"] = args.rtol * ATOL_PER_RTOL      # as the scene defaults and the study
     if args.against:
-        return alternate(args.against, numerics, max(1, args.rounds))
+        return alternate(args.against, numerics, max(1, args.rounds), args.same_numerics)
     sc = load(t_end, numerics)
     num = sc.model["numerics"]
     factor = 2 if args.quick else 4
