@@ -29,7 +29,7 @@ from typing import Any, Mapping
 import yaml
 
 from .core import OPTIONAL_PARAMETERS, PARAMETER_NAMES, SceneError
-from .yamlio import YamlError, read_yaml
+from .yamlio import YamlError, parse_yaml, read_text
 
 #: Parameters as the paper gives them (never fitted here).
 PAPER_PARAMETERS = ("b", "lambda1", "lambda2", "R1", "R2")
@@ -80,31 +80,26 @@ def check_document(document: Any, origin: str) -> dict:
 def read_parameter_set_file(path: str | Path, copy_document: bool = True) -> dict:
     """Read and check one parameter-set file (module doc); :class:`scene.SceneError` naming the field.
 
-    A file already read and not changed since (same size and modification time) is not parsed
-    again: building the workflow's DAG resolves ~150 cases, each naming the same ~30 kB set,
-    and its parsing was 40 % of that. The caller gets its own copy unless ``copy_document`` is
-    False (a reader that does not change it: copying the fit block costs ~5 ms).
+    A text already read and checked is not parsed again (the cache is keyed by the file's
+    path and whole text, so an edited file is always read anew): building the workflow's DAG
+    resolves ~150 cases, each naming the same 32 kB set, and its parsing was 40 % of that. The
+    caller gets its own copy unless ``copy_document`` is False (a reader that does not change
+    it: copying the fit block costs ~5 ms).
     """
-    path = Path(path)
+    path = str(path)
     try:
-        stat = path.stat()
-    except OSError:
-        stat = None
-    if stat is None:
-        return _read_checked(str(path))
-    document = _read_checked_cached(str(path.resolve()), stat.st_mtime_ns, stat.st_size, str(path))
+        text = read_text(path)
+    except YamlError as exc:
+        raise SceneError(path, "<file>", exc.reason) from None
+    document = _checked_document(path, text)
     return copy.deepcopy(document) if copy_document else document
 
 
-@functools.lru_cache(maxsize=32)
-def _read_checked_cached(resolved: str, mtime_ns: int, size: int, path: str) -> dict:
-    """The checked document of a file as it is now (``path``, as given, names it in errors)."""
-    return _read_checked(path)
-
-
-def _read_checked(path: str) -> dict:
+@functools.lru_cache(maxsize=16)
+def _checked_document(path: str, text: str) -> dict:
+    """The checked document of a parameter-set text (``path`` names it in errors)."""
     try:
-        document = read_yaml(path)    # the workbench's one YAML reader: 1e-6 is a number
+        document = parse_yaml(text)    # the workbench's one YAML reader: 1e-6 is a number
     except YamlError as exc:
         raise SceneError(path, "<file>", exc.reason) from None
     return check_document(document if document is not None else {}, path)

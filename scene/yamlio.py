@@ -50,12 +50,16 @@ def parse_yaml(text: str) -> Any:
         raise YamlError(_one_line(exc)) from None
 
 
-def read_yaml(path: str | Path) -> Any:
-    """Read a YAML file with :class:`NumberLoader`; raises :class:`YamlError` (unreadable or malformed)."""
+def read_text(path: str | Path) -> str:
+    """A YAML file's text; raises :class:`YamlError` with a one-line reason (unreadable, not text)."""
     try:
-        text = Path(path).read_text()
+        return Path(path).read_text()
     except UnicodeDecodeError:
         raise YamlError("cannot read: not a text file") from None
     except OSError as exc:
         raise YamlError(f"cannot read: {exc.strerror or exc}") from None
-    return parse_yaml(text)
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Read a YAML file with :class:`NumberLoader`; raises :class:`YamlError` (unreadable or malformed)."""
+    return parse_yaml(read_text(path))

@@ -22,20 +22,17 @@ def test_written_set_reads_back_with_its_values(tmp_path):
 
 
 def test_a_set_read_again_after_a_change_gives_the_new_values_and_a_copy_each_time(tmp_path):
-    import os
-
     base = load_parameter_set("calibrated", "test").values
     values = {k: base[k] for k in PARAMETER_NAMES}
     path = tmp_path / "set.yaml"
-    write_parameter_set(path, parameter_set_document("s", {**values, "mu_s": 0.371}, "first"))
+    write_parameter_set(path, parameter_set_document("s", {**values, "mu_s": 0.371}, "first", date="d"))
     first = read_parameter_set_file(path)
     first["values"]["mu_s"] = -1.0                               # the caller's copy, not the cache's
     assert read_parameter_set_file(path)["values"]["mu_s"] == 0.371
-    stat = path.stat()
-    # the same size, another value, the modification time moved on: read again
-    write_parameter_set(path, parameter_set_document("s", {**values, "mu_s": 0.372}, "first"))
-    assert path.stat().st_size == stat.st_size
-    os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000))
+    size = path.stat().st_size
+    # rewritten in place at once: the same size (and, on a coarse clock, the same mtime), another value
+    path.write_text(path.read_text().replace("mu_s: 0.371", "mu_s: 0.372"))
+    assert path.stat().st_size == size
     assert read_parameter_set_file(path)["values"]["mu_s"] == 0.372
     path.write_text("values: [1, 2\n")                            # a broken file is refused, not served from memory
     with pytest.raises(SceneError, match="not valid YAML"):
