@@ -13,6 +13,7 @@ report: "workflow/report/workflow.rst"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/accuracy_common.smk"
+include: "workflow/rules/dem_resources.smk"
 include: "workflow/rules/continuum.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/shear_common.smk"

@@ -43,6 +43,28 @@ def test_whole_dag_dry_run(variant):
     assert f"tern-3-lnb.{variant}" in text and (f"tern-3.{variant}" in text) == (variant == "paper")
 
 
+def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():
+    """Scene, bed and deck jobs take the priority of the case's longest DEM run: at priority 0 a
+    0.3-s resolve_scene job waited behind every cell and chute and held tern-3-lnb's 13-min run
+    (the second longest) back to the end of the default run (2026-12-18)."""
+    import re
+
+    text = snakemake("-n", "--forceall").stdout          # every job, whatever results exist
+    jobs = {}
+    for block in re.split(r"\n(?=\[\w{3} \w{3})", text):
+        rule, case = re.search(r"rule (\w+):", block), re.search(r"wildcards: case=(\S+?)(?:,|\n)", block)
+        if rule and case:
+            priority = re.search(r"priority: (\S+)", block)
+            jobs.setdefault(case.group(1), {}).setdefault(rule.group(1), set()).add(
+                float(priority.group(1)) if priority else 0.0)
+    runs = {case: max(r["dem_run"]) for case, r in jobs.items() if "dem_run" in r}
+    assert len(runs) >= 20 and "tern-3-lnb.small" in runs and "calib-mono-th25.small" in runs
+    for case, priority in runs.items():
+        assert priority > 0, case
+        for rule in ("resolve_scene", "dem_deck"):
+            assert jobs[case].get(rule, {priority}) == {priority}, (case, rule)
+
+
 def test_continuum_target_needs_no_dem():
     text = "".join(snakemake("-n", "continuum").stdout)
     assert "dem_run" not in text and "model_matched" not in text and "resolve_scene" in text   # the alpha map's

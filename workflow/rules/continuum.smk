@@ -14,6 +14,7 @@ rule resolve_scene:
         "results/benchmarks/{case}/resolve_scene.tsv"
     wildcard_constraints:
         case=case_pattern_except(CHUTE_CASES),
+    priority: scene_priority
     conda:
         "../envs/segbench.yaml"
     threads: 1

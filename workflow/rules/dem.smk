@@ -1,9 +1,6 @@
 # DEM: LAMMPS decks for each seed of a DEM case, their runs (resumable), and binning.
 
 
-include: "dem_resources.smk"
-
-
 rule dem_bed:
     """Settles one bed shared by the DEM cases of one composition and seed (the calibration
     chutes at several angles); each tilted run starts from it instead of settling itself.

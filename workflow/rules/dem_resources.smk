@@ -1,4 +1,5 @@
-# Resources of the DEM runs: how long a LAMMPS job asks for (rule dem_run in dem.smk).
+# Resources of the DEM runs: how long a LAMMPS job asks for (rule dem_run in dem.smk) and the
+# scheduling priorities of the DEM chain (scene, bed, deck, run).
 import functools
 
 #: wall time per atom and step of these decks on one idle core (LAMMPS_NOTES.md: 56-62 ns)
@@ -57,6 +58,17 @@ def dem_priority(wildcards):
 def bed_priority(wildcards):
     """A shared bed's settle job goes with its longest tilted run (:func:`dem_priority`)."""
     return max(_priority_of_case(case) for case in SHARED_BEDS[wildcards.bed])
+
+
+def scene_priority(wildcards):
+    """A case's resolve_scene goes with its DEM runs (:func:`dem_priority`; scene, calibration
+    and accuracy cases alike); 0 for a case without DEM runs. At priority 0 the 0.3-s job
+    waited behind every higher-priority cell and chute, and held the longest run of the
+    default set (tern-3-lnb, 13 min) back to the end.
+    """
+    return (
+        _priority_of_case(wildcards.case) if CASES[wildcards.case].get("seeds") else 0
+    )
 
 
 def _priority_of_case(case):
