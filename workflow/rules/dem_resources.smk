@@ -63,8 +63,8 @@ def bed_priority(wildcards):
 def scene_priority(wildcards):
     """A case's resolve_scene goes with its DEM runs (:func:`dem_priority`; scene, calibration
     and accuracy cases alike); 0 for a case without DEM runs. At priority 0 the 0.3-s job
-    waited behind every higher-priority cell and chute, and held the longest run of the
-    default set (tern-3-lnb, 13 min) back to the end.
+    waited behind every higher-priority cell and chute, and held the second-longest run of
+    the default set (tern-3-lnb, 13 min) back to the end.
     """
     return (
         _priority_of_case(wildcards.case) if CASES[wildcards.case].get("seeds") else 0
