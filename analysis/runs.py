@@ -188,7 +188,13 @@ SUNK_MARGIN = 0.45
 def sunk_into_base_limit(base_d: float, d_min: float) -> float:
     """Lowest centre (relative to the base surface, d_s) a flowing sphere of diameter ``d_min``
     may have on a base of ``base_d`` spheres before it counts as inside the base."""
-    rest = math.sqrt(((base_d + d_min) / 2.0) ** 2 - base_d ** 2 / 2.0) - base_d / 2.0
+    # on the flowing spheres' floor (the deck's wall at the top layer's centre height) ...
+    rest = (d_min - base_d) / 2.0
+    square = ((base_d + d_min) / 2.0) ** 2 - base_d ** 2 / 2.0
+    if square > 0.0:
+        # ... or higher, on four base spheres (for base_d < 2 d_min); a sphere smaller than
+        # (sqrt 2 - 1) base_d passes their hollow (tern-3-lnb: unit spheres on d = 3)
+        rest = max(rest, math.sqrt(square) - base_d / 2.0)
     return rest - SUNK_MARGIN
 
 

@@ -213,6 +213,11 @@ def test_sunk_into_base_limit_follows_the_hollows_of_coarser_bases(make_dem_run,
     D, d = 1.5, 1.0
     height = sunk_into_base_limit(D, d) + SUNK_MARGIN + D / 2
     assert math.hypot(height, D / math.sqrt(2)) == pytest.approx((D + d) / 2)
+    # a unit sphere passes the hollow of d = 3 spheres (d < (sqrt 2 - 1) D) and rests on the
+    # deck's floor at the top layer's centre height: 1 d_s below the surface (tern-3-lnb's base)
+    assert sunk_into_base_limit(3.0, 1.0) == pytest.approx(-1.0 - SUNK_MARGIN)
+    # beyond D = 2 d the floor holds a sphere above its four-sphere rest (D = 2.2: -0.6 against -0.73)
+    assert sunk_into_base_limit(2.2, 1.0) == pytest.approx(-0.6 - SUNK_MARGIN)
     settle = {"settled": True, "settle_ke_per_particle": 1e-5, "lowest_flowing_y": -0.3}
     coarse = make_dem_run(tmp_path / "coarse", base_d=1.5, settle=settle)
     check_settled(dem.RunInfo.read(coarse))                    # resting in a hollow: accepted
