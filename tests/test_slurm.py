@@ -139,9 +139,11 @@ def test_tiny_scene_through_slurm_equals_local_run(tmp_path, slurm_cluster):
 def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, slurm_cluster):
     # one rank, long enough to outlast a 1-minute limit at least twice: t = 150 (1.6e6 steps of
     # 166 spheres) took just under a minute on an idle core after the faster settling of
-    # 2026-12-15 (LAMMPS finished, the job was killed writing its record), so t = 300 (about
-    # 2 min); restarts every 5 time units (settling, which is not resumable, takes about 15 s)
-    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=300.0, seeds=[1]).parent
+    # 2026-12-15 (LAMMPS finished, the job was killed writing its record); t = 300 then took
+    # about 2 min, but on 2026-12-18 (LAMMPS's chute benchmark at 90 ns per atom-step against
+    # 199 that day) it finished within the first limit, so t = 600; restarts every 5 time units
+    # (settling, which is not resumable, takes about 15 s)
+    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=600.0, seeds=[1]).parent
     scene_file = scenes / "tiny-dem.yaml"
     scene = yaml.safe_load(scene_file.read_text())
     scene["dem"]["sampling"].update(dump_interval=10.0, restart_interval=5.0, thermo_interval=5.0)
@@ -149,7 +151,7 @@ def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, 
     work = tmp_path / "work"
     work.mkdir()
     target = f"results/{CASE}/dem/seed1/complete.json"
-    text = snakemake(work, scenes, target, "--set-resources", "dem_run:runtime=1", "--retries", "8", slurm=True)
+    text = snakemake(work, scenes, target, "--set-resources", "dem_run:runtime=1", "--retries", "12", slurm=True)
 
     attempts_ids = submitted_jobs(text)["dem_run"]
     assert len(attempts_ids) >= 2, text[-3000:]
