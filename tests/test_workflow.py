@@ -353,3 +353,20 @@ def test_run_cost_refuses_a_missing_folder_and_a_foreign_file(tmp_path):
     for done, field in ((missing, "folder"), (foreign, "s, cpu_time")):
         assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
         assert f": {field}: " in done.stderr and "Traceback" not in done.stderr
+
+
+def test_overlay_caption_renders_the_scene_file_s_overlays_and_their_differences():
+    """The overlays reach the caption as the scene file lists them ({name, cases, legend}); the
+    caption iterated a mapping and stopped the full default run's report (2026-12-18)."""
+    import types
+
+    import jinja2
+
+    caption = (ROOT / "workflow" / "report" / "overlay.rst").read_text()
+    params = types.SimpleNamespace(stem="binary-r2", overlays=[
+        {"name": "N vs N-1", "cases": ["r2-full", "r2-solveS"], "legend": ["N", "N-1"]}],
+        overlay_rows=[{"pair": "N vs N-1", "species": "S", "max_abs_diff_y_com": "0.0012"},
+                      {"pair": "other", "species": "L", "max_abs_diff_y_com": "9"}])
+    text = jinja2.Template(caption).render(snakemake=types.SimpleNamespace(params=params))
+    assert "**N vs N-1**: r2-full (lines) and r2-solveS (symbols); S 1.20e-03." in text
+    assert "9.00e+00" not in text
