@@ -141,9 +141,11 @@ def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, 
     # 166 spheres) took just under a minute on an idle core after the faster settling of
     # 2026-12-15 (LAMMPS finished, the job was killed writing its record); t = 300 then took
     # about 2 min, but on 2026-12-18 (LAMMPS's chute benchmark at 90 ns per atom-step against
-    # 199 that day) it finished within the first limit, so t = 600; restarts every 5 time units
+    # 199 that day) t = 600 ran to its end in 75 s inside the first attempt: SLURM checks the
+    # limits every 30 s, so an attempt may run 90 s. t = 1500: about 3 min on that machine,
+    # three or more attempts; up to 13 on one 2.5x slower; restarts every 5 time units
     # (settling, which is not resumable, takes about 15 s)
-    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=600.0, seeds=[1]).parent
+    scenes = write_scene(tmp_path / "scenes", mpi_ranks=1, t_end=1500.0, seeds=[1]).parent
     scene_file = scenes / "tiny-dem.yaml"
     scene = yaml.safe_load(scene_file.read_text())
     scene["dem"]["sampling"].update(dump_interval=10.0, restart_interval=5.0, thermo_interval=5.0)
