@@ -200,5 +200,6 @@ def test_dem_job_killed_at_its_time_limit_resumes_from_newest_restart(tmp_path, 
     log = (run_dir / "log.lammps").read_text()
     resumed = [int(step) for step in re.findall(r"^read_restart\s+restart/chute\.(\d+)\.restart", log, re.M)]
     assert resumed == (restart_steps[1:-1] if record_only else restart_steps[1:])
-    assert mpi_grid(log) == [1] * len(attempts)
+    # one processor grid per attempt that ran LAMMPS (a record-only attempt did not)
+    assert mpi_grid(log) == [1] * (len(attempts) - int(record_only))
     assert log.count("Loop time of") >= 3      # settling, the tilted run's first part, its last
