@@ -217,6 +217,7 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     snakemake(*common, "--report", "report.html", cwd=tmp_path)
     text, sizes = open_report_in_chromium(tmp_path / "report.html")
     assert "Model (paper size)" in text and "UNCALIBRATED" in text
+    assert "System Message" not in text          # docutils' complaint about a caption's reST
     figures = {k for k in sizes if k.endswith(".png")}
     assert {"results/tiny-dem.small/compare/ycom.png", "results/tiny-dem.small/compare/profiles.png",
             "results/figures/tiny-model/ycom.png"} <= figures
@@ -353,6 +354,61 @@ def test_run_cost_refuses_a_missing_folder_and_a_foreign_file(tmp_path):
     for done, field in ((missing, "folder"), (foreign, "s, cpu_time")):
         assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
         assert f": {field}: " in done.stderr and "Traceback" not in done.stderr
+
+
+def render_caption(name: str, params) -> str:
+    """A report caption as Snakemake renders it: Jinja (trim_blocks, lstrip_blocks), then docutils."""
+    import types
+
+    import jinja2
+    from docutils.core import publish_parts
+
+    env = jinja2.Environment(trim_blocks=True, lstrip_blocks=True)
+    text = env.from_string((ROOT / "workflow" / "report" / name).read_text()).render(
+        snakemake=types.SimpleNamespace(params=params, wildcards=types.SimpleNamespace(case="tern-3-lnb.small")))
+    return publish_parts(text, writer_name="html")["body"]
+
+
+def test_phi_composition_caption_is_valid_restructured_text():
+    """Its two lists followed a paragraph line without a blank line: docutils printed "Unexpected
+    indentation" into the full default run's report (2026-12-18)."""
+    import types
+
+    params = types.SimpleNamespace(
+        table=[{"model": "phi_max (paper)", "chi_phi": 0.24, "rms_f_L": 0.074},
+               {"model": "phi_max(f)", "chi_phi": 0.24, "rms_f_L": 0.068}],
+        gap=[{"measure": "rms_f_L", "baseline": "0.0736", "alternative": "0.0678", "ratio": "0.92"},
+             {"measure": "ycom_rms_M", "baseline": "0.758", "alternative": "1.09", "ratio": "1.44"}])
+    html = render_caption("phi_composition.rst", params)
+    assert "system-message" not in html
+    assert html.count("<li>") == 4 and "(ratio 0.92, narrower)" in html and "(ratio 1.44, not narrower)" in html
+
+
+def test_calibration_caption_ends_its_list_before_the_next_paragraph():
+    import types
+
+    fit = {"residuals_by_I": [{"I_low": 0.01, "I_high": 0.1, "source": "shear", "n": 3, "mu_residual": 0.05,
+                               "mu_residual_se": 0.01, "phi_residual": 0.002}]}
+    html = render_caption("calibration_joint.rst", types.SimpleNamespace(fit=fit))
+    assert "system-message" not in html and "<p>The committed set" in html
+
+
+def test_no_caption_loses_a_line_break_to_an_inline_block_tag():
+    """Snakemake renders captions with trim_blocks and lstrip_blocks: a block tag ending a line of
+    text eats that line's newline, gluing the next line (a list item, a paragraph) onto it (such
+    a tag needs ``+%}`` unless nothing follows), and one starting an indented line of text strips
+    the indentation that keeps the line inside its list item (it needs ``{%+``)."""
+    import re
+
+    for path in sorted((ROOT / "workflow" / "report").glob("*.rst")):
+        lines = path.read_text().rstrip("\n").split("\n")
+        for k, line in enumerate(lines):
+            if re.fullmatch(r"\s*(\{%[^%]*%\})+", line):
+                continue                                  # a line of tags only: trimmed away, as meant
+            if k < len(lines) - 1 and re.search(r"\S.*\{%[^%]*[^+%]%\}$", line):
+                raise AssertionError(f"{path.name}:{k + 1}: a block tag ends a line of text (use +%}}): {line!r}")
+            if re.match(r"\s+\{%[^+]", line):
+                raise AssertionError(f"{path.name}:{k + 1}: a block tag starts an indented line (use {{%+): {line!r}")
 
 
 def test_overlay_caption_renders_the_scene_file_s_overlays_and_their_differences():
