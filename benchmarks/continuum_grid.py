@@ -1,12 +1,14 @@
 """Error and cost of one scene's model at several grids and tolerances, against a refined run.
 
 For the first case of a scene file (or ``--case``): a reference at ``--ref-cells`` cells, rtol
-1e-7, atol 1e-10, then each ``CELLS[:REFINEMENT[:RTOL]]`` point (refinement default 2, rtol
-default 1e-4, atol = rtol x 1e-3 as the scene defaults): CPU time (minimum of ``--repeats``),
+1e-7, atol 1e-10, then each ``CELLS[:REFINEMENT[:RTOL[:NEWTON]]]`` point (refinement default 2,
+rtol default 1e-4, atol = rtol x 1e-3 as the scene defaults, NEWTON the Newton iterations per
+step, default the scene's): CPU time (minimum of ``--repeats``),
 RHS evaluations, Jacobians and the largest |y_com - reference| over time and species. This is
 how a scene's own ``model.numerics`` is chosen (e.g. tern-3's 288 cells).
 
     python3 benchmarks/continuum_grid.py config/scenes/tern-3.yaml 224 288 352:1.5 [--ref-cells 576]
+    python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4:4 352:2:1e-4:8
 """
 
 from __future__ import annotations
@@ -29,17 +31,20 @@ REF_RTOL, REF_ATOL = 1e-7, 1e-10
 
 
 def point(text: str) -> dict:
-    """``CELLS[:REFINEMENT[:RTOL]]`` -> model.numerics overrides."""
+    """``CELLS[:REFINEMENT[:RTOL[:NEWTON]]]`` -> model.numerics overrides."""
     parts = text.split(":")
     rtol = float(parts[2]) if len(parts) > 2 else 1e-4
-    return {"cells": int(parts[0]), "surface_refinement": float(parts[1]) if len(parts) > 1 else 2.0,
-            "rtol": rtol, "atol": rtol * ATOL_PER_RTOL}
+    numerics = {"cells": int(parts[0]), "surface_refinement": float(parts[1]) if len(parts) > 1 else 2.0,
+                "rtol": rtol, "atol": rtol * ATOL_PER_RTOL}
+    if len(parts) > 3:
+        numerics["newton_iterations"] = int(parts[3])
+    return numerics
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("scene", type=Path)
-    p.add_argument("points", nargs="+", help="CELLS[:REFINEMENT[:RTOL]]")
+    p.add_argument("points", nargs="+", help="CELLS[:REFINEMENT[:RTOL[:NEWTON]]]")
     p.add_argument("--case", default=None)
     p.add_argument("--ref-cells", type=int, default=576)
     p.add_argument("--repeats", type=int, default=2)
@@ -63,7 +68,8 @@ def main(argv=None) -> int:
             cpus.append(time.process_time() - t0)
         err = float(np.max(np.abs(result.y_com() - ref.y_com())))
         num, s = sc.model["numerics"], result.stats
-        print(f"  {num['cells']:4d} cells, refinement {num['surface_refinement']:g}, rtol {num['rtol']:g}: "
+        print(f"  {num['cells']:4d} cells, refinement {num['surface_refinement']:g}, rtol {num['rtol']:g}, "
+              f"{num['newton_iterations']} Newton iterations: "
               f"CPU {min(cpus):.3f} s, {s['rhs_evaluations']} RHS, {s['jacobian_evaluations']} Jacobians, "
               f"max |y_com - ref| {err:.2e} d_s", flush=True)
     return 0

@@ -29,7 +29,8 @@ timing 9 runs after a warm-up; it prints each round's minimum and median CPU tim
 ratio of the medians of the minima. On a machine whose speed drifts (here by up to 1.5x
 within minutes) that ratio is the steady figure: e.g. ``--against d768c00`` compares with the
 code and defaults of when #16 was filed, whose 0.49 s the 0.15 s target is set against;
-``--same-numerics`` gives REF the same numerics (a change of code alone).
+``--same-numerics`` gives REF the same numerics (a change of code alone); ``--scene
+tern-1.5-30`` times another scene file's first case (each tree's own file and defaults).
 """
 
 from __future__ import annotations
@@ -75,9 +76,11 @@ print(json.dumps({"min": cpu[0], "median": cpu[4], "rhs": int(result.stats["rhs_
 """
 
 
-def alternate(ref: str, numerics: dict, rounds: int, same_numerics: bool = False) -> int:
+def alternate(ref: str, numerics: dict, rounds: int, same_numerics: bool = False,
+              scene: str = "tern-1.5") -> int:
     """Time this tree (``numerics``) and commit ``ref`` (its defaults, or the same ``numerics``) in
-    alternation; print the ratio."""
+    alternation on the first case of ``config/scenes/<scene>.yaml`` (each tree's own file); print
+    the ratio."""
     import json
     import statistics
     import subprocess
@@ -91,7 +94,7 @@ def alternate(ref: str, numerics: dict, rounds: int, same_numerics: bool = False
             mins = {label: [] for label in trees}
             for k in range(rounds):
                 for label, (tree, num) in trees.items():
-                    out = subprocess.run([sys.executable, "-c", TIMING, str(tree / "config" / "scenes" / "tern-1.5.yaml"),
+                    out = subprocess.run([sys.executable, "-c", TIMING, str(tree / "config" / "scenes" / f"{scene}.yaml"),
                                           json.dumps(num)], env=dict(os.environ, PYTHONPATH=str(tree)),
                                          cwd=tree, capture_output=True, text=True, check=True)   # cwd: -c puts it first on sys.path
                     t = json.loads(out.stdout.strip().splitlines()[-1])
@@ -161,20 +164,23 @@ def main(argv=None) -> int:
     p.add_argument("--cells", type=int, default=None, help="override model.numerics.cells")
     p.add_argument("--rtol", type=float, default=None, help="override model.numerics.rtol")
     p.add_argument("--refinement", type=float, default=None, help="override model.numerics.surface_refinement")
+    p.add_argument("--newton", type=int, default=None, help="override model.numerics.newton_iterations")
     p.add_argument("--no-baseline", action="store_true", help="skip the dense-Jacobian baseline")
     p.add_argument("--against", metavar="REF", help="only time, alternating with commit REF at its own defaults")
     p.add_argument("--rounds", type=int, default=4, help="alternations with --against")
     p.add_argument("--same-numerics", action="store_true", help="with --against: REF with these numerics too (a code A/B)")
+    p.add_argument("--scene", default="tern-1.5", help="with --against: the scene file (config/scenes/<scene>.yaml) timed")
     args = p.parse_args(argv)
 
     t_end = 300.0 if args.quick else None
     repeats = 1 if args.quick else max(1, args.repeats)
     numerics = {k: v for k, v in (("cells", args.cells), ("rtol", args.rtol),
-                                  ("surface_refinement", args.refinement)) if v is not None}
+                                  ("surface_refinement", args.refinement),
+                                  ("newton_iterations", args.newton)) if v is not None}
     if args.rtol is not None:
         numerics["atol"] = args.rtol * ATOL_PER_RTOL      # as the scene defaults and the study
     if args.against:
-        return alternate(args.against, numerics, max(1, args.rounds), args.same_numerics)
+        return alternate(args.against, numerics, max(1, args.rounds), args.same_numerics, args.scene)
     sc = load(t_end, numerics)
     num = sc.model["numerics"]
     factor = 2 if args.quick else 4

@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 from scipy import sparse
 from scipy.integrate import BDF, solve_ivp
+from scipy.integrate._ivp import bdf as scipy_bdf
 from scipy.linalg import lapack
 
 from scene import bulk_band
@@ -214,10 +215,16 @@ class BandedIterationMatrix:
 class BandBDF(BDF):
     """scipy's variable-order BDF whose Newton matrix ``I - c J`` is factorised as a band
     matrix (:class:`BandedIterationMatrix`); the method itself (orders, step control, Newton
-    iterations, Jacobian reuse) is scipy's, unchanged. Needs a callable sparse ``jac``; the
-    Jacobians reach BDF as :class:`BandValues`."""
+    iterations, Jacobian reuse) is scipy's, unchanged but for ``newton_iterations``: the
+    Newton iterations a step may take before it is cut (scipy's module constant, 4, which
+    also sets the step-size safety factor; held at this value during each of this solver's
+    steps only). Needs a callable sparse ``jac``; the Jacobians reach BDF as :class:`BandValues`."""
 
-    def __init__(self, fun, t0, y0, t_bound, **options):
+    def __init__(self, fun, t0, y0, t_bound, newton_iterations: int = scipy_bdf.NEWTON_MAXITER, **options):
+        if int(newton_iterations) < 2:
+            # convergence is judged by the ratio of two successive corrections
+            raise ValueError(f"newton_iterations must be at least 2, got {newton_iterations}")
+        self.newton_iterations = int(newton_iterations)
         super().__init__(fun, t0, y0, t_bound, **options)
         if not sparse.issparse(self.J):
             raise ValueError("BandBDF needs a sparse Jacobian")
@@ -234,6 +241,15 @@ class BandBDF(BDF):
         self.I, self.lu, self.solve_lu = band, lu, band.solve
         self.jac, self.J = jac, band.band_values(self.J)
 
+    def _step_impl(self):
+        # scipy reads NEWTON_MAXITER from its module at each step: set for this step, restored after
+        saved = scipy_bdf.NEWTON_MAXITER
+        scipy_bdf.NEWTON_MAXITER = self.newton_iterations
+        try:
+            return super()._step_impl()
+        finally:
+            scipy_bdf.NEWTON_MAXITER = saved
+
 
 @dataclasses.dataclass(frozen=True)
 class BandedBDF:
@@ -242,10 +258,12 @@ class BandedBDF:
     and a LAPACK band LU of the Newton matrix (:class:`BandBDF`)."""
 
     name = "BDF, banded coloured Jacobian, band LU"
+    #: Newton iterations per step before BDF cuts it (scene ``model.numerics.newton_iterations``)
+    newton_iterations: int = scipy_bdf.NEWTON_MAXITER
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
         return solve_ivp(fun, t_span, y0, method=BandBDF, t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
-                         max_step=max_step)
+                         max_step=max_step, newton_iterations=self.newton_iterations)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -288,7 +306,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     integrator : callable, optional
         Integration strategy ``(fun, jac, t_span, y0, t_eval, rtol, atol, max_step) -> OdeResult``
         (scipy's ``solve_ivp`` result: ``t, y, status, message, nfev, njev, nlu``); default
-        :class:`BandedBDF`, :class:`DenseBDF` is the pdepe-style baseline.
+        :class:`BandedBDF` with the scene's ``newton_iterations``, :class:`DenseBDF` is the
+        pdepe-style baseline.
     """
     check_flow_window(scene)
     system = build_system(scene, grid=grid, h_min=h_min)
@@ -306,7 +325,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     last = {"phi_c": None}
     # phi at the first evaluation of each step: where the output states' sweeps start
     step_phi = {"t": [], "phi_c": []}
-    integrator = integrator or BandedBDF()
+    integrator = integrator or BandedBDF(newton_iterations=num["newton_iterations"])
 
     def fun(t, y):
         counter["rhs"] += 1

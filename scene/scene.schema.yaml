@@ -259,6 +259,7 @@ properties:
           rtol: {type: number, default: 1.0e-4, description: "relative tolerance of the time integration; at 1e-4 the time error stays below the space error (1e-5 bought nothing at 144 cells)"}
           atol: {type: number, default: 1.0e-7}
           max_step: {type: number, default: 0, description: "0: no limit"}
+          newton_iterations: {type: integer, default: 4, description: "Newton iterations BDF may take per step before it cuts the step (scipy's 4; at least 2: convergence is judged by the ratio of two corrections); more pay where the frozen-h Jacobian converges slowly (tern-1.5-30's fast flow; benchmarks/continuum_grid.py SCENE CELLS:REFINEMENT:RTOL:NEWTON)"}
   dem:
     description: "DEM set-up; absent (null) for a model-only scene"
     default: null

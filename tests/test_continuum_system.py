@@ -212,3 +212,19 @@ def test_band_bdf_equals_sparse_lu_bdf_and_conserves():
     assert np.max(np.abs(a.y_com() - b.y_com())) < 1e-9
     assert a.stats["sum_f_error"] < 1e-13 and a.stats["inventory_drift"] < 1e-13
     assert min(a.stats["f_min"]) >= 0.0 and max(a.stats["f_max"]) <= 1.0
+
+
+def test_newton_iterations_reach_bdf_and_leave_scipy_as_it_was():
+    """``model.numerics.newton_iterations`` is the cap BDF's Newton loop runs to: with two
+    iterations (the fewest that can converge: the test needs a rate, the ratio of two
+    corrections) more steps are cut, and the step-size safety factor is smaller, so the run
+    takes more steps than at scipy's 4 (and the same answer within the tolerance); scipy's
+    module constant is its own again afterwards."""
+    from scipy.integrate._ivp import bdf as scipy_bdf
+
+    default = run(scene(cells=40, t_end=200))
+    one = run(scene(cells=40, t_end=200, numerics={"cells": 40, "newton_iterations": 2}))
+    assert scipy_bdf.NEWTON_MAXITER == 4
+    assert one.stats["steps"] > default.stats["steps"]
+    assert np.max(np.abs(one.y_com() - default.y_com())) < 2e-2
+    assert one.stats["sum_f_error"] < 1e-13 and one.stats["inventory_drift"] < 1e-13
