@@ -223,8 +223,8 @@ def test_newton_iterations_reach_bdf_and_leave_scipy_as_it_was():
     from scipy.integrate._ivp import bdf as scipy_bdf
 
     default = run(scene(cells=40, t_end=200))
-    one = run(scene(cells=40, t_end=200, numerics={"cells": 40, "newton_iterations": 2}))
+    two = run(scene(cells=40, t_end=200, numerics={"cells": 40, "newton_iterations": 2}))
     assert scipy_bdf.NEWTON_MAXITER == 4
-    assert one.stats["steps"] > default.stats["steps"]
-    assert np.max(np.abs(one.y_com() - default.y_com())) < 2e-2
-    assert one.stats["sum_f_error"] < 1e-13 and one.stats["inventory_drift"] < 1e-13
+    assert two.stats["steps"] > default.stats["steps"]
+    assert np.max(np.abs(two.y_com() - default.y_com())) < 2e-2
+    assert two.stats["sum_f_error"] < 1e-13 and two.stats["inventory_drift"] < 1e-13

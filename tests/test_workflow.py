@@ -356,17 +356,22 @@ def test_run_cost_refuses_a_missing_folder_and_a_foreign_file(tmp_path):
         assert f": {field}: " in done.stderr and "Traceback" not in done.stderr
 
 
-def render_caption(name: str, params) -> str:
-    """A report caption as Snakemake renders it: Jinja (trim_blocks, lstrip_blocks), then docutils."""
+def caption_text(name: str, params) -> str:
+    """A report caption's reST as Snakemake's report renders its Jinja (trim_blocks, lstrip_blocks)."""
     import types
 
     import jinja2
-    from docutils.core import publish_parts
 
     env = jinja2.Environment(trim_blocks=True, lstrip_blocks=True)
-    text = env.from_string((ROOT / "workflow" / "report" / name).read_text()).render(
+    return env.from_string((ROOT / "workflow" / "report" / name).read_text()).render(
         snakemake=types.SimpleNamespace(params=params, wildcards=types.SimpleNamespace(case="tern-3-lnb.small")))
-    return publish_parts(text, writer_name="html")["body"]
+
+
+def render_caption(name: str, params) -> str:
+    """A report caption as Snakemake renders it: :func:`caption_text`, then docutils' HTML."""
+    from docutils.core import publish_parts
+
+    return publish_parts(caption_text(name, params), writer_name="html")["body"]
 
 
 def test_phi_composition_caption_is_valid_restructured_text():
@@ -416,13 +421,10 @@ def test_overlay_caption_renders_the_scene_file_s_overlays_and_their_differences
     caption iterated a mapping and stopped the full default run's report (2026-12-18)."""
     import types
 
-    import jinja2
-
-    caption = (ROOT / "workflow" / "report" / "overlay.rst").read_text()
     params = types.SimpleNamespace(stem="binary-r2", overlays=[
         {"name": "N vs N-1", "cases": ["r2-full", "r2-solveS"], "legend": ["N", "N-1"]}],
         overlay_rows=[{"pair": "N vs N-1", "species": "S", "max_abs_diff_y_com": "0.0012"},
                       {"pair": "other", "species": "L", "max_abs_diff_y_com": "9"}])
-    text = jinja2.Template(caption).render(snakemake=types.SimpleNamespace(params=params))
+    text = caption_text("overlay.rst", params)
     assert "**N vs N-1**: r2-full (lines) and r2-solveS (symbols); S 1.20e-03." in text
     assert "9.00e+00" not in text
