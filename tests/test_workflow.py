@@ -356,6 +356,27 @@ def test_run_cost_refuses_a_missing_folder_and_a_foreign_file(tmp_path):
         assert f": {field}: " in done.stderr and "Traceback" not in done.stderr
 
 
+def test_figure_cost_counts_each_figure_s_axes_and_refuses_a_missing_scene(tmp_path):
+    """benchmarks/figure_cost.py on the one case of tern-1.5 (coarse grid): y_com one panel,
+    profiles one per species, v_avg a panel and its phi_avg inset."""
+    import re
+    import subprocess
+    import sys
+
+    def cost(*args):
+        return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "figure_cost.py"), *args],
+                              capture_output=True, text=True, cwd=tmp_path)
+
+    done = cost(str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), "--cells", "16", "--repeats", "1", "--dpi", "50")
+    assert done.returncode == 0, done.stderr
+    axes = dict(re.findall(r"(\w+): CPU [\d.]+ s, (\d+) axes", done.stdout))
+    assert axes == {"ycom": "1", "profiles": "3", "vavg": "2"}
+    assert "tern-1.5: 1 cases" in done.stdout
+    missing = cost(str(tmp_path / "none.yaml"))
+    assert missing.returncode == 2 and len(missing.stderr.strip().splitlines()) == 1
+    assert "none.yaml: no such scene file" in missing.stderr and "Traceback" not in missing.stderr
+
+
 def caption_text(name: str, params) -> str:
     """A report caption's reST as Snakemake's report renders its Jinja (trim_blocks, lstrip_blocks)."""
     import types
