@@ -408,13 +408,42 @@ def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: d
                   stats=stats)
 
 
-def write_outputs(result: Result, scene, outdir) -> dict[str, Path]:
-    """Write timeseries.csv, profiles.csv and run.json to ``outdir``."""
+def write_table(frame: pd.DataFrame, path) -> None:
+    """Write a model table as CSV, numbers with 8 significant digits.
+
+    The text is that of ``frame.to_csv(path, index=False, float_format="%.8g")``; a table of
+    finite floats (every model table) is formatted a row at a time, about 4x faster than
+    pandas's call per value. Anything else (a NaN, which pandas writes as an empty field)
+    goes through pandas.
+    """
+    values = frame.to_numpy()
+    names = [str(c) for c in frame.columns]
+    plain = (values.dtype.kind == "f" and values.ndim == 2 and bool(np.isfinite(values).all())
+             and not any(ch in name for name in names for ch in ',"\n\r'))
+    if not plain:
+        frame.to_csv(path, index=False, float_format="%.8g")
+        return
+    row = ",".join(["%.8g"] * values.shape[1])
+    with open(path, "w") as out:
+        out.write(",".join(names) + "\n")
+        for r in values.tolist():
+            out.write(row % tuple(r) + "\n")
+
+
+def write_outputs(result: Result, scene, outdir, tables: tuple[pd.DataFrame, pd.DataFrame] | None = None
+                  ) -> dict[str, Path]:
+    """Write timeseries.csv, profiles.csv and run.json to ``outdir``.
+
+    ``tables``: ``(result.timeseries(), result.profiles(scene.profile_times()))`` when the
+    caller has them already (they are made again otherwise).
+    """
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     paths = {"timeseries": outdir / "timeseries.csv", "profiles": outdir / "profiles.csv", "run": outdir / "run.json"}
-    result.timeseries().to_csv(paths["timeseries"], index=False, float_format="%.8g")
-    result.profiles(scene.profile_times()).to_csv(paths["profiles"], index=False, float_format="%.8g")
+    timeseries, profiles = tables if tables is not None else (result.timeseries(),
+                                                               result.profiles(scene.profile_times()))
+    write_table(timeseries, paths["timeseries"])
+    write_table(profiles, paths["profiles"])
     info = dict(result.stats, scene=scene.name, parameters=scene.parameters.describe(),
                 calibrated=scene.parameters.calibrated)
     paths["run"].write_text(json.dumps(info, indent=2))

@@ -175,13 +175,26 @@ class DeckPlan:
     wall: ct.PairCoeff           # a base sphere against the flat wall at y = 0
     dt: float
     steps: StepCounts
-    outputs: Outputs
     base_d: float
     base_layers: float
     settle_ke: float             # the flowing spheres count as settled below this (m_s g d_s)
     settle_max_time: float
     settle_min_time: float
     v_limit: float               # a sphere faster than this (sqrt(g d_s)) is a blow-up
+    lmp: str = "lmp"             # the LAMMPS binary whose dump styles decide the dump format
+
+    @functools.cached_property
+    def outputs(self) -> Outputs:
+        """Dumps and restarts of the flow stage; the dump style asks ``lmp -h`` (0.4 s), so only
+        a deck that is written asks (the workflow plans every calibration deck as it starts, for
+        the settle keys of :func:`settle_key`, which do not depend on it)."""
+        sampling = self.scene.dem["sampling"]
+        styles = lammps_styles(self.lmp)
+        gz = "custom/gz" in styles or not styles
+        return Outputs(dump_style="custom/gz" if gz else "custom", dump_pattern=dump_pattern(gz),
+                       columns=dump_columns(bool(sampling["stress"])), stress=bool(sampling["stress"]),
+                       dump_interval=float(sampling["dump_interval"]),
+                       restart_interval=float(sampling["restart_interval"]))
 
     @property
     def n_types(self) -> int:
@@ -228,8 +241,6 @@ def plan_deck(scene: Scene, seed: int, lmp: str = "lmp", law: ct.ContactLaw | No
                          f"{settle['max_time']:g} is too short: the lattice needs about {settle_min_time:.3g} to "
                          "come down and settle")
     base_min_time = math.sqrt(2.0 * float(layout.positions[layout.types == n_types, 1].max())) + 1.0
-    styles = lammps_styles(lmp)
-    gz = "custom/gz" in styles or not styles
     return DeckPlan(
         scene=scene, seed=int(seed), layout=layout, law=law, pairs=pairs, wall=law.wall(d_b), dt=dt,
         steps=StepCounts(
@@ -239,15 +250,12 @@ def plan_deck(scene: Scene, seed: int, lmp: str = "lmp", law: ct.ContactLaw | No
             base_max=steps(max(BASE_SETTLE_TIME, 2 * base_min_time), dt),
             settle_min=steps(settle_min_time, dt), settle_max=steps(settle["max_time"], dt),
             pour_min=steps(pour_min_time, dt), free_min=steps(FREE_SETTLE_MIN_TIME, dt)),
-        outputs=Outputs(dump_style="custom/gz" if gz else "custom", dump_pattern=dump_pattern(gz),
-                        columns=dump_columns(bool(sampling["stress"])), stress=bool(sampling["stress"]),
-                        dump_interval=float(sampling["dump_interval"]),
-                        restart_interval=float(sampling["restart_interval"])),
         base_d=d_b, base_layers=float(dem["base_roughness"]["layers"]),
         settle_ke=float(settle["ke_per_particle"]), settle_max_time=float(settle["max_time"]),
         settle_min_time=settle_min_time,
         # no particle outruns free sliding down the slope (or the initial fall) by 2x
         v_limit=max(100.0, 2.0 * scene.t_end * math.sin(scene.theta), 4.0 * math.sqrt(2 * layout.lattice_top)),
+        lmp=lmp,
     )
 
 

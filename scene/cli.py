@@ -8,6 +8,7 @@ traceback.
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 from typing import Callable, Sequence
 
@@ -62,3 +63,15 @@ def positive_float(text: str) -> float:
     if not (value > 0 and value < float("inf")):
         raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
     return value
+
+
+def freeze_imports() -> None:
+    """Take every object alive now out of the cyclic garbage collector's passes (``gc.freeze``).
+
+    A job or command calls it once its imports are done. The objects of numpy, scipy, pandas
+    and matplotlib (about a million) live until the process exits, yet every full collection
+    traverses them again: those a figure's thousands of artists trigger, and the ones at
+    interpreter exit (0.2 s of a model job that draws figures). Objects made later are
+    collected as before.
+    """
+    gc.freeze()

@@ -288,7 +288,10 @@ def default_parameter_set() -> str:
     return _schema()["properties"]["model"]["properties"]["parameter_set"]["default"]
 
 
+@functools.lru_cache(maxsize=1)
 def _validator_with_defaults():
+    """Draft 7 validation that fills each missing property's default in place (one class for
+    all calls: building it was a third of a scene's validation)."""
     base = jsonschema.Draft7Validator
     validate_properties = base.VALIDATORS["properties"]
 
@@ -300,6 +303,15 @@ def _validator_with_defaults():
         yield from validate_properties(validator, properties, instance, schema)
 
     return jsonschema.validators.extend(base, {"properties": set_defaults})
+
+
+def _mapping_count(node: Any) -> int:
+    """Number of mappings in a nested document (a filled default that is one is a new branch)."""
+    if isinstance(node, dict):
+        return 1 + sum(_mapping_count(v) for v in node.values())
+    if isinstance(node, list):
+        return sum(_mapping_count(v) for v in node)
+    return 0
 
 
 def _error_field(error: jsonschema.ValidationError, extra: str | None = None) -> str:
@@ -356,12 +368,15 @@ def validate_with_defaults(mapping: dict, origin: str, schema: Mapping[str, Any]
     """Validate ``mapping`` against the schema of one case (or ``schema``), filling defaults in place."""
     validator = _validator_with_defaults()(_case_schema() if schema is None else schema)
     for _ in range(2):
-        # the second pass fills defaults inside branches the first pass created
+        branches = _mapping_count(mapping)
         errors = list(validator.iter_errors(mapping))
         if errors:
             described = [_describe(e) for e in errors]
             field, reason = max(described, key=lambda fr: fr[0].count(".") + fr[0].count("["))
             raise SceneError(origin, field, reason)
+        # a second pass fills (and checks) the defaults inside branches the first pass created
+        if _mapping_count(mapping) == branches:
+            break
     _check_finite(mapping, origin)
     return mapping
 

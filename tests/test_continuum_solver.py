@@ -319,3 +319,22 @@ def test_cli_overrides_win_over_the_variant(tmp_path):
     assert ts["t"].iloc[-1] == pytest.approx(40.0) and small.t_end != 40
     assert ts["h"].iloc[0] == pytest.approx(small.depth, rel=0.1) and small.depth != load_scene(
         "config/scenes/tern-1.5.yaml").depth
+
+
+def test_model_tables_are_written_as_pandas_writes_them(tmp_path):
+    """write_table's row formatting gives the text of ``to_csv(float_format="%.8g")``, byte for
+    byte, for the values a model table holds (signed zeros, tiny and huge magnitudes, 9th-digit
+    rounding), and a table with a NaN goes through pandas (an empty field, not 'nan')."""
+    from continuum.solver import write_table
+
+    rng = np.random.default_rng(3)
+    values = rng.standard_normal((40, 5)) * np.logspace(-300, 300, 5)
+    values[0] = [0.0, -0.0, 1.234567885, 2.0 ** 60, -1e-320]
+    frame = pd.DataFrame(values, columns=["t", "h", "y_com_L", "f_M+S", "v"])
+    write_table(frame, tmp_path / "ours.csv")
+    frame.to_csv(tmp_path / "pandas.csv", index=False, float_format="%.8g")
+    assert (tmp_path / "ours.csv").read_text() == (tmp_path / "pandas.csv").read_text()
+    frame.iloc[3, 2] = np.nan
+    write_table(frame, tmp_path / "ours_nan.csv")
+    text = (tmp_path / "ours_nan.csv").read_text()
+    assert text.splitlines()[4].split(",")[2] == "" and "nan" not in text

@@ -10,6 +10,9 @@ from analysis.accuracy import base_roughness_effects_of, base_roughness_term_of 
 from analysis.accuracy_figures import base_roughness_figure  # noqa: E402
 from analysis.compare import read_tables  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 inp, out, par = snakemake.input, snakemake.output, snakemake.params
 own = load_scene(inp.ref_scene).dem["base_roughness"]

@@ -13,6 +13,9 @@ from analysis import figures as fg  # noqa: E402
 from analysis.accuracy import dem_scale_differences, model_minus_dem, small_scale_terms_of  # noqa: E402
 from analysis.accuracy_figures import dem_scale_figure, small_scale_figure  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 inp, out, par = snakemake.input, snakemake.output, snakemake.params
 sc = load_scene(inp.scene)

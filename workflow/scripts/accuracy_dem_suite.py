@@ -11,6 +11,9 @@ import pandas as pd  # noqa: E402
 from analysis.accuracy import dem_suite_row  # noqa: E402
 from lammps_inputs import measure_restitution  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 rows = []
 for case, run, tables, scene_file in zip(snakemake.params.cases, snakemake.input.runs, snakemake.input.tables,

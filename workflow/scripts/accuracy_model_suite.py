@@ -10,6 +10,9 @@ import pandas as pd  # noqa: E402
 
 from continuum.studies import run_case  # noqa: E402
 from scene import read_scene_file  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 rows = []
 for sc in read_scene_file(snakemake.input.suite):

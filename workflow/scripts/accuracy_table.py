@@ -5,6 +5,9 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")
 
 import pandas as pd  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 table = pd.concat([pd.read_csv(p) for p in snakemake.input], ignore_index=True)
 table.to_csv(snakemake.output[0], index=False, float_format="%.6g")

@@ -10,6 +10,9 @@ from analysis import figures as fg  # noqa: E402
 from analysis.accuracy_figures import work_precision_figure  # noqa: E402
 from continuum.studies import work_precision  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 settings = snakemake.params.settings
 sc = load_scene(snakemake.input.scene)

@@ -6,6 +6,9 @@ sys.stderr = open(snakemake.log[0], "w")
 
 from analysis import figures as fg  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 sc = load_scene(snakemake.input[0])
 d = sc.diameters

@@ -22,6 +22,9 @@ from continuum.closures import phi_max_of_composition  # noqa: E402
 from scene import PARAMETER_NAMES, load_scene  # noqa: E402
 from scene.parameter_sets import PAPER_PARAMETERS, write_parameter_set  # noqa: E402
 from scene.solids import depth_at_rest  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 inp, out, cfg = snakemake.input, snakemake.output, snakemake.params.settings
 rheology = json.loads(Path(inp.rheology).read_text())

@@ -11,6 +11,9 @@ from analysis import calibration_figures as cf  # noqa: E402
 from analysis.compare import compare, gap_change  # noqa: E402
 from analysis.figures import save  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)

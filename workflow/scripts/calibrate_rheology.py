@@ -13,6 +13,9 @@ sys.stderr = open(snakemake.log[0], "w")
 from analysis import calibration as cal  # noqa: E402
 from analysis import calibration_figures as cf  # noqa: E402
 from analysis.figures import save  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 dirs = [Path(p).parent for p in snakemake.input.bulk]
 out = snakemake.output

@@ -11,6 +11,9 @@ from lammps_inputs import LammpsError  # noqa: E402
 from lammps_inputs.deck import plan_deck, write_bed  # noqa: E402
 from lammps_inputs.run import run_bed  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 beddir = Path(snakemake.output.settled).parent
 write_bed(plan_deck(load_scene(snakemake.input.scene), int(snakemake.wildcards.seed)), beddir)

@@ -8,6 +8,9 @@ sys.stderr = open(snakemake.log[0], "w")
 from analysis import dem  # noqa: E402
 from analysis.spanwise import SpanwiseSpec  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 runs = [Path(p).parent for p in snakemake.input.runs]

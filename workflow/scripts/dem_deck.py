@@ -7,6 +7,9 @@ sys.stderr = open(snakemake.log[0], "w")
 
 from lammps_inputs.deck import plan_deck, write_deck  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 workdir = Path(snakemake.output.deck).parent

@@ -18,6 +18,9 @@ log = open(snakemake.log[0], "a", buffering=1)
 sys.stderr = log
 
 from lammps_inputs import LammpsError, read_meta, restart_files, run_deck  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 ATTEMPTS_FILE = "attempts.json"
 #: seconds between updates of the running attempt's record

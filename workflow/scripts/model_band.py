@@ -17,6 +17,9 @@ from continuum import uncertainty  # noqa: E402
 from continuum.solver import output_times, run  # noqa: E402
 from scene import load_scene  # noqa: E402
 from scene.parameter_sets import read_parameter_set_file  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)

@@ -14,6 +14,9 @@ from analysis import figures as fg  # noqa: E402
 from analysis.compare import formulation_differences, size_classes  # noqa: E402
 from continuum import run, write_outputs  # noqa: E402
 from scene import read_scene_file, write_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 _clock["imported"] = time.process_time()
 out = snakemake.output
@@ -25,12 +28,13 @@ for k, name in enumerate(snakemake.params.cases):
     sc = scenes[name]
     write_scene(sc, out.scenes[k])
     result = run(sc)
-    write_outputs(result, sc, Path(out.runs[k]).parent)
+    # in memory, not re-read: the overlays compare beyond the CSV's 8 digits
+    timeseries, profiles = result.timeseries(), result.profiles(sc.profile_times())
+    write_outputs(result, sc, Path(out.runs[k]).parent, tables=(timeseries, profiles))
     s = result.stats
     print(f"{name}: {s['cells']} cells, {s['wall_time_s']:.2f} s, sum f error {s['sum_f_error']:.1e}", file=sys.stderr)
     panels[name] = {"name": name, "species": sc.species_names, "diameters": sc.diameters, "fractions": sc.fractions,
-                    # in memory, not re-read: the overlays compare beyond the CSV's 8 digits
-                    "timeseries": result.timeseries(), "profiles": result.profiles(sc.profile_times())}
+                    "timeseries": timeseries, "profiles": profiles}
 
 _clock["solved"] = time.process_time()
 cases = list(panels.values())

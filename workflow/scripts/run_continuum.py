@@ -9,6 +9,9 @@ import pandas as pd  # noqa: E402
 from continuum import run, write_outputs  # noqa: E402
 from scene import load_scene  # noqa: E402
 from analysis.compare import matched_h_min  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 overrides = snakemake.params.get("model_overrides", None)

@@ -9,6 +9,9 @@ sys.stderr = open(snakemake.log[0], "w")
 from analysis import calibration as cal  # noqa: E402
 from analysis.shear import analyse_shear_run  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 settings = cal.Settings.from_config(snakemake.params.settings)

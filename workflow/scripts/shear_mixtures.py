@@ -10,6 +10,9 @@ from analysis import calibration as cal  # noqa: E402
 from analysis.calibration_figures import mixture_figure  # noqa: E402
 from analysis.figures import save  # noqa: E402
 from analysis.shear import mixture_deviation  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 fit = json.loads(Path(snakemake.input.fit).read_text())
 cases = [cal.read_bulk(Path(p).parent) for p in snakemake.input.mixtures]

@@ -10,6 +10,9 @@ sys.stderr = open(snakemake.log[0], "w")
 from analysis import calibration as cal  # noqa: E402
 from analysis.calibration_figures import joint_rheology_figure  # noqa: E402
 from analysis.figures import save  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 fit = snakemake.params.fit
 # the fitted points as the fit took them (rheology.json); the mixtures, not fitted, from their bulk files

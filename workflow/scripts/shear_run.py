@@ -11,6 +11,9 @@ sys.stderr = log
 from lammps_inputs import LammpsError  # noqa: E402
 from lammps_inputs.shear_deck import build_shear_deck, run_shear_deck  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 workdir = Path(snakemake.output.complete).parent

@@ -5,6 +5,9 @@ import sys
 sys.stderr = open(snakemake.log[0], "w")
 
 from scene import SceneError, load_scene, write_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 facts = snakemake.params.facts
 try:

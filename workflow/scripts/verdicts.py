@@ -7,6 +7,9 @@ sys.stderr = open(snakemake.log[0], "w")
 import pandas as pd  # noqa: E402
 
 from analysis.verdict_report import verdict_html  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 table = pd.concat([pd.read_csv(p) for p in inp.tables], ignore_index=True)

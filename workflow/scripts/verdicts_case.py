@@ -12,6 +12,9 @@ from analysis import figures as fg  # noqa: E402
 from analysis import verdicts as vd  # noqa: E402
 from analysis.verdict_report import band_figure  # noqa: E402
 from scene import load_scene  # noqa: E402
+from scene.cli import freeze_imports  # noqa: E402
+
+freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
