@@ -69,9 +69,8 @@ def freeze_imports() -> None:
     """Take every object alive now out of the cyclic garbage collector's passes (``gc.freeze``).
 
     A job or command calls it once its imports are done. The objects of numpy, scipy, pandas
-    and matplotlib (about a million) live until the process exits, yet every full collection
-    traverses them again: those a figure's thousands of artists trigger, and the ones at
-    interpreter exit (0.2 s of a model job that draws figures). Objects made later are
-    collected as before.
+    and matplotlib (some 130 000 the collector tracks) live until the process exits, yet
+    every full collection traverses them again: those a figure's thousands of artists
+    trigger, and the ones at interpreter exit. Objects made later are collected as before.
     """
     gc.freeze()

@@ -392,7 +392,7 @@ def render_caption(name: str, params) -> str:
     """A report caption as Snakemake renders it: :func:`caption_text`, then docutils' HTML."""
     from docutils.core import publish_parts
 
-    return publish_parts(caption_text(name, params), writer_name="html")["body"]
+    return publish_parts(caption_text(name, params), writer="html")["body"]
 
 
 def test_phi_composition_caption_is_valid_restructured_text():
@@ -449,3 +449,27 @@ def test_overlay_caption_renders_the_scene_file_s_overlays_and_their_differences
     text = caption_text("overlay.rst", params)
     assert "**N vs N-1**: r2-full (lines) and r2-solveS (symbols); S 1.20e-03." in text
     assert "9.00e+00" not in text
+
+
+def test_every_job_script_freezes_its_imports_after_the_last_one():
+    """Each workflow script calls scene.cli.freeze_imports() once, at module level, after its
+    last import (before it, the heavy modules would still be traversed by every collection)."""
+    import ast
+
+    scripts = sorted((ROOT / "workflow" / "scripts").glob("*.py"))
+    assert len(scripts) >= 20
+    for path in scripts:
+        body = ast.parse(path.read_text()).body
+        calls = [k for k, node in enumerate(body) if isinstance(node, ast.Expr) and isinstance(node.value, ast.Call)
+                 and getattr(node.value.func, "id", None) == "freeze_imports"]
+        imports = [k for k, node in enumerate(body) if isinstance(node, (ast.Import, ast.ImportFrom))]
+        assert len(calls) == 1, f"{path.name}: {len(calls)} freeze_imports() calls at module level"
+        assert calls[0] > max(imports), f"{path.name}: freeze_imports() before an import"
+
+
+def test_freeze_imports_moves_the_live_objects_out_of_the_collector():
+    code = ("import gc, numpy; from scene.cli import freeze_imports; before = gc.get_freeze_count(); "
+            "freeze_imports(); print(before, gc.get_freeze_count(), len(gc.get_objects()))")
+    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
+    before, frozen, tracked = map(int, done.stdout.split())
+    assert before == 0 and frozen > 10000 and tracked < frozen / 10
