@@ -9,6 +9,11 @@ how a scene's own ``model.numerics`` is chosen (e.g. tern-3's 288 cells).
 
     python3 benchmarks/continuum_grid.py config/scenes/tern-3.yaml 224 288 352:1.5 [--ref-cells 576]
     python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4:4 352:2:1e-4:8
+    python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 224 --set model.parameter_set=OLD.yaml
+
+``--set KEY=VALUE`` overrides a scene field for the reference and every point alike (as
+``python -m continuum --set``), e.g. another parameter set, to see what a change of the
+physics does to a scene's numerical error.
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ sys.path.insert(0, str(ROOT))
 
 from continuum import run  # noqa: E402
 from continuum.studies import ATOL_PER_RTOL  # noqa: E402
-from scene import load_scene, read_scene_file  # noqa: E402
+from scene import SceneError, check_model_run, deep_merge, load_scene, parse_overrides, read_scene_file  # noqa: E402
 
 REF_RTOL, REF_ATOL = 1e-7, 1e-10
 
@@ -48,10 +53,19 @@ def main(argv=None) -> int:
     p.add_argument("--case", default=None)
     p.add_argument("--ref-cells", type=int, default=576)
     p.add_argument("--repeats", type=int, default=2)
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scene field for the reference and every point")
     args = p.parse_args(argv)
+    try:
+        fields = parse_overrides(args.overrides)
+        for sc in read_scene_file(args.scene, overrides=fields):     # a bad override: refused before any solve
+            check_model_run(sc)
+    except SceneError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
 
     def scene_at(numerics):
-        overrides = {"model": {"numerics": numerics}}
+        overrides = deep_merge(fields, {"model": {"numerics": numerics}})
         if args.case:
             return load_scene(args.scene, case=args.case, overrides=overrides)
         return read_scene_file(args.scene, overrides=overrides)[0]

@@ -473,3 +473,26 @@ def test_freeze_imports_moves_the_live_objects_out_of_the_collector():
     done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     before, frozen, tracked = map(int, done.stdout.split())
     assert before == 0 and frozen > 10000 and tracked < frozen / 10
+
+
+def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_bad_ones(tmp_path):
+    """benchmarks/continuum_grid.py --set: a short tern-1.5 (t_end 40) at 12 cells against 48
+    has an error of a coarse grid (above round-off, below a diameter); the same grid as the
+    reference has none; an unknown field and a non-flowing angle are refused in one line."""
+    import re
+
+    def grid(*args):
+        return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "continuum_grid.py"),
+                               str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), *args, "--repeats", "1"],
+                              capture_output=True, text=True, cwd=tmp_path)
+
+    done = grid("12", "48:2:1e-7", "--ref-cells", "48", "--set", "t_end=40")
+    assert done.returncode == 0, done.stderr
+    errors = [float(e) for e in re.findall(r"max \|y_com - ref\| ([\d.e+-]+) d_s", done.stdout)]
+    assert len(errors) == 2 and 1e-6 < errors[0] < 1.0
+    # the point with the reference's own grid and tolerances is the reference (atol differs only)
+    assert errors[1] < 1e-3 * errors[0]
+    for bad, field in (("model.nonsense=3", "model.nonsense"), ("theta=5", "theta")):
+        refused = grid("12", "--set", bad)
+        assert refused.returncode == 2 and len(refused.stderr.strip().splitlines()) == 1, refused.stderr
+        assert field in refused.stderr and "Traceback" not in refused.stderr
