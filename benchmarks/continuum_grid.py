@@ -3,7 +3,7 @@
 For the first case of a scene file (or ``--case``): a reference at ``--ref-cells`` cells, rtol
 1e-7, atol 1e-10, then each ``CELLS[:REFINEMENT[:RTOL[:NEWTON]]]`` point (refinement default 2,
 rtol default 1e-4, atol = rtol x 1e-3 as the scene defaults, NEWTON the Newton iterations per
-step, default the scene's): CPU time (minimum of ``--repeats``),
+step, default the scene's; ``default``: the scene's own numerics): CPU time (minimum of ``--repeats``),
 RHS evaluations, Jacobians and the largest |y_com - reference| over time and species. This is
 how a scene's own ``model.numerics`` is chosen (e.g. tern-3's 288 cells).
 
@@ -36,7 +36,9 @@ REF_RTOL, REF_ATOL = 1e-7, 1e-10
 
 
 def point(text: str) -> dict:
-    """``CELLS[:REFINEMENT[:RTOL[:NEWTON]]]`` -> model.numerics overrides."""
+    """``CELLS[:REFINEMENT[:RTOL[:NEWTON]]]`` -> model.numerics overrides; ``default``: none (the scene's own)."""
+    if text == "default":
+        return {}
     parts = text.split(":")
     rtol = float(parts[2]) if len(parts) > 2 else 1e-4
     numerics = {"cells": int(parts[0]), "surface_refinement": float(parts[1]) if len(parts) > 1 else 2.0,
@@ -49,7 +51,7 @@ def point(text: str) -> dict:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("scene", type=Path)
-    p.add_argument("points", nargs="+", help="CELLS[:REFINEMENT[:RTOL[:NEWTON]]]")
+    p.add_argument("points", nargs="+", help="CELLS[:REFINEMENT[:RTOL[:NEWTON]]], or default (the scene's numerics)")
     p.add_argument("--case", default=None)
     p.add_argument("--ref-cells", type=int, default=576)
     p.add_argument("--repeats", type=int, default=2)
@@ -80,12 +82,13 @@ def main(argv=None) -> int:
             t0 = time.process_time()
             result = run(sc)
             cpus.append(time.process_time() - t0)
-        err = float(np.max(np.abs(result.y_com() - ref.y_com())))
+        gap = np.max(np.abs(result.y_com() - ref.y_com()), axis=1)        # over species, per output time
+        err, at = float(gap.max()), float(result.t[int(np.argmax(gap))])
         num, s = sc.model["numerics"], result.stats
         print(f"  {num['cells']:4d} cells, refinement {num['surface_refinement']:g}, rtol {num['rtol']:g}, "
               f"{num['newton_iterations']} Newton iterations: "
               f"CPU {min(cpus):.3f} s, {s['rhs_evaluations']} RHS, {s['jacobian_evaluations']} Jacobians, "
-              f"max |y_com - ref| {err:.2e} d_s", flush=True)
+              f"max |y_com - ref| {err:.2e} d_s (at t = {at:g})", flush=True)
     return 0
 
 

@@ -291,7 +291,7 @@ def default_parameter_set() -> str:
 @functools.lru_cache(maxsize=1)
 def _validator_with_defaults():
     """Draft 7 validation that fills each missing property's default in place (one class for
-    all calls: building it was a third of a scene's validation)."""
+    all calls: building it per call was a fifth of the validation)."""
     base = jsonschema.Draft7Validator
     validate_properties = base.VALIDATORS["properties"]
 
