@@ -486,10 +486,12 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
                                str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), *args, "--repeats", "1"],
                               capture_output=True, text=True, cwd=tmp_path)
 
-    done = grid("12", "48:2:1e-7", "--ref-cells", "48", "--set", "t_end=40")
+    done = grid("12", "48:2:1e-7", "default", "--ref-cells", "48", "--set", "t_end=40")
     assert done.returncode == 0, done.stderr
     errors = [float(e) for e in re.findall(r"max \|y_com - ref\| ([\d.e+-]+) d_s", done.stdout)]
-    assert len(errors) == 2 and 1e-6 < errors[0] < 1.0
+    assert len(errors) == 3 and 1e-6 < errors[0] < 1.0
+    # "default": the scene file's own numerics (tern-1.5 names none: the schema's 224 cells)
+    assert re.findall(r"^ +(\d+) cells", done.stdout, re.M) == ["12", "48", "224"]
     # the point with the reference's own grid and tolerances is the reference (atol differs only)
     assert errors[1] < 1e-3 * errors[0]
     for bad, field in (("model.nonsense=3", "model.nonsense"), ("theta=5", "theta")):
