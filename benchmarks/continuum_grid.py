@@ -40,11 +40,16 @@ def point(text: str) -> dict:
     if text == "default":
         return {}
     parts = text.split(":")
-    rtol = float(parts[2]) if len(parts) > 2 else 1e-4
-    numerics = {"cells": int(parts[0]), "surface_refinement": float(parts[1]) if len(parts) > 1 else 2.0,
-                "rtol": rtol, "atol": rtol * ATOL_PER_RTOL}
-    if len(parts) > 3:
-        numerics["newton_iterations"] = int(parts[3])
+    try:
+        if len(parts) > 4:
+            raise ValueError
+        rtol = float(parts[2]) if len(parts) > 2 else 1e-4
+        numerics = {"cells": int(parts[0]), "surface_refinement": float(parts[1]) if len(parts) > 1 else 2.0,
+                    "rtol": rtol, "atol": rtol * ATOL_PER_RTOL}
+        if len(parts) > 3:
+            numerics["newton_iterations"] = int(parts[3])
+    except ValueError:
+        raise ValueError(f"point {text!r}: expected CELLS[:REFINEMENT[:RTOL[:NEWTON]]] or default") from None
     return numerics
 
 
@@ -58,25 +63,28 @@ def main(argv=None) -> int:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene field for the reference and every point")
     args = p.parse_args(argv)
-    try:
-        fields = parse_overrides(args.overrides)
-        for sc in read_scene_file(args.scene, overrides=fields):     # a bad override: refused before any solve
-            check_model_run(sc)
-    except SceneError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-
     def scene_at(numerics):
         overrides = deep_merge(fields, {"model": {"numerics": numerics}})
         if args.case:
             return load_scene(args.scene, case=args.case, overrides=overrides)
         return read_scene_file(args.scene, overrides=overrides)[0]
 
+    # every scene (reference and points) checked before any solve: a bad override or point is
+    # refused in one line
+    try:
+        fields = parse_overrides(args.overrides)
+        reference = scene_at({"cells": args.ref_cells, "rtol": REF_RTOL, "atol": REF_ATOL})
+        points = [scene_at(point(text)) for text in args.points]
+        for sc in (reference, *points):
+            check_model_run(sc)
+    except (SceneError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
     start = time.process_time()
-    ref = run(scene_at({"cells": args.ref_cells, "rtol": REF_RTOL, "atol": REF_ATOL}))
+    ref = run(reference)
     print(f"{args.scene.stem}: reference {args.ref_cells} cells, rtol {REF_RTOL:g}: {time.process_time() - start:.1f} s CPU")
-    for text in args.points:
-        sc = scene_at(point(text))
+    for sc in points:
         cpus = []
         for _ in range(max(1, args.repeats)):
             t0 = time.process_time()

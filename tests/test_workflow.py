@@ -478,7 +478,8 @@ def test_freeze_imports_moves_the_live_objects_out_of_the_collector():
 def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_bad_ones(tmp_path):
     """benchmarks/continuum_grid.py --set: a short tern-1.5 (t_end 40) at 12 cells against 48
     has an error of a coarse grid (above round-off, below a diameter); the same grid as the
-    reference has none; an unknown field and a non-flowing angle are refused in one line."""
+    reference has none; an unknown field, a non-flowing angle and a bad point are refused in one
+    line, before any solve."""
     import re
 
     def grid(*args):
@@ -494,7 +495,8 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
     assert re.findall(r"^ +(\d+) cells", done.stdout, re.M) == ["12", "48", "224"]
     # the point with the reference's own grid and tolerances is the reference (atol differs only)
     assert errors[1] < 1e-3 * errors[0]
-    for bad, field in (("model.nonsense=3", "model.nonsense"), ("theta=5", "theta")):
-        refused = grid("12", "--set", bad)
+    for args, field in ((("12", "--set", "model.nonsense=3"), "model.nonsense"), (("12", "--set", "theta=5"), "theta"),
+                        (("12:0.8",), "surface_refinement"), (("12x3",), "point '12x3'")):
+        refused = grid(*args)
         assert refused.returncode == 2 and len(refused.stderr.strip().splitlines()) == 1, refused.stderr
         assert field in refused.stderr and "Traceback" not in refused.stderr
