@@ -10,8 +10,8 @@ so that a machine whose speed drifts affects both alike; the medians are printed
 
 The time a `snakemake` start spends importing the SLURM executor plugin is printed once:
 the plugin runs `scontrol show config` as it is imported, which waits for the SLURM daemons
-where slurm-wlm is installed but not running (about MessageTimeout - 1 s; see
-scripts/slurm_start.sh).
+where a slurm.conf names a controller that is not running (about MessageTimeout - 1 s;
+scripts/slurm_stop.sh puts the test cluster's own slurm.conf aside once its daemons are gone).
 
     python3 benchmarks/continuum_target.py [--repeats 3] [--against REF] [--cores 2]
 """

@@ -10,13 +10,13 @@
 # `--record FILE` also lists in FILE what this call started, for `slurm_stop.sh FILE` (test.sh).
 # Runs as root (as in CI's container): cgroup plugins are off (proctrack/linuxproc, task/none).
 #
-# Environment: SEGBENCH_SLURM_STATE (default /var/lib/segbench-slurm): state, logs, spool.
+# Environment: SEGBENCH_SLURM_STATE (default /var/lib/segbench-slurm): state, logs, spool;
+# SEGBENCH_SLURM_CONF (default /etc/slurm/slurm.conf).
 # An existing /etc/slurm/slurm.conf not written by this script is left alone and used as it is.
 set -euo pipefail
 
-STATE=${SEGBENCH_SLURM_STATE:-/var/lib/segbench-slurm}
-CONF=/etc/slurm/slurm.conf
-MARKER="# written by segbench scripts/slurm_start.sh"
+# STATE, CONF, MARKER: shared with slurm_stop.sh
+. "$(dirname "$0")/slurm_paths.sh"
 PARTITION=segbench
 RECORD=""
 if [ "${1:-}" = --record ]; then RECORD=$2; fi

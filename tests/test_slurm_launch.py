@@ -46,3 +46,32 @@ def test_allow_run_as_root_only_for_root_under_open_mpi(tmp_path, monkeypatch, r
     assert run.mpi_launch_prefix(2, "mpirun") == ["mpirun", *flag, "-np", "2"]
     assert run.mpi_launch_prefix(2, "mpiexec.hydra") == ["mpiexec.hydra", "-np", "2"]
     assert run.mpi_launch_prefix(2, "srun") == ["srun", "-n", "2"]
+
+
+@pytest.mark.parametrize("case", ["stopped", "daemon_running", "not_ours"])
+def test_slurm_stop_puts_its_own_config_aside_once_no_daemon_is_left(tmp_path, case):
+    """scripts/slurm_stop.sh: with no slurmctld or slurmd left, the slurm.conf slurm_start.sh
+    wrote is moved to the state folder (clients then fail at once instead of waiting
+    MessageTimeout - 1 s for a gone controller); a running daemon's, or someone else's, stays."""
+    import subprocess
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    marker = "# written by segbench scripts/slurm_start.sh"
+    bin_dir, state = tmp_path / "bin", tmp_path / "state"
+    bin_dir.mkdir()
+    # pgrep as the script asks it (pgrep -x NAME): a daemon running, or none
+    pgrep = bin_dir / "pgrep"
+    pgrep.write_text("#!/bin/sh\nexit %d\n" % (0 if case == "daemon_running" else 1))
+    pgrep.chmod(0o755)
+    conf = tmp_path / "slurm.conf"
+    text = ("ClusterName=elsewhere\n" if case == "not_ours" else marker + "\nClusterName=segbench\n")
+    conf.write_text(text)
+    env = dict(os.environ, PATH=f"{bin_dir}:{os.environ['PATH']}", SEGBENCH_SLURM_STATE=str(state),
+               SEGBENCH_SLURM_CONF=str(conf))
+    done = subprocess.run(["bash", str(root / "scripts" / "slurm_stop.sh")], env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    if case == "stopped":
+        assert not conf.exists() and (state / "slurm.conf.stopped").read_text() == text
+    else:
+        assert conf.read_text() == text and not (state / "slurm.conf.stopped").exists()
