@@ -11,13 +11,15 @@ theta: 25
 init: lnb
 depth: 28
 t_end: 5000
-# 288 cells instead of the default 224: the sharp large-near-base start keeps the y_com error
-# grid-limited (it grows through the slow inversion, largest at t = 1000-1090): 1.9e-3 d_s against a
-# 1152-cell rtol-1e-7 run instead of 4.1e-3, for 0.93 of the CPU of the code and defaults of #16's
-# filing (0.43 s; `python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default 288
+# 288 uniform cells instead of the default 224 refined towards the surface: the sharp
+# large-near-base start keeps the y_com error grid-limited (it grows through the slow inversion,
+# largest at t = 950-1000), and the interface crosses the whole depth: 1.2e-3 d_s against a
+# 1152-cell rtol-1e-7 run instead of 4.1e-3, for 0.87 of the CPU of the code and defaults of #16's
+# filing (0.45 s; `python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default
 # --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00 --scene tern-2-lnb
-# --cells 288`); 576 cells reach 4.0e-4, at 1.8x (README "Speed and accuracy")
-model: {numerics: {cells: 288}}
+# --cells 288 --refinement 1`); refinement 2 at 288 cells: 1.9e-3; 576 cells at refinement 2:
+# 4.0e-4, at 1.8x (README "Speed and accuracy")
+model: {numerics: {cells: 288, surface_refinement: 1}}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 # the base: two layers of spheres as large as the largest species, not the paper's single layer
 # of d_s spheres, on which this layer (large spheres on the base) slid at 32 % of v_avg against

@@ -12,13 +12,15 @@ theta: 25
 init: lnb
 depth: 50
 t_end: 1000
-# 288 cells instead of the default 224: the sharp large-near-base start keeps the y_com error
-# grid-limited (it grows through the slow inversion, largest at t = 1000-1090): 3.5e-3 d_s against a
-# 1152-cell rtol-1e-7 run instead of 7.6e-3, for 0.86 of the CPU of the code and defaults of #16's
-# filing (0.32 s; `python3 benchmarks/continuum_grid.py config/scenes/tern-3-lnb.yaml default 288
+# 288 uniform cells instead of the default 224 refined towards the surface: the sharp
+# large-near-base start keeps the y_com error grid-limited (it grows through the slow inversion,
+# largest at t = 950-1000), and the interface crosses the whole depth: 2.5e-3 d_s against a
+# 1152-cell rtol-1e-7 run instead of 7.6e-3, for 0.83 of the CPU of the code and defaults of #16's
+# filing (0.32 s; `python3 benchmarks/continuum_grid.py config/scenes/tern-3-lnb.yaml default
 # --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00 --scene tern-3-lnb
-# --cells 288`); 576 cells reach 7.3e-4 (README "Speed and accuracy")
-model: {numerics: {cells: 288}}
+# --cells 288 --refinement 1`); refinement 2 at 288 cells: 3.5e-3; 576 cells at refinement 2:
+# 7.3e-4 (README "Speed and accuracy")
+model: {numerics: {cells: 288, surface_refinement: 1}}
 output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
 # small variant: 12 x 12 base (4 large diameters), 30 d_s deep (at 15-22 d_s the settled 3:2:1
 # layer does not flow at 25 deg), to t = 300
