@@ -63,6 +63,7 @@ def main(argv=None) -> int:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene field for the reference and every point")
     args = p.parse_args(argv)
+
     def scene_at(numerics):
         overrides = deep_merge(fields, {"model": {"numerics": numerics}})
         if args.case:
