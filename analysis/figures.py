@@ -216,6 +216,14 @@ def _panel_grid(n: int, width: float = 4.2, height: float = 3.4, max_columns: in
     return fig, flat[:n]
 
 
+def case_panel(scene, timeseries: pd.DataFrame, profiles: pd.DataFrame) -> dict:
+    """One model-only case as :func:`cases_figure` (and the overlays) take it: its name,
+    species, diameters and fractions with the model's tables (in memory: the overlays compare
+    beyond the CSV's 8 digits)."""
+    return {"name": scene.name, "species": scene.species_names, "diameters": scene.diameters,
+            "fractions": scene.fractions, "timeseries": timeseries, "profiles": profiles}
+
+
 def cases_figure(kind: str, cases: Sequence[Mapping]):
     """The model-only cases of one scene file side by side, one panel (row for profiles) per case.
 

@@ -33,9 +33,7 @@ def panels_of(scene_file: Path, cells: int | None = None) -> list[dict]:
     out = []
     for sc in read_scene_file(scene_file, overrides=overrides):
         result = run(sc)
-        out.append({"name": sc.name, "species": sc.species_names, "diameters": sc.diameters,
-                    "fractions": sc.fractions, "timeseries": result.timeseries(),
-                    "profiles": result.profiles(sc.profile_times())})
+        out.append(fg.case_panel(sc, result.timeseries(), result.profiles(sc.profile_times())))
     return out
 
 

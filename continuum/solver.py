@@ -418,7 +418,7 @@ def write_table(frame: pd.DataFrame, path) -> None:
     """
     values = frame.to_numpy()
     names = [str(c) for c in frame.columns]
-    plain = (values.dtype.kind == "f" and values.ndim == 2 and bool(np.isfinite(values).all())
+    plain = (values.dtype.kind == "f" and bool(np.isfinite(values).all())
              and not any(ch in name for name in names for ch in ',"\n\r'))
     if not plain:
         frame.to_csv(path, index=False, float_format="%.8g")

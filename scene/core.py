@@ -367,16 +367,18 @@ def _describe(error: jsonschema.ValidationError) -> tuple[str, str]:
 def validate_with_defaults(mapping: dict, origin: str, schema: Mapping[str, Any] | None = None) -> dict:
     """Validate ``mapping`` against the schema of one case (or ``schema``), filling defaults in place."""
     validator = _validator_with_defaults()(_case_schema() if schema is None else schema)
+    branches = _mapping_count(mapping)
     for _ in range(2):
-        branches = _mapping_count(mapping)
         errors = list(validator.iter_errors(mapping))
         if errors:
             described = [_describe(e) for e in errors]
             field, reason = max(described, key=lambda fr: fr[0].count(".") + fr[0].count("["))
             raise SceneError(origin, field, reason)
         # a second pass fills (and checks) the defaults inside branches the first pass created
-        if _mapping_count(mapping) == branches:
+        grown = _mapping_count(mapping)
+        if grown == branches:
             break
+        branches = grown
     _check_finite(mapping, origin)
     return mapping
 

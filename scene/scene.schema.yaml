@@ -254,7 +254,7 @@ properties:
         default: {}
         additionalProperties: false
         properties:
-          cells: {type: integer, default: 224, description: "finite volumes across the layer; with the defaults below y_com is within 2.3e-4 d of a 576-cell rtol 1e-7 run on tern-1.5 to t = 5000 and 3.4e-4 to 5.3e-4 on the binary, lift, pair-choice, quat-2, reduced-quat and tern-2-comp scenes, but 6.8e-4 on tern-3 (its file sets 288 cells: 3.7e-4) and, as measured 2026-12-18, 3.0e-3 on tern-1.5-30 (its file sets 352 cells and 8 Newton iterations: 1.3e-3) (was 144 cells, refinement 4, rtol 1e-5: 8e-4 to 2.5e-3, with 1.6x the RHS evaluations; README, results/accuracy/continuum)"}
+          cells: {type: integer, default: 224, description: "finite volumes across the layer; with the defaults below and the committed parameter set y_com is within 2.3e-4 to 4.5e-4 d of a 576-cell rtol 1e-7 run on the well-mixed and small-near-base paper scenes (2026-12-18); tern-3 sets 288 cells (4.5e-4), the large-near-base tern-2-lnb and tern-3-lnb 288 uniform cells (1.2e-3 and 2.5e-3 against 1152 cells), tern-1.5-30 352 cells and 8 Newton iterations (1.3e-3); was 144 cells, refinement 4, rtol 1e-5 (README \"Speed and accuracy\", benchmarks/continuum_grid.py SCENE default, results/accuracy/continuum)"}
           surface_refinement: {type: number, default: 2.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base); 2 beats 4 at equal cells (tern-1.5, 144 cells: 6.1e-4 against 8.1e-4)"}
           rtol: {type: number, default: 1.0e-4, description: "relative tolerance of the time integration; at 1e-4 the time error stays below the space error (1e-5 bought nothing at 144 cells)"}
           atol: {type: number, default: 1.0e-7}

@@ -33,8 +33,7 @@ for k, name in enumerate(snakemake.params.cases):
     write_outputs(result, sc, Path(out.runs[k]).parent, tables=(timeseries, profiles))
     s = result.stats
     print(f"{name}: {s['cells']} cells, {s['wall_time_s']:.2f} s, sum f error {s['sum_f_error']:.1e}", file=sys.stderr)
-    panels[name] = {"name": name, "species": sc.species_names, "diameters": sc.diameters, "fractions": sc.fractions,
-                    "timeseries": timeseries, "profiles": profiles}
+    panels[name] = fg.case_panel(sc, timeseries, profiles)
 
 _clock["solved"] = time.process_time()
 cases = list(panels.values())
