@@ -22,6 +22,8 @@ import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.colors import LinearSegmentedColormap  # noqa: E402
 
+from .png import write_png  # noqa: E402
+
 LARGE, SMALL = "#1f4fbf", "#4d8c00"
 MIDDLE = ("#d62728", "#8e44ad", "#ff7f0e", "#8c564b", "#17becf")
 BASE = "black"
@@ -30,6 +32,10 @@ LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)))
 LABEL_Y = r"$y/d_s$"
 LABEL_T = r"$t\,/\,(d_s/g)^{1/2}$"
 LABEL_V = r"$v_{avg}\,/\,(g d_s)^{1/2}$"
+#: titles at the top of their axes: matplotlib's automatic placement (y=None) measures every
+#: axes' x ticks to clear any on top, which these figures never have; fixed, the pixels are the
+#: same and a many-panel figure costs 3-5 % less CPU (benchmarks/figure_cost.py)
+TITLE_Y = 1.0
 
 
 def species_colours(species: Sequence[str], diameters: Sequence[float]) -> dict[str, str]:
@@ -60,13 +66,42 @@ def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: in
     paths = []
     for fmt in formats:
         path = stem.parent / f"{stem.name}.{fmt}"   # not with_suffix: case names hold dots
-        # zlib level 1: the PNG encoding was a third of a many-panel figure's cost at the
-        # default level 6 (2560 x 8160 px: 1.2 s against 0.65 s), for files 16 % larger
-        extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}
-        fig.savefig(path, dpi=dpi, bbox_inches="tight" if crop else None, **extra)
+        if fmt == "png":
+            # matplotlib renders (the same draw as its own PNG output), analysis.png encodes:
+            # Pillow's per-row filter search was most of a many-panel figure's encoding time
+            write_png(path, rendered_rgba(fig, dpi, crop), dpi, {"Software": PNG_SOFTWARE})
+        else:
+            fig.savefig(path, dpi=dpi, bbox_inches="tight" if crop else None)
         paths.append(path)
     plt.close(fig)
     return paths
+
+
+#: the tEXt entry matplotlib's own PNGs carry
+PNG_SOFTWARE = f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/"
+
+
+def rendered_rgba(fig, dpi: float, crop: bool = False) -> np.ndarray:
+    """The figure's pixels, ``(height, width, 4)`` uint8 RGBA, as ``savefig`` renders them at
+    ``dpi`` (cropped to the drawn content with ``crop``): a view of the renderer's buffer, valid
+    until the figure is drawn again (copy it to keep it)."""
+    image = _RenderedImage()
+    fig.savefig(image, format="rgba", dpi=dpi, bbox_inches="tight" if crop else None)
+    return image.rgba
+
+
+class _RenderedImage:
+    """What ``savefig(format="rgba")`` writes to it: the renderer's (height, width, 4) buffer,
+    kept as an array view (no copy of the raw bytes)."""
+
+    rgba = None
+
+    def seek(self, *args):          # matplotlib takes an object with seek for a file handle
+        return 0
+
+    def write(self, data):
+        self.rgba = np.asarray(data)
+        return self.rgba.nbytes
 
 
 def fixed_layout(fig, left: float = 0.8, right: float = 0.15, bottom: float = 0.55, top: float = 0.35,
@@ -122,7 +157,7 @@ def draw_profiles(axes, species: Sequence[str], diameters: Sequence[float], dem:
                         label=f"model t = {t:g}")
         ax.set_xlabel(rf"$f_{{{s}}}$")
         ax.set_xlim(-0.02, 1.02)
-        ax.set_title(s, color=c)
+        ax.set_title(s, color=c, y=TITLE_Y)
     axes[0].set_ylabel(LABEL_Y)
     axes[len(species) - 1].legend(fontsize=6, loc="best")
 
@@ -155,7 +190,7 @@ def draw_ycom(ax, species: Sequence[str], diameters: Sequence[float], dem: pd.Da
     ax.set_xlabel(LABEL_T)
     ax.set_ylabel(r"$y_{com}/d_s$")
     if title:
-        ax.set_title(title, fontsize=8)
+        ax.set_title(title, fontsize=8, y=TITLE_Y)
     ax.legend(fontsize=6, ncol=2)
 
 
@@ -193,7 +228,7 @@ def draw_vavg(ax, dem: pd.DataFrame | None = None, model: pd.DataFrame | None = 
     inset.set_ylabel(r"$\phi_{avg}$", fontsize=7)
     inset.tick_params(labelsize=6)
     if title:
-        ax.set_title(title, fontsize=8)
+        ax.set_title(title, fontsize=8, y=TITLE_Y)
     ax.legend(fontsize=7, loc="upper left")
 
 
@@ -351,7 +386,7 @@ def spanwise_profiles_figure(species: Sequence[str], diameters: Sequence[float],
                     mfc="none", ms=3, lw=1, color=colours[s], label=rf"$z = {zz:.3g}\,d_s$")
         ax.set_xlabel(rf"$f_{{{s}}}$")
         ax.set_xlim(-0.02, 1.02)
-        ax.set_title(f"{s}, t = {t:g}", color=colours[s])
+        ax.set_title(f"{s}, t = {t:g}", color=colours[s], y=TITLE_Y)
     axes[0][0].set_ylabel(LABEL_Y)
     axes[0][-1].legend(fontsize=6)
     fig.tight_layout()
@@ -370,7 +405,7 @@ def spanwise_map_figure(species: Sequence[str], diameters: Sequence[float], grid
         mesh = ax.pcolormesh(zs, ys, table.to_numpy(), cmap=cmap, vmin=0, vmax=1, shading="nearest")
         fig.colorbar(mesh, ax=ax, label=rf"$f_{{{s}}}$")
         ax.set_xlabel(r"$z/d_s$")
-        ax.set_title(f"t = {t:g}")
+        ax.set_title(f"t = {t:g}", y=TITLE_Y)
     axes[0][0].set_ylabel(LABEL_Y)
     fig.tight_layout()
     return fig
@@ -410,7 +445,7 @@ def snapshot_panel(ax, frame, type_colours: Mapping[int, str], base_surface_y: f
     top = float(np.max(y + 0.5 * d)) if y.size else 1.0
     ax.set_ylim(float(np.min(y - 0.5 * d)) if y.size else 0.0, top + 0.5)
     ax.set_ylabel(LABEL_Y)
-    ax.set_title(title, fontsize=8)
+    ax.set_title(title, fontsize=8, y=TITLE_Y)
 
 
 def snapshots_figure(frames: Sequence, titles: Sequence[str], type_colours: Mapping[int, str],

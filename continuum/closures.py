@@ -24,6 +24,7 @@ diameters have ``alpha0 = 0``. The flux of species i is
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Callable, Mapping, Sequence
 
@@ -164,6 +165,12 @@ class SegregationPairs:
     k1: np.ndarray           # (P,)
     antisymmetric: bool      # True: each unordered pair once, q_ba = -q_ab
 
+    @functools.cached_property
+    def columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``ratio``, ``k0``, ``k1`` and ``sign lift`` as (P, 1) columns: what :func:`pair_alpha`
+        broadcasts against the faces at every call, formed once."""
+        return (self.ratio[:, None], self.k0[:, None], self.k1[:, None], (self.sign * self.lift)[:, None])
+
 
 def segregation_pairs(diameters, params: Mapping[str, float], theta: float = 0.0,
                       lift: Mapping[str, float] | None = None, rows=None,
@@ -219,10 +226,10 @@ def pair_alpha(pairs: SegregationPairs, phi, F) -> np.ndarray:
     F : array (..., N, M)
         Size-group concentrations at the points (``groups @ f``).
     """
-    phi = np.asarray(phi, dtype=float)[..., None, :]
-    alpha = pairs.force(pairs.ratio[:, None], phi, *pairs.force_args)
-    alpha *= pairs.k0[:, None] + pairs.k1[:, None] * F[..., pairs.x_index, :]
-    alpha *= (pairs.sign * pairs.lift)[:, None]
+    ratio, k0, k1, signed_lift = pairs.columns
+    alpha = pairs.force(ratio, np.asarray(phi, dtype=float)[..., None, :], *pairs.force_args)
+    alpha *= k0 + k1 * F[..., pairs.x_index, :]
+    alpha *= signed_lift
     return alpha
 
 

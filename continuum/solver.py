@@ -323,7 +323,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     counter = {"rhs": 0, "jac": 0, "t": t0, "steps": 0}
     # phi of the last state evaluated: where the next dilatancy sweeps start (a warm start)
     last = {"phi_c": None}
-    # phi at the first evaluation of each step: where the output states' sweeps start
+    # phi at the latest evaluation at each time the integration stepped to (the last Newton
+    # iterate, within a correction of the accepted state): where the output states' sweeps start
     step_phi = {"t": [], "phi_c": []}
     integrator = integrator or BandedBDF(newton_iterations=num["newton_iterations"])
 
@@ -337,9 +338,12 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
             counter["t"] = t
         out, fl = system.rhs(y, return_fields=True, start=last["phi_c"])
         last["phi_c"] = fl["phi_c"]
-        if new_step and system.field_model.nonlocal_fields:
-            step_phi["t"].append(t)
-            step_phi["phi_c"].append(fl["phi_c"])
+        if system.field_model.nonlocal_fields:
+            if not step_phi["t"] or t > step_phi["t"][-1]:
+                step_phi["t"].append(t)
+                step_phi["phi_c"].append(fl["phi_c"])
+            elif t == step_phi["t"][-1]:
+                step_phi["phi_c"][-1] = fl["phi_c"]
         return out
 
     def jac(t, y):
@@ -362,20 +366,39 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     return assemble(scene, system, sol, wall, counter, step_phi)
 
 
+#: output states per :meth:`System.fields` call in :func:`assemble`: blocks of ~64 x cells stay
+#: in cache and each block's sweeps stop when it has converged (tern-1.5 at 136 cells, 501
+#: output states, timed by hand inside runs: 5-6 ms against ~10 ms as one batch)
+OUTPUT_BLOCK = 64
+
+
+def output_fields(system: System, f, v, start) -> dict:
+    """``phi_c``, ``h`` and ``gd`` of the output states ``(T, ...)``, in blocks of :data:`OUTPUT_BLOCK` states."""
+    blocks = []
+    for i in range(0, f.shape[0], OUTPUT_BLOCK):
+        part = slice(i, i + OUTPUT_BLOCK)
+        fl = system.fields(f[part], None if v is None else v[part], start=None if start is None else start[part])
+        blocks.append({"phi_c": fl["phi_c"], "h": np.broadcast_to(fl["h"], fl["phi_c"].shape[:1]), "gd": fl["gd"]})
+    return {key: np.concatenate([b[key] for b in blocks]) for key in ("phi_c", "h", "gd")}
+
+
 def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: dict | None = None) -> Result:
     """The output states' fields and the run's statistics as a :class:`Result`.
 
     ``step_phi``: ``{"t": [...], "phi_c": [...]}``, phi of states the integration evaluated;
-    each output state's dilatancy sweeps start from the one at or before its time (fewer
-    sweeps; the fields agree to the sweeps' tolerance).
+    each output state's dilatancy sweeps start from the linear interpolation in time between
+    the two that bracket it (fewer sweeps; the fields agree to the sweeps' tolerance).
     """
     Y = sol.y.T                                   # (T, n)
     f, v = system.unpack(Y)
     start = None
-    if step_phi and step_phi["t"]:
-        k = np.clip(np.searchsorted(step_phi["t"], sol.t, side="right") - 1, 0, len(step_phi["t"]) - 1)
-        start = np.asarray(step_phi["phi_c"])[k]
-    fl = system.fields(f, v, start=start)
+    if step_phi and len(step_phi["t"]) > 1:
+        # linear in time between the recorded states that bracket each output time
+        t_rec, phi_rec = np.asarray(step_phi["t"]), np.asarray(step_phi["phi_c"])
+        k = np.clip(np.searchsorted(t_rec, sol.t, side="right") - 1, 0, t_rec.size - 2)
+        w = np.clip((sol.t - t_rec[k]) / (t_rec[k + 1] - t_rec[k]), 0.0, 1.0)[:, None]
+        start = (1.0 - w) * phi_rec[k] + w * phi_rec[k + 1]
+    fl = output_fields(system, f, v, start)
     if v is None:
         # prescribed velocity: integrate the face shear rates from the no-slip base
         y_f = fl["h"][:, None] * system.grid.faces[None, :]

@@ -332,7 +332,8 @@ class Dilatant(FieldModel):
             # cells one sweep is ~40 small numpy calls, and a run makes ~4000 sweeps
             prev_mapped = prev_residual = None
             for sweep in range(self.max_sweeps):
-                S = np.cumsum(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]   # int_xi^1 phi dxi
+                # int_xi^1 phi dxi (np.add.accumulate: np.cumsum's ufunc, without its Python wrapper)
+                S = np.add.accumulate(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]
                 h = K / S[..., :1]
                 P_lo = closures.pressure(self.theta, p["a"], h * S)
                 gd_lo, rate, I, phi_lo = phi_lo_of(h, P_lo)
@@ -557,15 +558,13 @@ class ColouredJacobian:
         n = nv * nc
         cols_all = np.arange(n)
         self.column_color = (cols_all // nv % 3) * nv + cols_all % nv
-        rows, cols = [], []
-        for j in range(n):
-            cell = j // nv
-            lo, hi = max(cell - 1, 0), min(cell + 1, nc - 1)
-            r = np.arange(lo * nv, (hi + 1) * nv)
-            rows.append(r)
-            cols.append(np.full(r.size, j))
-        self.rows = np.concatenate(rows)
-        self.cols = np.concatenate(cols)
+        # column j (cell j // nv) holds the rows of its own and the neighbouring cells, in order
+        cell = cols_all // nv
+        lo = np.maximum(cell - 1, 0) * nv
+        count = (np.minimum(cell + 1, nc - 1) + 1) * nv - lo
+        self.cols = np.repeat(cols_all, count)
+        first = np.cumsum(count) - count
+        self.rows = np.repeat(lo, count) + np.arange(self.cols.size) - np.repeat(first, count)
         self.row_color = self.column_color[self.cols]
         self.colors = 3 * nv
         self.shape = (n, n)

@@ -111,3 +111,76 @@ def test_cases_figure_one_panel_per_case_and_overlays(tables, tmp_path):
     assert "c: max" in ax.get_title()
     labels = [t.get_text() for t in ax.get_legend().get_texts()] if ax.get_legend() else []
     assert any("lines" in t for t in labels) and any("symbols" in t for t in labels), labels
+
+
+@pytest.mark.parametrize("kind", ["ycom", "profiles", "vavg"])
+def test_titles_at_the_top_are_where_matplotlib_would_place_them(tables, kind, monkeypatch):
+    """Titles are set at y = 1 (fg.TITLE_Y) instead of matplotlib's automatic placement, which
+    measures every panel's x ticks to clear any on top: the figures have none there, so the
+    drawn pixels are the same."""
+    ts, prof = tables.model()
+    cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}
+             for k in range(4)]
+
+    def pixels():
+        fig = fg.cases_figure(kind, cases)
+        fig.canvas.draw()
+        image = np.asarray(fig.canvas.buffer_rgba()).copy()
+        titles = [ax.title.get_window_extent().bounds for ax in fig.axes if ax.get_visible() and ax.get_title()]
+        plt.close(fig)
+        return image, titles
+
+    fixed, fixed_titles = pixels()
+    monkeypatch.setattr(fg, "TITLE_Y", None)                  # matplotlib's automatic placement
+    automatic, automatic_titles = pixels()
+    assert fixed_titles and fixed_titles == automatic_titles
+    assert np.array_equal(fixed, automatic)
+
+
+def test_png_writer_round_trips_pixels_dpi_and_text(tmp_path):
+    """analysis.png: an opaque image is stored as RGB, one with transparency as RGBA; Pillow
+    reads back the very pixels, the dpi and the text, and its CRC check passes."""
+    from PIL import Image
+
+    from analysis.png import png_bytes, write_png
+
+    from analysis import png
+
+    rng = np.random.default_rng(7)
+    rgba = rng.integers(0, 256, size=(2 * png.ROWS_PER_BLOCK + 9, 53, 4), dtype=np.uint8)   # a partial last block
+    opaque = rgba.copy()
+    opaque[..., 3] = 255
+    for image, mode in ((rgba, "RGBA"), (opaque, "RGB")):
+        path = write_png(tmp_path / f"{mode}.png", image, 150, {"Software": "segbench test"})
+        with Image.open(path) as im:
+            im.verify()                                    # chunk CRCs and the zlib stream
+        with Image.open(path) as im:
+            assert im.mode == mode and im.size == (53, 2 * png.ROWS_PER_BLOCK + 9)
+            assert im.info["Software"] == "segbench test"
+            # pHYs holds whole pixels per metre (5906 for 150 dpi), rounded as Pillow rounds
+            assert im.info["dpi"] == pytest.approx((5906 * 0.0254,) * 2, rel=1e-9)
+            np.testing.assert_array_equal(np.asarray(im.convert("RGBA")), image)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["RGB.png", "RGBA.png"]     # no temporary left
+    with pytest.raises(ValueError, match="uint8"):
+        png_bytes(rgba.astype(float), 100)
+    with pytest.raises(FileNotFoundError):
+        write_png(tmp_path / "missing" / "x.png", rgba, 100)
+    assert not (tmp_path / "missing").exists()
+
+
+@pytest.mark.parametrize("crop", [True, False])
+def test_saved_png_has_the_pixels_of_matplotlibs_own(tables, tmp_path, crop):
+    """fg.save renders with matplotlib and encodes with analysis.png: the image is the one
+    matplotlib's own PNG output holds, pixel for pixel, at the same size and dpi."""
+    from PIL import Image
+
+    ts, prof = tables.model()
+    cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}
+             for k in range(2)]
+    fig = fg.cases_figure("ycom", cases)
+    fig.savefig(tmp_path / "matplotlib.png", dpi=120, bbox_inches="tight" if crop else None)
+    (ours,) = fg.save(fig, tmp_path / "ours", ["png"], dpi=120, crop=crop)
+    with Image.open(tmp_path / "matplotlib.png") as a, Image.open(ours) as b:
+        assert a.size == b.size and b.info["dpi"] == pytest.approx(a.info["dpi"], abs=1e-3)
+        assert b.info["Software"] == a.info["Software"]
+        np.testing.assert_array_equal(np.asarray(b.convert("RGBA")), np.asarray(a.convert("RGBA")))

@@ -338,3 +338,23 @@ def test_model_tables_are_written_as_pandas_writes_them(tmp_path):
     write_table(frame, tmp_path / "ours_nan.csv")
     text = (tmp_path / "ours_nan.csv").read_text()
     assert text.splitlines()[4].split(",")[2] == "" and "nan" not in text
+
+
+def test_output_states_fields_in_blocks_from_interpolated_starts_are_the_cold_fields(monkeypatch):
+    """phi and h of the output states, solved in blocks (a partial one last) from phi
+    interpolated in time between the states the integration evaluated, are the fixed point of
+    cold sweeps over all output states at once, to the sweeps' tolerance."""
+    import dataclasses
+
+    from continuum import solver as solver_module
+
+    monkeypatch.setattr(solver_module, "OUTPUT_BLOCK", 7)
+    sc = load_scene({"name": "t", "species": TERN15, "theta": 25, "depth": 12, "t_end": 300,
+                     "output": {"timeseries_dt": 10}, "model": {"parameter_set": "default", "numerics": {"cells": 24}}})
+    result = run(sc)
+    assert result.t.size == 31                                     # blocks of 7: four full, one of 3
+    model = build_system(sc).field_model
+    cold = dataclasses.replace(model, sweep_tolerance=1e-14, max_sweeps=200, acceleration=False).fields(result.f,
+                                                                                                       result.v)
+    np.testing.assert_allclose(result.phi, cold["phi_c"], rtol=0, atol=10 * model.sweep_tolerance)
+    np.testing.assert_allclose(result.h, cold["h"], rtol=10 * model.sweep_tolerance, atol=0)

@@ -181,6 +181,38 @@ def test_dilatancy_sweep_tolerance_follows_the_integration_tolerance():
     assert build_system(sc).field_model.sweep_tolerance == pytest.approx(1e-11)
 
 
+@pytest.mark.parametrize("model", [{}, {"evolve": ["L", "S"]}, {"velocity": "steady"}, {"dilatancy": False}])
+def test_coloured_jacobian_is_the_column_by_column_difference_jacobian(model):
+    """The banded Jacobian from one batched RHS equals the difference Jacobian formed one
+    column at a time (with the same frozen h and P), and its pattern is every (row, column)
+    of the same or a neighbouring cell, column by column, rows in order: nothing else is
+    nonzero."""
+    system = build_system(scene(cells=9, **model))
+    f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0 * xi, 0.4 - 0.2 * (xi - 0.5)]))
+    y = system.pack(f, v)
+    colouring = system.colouring
+    nv, nc = system.n_vars, system.grid.cells
+    expected = [(r, c) for c in range(nv * nc) for r in range(nv * nc) if abs(r // nv - c // nv) <= 1]
+    assert list(zip(colouring.rows.tolist(), colouring.cols.tolist())) == expected
+    J = system.jacobian(y).toarray()
+    model_ = system.field_model
+    frozen = model_.freeze(system.fields(*system.unpack(y)), 1) if model_.nonlocal_fields else None
+    step = 1e-7 * np.maximum(1e-3, np.abs(y))
+    base = system.rhs(y[None], frozen=frozen)[0]
+    dense = np.empty_like(J)
+    for j in range(y.size):
+        yj = y.copy()
+        yj[j] += step[j]
+        dense[:, j] = (system.rhs(yj[None], frozen=frozen)[0] - base) / step[j]
+    if system.all_evolved and system.n_species > 1:
+        cells = dense.reshape(nc, nv, -1)
+        cells[:, system.n_species - 1] = -cells[:, : system.n_species - 1].sum(axis=1)
+    outside = np.ones_like(J, dtype=bool)
+    outside[colouring.rows, colouring.cols] = False
+    assert np.all(dense[outside] == 0.0) and np.all(J[outside] == 0.0)
+    np.testing.assert_allclose(J, dense, rtol=0, atol=1e-9 * np.abs(dense).max())
+
+
 def test_band_lu_of_the_newton_matrix_equals_a_dense_solve():
     from scipy import sparse
 
