@@ -56,6 +56,10 @@ def yennemadi_shape(r, lambda1=20.3, lambda2=2.11, R1=0.25, R2=4.17):
 #: args). Another force model is one function here plus its name in the scene schema
 #: (``model.segregation_force``).
 DILUTE_FORCES = {"yennemadi": (alpha0_yennemadi, ("lambda1", "lambda2", "R1", "R2"))}
+#: force models of :data:`DILUTE_FORCES` that are affine in phi (``alpha0 = phi C(r) - 1`` for
+#: Yennemadi's): a solver evaluates them per pair as intercept + slope phi, both from the model
+#: itself (:attr:`SegregationPairs.affine_in_phi`), instead of the whole force at every face
+AFFINE_IN_PHI = frozenset({alpha0_yennemadi})
 
 
 def lift_factor(r, theta, A, B):
@@ -166,6 +170,16 @@ class SegregationPairs:
     antisymmetric: bool      # True: each unordered pair once, q_ba = -q_ab
 
     @functools.cached_property
+    def affine_in_phi(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(alpha0 at phi = 0, alpha0 at 1 minus at 0)`` per pair as (P, 1) columns, from the
+        force model itself, where it is affine in phi (:data:`AFFINE_IN_PHI`); else None."""
+        if self.force not in AFFINE_IN_PHI:
+            return None
+        ratio = self.ratio[:, None]
+        intercept = self.force(ratio, 0.0, *self.force_args)
+        return intercept, self.force(ratio, 1.0, *self.force_args) - intercept
+
+    @functools.cached_property
     def columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``ratio``, ``k0``, ``k1`` and ``sign lift`` as (P, 1) columns: what :func:`pair_alpha`
         broadcasts against the faces at every call, formed once."""
@@ -227,7 +241,13 @@ def pair_alpha(pairs: SegregationPairs, phi, F) -> np.ndarray:
         Size-group concentrations at the points (``groups @ f``).
     """
     ratio, k0, k1, signed_lift = pairs.columns
-    alpha = pairs.force(ratio, np.asarray(phi, dtype=float)[..., None, :], *pairs.force_args)
+    phi = np.asarray(phi, dtype=float)[..., None, :]
+    if pairs.affine_in_phi is not None:
+        intercept, slope = pairs.affine_in_phi
+        alpha = slope * phi
+        alpha += intercept
+    else:
+        alpha = pairs.force(ratio, phi, *pairs.force_args)
     alpha *= k0 + k1 * F[..., pairs.x_index, :]
     alpha *= signed_lift
     return alpha

@@ -94,3 +94,27 @@ def test_dilatancy_bound_and_diffusivity():
     dmix = closures.mixture_diameter(f, [2.0, 1.0])
     assert dmix[0] == 1.5
     assert closures.diffusivity(-0.2, dmix, 0.041)[0] == pytest.approx(0.041 * 0.2 * 2.25)
+
+
+def test_forces_declared_affine_in_phi_are_and_pair_alpha_takes_them_so():
+    """A force model in AFFINE_IN_PHI is evaluated per pair as intercept + slope phi: the
+    declaration must hold (at any ratio and phi), and pair_alpha must equal the model's own
+    evaluation at every face, lift and size-group factors included."""
+    import dataclasses
+
+    rng = np.random.default_rng(11)
+    params = dict(closures.YENNEMADI)
+    for force in closures.AFFINE_IN_PHI:
+        names = next(n for f, n in closures.DILUTE_FORCES.values() if f is force)
+        args = [params[k] for k in names]
+        r, phi = rng.uniform(1.0, 4.0, size=50), rng.uniform(0.3, 0.65, size=50)
+        zero, one = force(r, 0.0, *args), force(r, 1.0, *args)
+        np.testing.assert_allclose(force(r, phi, *args), zero + (one - zero) * phi, rtol=1e-13, atol=1e-13)
+    pairs = closures.segregation_pairs([2.0, 1.5, 1.0], params, theta=math.radians(25), lift={"A": 0.6, "B": 0.3})
+    assert pairs.affine_in_phi is not None
+    generic = dataclasses.replace(pairs, force=lambda r, phi, *a: pairs.force(r, phi, *a))   # not declared affine
+    assert generic.affine_in_phi is None
+    phi_faces = rng.uniform(0.5, 0.62, size=(2, 17))
+    F = rng.dirichlet(np.ones(3), size=(2, 17)).transpose(0, 2, 1)
+    np.testing.assert_allclose(closures.pair_alpha(pairs, phi_faces, F), closures.pair_alpha(generic, phi_faces, F),
+                               rtol=1e-13, atol=1e-14)
