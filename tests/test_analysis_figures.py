@@ -9,6 +9,13 @@ from analysis.__main__ import main
 from scene import load_parameter_set
 
 
+def binary_cases(tables, n: int, prefix: str = "c") -> list[dict]:
+    """``n`` model-only binary cases (L and S) as cases_figure takes them, all on the tables fixture's model."""
+    ts, prof = tables.model()
+    return [{"name": f"{prefix}{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts,
+             "profiles": prof} for k in range(n)]
+
+
 
 def test_species_colours_follow_the_paper():
     c = fg.species_colours(["M", "S", "L"], [1.5, 1.0, 2.0])
@@ -73,9 +80,7 @@ def test_fixed_layout_keeps_every_panel_inside_and_apart(tables, kind):
     """The many-panel figures skip tight_layout's extra draw: their fixed margins must still hold
     every panel's tick labels, axis labels (two lines in the profiles' first column) and title
     inside the figure, without two panels overlapping."""
-    ts, prof = tables.model()
-    cases = [{"name": f"tern-1.5-case{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts,
-              "profiles": prof} for k in range(5)]
+    cases = binary_cases(tables, 5, prefix="tern-1.5-case")
     fig = fg.cases_figure(kind, cases)
     renderer = fig.canvas.get_renderer()
     outer = fig.bbox
@@ -94,8 +99,7 @@ def test_fixed_layout_keeps_every_panel_inside_and_apart(tables, kind):
 
 def test_cases_figure_one_panel_per_case_and_overlays(tables, tmp_path):
     ts, prof = tables.model()
-    cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}
-             for k in range(4)]
+    cases = binary_cases(tables, 4)
     cases.append({"name": "one", "species": ["S"], "diameters": [1.0], "timeseries": ts.drop(columns="y_com_L"),
                   "profiles": prof.drop(columns="f_L")})
     fig = fg.cases_figure("ycom", cases)
@@ -118,9 +122,7 @@ def test_titles_at_the_top_are_where_matplotlib_would_place_them(tables, kind, m
     """Titles are set at y = 1 (fg.TITLE_Y) instead of matplotlib's automatic placement, which
     measures every panel's x ticks to clear any on top: the figures have none there, so the
     drawn pixels are the same."""
-    ts, prof = tables.model()
-    cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}
-             for k in range(4)]
+    cases = binary_cases(tables, 4)
 
     def pixels():
         fig = fg.cases_figure(kind, cases)
@@ -174,9 +176,7 @@ def test_saved_png_has_the_pixels_of_matplotlibs_own(tables, tmp_path, crop):
     matplotlib's own PNG output holds, pixel for pixel, at the same size and dpi."""
     from PIL import Image
 
-    ts, prof = tables.model()
-    cases = [{"name": f"c{k}", "species": ["L", "S"], "diameters": [2.0, 1.0], "timeseries": ts, "profiles": prof}
-             for k in range(2)]
+    cases = binary_cases(tables, 2)
     fig = fg.cases_figure("ycom", cases)
     fig.savefig(tmp_path / "matplotlib.png", dpi=120, bbox_inches="tight" if crop else None)
     (ours,) = fg.save(fig, tmp_path / "ours", ["png"], dpi=120, crop=crop)
