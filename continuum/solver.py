@@ -1,9 +1,10 @@
 """Time integration of the 1D model and its output tables.
 
 The semi-discrete system (:mod:`continuum.system`) is integrated by an integration strategy
-passed to :func:`run`: by default (:class:`BandedBDF`) scipy's variable-order BDF with a banded
-Jacobian that one batched right-hand side evaluation provides; :class:`DenseBDF` is the
-pdepe-style baseline (scipy's dense difference Jacobian). The observables of the tables come
+passed to :func:`run`: by default (:class:`BandedBDF`) variable-order BDF (scipy's method,
+:mod:`continuum.bdf`) with a banded Jacobian that one batched right-hand side evaluation
+provides; :class:`SparseBDF` is scipy's own BDF with the same Jacobian, :class:`DenseBDF` the
+pdepe-style baseline (scipy's BDF with its dense difference Jacobian). The observables of the tables come
 from :mod:`scene.observables`, the implementation the DEM analysis uses too. Outputs:
 ``timeseries.csv`` (t, h, v_avg, phi_avg, y_com_<species>) and ``profiles.csv``
 (t, y, phi, v, f_<species>), the layout the DEM analysis writes too, and ``run.json``
@@ -19,17 +20,13 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy import sparse
-from scipy.integrate import BDF, solve_ivp
-from scipy.integrate._ivp import bdf as scipy_bdf
-from scipy.linalg import lapack
 
 from scene import bulk_band
 from scene import observables
 from scene.flow import flow_window_refusal
 from scene.solids import solid_depth_at_rest
 
-from . import closures
+from . import bdf, closures
 from .grid import Grid
 from .initial import initial_fractions
 from .system import System, build_system
@@ -120,160 +117,31 @@ def output_times(scene, t0: float = 0.0) -> np.ndarray:
     return np.union1d(times, [scene.t_end])
 
 
-class BandValues:
-    """A Jacobian as its entries on the fixed band pattern of a :class:`BandedIterationMatrix`.
-
-    What :class:`BandBDF` hands scipy's BDF instead of a sparse matrix: BDF only forms
-    ``c * J`` and ``I - c J``, and scipy's sparse scalar product and constructors cost more
-    (~0.1 ms per Newton matrix) than the band LU itself.
-    """
-
-    __slots__ = ("data",)
-
-    def __init__(self, data: np.ndarray):
-        self.data = data
-
-    def __mul__(self, c):
-        return BandValues(c * self.data)
-
-    __rmul__ = __mul__
-
-
-class BandedIterationMatrix:
-    """``I - c J`` of a sparse Jacobian with a fixed banded pattern, factorised by LAPACK ``gbtrf``.
-
-    Stands in for the identity of scipy's :class:`~scipy.integrate.BDF` (which forms
-    ``self.I - c * J`` and hands it to ``self.lu``): ``self - cJ`` scatters the entries of
-    ``cJ`` (:class:`BandValues` on the pattern of the first Jacobian, or any sparse matrix
-    inside its band) into LAPACK's band storage through an index computed once, so one
-    factorisation costs ``O(n kl (kl + ku))`` and one solve ``O(n (kl + ku))`` instead of
-    SuperLU's general sparse LU (with its ordering and fill-in: 4 ms and 0.6 ms on the 896
-    unknowns of a ternary at 224 cells, against ~0.1 ms and ~0.03 ms here).
-
-    Parameters
-    ----------
-    J : scipy.sparse matrix (n, n)
-        A Jacobian of the pattern later ones share (csc).
-    """
-
-    def __init__(self, J):
-        J = sparse.csc_matrix(J)
-        n = J.shape[0]
-        cols = np.repeat(np.arange(n), np.diff(J.indptr))
-        rows = J.indices
-        self.n = n
-        self.kl = int(max(0, np.max(rows - cols, initial=0)))
-        self.ku = int(max(0, np.max(cols - rows, initial=0)))
-        self.ldab = 2 * self.kl + self.ku + 1
-        self.indices = J.indices.copy()
-        self.indptr = J.indptr.copy()
-        self.position = self._positions(rows, cols)
-        self.diagonal = np.arange(n) * self.ldab + self.kl + self.ku
-
-    def _positions(self, rows, cols):
-        """Flat index of entry (row, col) in the transposed (n, ldab) C-order band array."""
-        return cols * self.ldab + (self.kl + self.ku + rows - cols)
-
-    def band_values(self, J) -> BandValues:
-        """A Jacobian's entries on the pattern (a sparse matrix of another pattern is rearranged)."""
-        J = sparse.csc_matrix(J)
-        if J.nnz == self.position.size and np.array_equal(J.indices, self.indices) \
-                and np.array_equal(J.indptr, self.indptr):
-            return BandValues(J.data)
-        coo = J.tocoo()
-        if np.any(coo.row - coo.col > self.kl) or np.any(coo.col - coo.row > self.ku):
-            raise ValueError("the Jacobian left the band of the first one")
-        flat = np.zeros(self.n * self.ldab)
-        np.add.at(flat, self._positions(coo.row, coo.col), coo.data)
-        return BandValues(flat[self.position])
-
-    def __sub__(self, cJ):
-        """Band storage of ``I - cJ`` (the array that :meth:`factor` takes)."""
-        if not isinstance(cJ, BandValues):
-            cJ = self.band_values(cJ)
-        band_t = np.zeros((self.n, self.ldab))
-        flat = band_t.reshape(-1)
-        flat[self.position] = -cJ.data
-        flat[self.diagonal] += 1.0
-        return band_t
-
-    def factor(self, band_t):
-        """LU factors ``(lu, piv)`` of a band array from :meth:`__sub__` (LAPACK ``dgbtrf``)."""
-        lu, piv, info = lapack.dgbtrf(band_t.T, self.kl, self.ku, overwrite_ab=True)
-        if info < 0:
-            raise ValueError(f"dgbtrf: illegal argument {-info}")
-        # info > 0: an exact zero pivot; the solve gives inf/nan, which BDF treats as a failed
-        # Newton iteration (smaller step), as it does SuperLU's singular factor
-        return lu, piv
-
-    def solve(self, factors, b):
-        lu, piv = factors
-        x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv)
-        return x
-
-
-class BandBDF(BDF):
-    """scipy's variable-order BDF whose Newton matrix ``I - c J`` is factorised as a band
-    matrix (:class:`BandedIterationMatrix`); the method itself (orders, step control, Newton
-    iterations, Jacobian reuse) is scipy's, unchanged but for ``newton_iterations``: the
-    Newton iterations a step may take before it is cut (scipy's module constant, 4, which
-    also sets the step-size safety factor; held at this value during each of this solver's
-    steps only). Needs a callable sparse ``jac``; the Jacobians reach BDF as :class:`BandValues`."""
-
-    def __init__(self, fun, t0, y0, t_bound, newton_iterations: int = scipy_bdf.NEWTON_MAXITER, **options):
-        if int(newton_iterations) < 2:
-            # convergence is judged by the ratio of two successive corrections
-            raise ValueError(f"newton_iterations must be at least 2, got {newton_iterations}")
-        self.newton_iterations = int(newton_iterations)
-        super().__init__(fun, t0, y0, t_bound, **options)
-        if not sparse.issparse(self.J):
-            raise ValueError("BandBDF needs a sparse Jacobian")
-        band = BandedIterationMatrix(self.J)
-        sparse_jac = self.jac
-
-        def lu(A):
-            self.nlu += 1
-            return band.factor(A)
-
-        def jac(t, y):
-            return band.band_values(sparse_jac(t, y))
-
-        self.I, self.lu, self.solve_lu = band, lu, band.solve
-        self.jac, self.J = jac, band.band_values(self.J)
-
-    def _step_impl(self):
-        # scipy reads NEWTON_MAXITER from its module at each step: set for this step, restored after
-        saved = scipy_bdf.NEWTON_MAXITER
-        scipy_bdf.NEWTON_MAXITER = self.newton_iterations
-        try:
-            return super()._step_impl()
-        finally:
-            scipy_bdf.NEWTON_MAXITER = saved
-
-
 @dataclasses.dataclass(frozen=True)
 class BandedBDF:
-    """Integration strategy (the default): scipy's variable-order BDF with the system's
-    banded Jacobian, coloured columns from one batched RHS (:class:`continuum.system.ColouredJacobian`),
-    and a LAPACK band LU of the Newton matrix (:class:`BandBDF`)."""
+    """Integration strategy (the default): variable-order BDF (scipy's method, :func:`continuum.bdf.integrate`)
+    with the system's banded Jacobian, coloured columns from one batched RHS
+    (:class:`continuum.system.ColouredJacobian`), and a LAPACK band LU of the Newton matrix."""
 
     name = "BDF, banded coloured Jacobian, band LU"
     #: Newton iterations per step before BDF cuts it (scene ``model.numerics.newton_iterations``)
-    newton_iterations: int = scipy_bdf.NEWTON_MAXITER
+    newton_iterations: int = bdf.NEWTON_ITERATIONS
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
-        return solve_ivp(fun, t_span, y0, method=BandBDF, t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
-                         max_step=max_step, newton_iterations=self.newton_iterations)
+        return bdf.integrate(fun, jac, t_span, y0, t_eval, rtol, atol, max_step,
+                             newton_iterations=self.newton_iterations)
 
 
 @dataclasses.dataclass(frozen=True)
 class SparseBDF:
-    """scipy's BDF with the same banded coloured Jacobian but its general sparse LU (SuperLU):
-    the strategy before :class:`BandBDF`, kept as a reference."""
+    """scipy's BDF class with the same banded coloured Jacobian and its general sparse LU (SuperLU):
+    the strategy before the band LU, kept as the reference :mod:`continuum.bdf` is held to."""
 
     name = "BDF, banded coloured Jacobian, SuperLU"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
+        from scipy.integrate import solve_ivp   # here: scipy.integrate costs every model job's start 0.15 s
+
         return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
                          max_step=max_step)
 
@@ -286,6 +154,8 @@ class DenseBDF:
     name = "BDF, dense finite-difference Jacobian"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
+        from scipy.integrate import solve_ivp
+
         return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step)
 
 
@@ -305,7 +175,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
         Output times; default from ``scene.output``.
     integrator : callable, optional
         Integration strategy ``(fun, jac, t_span, y0, t_eval, rtol, atol, max_step) -> OdeResult``
-        (scipy's ``solve_ivp`` result: ``t, y, status, message, nfev, njev, nlu``); default
+        (a result with ``t, y, status, message, nfev, njev, nlu``, as scipy's ``solve_ivp``); default
         :class:`BandedBDF` with the scene's ``newton_iterations``, :class:`DenseBDF` is the
         pdepe-style baseline.
     """

@@ -216,7 +216,7 @@ def test_coloured_jacobian_is_the_column_by_column_difference_jacobian(model):
 def test_band_lu_of_the_newton_matrix_equals_a_dense_solve():
     from scipy import sparse
 
-    from continuum.solver import BandedIterationMatrix
+    from continuum.bdf import BandedIterationMatrix
 
     system = build_system(scene(cells=16))
     f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0 * xi, 0.4 - 0.2 * (xi - 0.5)]))
@@ -227,11 +227,11 @@ def test_band_lu_of_the_newton_matrix_equals_a_dense_solve():
     b = rng.normal(size=J.shape[0])
     for c in (0.01, 3.0):
         A = np.eye(J.shape[0]) - c * J.toarray()
-        x = band.solve(band.factor(band - c * J), b)
+        x = band.solve(band.factor(band.newton_matrix(c, band.band_values(J))), b)
         np.testing.assert_allclose(A @ x, b, rtol=0, atol=1e-10 * np.abs(b).max() * np.linalg.cond(A))
         # a matrix of another pattern (here: entries dropped) goes through the general scatter
         other = sparse.csc_matrix(J.multiply(sparse.csc_matrix(np.abs(J.toarray()) > 1e-3)))
-        x = band.solve(band.factor(band - c * other), b)
+        x = band.solve(band.factor(band.newton_matrix(c, band.band_values(other))), b)
         np.testing.assert_allclose((np.eye(J.shape[0]) - c * other.toarray()) @ x, b, rtol=0, atol=1e-8)
 
 
@@ -240,23 +240,21 @@ def test_band_bdf_equals_sparse_lu_bdf_and_conserves():
 
     sc = scene(cells=40, t_end=200)
     a, b = run(sc, integrator=BandedBDF()), run(sc, integrator=SparseBDF())
-    assert a.stats["steps"] == b.stats["steps"]                 # the same method, only the LU differs
+    # the same method (continuum.bdf is scipy's BDF written out), only the LU differs
+    for count in ("steps", "rhs_evaluations", "jacobian_evaluations", "lu_decompositions"):
+        assert a.stats[count] == b.stats[count], count
     assert np.max(np.abs(a.y_com() - b.y_com())) < 1e-9
     assert a.stats["sum_f_error"] < 1e-13 and a.stats["inventory_drift"] < 1e-13
     assert min(a.stats["f_min"]) >= 0.0 and max(a.stats["f_max"]) <= 1.0
 
 
-def test_newton_iterations_reach_bdf_and_leave_scipy_as_it_was():
+def test_newton_iterations_reach_bdf():
     """``model.numerics.newton_iterations`` is the cap BDF's Newton loop runs to: with two
     iterations (the fewest that can converge: the test needs a rate, the ratio of two
     corrections) more steps are cut, and the step-size safety factor is smaller, so the run
-    takes more steps than at scipy's 4 (and the same answer within the tolerance); scipy's
-    module constant is its own again afterwards."""
-    from scipy.integrate._ivp import bdf as scipy_bdf
-
+    takes more steps than at scipy's 4 (and the same answer within the tolerance)."""
     default = run(scene(cells=40, t_end=200))
     two = run(scene(cells=40, t_end=200, numerics={"cells": 40, "newton_iterations": 2}))
-    assert scipy_bdf.NEWTON_MAXITER == 4
     assert two.stats["steps"] > default.stats["steps"]
     assert np.max(np.abs(two.y_com() - default.y_com())) < 2e-2
     assert two.stats["sum_f_error"] < 1e-13 and two.stats["inventory_drift"] < 1e-13
