@@ -127,3 +127,16 @@ def test_a_jacobian_outside_the_first_band_is_refused():
     wider = A + sparse.csc_matrix(([1.0], ([0], [3])), shape=A.shape)
     with pytest.raises(ValueError, match="left the band"):
         band.band_values(wider)
+
+
+def test_the_model_does_not_import_scipy_integrate():
+    """What a model job imports: scipy.integrate (and with it scipy.optimize and scipy.special,
+    0.15-0.2 s of CPU per process) only for the reference strategies."""
+    import subprocess
+    import sys
+
+    code = ("import sys, continuum, continuum.cli, analysis.figures, analysis.compare\n"
+            "print(sorted({m.split('.')[1] for m in sys.modules if m.startswith('scipy.') and m.split('.')[1] in "
+            "('integrate', 'optimize', 'special')}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
