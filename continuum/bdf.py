@@ -5,11 +5,12 @@ NDF of orders 1-5 in the difference form of [1]; the same orders, step-size and 
 error estimate, Newton iteration and Jacobian reuse, step for step), written out for this
 solver's system: the Newton matrix ``I - c J`` of its banded Jacobian is factorised by LAPACK's
 band LU (:class:`BandedIterationMatrix`), and output times are filled from each step's
-interpolant, as :func:`scipy.integrate.solve_ivp` does. Why not scipy's class itself: its
-per-step bookkeeping (sparse wrappers, ``solve_ivp``'s dispatch) was a sixth of a
-136-cell tern-1.5 run, and ``import scipy.integrate`` (which pulls in ``scipy.optimize`` and
-``scipy.special``) a sixth of every model job's start. ``tests/test_continuum_bdf.py`` holds it
-to scipy's class on the model and on problems with known solutions.
+interpolant, as :func:`scipy.integrate.solve_ivp` does. Why not scipy's class itself: the
+wrappers around it (``solve_ivp``'s and ``OdeSolver``'s, the sparse matrices passed through its
+Jacobian wrapper) cost 4 % of a 136-cell tern-1.5 run (``benchmarks/continuum_speed.py
+--same-numerics``), and ``import scipy.integrate`` (which pulls in ``scipy.optimize`` and
+``scipy.special``) 0.15 s of CPU of every model job's start. ``tests/test_continuum_bdf.py``
+holds it to scipy's class (the same counts and states) and to problems with known solutions.
 
 [1] L. F. Shampine, M. W. Reichelt, "The MATLAB ODE Suite", SIAM J. Sci. Comput. 18 (1997).
 """
@@ -17,7 +18,6 @@ to scipy's class on the model and on problems with known solutions.
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 from scipy import sparse
@@ -210,7 +210,8 @@ def integrate(fun, jac, t_span, y0, t_eval, rtol: float, atol, max_step: float =
         Start and end, end after start.
     y0 : array (n,)
     t_eval : array
-        Increasing output times in ``t_span``.
+        Increasing output times in ``t_span``; the states there come from the interpolant of
+        the step that covers each (``t0`` from the first step's).
     rtol, atol : float (atol also per component)
         Local error tolerances (``atol + rtol |y|``), as scipy's.
     max_step : float
@@ -325,7 +326,7 @@ def integrate(fun, jac, t_span, y0, t_eval, rtol: float, atol, max_step: float =
         if status is not None:
             break
         n_equal_steps += 1
-        t_old, t, y = t, t_new, y_new
+        t = t_new
         # the differences of the new interpolating polynomial (d = D^{k+1} y_n)
         D[order + 2] = d - D[order + 1]
         D[order + 1] = d
