@@ -72,5 +72,11 @@ def freeze_imports() -> None:
     and matplotlib (some 130 000 the collector tracks) live until the process exits, yet
     every full collection traverses them again: those a figure's thousands of artists
     trigger, and the ones at interpreter exit. Objects made later are collected as before.
+
+    The collector is enabled again here: a job script disables it before its first import
+    (``gc.disable()``), since the collections the imports themselves trigger walk the same
+    growing heap again and again (a model job's imports 0.85 s of CPU instead of 0.95 s, medians
+    of ten alternating runs, by hand).
     """
     gc.freeze()
+    gc.enable()

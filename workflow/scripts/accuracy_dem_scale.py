@@ -1,9 +1,13 @@
 """The small-scale DEM run of a scene against a larger box, the paper's depth (with and without
 start-up shear) and a second seed, with DEM costs; and the verdicts' small-scale terms."""
 
-import json
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

@@ -1,8 +1,12 @@
 """One row per stiff/extreme DEM suite case: outcome, time step, steps, wall time, conservation, f bounds."""
 
-import json
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

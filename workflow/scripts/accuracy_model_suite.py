@@ -1,8 +1,12 @@
 """Run every case of the stiff/extreme model suite at its own grid and t_end; one row per case."""
 
-import json
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

@@ -1,6 +1,10 @@
 """Gather per-case tables of the accuracy study into one CSV (work-precision or DEM suite rows)."""
 
-import sys
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

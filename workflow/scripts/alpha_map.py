@@ -1,6 +1,10 @@
 """Map of the medium species' net upward force alpha_M(f_L, f_S) with its zero contour (paper fig. 7)."""
 
-import sys
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

@@ -5,9 +5,13 @@ values of c, each holding the DEM layer's material (h_min = solid depth / phi_ma
 minimises the misfit of y_com_i(t) - y_com_i(0) over species and DEM frames (bounded Brent).
 """
 
-import json
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

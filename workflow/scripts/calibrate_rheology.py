@@ -5,8 +5,12 @@ Too few steady angles: no fit is written (the reason goes to results/calibration
 and the log), and the job fails, so no comparison runs on an unfitted set.
 """
 
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

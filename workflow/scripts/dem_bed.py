@@ -1,8 +1,12 @@
 """Settle one shared bed (rule dem_bed): write its settle-only deck and run it on one rank."""
 
-import json
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 log = open(snakemake.log[0], "w", buffering=1)
 sys.stderr = log

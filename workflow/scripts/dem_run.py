@@ -7,12 +7,16 @@ with its wall time (to SLURM's SIGTERM at the limit, else to its last output lin
 ``complete.json`` carries the cost of all.
 """
 
-import json
-import os
-import signal
-import sys
-import time
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import os  # noqa: E402
+import signal  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 log = open(snakemake.log[0], "a", buffering=1)
 sys.stderr = log

@@ -3,9 +3,13 @@ its timeseries at the model's output times and its profiles at the DEM's bins an
 times (analysis.compare.model_at_dem, as the comparison evaluates the model), from the same
 solves."""
 
-import json
-import sys
-import time
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

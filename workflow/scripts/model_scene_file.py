@@ -1,7 +1,11 @@
 """The model-only cases of one scene file: resolved scenes, runs, panel figures, overlays."""
 
-import sys
-import time
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
+import time  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 _clock = {"start": time.process_time()}

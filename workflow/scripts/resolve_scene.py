@@ -6,7 +6,11 @@ validated at DAG time; a refit that breaks it (e.g. moves the angle out of the s
 window) stops here with the same one-line message. scene.write_scene writes all or nothing.
 """
 
-import sys
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

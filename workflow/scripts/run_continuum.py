@@ -1,6 +1,10 @@
 """Run the continuum model of a DEM case: matched to its DEM layer, restarted from DEM, or with a model option."""
 
-import sys
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

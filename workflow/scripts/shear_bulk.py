@@ -1,8 +1,12 @@
 """One shear case over its steady window: binned as a calibration chute with its wall record, or
 (Lees-Edwards) its global stress record."""
 
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

@@ -1,9 +1,13 @@
 """The joint fit's figure: chute and shear case points (mixtures drawn, not fitted), residuals below."""
 
-import sys
-from pathlib import Path
+import gc
 
-import pandas as pd
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pandas as pd  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

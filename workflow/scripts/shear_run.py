@@ -1,9 +1,13 @@
 """Write the deck of one shear seed and run it; complete.json = dem.json of the finished run."""
 
-import json
-import shutil
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import shutil  # noqa: E402
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 log = open(snakemake.log[0], "w", buffering=1)
 sys.stderr = log

@@ -1,6 +1,10 @@
 """Write the resolved shear scene of a case (every default, the derived wall velocity and t_end)."""
 
-import sys
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

@@ -1,7 +1,11 @@
 """Summary table of DEM-vs-model errors over all DEM cases."""
 
-import sys
-from pathlib import Path
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

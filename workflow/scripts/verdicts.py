@@ -1,6 +1,10 @@
 """All verdicts in one table (results/verdicts.csv) and one page (results/verdicts.html)."""
 
-import sys
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import sys  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 

@@ -1,7 +1,11 @@
 """Verdicts of one DEM case per observable, and its band figure (analysis.verdicts)."""
 
-import json
-import sys
+import gc
+
+gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+
+import json  # noqa: E402
+import sys  # noqa: E402
 
 sys.stderr = open(snakemake.log[0], "w")
 
