@@ -190,7 +190,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     y0 = system.pack(f0, v0)
     times = output_times(scene, t0) if t_eval is None else np.asarray(t_eval, dtype=float)
     num = scene.model["numerics"]
-    counter = {"rhs": 0, "jac": 0, "t": t0, "steps": 0}
+    counter = {"rhs": 0, "t": t0, "steps": 0}
     # phi of the last state evaluated: where the next dilatancy sweeps start (a warm start)
     last = {"phi_c": None}
     # phi at the latest evaluation at each time the integration stepped to (the last Newton
@@ -209,15 +209,15 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
         out, fl = system.rhs(y, return_fields=True, start=last["phi_c"])
         last["phi_c"] = fl["phi_c"]
         if system.field_model.nonlocal_fields:
-            if not step_phi["t"] or t > step_phi["t"][-1]:
+            # the last time recorded is the furthest reached, counter["t"]
+            if new_step or not step_phi["t"]:
                 step_phi["t"].append(t)
                 step_phi["phi_c"].append(fl["phi_c"])
-            elif t == step_phi["t"][-1]:
+            elif t == counter["t"]:
                 step_phi["phi_c"][-1] = fl["phi_c"]
         return out
 
     def jac(t, y):
-        counter["jac"] += 1
         return system.jacobian(y, start=last["phi_c"])
 
     start = time.perf_counter()
