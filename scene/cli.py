@@ -75,8 +75,8 @@ def freeze_imports() -> None:
 
     The collector is enabled again here: a job script disables it before its first import
     (``gc.disable()``), since the collections the imports themselves trigger walk the same
-    growing heap again and again (a model job's imports 0.85 s of CPU instead of 0.95 s, medians
-    of ten alternating runs, by hand).
+    growing heap again and again (the 13 model jobs' imports 7.7-9.1 s of CPU instead of
+    9.0-10.5 s: ``benchmarks/continuum_target.py --against 5eb8414``, README).
     """
     gc.freeze()
     gc.enable()
