@@ -53,3 +53,36 @@ def stretched_grid(cells: int, refinement: float = 1.0) -> Grid:
     xi = s - delta * np.sin(2.0 * np.pi * s) / (2.0 * np.pi)
     xi[0], xi[-1] = 0.0, 1.0
     return Grid(faces=xi)
+
+
+def face_reconstruction(grid: Grid) -> tuple[np.ndarray, np.ndarray]:
+    """Fourth-order face value and gradient of cell averages at the faces ``2..cells-2``.
+
+    At face ``j`` the cubic whose averages over cells ``j-2 .. j+1`` are the cell values has
+    the value ``sum_c value_weights[j-2, c] f[j-2+c]`` and the gradient (``d/dxi``)
+    ``sum_c gradient_weights[j-2, c] f[j-2+c]`` there: the derivatives of the quartic through
+    the cumulative integral at the five faces ``j-2 .. j+2``. On a uniform grid of width
+    ``dx`` these are ``(-1, 7, 7, -1)/12`` and ``(1, -15, 15, -1)/(12 dx)``.
+
+    Returns
+    -------
+    value_weights, gradient_weights : ndarray, shape (cells - 3, 4)
+    """
+    nc = grid.cells
+    if nc < 4:
+        raise ValueError("a fourth-order face reconstruction needs at least 4 cells")
+    x = grid.faces
+    j = np.arange(2, nc - 1)
+    scale = grid.widths[j][:, None]
+    s = (x[j[:, None] + np.arange(-2, 3)] - x[j][:, None]) / scale          # (F, 5) local face positions
+    vandermonde = s[:, :, None] ** np.arange(5)                               # V[m, p] = s_m^p
+    inverse = np.linalg.inv(vandermonde)                                      # coefficients = inv @ F_m
+    d1 = inverse[:, 1, :]                                                     # P'(0) per F_m
+    d2 = 2.0 * inverse[:, 2, :]                                               # P''(0) per F_m
+    widths = grid.widths[j[:, None] + np.arange(-2, 2)]                       # (F, 4) stencil widths
+    # F_m = sum_{c < m} f_c w_c: the weight of cell c is w_c sum_{m > c} L_m
+    tail1 = np.cumsum(d1[:, ::-1], axis=1)[:, ::-1][:, 1:]
+    tail2 = np.cumsum(d2[:, ::-1], axis=1)[:, ::-1][:, 1:]
+    value_weights = widths * tail1 / scale
+    gradient_weights = widths * tail2 / scale ** 2
+    return value_weights, gradient_weights

@@ -15,7 +15,8 @@ shear stress); this module only places them on faces and cells. It is split by c
   rates, I, mu) on faces and cells;
 - :class:`SpeciesTransport`: the face fluxes of the species and their rates of change;
 - :func:`momentum_rate`: the velocity's rate of change;
-- :class:`ColouredJacobian`: the banded finite-difference Jacobian.
+- :class:`ColouredJacobian`: the banded finite-difference Jacobian (columns coloured by cell mod 3,
+  or mod 5 for the fourth-order exchanges).
 
 Species (``df_i/dt = -(1/h) d/dxi (J_i^seg + J_i^diff)``, zero flux at base and surface).
 With ``sum_j f_j = 1`` the flux of species i is a sum of pair exchanges,
@@ -33,7 +34,13 @@ is large (the top cells, where u/D ~ 1/P), takes from a cell only what the cell 
 (so f_i >= 0), and is antisymmetric in (i, j): ``sum_i J_i = 0`` exactly, so ``sum_i f_i``
 and every inventory are kept to round-off. At uniform f it is the closure flux
 ``closures.segregation_flux`` exactly (``B(-x) - B(x) = x``); at vanishing Pe it tends to
-that flux plus ``-D df_i/dy``.
+that flux plus ``-D df_i/dy``. With ``model.numerics.face_order: 4`` the exchanges of faces
+2..nc-2 are blended towards the central exchange of fourth-order face values and gradients
+(:func:`blend_fourth_order`): fourth order in the bulk, SG at large Pe and next to (nearly)
+empty cells, so positivity and conservation stay; one cell's rate then depends on two cells on
+either side (a five-cell Jacobian stencil). It pays where the transport at a sharp interface
+dominates the error (the layered starts: 8-9x less y_com error at 288 cells); elsewhere the
+second-order fields (phi, P, the velocity) keep the scheme second order overall.
 
 Momentum (``phi dv/dt = phi sin(theta) + (1/h) dtau/dxi``): ``tau = mu(I) P gd/|gd|_eps`` at
 faces, ``v = 0`` at the base, ``tau = 0`` at the surface. ``|gd|_eps = sqrt(gd^2 + eps^2)``
@@ -69,8 +76,13 @@ from . import closures
 from .grid import Grid
 
 
-def sg_exchange(pe, d_over_dy, up, down):
-    """Scharfetter-Gummel pair exchange ``(D/dy) [B(-Pe) up - B(Pe) down]``, ``B(x) = x/(exp(x) - 1)``.
+#: ``r = f_a,k f_b,k+1 f_a,k+1 f_b,k`` of a face at which the fourth-order correction has half
+#: its weight (both species of the pair at about 1 % in the face's cells)
+FOURTH_ORDER_FADE = 1e-4
+
+
+def sg_bracket(pe, up, down):
+    """Scharfetter-Gummel pair exchange over ``D/dy``: ``B(-Pe) up - B(Pe) down``, ``B(x) = x/(exp(x) - 1)``.
 
     ``up = f_a,k f_b,k+1`` moves species a up, ``down = f_a,k+1 f_b,k`` moves it down. With
     ``Bs = B(|Pe|)`` (the small weight) and ``B(-|Pe|) = Bs + |Pe|`` the bracket is
@@ -79,7 +91,50 @@ def sg_exchange(pe, d_over_dy, up, down):
     """
     ax = np.maximum(np.abs(pe), 1e-300)          # B(1e-300) = 1 to round-off; Pe = 0 for equal sizes
     bs = ax / np.expm1(np.minimum(ax, 700.0))    # B(|Pe|), 0 to round-off beyond |Pe| = 700
-    return d_over_dy * (bs * (up - down) + pe * np.where(pe > 0.0, up, down))
+    return bs * (up - down) + pe * np.where(pe > 0.0, up, down)
+
+
+def blend_fourth_order(bracket, f, pe, up, down, pairs, weights, fade: float = FOURTH_ORDER_FADE):
+    """Move the SG brackets of faces 2..nc-2 towards the fourth-order central pair exchange, in place.
+
+    The central bracket ``Pe f_a f_b - dy (f_b df_a/dy - f_a df_b/dy)`` takes the face values and
+    gradients of the cubic through four cell averages (``weights``, ``(4, 2, 1, nc-3)``: for each
+    cell of the stencil the weights of the value and of the gradient times the centre spacing,
+    :func:`continuum.grid.face_reconstruction`). Its weight
+    ``w = r/(r + fade) / (1 + (Pe/2)^4)``, ``r = up down``, is 1 to ``O(Pe^4)`` in the
+    bulk, where the cell Peclet number is small, so the scheme is fourth order there; it falls to
+    SG (upwinding) where Pe is large (the top cells) and where a cell of the face holds (almost)
+    none of either species, so that no correction takes from an empty cell: ``f_a, k = 0`` makes
+    ``w = 0`` at both faces of cell k, and f stays non-negative as with SG alone. A sum of pair
+    exchanges, it keeps ``sum_i J_i = 0`` and every inventory as SG does. ``fade = 0``: no fade (tests).
+    """
+    nc = f.shape[-1]
+    inner = (Ellipsis, slice(1, nc - 2))          # faces 2..nc-2 among the interior faces 1..nc-1
+    # values and gradients side by side, (..., 2, N, nc-3): half the calls of two sums
+    both = weights[0] * f[..., None, :, 0:nc - 3]
+    for c in range(1, 4):
+        both += weights[c] * f[..., None, :, c:nc - 3 + c]
+    values, gradients = both[..., 0, :, :], both[..., 1, :, :]
+    va, vb = values[..., pairs.a, :], values[..., pairs.b, :]
+    central = va * vb
+    central *= pe[inner]
+    central -= vb * gradients[..., pairs.a, :]
+    central += va * gradients[..., pairs.b, :]
+    pe2 = pe[inner] * pe[inner]
+    pe2 *= pe2
+    pe2 *= 1.0 / 16.0
+    pe2 += 1.0
+    if fade:
+        r = up[inner] * down[inner]
+        weight = r + fade
+        weight *= pe2
+        np.divide(r, weight, out=weight)
+    else:
+        weight = np.reciprocal(pe2, out=pe2)
+    central -= bracket[inner]
+    central *= weight
+    bracket[inner] += central
+    return bracket
 
 
 # --------------------------------------------------------------------------------------
@@ -384,6 +439,13 @@ class SpeciesTransport:
     b: float                      # diffusivity coefficient
     pairs: closures.SegregationPairs
     groups: np.ndarray
+    #: 2: Scharfetter-Gummel exchanges; 4: blended towards the fourth-order central exchange
+    face_order: int = 2
+
+    @property
+    def halo(self) -> int:
+        """Cells on either side that one cell's rate depends on."""
+        return 2 if self.face_order == 4 else 1
 
     @functools.cached_property
     def scatter(self) -> np.ndarray:
@@ -421,10 +483,24 @@ class SpeciesTransport:
         pe *= self.velocity_scale
         pe *= (closures.segregation_mobility(rate, mu, P) * dy / D)[..., None, :]
         fa, fb = f[..., pr.a, :], f[..., pr.b, :]
-        q = sg_exchange(pe, d_over_dy[..., None, :], fa[..., :-1] * fb[..., 1:], fa[..., 1:] * fb[..., :-1])
+        up, down = fa[..., :-1] * fb[..., 1:], fa[..., 1:] * fb[..., :-1]
+        q = sg_bracket(pe, up, down)
+        if self.face_order == 4:
+            blend_fourth_order(q, f, pe, up, down, pr, self.reconstruction)
+        q = d_over_dy[..., None, :] * q
         J = np.zeros(f.shape[:-1] + (f.shape[-1] + 1,))
         np.matmul(self.scatter, q, out=J[..., 1:-1])
         return J
+
+    @functools.cached_property
+    def reconstruction(self) -> np.ndarray:
+        """Face-value and (times the centre spacing) face-gradient weights of faces 2..nc-2, ``(4, 2, 1, nc-3)``
+        (:func:`blend_fourth_order`)."""
+        from .grid import face_reconstruction
+
+        value_weights, gradient_weights = face_reconstruction(self.geometry.grid)
+        gradient_weights = gradient_weights * self.geometry.grid.spacing[2:-1, None]
+        return np.ascontiguousarray(np.stack([value_weights.T, gradient_weights.T], axis=1)[:, :, None, :])
 
     def rates(self, f, fl) -> np.ndarray:
         """``df_i/dt`` per cell, ``(..., N, nc)``."""
@@ -541,7 +617,8 @@ class ColouredJacobian:
     """Banded finite-difference Jacobian of a :class:`System` from one batched RHS evaluation.
 
     Columns are coloured by (cell mod 3, variable), so ``3 n_vars`` perturbed states give
-    every entry; the unperturbed state rides in the same batch. Nonlocal fields (pressure and
+    every entry (mod 5 and ``5 n_vars`` with the fourth-order exchanges, whose cells reach two
+    cells either side: :attr:`SpeciesTransport.halo`); the unperturbed state rides in the same batch. Nonlocal fields (pressure and
     layer height of :class:`Dilatant`) are frozen at ``y``'s values: the weak nonlocal
     coupling through dilatancy is left out, which changes Newton's convergence rate, not the
     solution.
@@ -557,16 +634,18 @@ class ColouredJacobian:
         nv, nc = system.n_vars, system.grid.cells
         n = nv * nc
         cols_all = np.arange(n)
-        self.column_color = (cols_all // nv % 3) * nv + cols_all % nv
-        # column j (cell j // nv) holds the rows of its own and the neighbouring cells, in order
+        halo = system.transport.halo
+        width = 2 * halo + 1
+        self.column_color = (cols_all // nv % width) * nv + cols_all % nv
+        # column j (cell j // nv) holds the rows of the cells within the halo, in order
         cell = cols_all // nv
-        lo = np.maximum(cell - 1, 0) * nv
-        count = (np.minimum(cell + 1, nc - 1) + 1) * nv - lo
+        lo = np.maximum(cell - halo, 0) * nv
+        count = (np.minimum(cell + halo, nc - 1) + 1) * nv - lo
         self.cols = np.repeat(cols_all, count)
         first = np.cumsum(count) - count
         self.rows = np.repeat(lo, count) + np.arange(self.cols.size) - np.repeat(first, count)
         self.row_color = self.column_color[self.cols]
-        self.colors = 3 * nv
+        self.colors = width * nv
         self.shape = (n, n)
         # the CSC structure once (the pattern is column-major already: sorted by column, then row)
         self.indices = self.rows.astype(np.int32)
@@ -645,6 +724,7 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
     pairs = closures.segregation_pairs(d, params, scene.theta, lift, pair_rows,
                                        model=model["segregation_force"])
     transport = SpeciesTransport(geometry=geometry, diameters=d, theta=scene.theta, c=float(params["c"]),
-                                 b=float(params["b"]), pairs=pairs, groups=groups)
+                                 b=float(params["b"]), pairs=pairs, groups=groups,
+                                 face_order=num["face_order"])
     return System(grid=grid, diameters=d, theta=scene.theta, params=params, h_min=h_min, field_model=field_model,
                   transport=transport, evolved=evolved, left_out=left_out)

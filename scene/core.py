@@ -823,6 +823,7 @@ def _whole_numbers(data: dict) -> None:
     num = data["model"]["numerics"]
     num["cells"] = int(num["cells"])
     num["newton_iterations"] = int(num["newton_iterations"])
+    num["face_order"] = int(num["face_order"])
     if data["dem"] is not None:
         dem = data["dem"]
         dem["mpi_ranks"] = int(dem["mpi_ranks"])

@@ -164,6 +164,8 @@ SCENE_CASES = [
      "must lie in 2..20"),
     ("newton-fractional", MODEL, {"model": {"numerics": {"newton_iterations": 2.5}}}, [],
      "model.numerics.newton_iterations", "not of type 'integer'"),
+    ("face-order-three", MODEL, {"model": {"numerics": {"face_order": 3}}}, [], "model.numerics.face_order",
+     "3 is not one of [2, 4]"),
     ("numerics-unknown-field", MODEL, {"model": {"numerics": {"grid": 3}}}, [], "model.numerics.grid", "unknown field"),
     ("velocity-unknown", MODEL, {"model": {"velocity": "fast"}}, [], "model.velocity", "is not one of"),
     ("dilatancy-string", MODEL, {"model": {"dilatancy": "yes"}}, [], "model.dilatancy", "not of type 'boolean'"),

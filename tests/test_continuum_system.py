@@ -181,18 +181,22 @@ def test_dilatancy_sweep_tolerance_follows_the_integration_tolerance():
     assert build_system(sc).field_model.sweep_tolerance == pytest.approx(1e-11)
 
 
-@pytest.mark.parametrize("model", [{}, {"evolve": ["L", "S"]}, {"velocity": "steady"}, {"dilatancy": False}])
+@pytest.mark.parametrize("model", [{}, {"evolve": ["L", "S"]}, {"velocity": "steady"}, {"dilatancy": False},
+                                   {"numerics": {"cells": 12, "face_order": 4}}])
 def test_coloured_jacobian_is_the_column_by_column_difference_jacobian(model):
     """The banded Jacobian from one batched RHS equals the difference Jacobian formed one
     column at a time (with the same frozen h and P), and its pattern is every (row, column)
-    of the same or a neighbouring cell, column by column, rows in order: nothing else is
-    nonzero."""
+    of the same or a neighbouring cell (two on either side with the fourth-order exchanges),
+    column by column, rows in order: nothing else is nonzero."""
     system = build_system(scene(cells=9, **model))
-    f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0 * xi, 0.4 - 0.2 * (xi - 0.5)]))
+    f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0.1 * np.sin(6 * xi),
+                                              0.4 - 0.2 * (xi - 0.5) - 0.1 * np.sin(6 * xi)]))
     y = system.pack(f, v)
     colouring = system.colouring
     nv, nc = system.n_vars, system.grid.cells
-    expected = [(r, c) for c in range(nv * nc) for r in range(nv * nc) if abs(r // nv - c // nv) <= 1]
+    halo = system.transport.halo
+    assert colouring.colors == (2 * halo + 1) * nv
+    expected = [(r, c) for c in range(nv * nc) for r in range(nv * nc) if abs(r // nv - c // nv) <= halo]
     assert list(zip(colouring.rows.tolist(), colouring.cols.tolist())) == expected
     J = system.jacobian(y).toarray()
     model_ = system.field_model
@@ -210,6 +214,8 @@ def test_coloured_jacobian_is_the_column_by_column_difference_jacobian(model):
     outside = np.ones_like(J, dtype=bool)
     outside[colouring.rows, colouring.cols] = False
     assert np.all(dense[outside] == 0.0) and np.all(J[outside] == 0.0)
+    distance = np.abs(np.arange(y.size)[:, None] // nv - np.arange(y.size)[None, :] // nv)
+    assert np.abs(dense[distance == halo]).max() > 1e-5 * np.abs(dense).max()      # the whole stencil is used
     np.testing.assert_allclose(J, dense, rtol=0, atol=1e-9 * np.abs(dense).max())
 
 

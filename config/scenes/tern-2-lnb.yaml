@@ -11,15 +11,17 @@ theta: 25
 init: lnb
 depth: 28
 t_end: 5000
-# 288 uniform cells instead of the default 224 refined towards the surface: the sharp
-# large-near-base start keeps the y_com error grid-limited (it grows through the slow inversion,
-# largest at t = 950-1000), and the interface crosses the whole depth: 1.2e-3 d_s against a
-# 1152-cell rtol-1e-7 run instead of 4.1e-3, for 0.87 of the CPU of the code and defaults of #16's
-# filing (0.45 s; `python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default
-# --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00 --scene tern-2-lnb
-# --cells 288 --refinement 1`); refinement 2 at 288 cells: 1.9e-3; 576 cells at refinement 2:
-# 4.0e-4, at 1.8x (README "Speed and accuracy")
-model: {numerics: {cells: 288, surface_refinement: 1}}
+# 288 uniform cells (the default 224 are refined towards the surface; here the interface crosses
+# the whole depth) with fourth-order face exchanges (face_order 4): the sharp large-near-base start
+# keeps the y_com error limited by the species transport at the interface, which SG's second
+# order leaves at 1.3e-3 d_s, fourth order at 1.6e-4 (against a 1152-cell fourth-order rtol-1e-7 run),
+# and rtol 5e-4 costs no accuracy (the space error dominates; at 1e-3 the late long steps' time
+# error reached 4e-4 at 336 cells on tern-2-lnb): CPU 0.85 of the code and
+# defaults of #16's filing (`python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default
+# 288:1:1e-4:4:2 --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00
+# --scene tern-2-lnb`; README "Speed and accuracy"). 288 is a multiple of 3: the layers' interfaces
+# start on faces (304-352 cells, which cut a cell, leave 5-7e-4 on tern-3-lnb)
+model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-4, atol: 5.0e-7}}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 # the base: two layers of spheres as large as the largest species, not the paper's single layer
 # of d_s spheres, on which this layer (large spheres on the base) slid at 32 % of v_avg against

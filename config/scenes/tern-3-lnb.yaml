@@ -12,15 +12,17 @@ theta: 25
 init: lnb
 depth: 50
 t_end: 1000
-# 288 uniform cells instead of the default 224 refined towards the surface: the sharp
-# large-near-base start keeps the y_com error grid-limited (it grows through the slow inversion,
-# largest at t = 950-1000), and the interface crosses the whole depth: 2.5e-3 d_s against a
-# 1152-cell rtol-1e-7 run instead of 7.6e-3, for 0.83 of the CPU of the code and defaults of #16's
-# filing (0.32 s; `python3 benchmarks/continuum_grid.py config/scenes/tern-3-lnb.yaml default
-# --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00 --scene tern-3-lnb
-# --cells 288 --refinement 1`); refinement 2 at 288 cells: 3.5e-3; 576 cells at refinement 2:
-# 7.3e-4 (README "Speed and accuracy")
-model: {numerics: {cells: 288, surface_refinement: 1}}
+# 288 uniform cells (the default 224 are refined towards the surface; here the interface crosses
+# the whole depth) with fourth-order face exchanges (face_order 4): the sharp large-near-base start
+# keeps the y_com error limited by the species transport at the interface, which SG's second
+# order leaves at 2.7e-3 d_s, fourth order at 3.0e-4 (against a 1152-cell fourth-order rtol-1e-7 run),
+# and rtol 5e-4 costs no accuracy (the space error dominates; at 1e-3 the late long steps' time
+# error reached 4e-4 at 336 cells on tern-2-lnb): CPU 0.81 of the code and
+# defaults of #16's filing (`python3 benchmarks/continuum_grid.py config/scenes/tern-3-lnb.yaml default
+# 288:1:1e-4:4:2 --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00
+# --scene tern-3-lnb`; README "Speed and accuracy"). 288 is a multiple of 3: the layers' interfaces
+# start on faces (304-352 cells, which cut a cell, leave 5-7e-4 on tern-3-lnb)
+model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-4, atol: 5.0e-7}}
 output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
 # small variant: 12 x 12 base (4 large diameters), 30 d_s deep (at 15-22 d_s the settled 3:2:1
 # layer does not flow at 25 deg), to t = 300
