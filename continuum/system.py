@@ -39,7 +39,7 @@ that flux plus ``-D df_i/dy``. With ``model.numerics.face_order: 4`` the exchang
 (:func:`blend_fourth_order`): fourth order in the bulk, SG at large Pe and next to (nearly)
 empty cells, so positivity and conservation stay; one cell's rate then depends on two cells on
 either side (a five-cell Jacobian stencil). It pays where the transport at a sharp interface
-dominates the error (the layered starts: 8-9x less y_com error at 288 cells); elsewhere the
+dominates the error (the layered starts: about 8x less y_com error at 288 cells); elsewhere the
 second-order fields (phi, P, the velocity) keep the scheme second order overall.
 
 Momentum (``phi dv/dt = phi sin(theta) + (1/h) dtau/dxi``): ``tau = mu(I) P gd/|gd|_eps`` at
@@ -76,7 +76,7 @@ from . import closures
 from .grid import Grid
 
 
-#: ``r = f_a,k f_b,k+1 f_a,k+1 f_b,k`` of a face at which the fourth-order correction has half
+#: ``r = F_a,k F_b,k+1 F_a,k+1 F_b,k`` of a face at which the fourth-order correction has half
 #: its weight (both species of the pair at about 1 % in the face's cells)
 FOURTH_ORDER_FADE = 1e-4
 
@@ -94,19 +94,23 @@ def sg_bracket(pe, up, down):
     return bs * (up - down) + pe * np.where(pe > 0.0, up, down)
 
 
-def blend_fourth_order(bracket, f, pe, up, down, pairs, weights, fade: float = FOURTH_ORDER_FADE):
+def blend_fourth_order(bracket, f, pe, occupancy, pairs, weights, fade: float = FOURTH_ORDER_FADE):
     """Move the SG brackets of faces 2..nc-2 towards the fourth-order central pair exchange, in place.
 
     The central bracket ``Pe f_a f_b - dy (f_b df_a/dy - f_a df_b/dy)`` takes the face values and
     gradients of the cubic through four cell averages (``weights``, ``(4, 2, 1, nc-3)``: for each
     cell of the stencil the weights of the value and of the gradient times the centre spacing,
     :func:`continuum.grid.face_reconstruction`). Its weight
-    ``w = r/(r + fade) / (1 + (Pe/2)^4)``, ``r = up down``, is 1 to ``O(Pe^4)`` in the
-    bulk, where the cell Peclet number is small, so the scheme is fourth order there; it falls to
-    SG (upwinding) where Pe is large (the top cells) and where a cell of the face holds (almost)
-    none of either species, so that no correction takes from an empty cell: ``f_a, k = 0`` makes
-    ``w = 0`` at both faces of cell k, and f stays non-negative as with SG alone. A sum of pair
-    exchanges, it keeps ``sum_i J_i = 0`` and every inventory as SG does. ``fade = 0``: no fade (tests).
+    ``w = r/(r + fade) / (1 + (Pe/2)^4)``, ``r`` = ``occupancy`` ``= F_a,k F_b,k+1 F_a,k+1 F_b,k``
+    at the interior faces (F the size-group concentrations, ``f`` itself unless species share a
+    size), is 1 to ``O(Pe^4)`` in the bulk, where the cell Peclet number is small, so the scheme is
+    fourth order there; it falls to SG (upwinding) where Pe is large (the top cells) and where a
+    cell of the face holds (almost) none of either material, so that no correction takes from an
+    empty cell: ``F_a,k = 0`` makes ``w = 0`` at both faces of cell k, and every material's f stays
+    non-negative as with SG alone. Species of one size share their weights, so they stay one
+    material (two halves of a species move as the whole; a tag without its material's company in a
+    cell is not kept >= 0 by the weight). A sum of pair exchanges, it keeps ``sum_i J_i = 0`` and
+    every inventory as SG does. ``fade = 0``: no fade (tests).
     """
     nc = f.shape[-1]
     inner = (Ellipsis, slice(1, nc - 2))          # faces 2..nc-2 among the interior faces 1..nc-1
@@ -125,7 +129,7 @@ def blend_fourth_order(bracket, f, pe, up, down, pairs, weights, fade: float = F
     pe2 *= 1.0 / 16.0
     pe2 += 1.0
     if fade:
-        r = up[inner] * down[inner]
+        r = occupancy[inner]
         weight = r + fade
         weight *= pe2
         np.divide(r, weight, out=weight)
@@ -486,7 +490,13 @@ class SpeciesTransport:
         up, down = fa[..., :-1] * fb[..., 1:], fa[..., 1:] * fb[..., :-1]
         q = sg_bracket(pe, up, down)
         if self.face_order == 4:
-            blend_fourth_order(q, f, pe, up, down, pr, self.reconstruction)
+            if self.groups_trivial:
+                occupancy = up * down
+            else:
+                Fc = np.matmul(self.groups, f)
+                Fa, Fb = Fc[..., pr.a, :], Fc[..., pr.b, :]
+                occupancy = Fa[..., :-1] * Fb[..., 1:] * Fa[..., 1:] * Fb[..., :-1]
+            blend_fourth_order(q, f, pe, occupancy, pr, self.reconstruction)
         q = d_over_dy[..., None, :] * q
         J = np.zeros(f.shape[:-1] + (f.shape[-1] + 1,))
         np.matmul(self.scatter, q, out=J[..., 1:-1])
@@ -618,10 +628,10 @@ class ColouredJacobian:
 
     Columns are coloured by (cell mod 3, variable), so ``3 n_vars`` perturbed states give
     every entry (mod 5 and ``5 n_vars`` with the fourth-order exchanges, whose cells reach two
-    cells either side: :attr:`SpeciesTransport.halo`); the unperturbed state rides in the same batch. Nonlocal fields (pressure and
-    layer height of :class:`Dilatant`) are frozen at ``y``'s values: the weak nonlocal
-    coupling through dilatancy is left out, which changes Newton's convergence rate, not the
-    solution.
+    cells either side: :attr:`SpeciesTransport.halo`); the unperturbed state rides in the same
+    batch. Nonlocal fields (pressure and layer height of :class:`Dilatant`) are frozen at
+    ``y``'s values: the weak nonlocal coupling through dilatancy is left out, which changes
+    Newton's convergence rate, not the solution.
 
     The difference step is ``1e-7 max(|y|, 1e-3)``: small next to the yield kink of ``tau``
     (``gd ~ eps``, i.e. velocity differences ``eps h dxi``, ~1e-7 on a thin layer or a fine

@@ -67,7 +67,7 @@ def exchange_error(cells, order, pe_scale=0.05):
     up, down = fA[:, :-1] * fB[:, 1:], fA[:, 1:] * fB[:, :-1]
     bracket = sg_bracket(pe, up, down)
     if order == 4:
-        blend_fourth_order(bracket, fp, pe, up, down, pairs, system.transport.reconstruction, fade=0.0)
+        blend_fourth_order(bracket, fp, pe, up * down, pairs, system.transport.reconstruction, fade=0.0)
     x = grid.faces[2:-2]
     va, dva = exact_a(x), 0.4 * np.pi * np.cos(2 * np.pi * x)
     # q/(D/dy) = Pe f_a f_b - dy (f_b f_a' - f_a f_b'), f_b = 1 - f_a
@@ -98,8 +98,8 @@ def test_the_fade_keeps_the_correction_off_an_empty_cell():
     fa, fb = f[tr.pairs.a], f[tr.pairs.b]
     up, down = fa[:, :-1] * fb[:, 1:], fa[:, 1:] * fb[:, :-1]
     pe = np.full(up.shape, 0.05)
-    unfaded = blend_fourth_order(sg_bracket(pe, up, down), f, pe, up, down, tr.pairs, tr.reconstruction, fade=0.0)
-    faded = blend_fourth_order(sg_bracket(pe, up, down), f, pe, up, down, tr.pairs, tr.reconstruction)
+    unfaded = blend_fourth_order(sg_bracket(pe, up, down), f, pe, up * down, tr.pairs, tr.reconstruction, fade=0.0)
+    faded = blend_fourth_order(sg_bracket(pe, up, down), f, pe, up * down, tr.pairs, tr.reconstruction)
     def outflow(q):
         """L leaving cells 9..11: its exchange at their top faces less that at their bottom faces."""
         exchange = (tr.scatter @ q)[0]                      # interior faces 1..nc-1

@@ -66,14 +66,15 @@ def test_no_diffusion_sharp_fronts_stay_bounded():
 
 
 # --- paper consistency checks --------------------------------------------------------------
-def test_discrete_operator_independent_of_left_out_species():
+@pytest.mark.parametrize("face_order", [2, 4])
+def test_discrete_operator_independent_of_left_out_species(face_order):
     # at one state the right-hand sides of the all-N, LS and LM formulations agree to round-off
     rng = np.random.default_rng(3)
     f = rng.dirichlet(np.ones(3), size=32).T
     v = np.cumsum(rng.random(32)) * 0.1
     rates = {}
     for evolve in (None, ["L", "S"], ["L", "M"]):
-        system = build_system(scene(sp=TERN2, evolve=evolve))
+        system = build_system(scene(sp=TERN2, evolve=evolve, numerics={"face_order": face_order}))
         dfdt, _ = system.unpack(system.rhs(system.pack(f, v)))
         rates[str(evolve)] = dfdt
     for key in ("['L', 'S']", "['L', 'M']"):
@@ -95,10 +96,13 @@ def test_ternary_ls_or_lm_pair_is_identical_and_equals_all_species():
     assert np.max(np.abs(ycom(ls) - ycom(all_n))) < 1e-7
 
 
-def test_quaternary_with_two_equal_sizes_equals_ternary():
+@pytest.mark.parametrize("face_order", [2, 4])
+def test_quaternary_with_two_equal_sizes_equals_ternary(face_order):
+    # (with the fourth-order exchanges too: species of one size share their weights)
     tern = species(("L", 2.0, 0.1), ("M", 1.5, 0.2), ("S", 1.0, 0.7))
     quat = species(("L", 2.0, 0.1), ("Ma", 1.5, 0.05), ("Mb", 1.5, 0.15), ("S", 1.0, 0.7))
-    t, q = run(scene(sp=tern, numerics=TIGHT)), run(scene(sp=quat, numerics=TIGHT))
+    numerics = {**TIGHT, "face_order": face_order}
+    t, q = run(scene(sp=tern, numerics=numerics)), run(scene(sp=quat, numerics=numerics))
     f_q = q.f[:, [0, 1, 3]].copy()
     f_q[:, 1] += q.f[:, 2]
     assert np.max(np.abs(f_q - t.f)) < 1e-7
