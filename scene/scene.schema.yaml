@@ -205,7 +205,7 @@ properties:
       phi_min:
         type: number
         default: 0.45
-        description: "lower bound of phi = phi_max - beta I, reached only in the top cells where I is large"
+        description: "lower bound of phi = phi_max - beta I, reached in the top cells where I is large; in a fast flow the whole layer can reach it (tern-1.5-30 with the calibrated set from t ~ 2200: h = depth phi_max/phi_min, so its late h and profiles follow this bound)"
       dilatancy:
         type: boolean
         default: true
