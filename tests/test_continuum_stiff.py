@@ -46,6 +46,19 @@ def test_case_finishes_conserving_and_bounded(outcomes, case):
     assert out["steps"] > 0 and out["rhs_evaluations"] >= out["steps"]
 
 
+FOURTH_ORDER = suite(model={"numerics": {"cells": 40, "face_order": 4}})
+
+
+@pytest.mark.parametrize("case", FINISHING)
+def test_case_finishes_conserving_and_bounded_with_fourth_order_exchanges(case):
+    # the blend falls back to SG at large cell Peclet numbers and next to empty cells: the
+    # same bounds hold on every stiff and extreme case
+    out = run_case(FOURTH_ORDER[case])
+    assert out["outcome"] == "finished", out["message"]
+    assert out["sum_f_error"] < 1e-12 and out["inventory_error"] < 1e-12
+    assert min(out["f_min"]) > -BOUND and max(out["f_max"]) < 1 + BOUND
+
+
 def rise(sc, out, i):
     """How far species i's centre of mass moved (d_s) from the start, beyond the layer's dilation."""
     start = run(sc, t_eval=[0.0])
