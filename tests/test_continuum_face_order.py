@@ -48,8 +48,8 @@ def test_reconstruction_refuses_a_grid_too_small_for_its_stencil():
         face_reconstruction(Grid(faces=np.linspace(0.0, 1.0, 4)))
 
 
-def exchange_error(cells, order, pe_scale=0.05):
-    """Largest error of a binary pair's exchange over D/dy at the inner faces, smooth profile, constant u/D."""
+def exchange_error(cells, order, u_over_d=2.0):
+    """Largest error of a binary pair's exchange at the inner faces (over D), smooth profile, constant u/D."""
     grid = Grid(faces=np.linspace(0.0, 1.0, cells + 1))
     exact_a = lambda x: 0.5 + 0.2 * np.sin(2 * np.pi * x)                          # noqa: E731
     antiderivative = lambda x: 0.5 * x - 0.2 * np.cos(2 * np.pi * x) / (2 * np.pi)   # noqa: E731
@@ -61,7 +61,6 @@ def exchange_error(cells, order, pe_scale=0.05):
     fp = np.zeros((3, cells))
     fp[a], fp[b] = f[0], f[1]
     dx = 1.0 / cells
-    u_over_d = pe_scale / 0.05                             # Pe = (u/D) dx
     pe = np.full((pairs.a.size, cells - 1), u_over_d * dx)
     fA, fB = fp[pairs.a], fp[pairs.b]
     up, down = fA[:, :-1] * fB[:, 1:], fA[:, 1:] * fB[:, :-1]
@@ -71,7 +70,7 @@ def exchange_error(cells, order, pe_scale=0.05):
     x = grid.faces[2:-2]
     va, dva = exact_a(x), 0.4 * np.pi * np.cos(2 * np.pi * x)
     # q/(D/dy) = Pe f_a f_b - dy (f_b f_a' - f_a f_b'), f_b = 1 - f_a
-    exact = u_over_d * dx * va * (1 - va) - dx * ((1 - va) * dva + va * dva)
+    exact = u_over_d * dx * va * (1 - va) - dx * dva              # (1 - f_a) f_a' + f_a f_a' = f_a'
     return np.max(np.abs(bracket[0, 1:-1] - exact)) / dx        # the flux's error over D
 
 
