@@ -71,15 +71,15 @@ def face_reconstruction(grid: Grid) -> tuple[np.ndarray, np.ndarray]:
     nc = grid.cells
     if nc < 4:
         raise ValueError("a fourth-order face reconstruction needs at least 4 cells")
-    x = grid.faces
+    x, cell_widths = grid.faces, grid.widths
     j = np.arange(2, nc - 1)
-    scale = grid.widths[j][:, None]
+    scale = cell_widths[j][:, None]
     s = (x[j[:, None] + np.arange(-2, 3)] - x[j][:, None]) / scale          # (F, 5) local face positions
     vandermonde = s[:, :, None] ** np.arange(5)                               # V[m, p] = s_m^p
     inverse = np.linalg.inv(vandermonde)                                      # coefficients = inv @ F_m
     d1 = inverse[:, 1, :]                                                     # P'(0) per F_m
     d2 = 2.0 * inverse[:, 2, :]                                               # P''(0) per F_m
-    widths = grid.widths[j[:, None] + np.arange(-2, 2)]                       # (F, 4) stencil widths
+    widths = cell_widths[j[:, None] + np.arange(-2, 2)]                       # (F, 4) stencil widths
     # F_m = sum_{c < m} f_c w_c: the weight of cell c is w_c sum_{m > c} L_m
     tail1 = np.cumsum(d1[:, ::-1], axis=1)[:, ::-1][:, 1:]
     tail2 = np.cumsum(d2[:, ::-1], axis=1)[:, ::-1][:, 1:]

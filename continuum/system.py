@@ -509,7 +509,7 @@ class SpeciesTransport:
         from .grid import face_reconstruction
 
         value_weights, gradient_weights = face_reconstruction(self.geometry.grid)
-        gradient_weights = gradient_weights * self.geometry.grid.spacing[2:-1, None]
+        gradient_weights = gradient_weights * self.geometry.spacing_interior[1:-1, None]     # faces 2..nc-2
         return np.ascontiguousarray(np.stack([value_weights.T, gradient_weights.T], axis=1)[:, :, None, :])
 
     def rates(self, f, fl) -> np.ndarray:
