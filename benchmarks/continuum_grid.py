@@ -1,10 +1,12 @@
 """Error and cost of one scene's model at several grids and tolerances, against a refined run.
 
 For the first case of a scene file (or ``--case``): a reference at ``--ref-cells`` cells, rtol
-1e-7, atol 1e-10 (the scene's other numerics, e.g. its ``face_order``, unless ``--ref-face-order``),
-then each ``CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER]]]]`` point (refinement default 2, rtol default
-1e-4, atol = rtol x 1e-3 as the scene defaults, NEWTON the Newton iterations per step and ORDER the
-face order (2 or 4), default the scene's; ``default``: the scene's own numerics): CPU time (minimum of ``--repeats``),
+1e-7, atol 1e-10 (the scene's other numerics, e.g. its ``face_order``, unless ``--ref-face-order`` or
+``--ref-refinement``),
+then each ``CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]]`` point (refinement default 2, rtol
+default 1e-4, atol = rtol x 1e-3 as the scene defaults, NEWTON the Newton iterations per step, ORDER the
+face order (2 or 4) and JACOBIAN the dilatancy Jacobian (frozen or exact), default the scene's; an
+empty field keeps the scene's; ``default``: the scene's own numerics): CPU time (minimum of ``--repeats``),
 RHS evaluations, Jacobians and the largest |y_com - reference| over time and species. This is
 how a scene's own ``model.numerics`` is chosen (e.g. tern-3's 288 cells).
 
@@ -12,6 +14,7 @@ how a scene's own ``model.numerics`` is chosen (e.g. tern-3's 288 cells).
     python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4:4 352:2:1e-4:8
     python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 224 --set model.parameter_set=OLD.yaml
     python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default 288:1:1e-4:4:2 --ref-cells 1152
+    python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4:8::frozen 352:4:1e-4:4::exact
 
 ``--set KEY=VALUE`` overrides a scene field for the reference and every point alike (as
 ``python -m continuum --set``), e.g. another parameter set, to see what a change of the
@@ -38,22 +41,25 @@ REF_RTOL, REF_ATOL = 1e-7, 1e-10
 
 
 def point(text: str) -> dict:
-    """``CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER]]]]`` -> model.numerics overrides; ``default``: none (the scene's own)."""
+    """``CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]]`` -> model.numerics overrides; ``default``: none
+    (the scene's own); an empty NEWTON, ORDER or JACOBIAN keeps the scene's."""
     if text == "default":
         return {}
     parts = text.split(":")
     try:
-        if len(parts) > 5:
+        if len(parts) > 6:
             raise ValueError
         rtol = float(parts[2]) if len(parts) > 2 else 1e-4
         numerics = {"cells": int(parts[0]), "surface_refinement": float(parts[1]) if len(parts) > 1 else 2.0,
                     "rtol": rtol, "atol": rtol * ATOL_PER_RTOL}
         if len(parts) > 3 and parts[3]:
             numerics["newton_iterations"] = int(parts[3])
-        if len(parts) > 4:
+        if len(parts) > 4 and parts[4]:
             numerics["face_order"] = int(parts[4])
+        if len(parts) > 5:
+            numerics["dilatancy_jacobian"] = parts[5]
     except ValueError:
-        raise ValueError(f"point {text!r}: expected CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER]]]] or default") from None
+        raise ValueError(f"point {text!r}: expected CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]] or default") from None
     return numerics
 
 
@@ -61,12 +67,14 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("scene", type=Path)
     p.add_argument("points", nargs="+",
-                   help="CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER]]]] (NEWTON may be empty: the scene's), "
+                   help="CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]] (an empty field: the scene's), "
                         "or default (the scene's numerics)")
     p.add_argument("--case", default=None)
     p.add_argument("--ref-cells", type=int, default=576)
     p.add_argument("--ref-face-order", type=int, choices=(2, 4), default=None,
                    help="face order of the reference (default: the scene's)")
+    p.add_argument("--ref-refinement", type=float, default=None,
+                   help="surface_refinement of the reference (default: the scene's)")
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene field for the reference and every point")
@@ -85,6 +93,8 @@ def main(argv=None) -> int:
         ref_numerics = {"cells": args.ref_cells, "rtol": REF_RTOL, "atol": REF_ATOL}
         if args.ref_face_order:
             ref_numerics["face_order"] = args.ref_face_order
+        if args.ref_refinement is not None:
+            ref_numerics["surface_refinement"] = args.ref_refinement
         reference = scene_at(ref_numerics)
         points = [scene_at(point(text)) for text in args.points]
         for sc in (reference, *points):
@@ -95,8 +105,9 @@ def main(argv=None) -> int:
 
     start = time.process_time()
     ref = run(reference)
-    print(f"{args.scene.stem}: reference {args.ref_cells} cells, face order {reference.model['numerics']['face_order']}, "
-          f"rtol {REF_RTOL:g}: {time.process_time() - start:.1f} s CPU")
+    ref_num = reference.model["numerics"]
+    print(f"{args.scene.stem}: reference {args.ref_cells} cells, refinement {ref_num['surface_refinement']:g}, "
+          f"face order {ref_num['face_order']}, rtol {REF_RTOL:g}: {time.process_time() - start:.1f} s CPU")
     for sc in points:
         cpus = []
         for _ in range(max(1, args.repeats)):
@@ -107,7 +118,8 @@ def main(argv=None) -> int:
         err, at = float(gap.max()), float(result.t[int(np.argmax(gap))])
         num, s = sc.model["numerics"], result.stats
         print(f"  {num['cells']:4d} cells, refinement {num['surface_refinement']:g}, rtol {num['rtol']:g}, "
-              f"face order {num['face_order']}, {num['newton_iterations']} Newton iterations: "
+              f"face order {num['face_order']}, {num['newton_iterations']} Newton iterations, "
+              f"{num['dilatancy_jacobian']} dilatancy Jacobian: "
               f"CPU {min(cpus):.3f} s, {s['rhs_evaluations']} RHS, {s['jacobian_evaluations']} Jacobians, "
               f"max |y_com - ref| {err:.2e} d_s (at t = {at:g})", flush=True)
     return 0

@@ -166,6 +166,8 @@ def main(argv=None) -> int:
     p.add_argument("--refinement", type=float, default=None, help="override model.numerics.surface_refinement")
     p.add_argument("--newton", type=int, default=None, help="override model.numerics.newton_iterations")
     p.add_argument("--face-order", type=int, choices=(2, 4), default=None, help="override model.numerics.face_order")
+    p.add_argument("--dilatancy-jacobian", choices=("frozen", "exact"), default=None,
+                   help="override model.numerics.dilatancy_jacobian")
     p.add_argument("--no-baseline", action="store_true", help="skip the dense-Jacobian baseline")
     p.add_argument("--against", metavar="REF", help="only time, alternating with commit REF at its own defaults")
     p.add_argument("--rounds", type=int, default=4, help="alternations with --against")
@@ -177,7 +179,8 @@ def main(argv=None) -> int:
     repeats = 1 if args.quick else max(1, args.repeats)
     numerics = {k: v for k, v in (("cells", args.cells), ("rtol", args.rtol),
                                   ("surface_refinement", args.refinement),
-                                  ("newton_iterations", args.newton), ("face_order", args.face_order))
+                                  ("newton_iterations", args.newton), ("face_order", args.face_order),
+                                  ("dilatancy_jacobian", args.dilatancy_jacobian))
                 if v is not None}
     if args.rtol is not None:
         numerics["atol"] = args.rtol * ATOL_PER_RTOL      # as the scene defaults and the study

@@ -105,6 +105,72 @@ class BandedIterationMatrix:
         x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv)
         return x
 
+    def factor_newton(self, c: float, values):
+        """Factors of ``I - c J`` (``values``: J on the pattern, from :meth:`band_values`)."""
+        return self.factor(self.newton_matrix(c, values))
+
+
+@dataclasses.dataclass(frozen=True)
+class BorderedLinearisation:
+    """A Jacobian given through auxiliary unknowns and one border unknown (a dense coupling kept banded).
+
+    On ``z``, the state interleaved with auxiliary unknowns (``state_index``: the state's places
+    in ``z``), and one more unknown ``s``, the linear system
+
+        (A0 - c A1) z + (u0 - c u1) s = r,      border_value z[border_index] + s = 0
+
+    with ``r`` the state's right-hand side on its places and zero elsewhere, gives the state's
+    part of ``z`` as ``(I - c J)^-1`` of that right-hand side: ``A0`` holds the identity on
+    the state's rows and the auxiliary unknowns' own (c-free) equations, ``A1`` and ``u1`` the
+    state rows' Jacobian with respect to the state, the auxiliary unknowns and ``s``. Used
+    for the dilatancy's pressure and depth (:meth:`continuum.system.ColouredJacobian.bordered`).
+
+    ``pattern`` is a csc matrix of the (fixed) band pattern; ``a0``, ``a1`` the two matrices'
+    entries on it, in its order.
+    """
+
+    pattern: sparse.csc_matrix
+    a0: np.ndarray
+    a1: np.ndarray
+    u0: np.ndarray
+    u1: np.ndarray
+    border_index: int
+    border_value: float
+    state_index: np.ndarray
+
+
+class BorderedIterationMatrix:
+    """``I - c J`` of a :class:`BorderedLinearisation`: one band LU of ``A0 - c A1`` and the border
+    by its Schur complement (two band solves per factorisation, one per solve)."""
+
+    def __init__(self, lin: BorderedLinearisation):
+        self.band = BandedIterationMatrix(lin.pattern)
+        self.m = lin.pattern.shape[0]
+        self.state_index = lin.state_index
+
+    def band_values(self, lin: BorderedLinearisation) -> BorderedLinearisation:
+        if lin.pattern.nnz != self.band.position.size or not np.array_equal(lin.state_index, self.state_index):
+            raise ValueError("the bordered linearisation changed its pattern")
+        return lin
+
+    def factor_newton(self, c: float, lin: BorderedLinearisation):
+        band = self.band
+        band_t = np.zeros((self.m, band.ldab))
+        band_t.reshape(-1)[band.position] = lin.a0 - c * lin.a1
+        factors = band.factor(band_t)
+        border_column = band.solve(factors, lin.u0 - c * lin.u1)
+        schur = 1.0 - lin.border_value * border_column[lin.border_index]
+        return factors, border_column, lin.border_value, lin.border_index, schur
+
+    def solve(self, factors, b):
+        band_factors, border_column, value, index, schur = factors
+        r = np.zeros(self.m)
+        r[self.state_index] = b
+        z = self.band.solve(band_factors, r)
+        s = -value * z[index] / schur
+        z -= border_column * s
+        return z[self.state_index]
+
 
 @dataclasses.dataclass
 class Integration:
@@ -162,9 +228,12 @@ def initial_step(fun, t0, y0, f0, t_bound, max_step, rtol, atol) -> float:
     return min(100 * h0, h1, interval_length, max_step)
 
 
-def newton_solve(fun, t_new, y_predict, c, psi, factors, band, scale, tol, iterations):
+def newton_solve(fun, t_new, y_predict, c, psi, factors, band, scale, tol, iterations,
+                 persist_below_tolerance: bool = False):
     """The step's implicit equations by Newton's method with the frozen factors (scipy's ``solve_bdf_system``).
 
+    ``persist_below_tolerance``: a correction that did not shrink but is already below ``tol``
+    does not end the iteration (scipy's rule ends it at any ratio >= 1); see :func:`integrate`.
     Returns ``(converged, iterations taken, y, d)``, ``d`` the sum of the corrections.
     """
     d = 0
@@ -178,11 +247,12 @@ def newton_solve(fun, t_new, y_predict, c, psi, factors, band, scale, tol, itera
         dy = band.solve(factors, c * f - psi - d)
         dy_norm = rms_norm(dy / scale)
         rate = None if dy_norm_old is None else dy_norm / dy_norm_old
-        if rate is not None and (rate >= 1 or rate ** (iterations - k) / (1 - rate) * dy_norm > tol):
+        if rate is not None and (rate >= 1 or rate ** (iterations - k) / (1 - rate) * dy_norm > tol) \
+                and not (persist_below_tolerance and dy_norm <= tol):
             break
         y += dy
         d += dy
-        if dy_norm == 0 or rate is not None and rate / (1 - rate) * dy_norm < tol:
+        if dy_norm == 0 or rate is not None and rate < 1 and rate / (1 - rate) * dy_norm < tol:
             converged = True
             break
         dy_norm_old = dy_norm
@@ -198,14 +268,14 @@ def interpolate(t_out, t, h, order, D) -> np.ndarray:
 
 
 def integrate(fun, jac, t_span, y0, t_eval, rtol: float, atol, max_step: float = np.inf,
-              newton_iterations: int = NEWTON_ITERATIONS) -> Integration:
+              newton_iterations: int = NEWTON_ITERATIONS, persist_below_tolerance: bool = False) -> Integration:
     """Integrate ``dy/dt = fun(t, y)`` from ``t_span[0]`` to ``t_span[1]``, states at ``t_eval``.
 
     Parameters
     ----------
     fun : callable ``(t, y) -> (n,)``
-    jac : callable ``(t, y) -> scipy.sparse matrix``
-        Jacobian of ``fun``; every one on the band of the first (taken at ``t0``).
+    jac : callable ``(t, y) -> scipy.sparse matrix`` or :class:`BorderedLinearisation`
+        Jacobian of ``fun``; every one on the band (or bordered pattern) of the first (taken at ``t0``).
     t_span : (float, float)
         Start and end, end after start.
     y0 : array (n,)
@@ -219,6 +289,14 @@ def integrate(fun, jac, t_span, y0, t_eval, rtol: float, atol, max_step: float =
     newton_iterations : int
         Newton iterations per step before the step is cut (scipy: 4), at least 2: convergence
         is judged by the ratio of two successive corrections.
+    persist_below_tolerance : bool
+        False (scipy's rule): an iteration whose correction did not shrink is abandoned (the
+        Jacobian is refreshed, then the step cut). True: not while the correction is already
+        below Newton's tolerance. For an exact Jacobian of a right-hand side with kinks
+        (phi's floor ``phi_min``, crossed by a whole layer at once on tern-1.5-30): there a
+        second correction a little larger than a first one of about the tolerance is the
+        kink's, not a stale Jacobian's, and the third contracts (tern-1.5-30's default, 352
+        cells at surface refinement 4: 1025 RHS evaluations and 51 Jacobians instead of 5664 and 418).
     """
     t0, t_bound = float(t_span[0]), float(t_span[1])
     if not t_bound > t0:
@@ -249,14 +327,15 @@ def integrate(fun, jac, t_span, y0, t_eval, rtol: float, atol, max_step: float =
     f = rhs(t0, y)
     h_abs = initial_step(rhs, t0, y, f, t_bound, max_step, rtol, atol)
     J0 = jacobian(t0, y)
-    if J0.shape != (n, n):
-        raise ValueError(f"the Jacobian has shape {J0.shape}, expected {(n, n)}")
-    band = BandedIterationMatrix(J0)
+    shape = (J0.state_index.size,) * 2 if isinstance(J0, BorderedLinearisation) else J0.shape
+    if shape != (n, n):
+        raise ValueError(f"the Jacobian has shape {shape}, expected {(n, n)}")
+    band = BorderedIterationMatrix(J0) if isinstance(J0, BorderedLinearisation) else BandedIterationMatrix(J0)
     J = band.band_values(J0)
 
     def factor(c, values):
         counts["lu"] += 1
-        return band.factor(band.newton_matrix(c, values))
+        return band.factor_newton(c, values)
 
     D = np.empty((MAX_ORDER + 3, n))
     D[0] = y
@@ -299,7 +378,7 @@ def integrate(fun, jac, t_span, y0, t_eval, rtol: float, atol, max_step: float =
                 if factors is None:
                     factors = factor(c, J)
                 converged, n_iter, y_new, d = newton_solve(rhs, t_new, y_predict, c, psi, factors, band, scale,
-                                                           newton_tol, iterations)
+                                                           newton_tol, iterations, persist_below_tolerance)
                 if not converged:
                     if current_jac:
                         break

@@ -126,10 +126,14 @@ class BandedBDF:
     name = "BDF, banded coloured Jacobian, band LU"
     #: Newton iterations per step before BDF cuts it (scene ``model.numerics.newton_iterations``)
     newton_iterations: int = bdf.NEWTON_ITERATIONS
+    #: with an exact Jacobian (``model.numerics.dilatancy_jacobian: exact``): a Newton correction
+    #: below the tolerance does not end the iteration (:func:`continuum.bdf.integrate`)
+    persist_below_tolerance: bool = False
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
         return bdf.integrate(fun, jac, t_span, y0, t_eval, rtol, atol, max_step,
-                             newton_iterations=self.newton_iterations)
+                             newton_iterations=self.newton_iterations,
+                             persist_below_tolerance=self.persist_below_tolerance)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -196,7 +200,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     # phi at the latest evaluation at each time the integration stepped to (the last Newton
     # iterate, within a correction of the accepted state): where the output states' sweeps start
     step_phi = {"t": [], "phi_c": []}
-    integrator = integrator or BandedBDF(newton_iterations=num["newton_iterations"])
+    integrator = integrator or BandedBDF(newton_iterations=num["newton_iterations"],
+                                         persist_below_tolerance=system.exact_dilatancy)
 
     def fun(t, y):
         counter["rhs"] += 1

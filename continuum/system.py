@@ -16,7 +16,9 @@ shear stress); this module only places them on faces and cells. It is split by c
 - :class:`SpeciesTransport`: the face fluxes of the species and their rates of change;
 - :func:`momentum_rate`: the velocity's rate of change;
 - :class:`ColouredJacobian`: the banded finite-difference Jacobian (columns coloured by cell mod 3,
-  or mod 5 for the fourth-order exchanges).
+  or mod 5 for the fourth-order exchanges), with h and P frozen; or, with
+  ``model.numerics.dilatancy_jacobian: exact``, its bordered form that adds their coupling
+  (:meth:`ColouredJacobian.bordered`).
 
 Species (``df_i/dt = -(1/h) d/dxi (J_i^seg + J_i^diff)``, zero flux at base and surface).
 With ``sum_j f_j = 1`` the flux of species i is a sum of pair exchanges,
@@ -176,6 +178,22 @@ class Geometry:
     def spacing_interior(self) -> np.ndarray:
         """Centre spacing at the interior faces 1..nc-1."""
         return self.grid.spacing[1:]
+
+    @functools.cached_property
+    def peclet_pressure_factor(self) -> np.ndarray:
+        """At the interior faces 1..nc-1: the centre spacing over ``int dxi / T`` between the two
+        centres, over the face's ``T``, ``T = 1 - xi`` the overburden of a uniform phi.
+
+        The cell Peclet numbers take the face's P times this: the integral of ``1/P`` between the
+        centres (the segregation velocity over the diffusivity goes as ``1/P``, the shear rate
+        cancels), exact for P's profile under a uniform phi, with phi's own variation over one
+        spacing a second-order change. The face's P alone misses it by a factor of order one at
+        the top face however fine the grid (P falls to zero at the surface: ``ln 3`` against 1 on
+        a uniform grid), which left tern-1.5-30's y_com a first-order error in the surface cells.
+        """
+        centres = self.grid.centres
+        overburden_ratio = np.log((1.0 - centres[:-1]) / (1.0 - centres[1:]))
+        return self.spacing_interior / overburden_ratio / (1.0 - self.grid.faces[1:-1])
 
 
 def face_average(values, out=None):
@@ -474,7 +492,8 @@ class SpeciesTransport:
         """Species fluxes ``J_i`` (volume fraction x velocity, up positive) at faces 0..nc, ``(..., N, nc+1)``."""
         pr = self.pairs
         h = fl["h"][..., None]
-        rate, mu, P = fl["rate"][..., 1:], fl["mu"][..., 1:], fl["P_f"][..., 1:-1]   # interior faces
+        rate, mu = fl["rate"][..., 1:], fl["mu"][..., 1:]              # interior faces
+        P = fl["P_f"][..., 1:-1] * self.geometry.peclet_pressure_factor
         D = closures.diffusivity(rate, fl["dmix_f"][..., 1:-1], self.b)
         dy = h * self.geometry.spacing_interior
         d_over_dy = D / dy
@@ -548,6 +567,9 @@ class System:
     transport: SpeciesTransport
     evolved: np.ndarray           # indices of the species in the state
     left_out: int | None          # species reconstructed as 1 - sum (N-1 mode)
+    #: the Newton matrix with the dilatancy's pressure and depth coupling
+    #: (:meth:`ColouredJacobian.bordered`; ``model.numerics.dilatancy_jacobian: exact``)
+    exact_dilatancy: bool = False
 
     @property
     def n_species(self) -> int:
@@ -614,8 +636,12 @@ class System:
         out = out.reshape(y.shape)
         return (out, fl) if return_fields else out
 
-    def jacobian(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
-        """Block-tridiagonal finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` as for :meth:`rhs`)."""
+    def jacobian(self, y: np.ndarray, start=None):
+        """Banded finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` as for :meth:`rhs`):
+        a csc matrix, or with :attr:`exact_dilatancy` (and a dilatant layer) a
+        :class:`continuum.bdf.BorderedLinearisation`."""
+        if self.exact_dilatancy and self.field_model.nonlocal_fields:
+            return self.colouring.bordered(y, start)
         return self.colouring.matrix(y, start)
 
     @functools.cached_property
@@ -686,6 +712,123 @@ class ColouredJacobian:
     def matrix(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
         return sparse.csc_matrix((self.values(y, start), self.indices, self.indptr), shape=self.shape)
 
+    # -- the dilatancy's coupling, linearised exactly (model.numerics.dilatancy_jacobian: exact) -----
+    #: cells on either side of face k whose rates the pressure at face k reaches (at most cells
+    #: k-2 .. k+1); the faces' pressures are perturbed in colours mod 2 PRESSURE_REACH + 1
+    PRESSURE_REACH = 2
+
+    @functools.cached_property
+    def _bordered_pattern(self):
+        """Positions of the blocks of :meth:`bordered` in one csc pattern of the unknowns ``z``
+        (per cell its state variables, then the overburden ``S_k = int_xi_k^1 phi`` at its lower face)."""
+        system = self.system
+        nv, nc = system.n_vars, system.grid.cells
+        stride = nv + 1
+        n, m = nv * nc, stride * nc
+        state_z = (np.arange(n) // nv) * stride + np.arange(n) % nv
+        face_z = np.arange(nc) * stride + nv
+        reach = self.PRESSURE_REACH
+        # phi of cell c from state column j (cells within one of j's)
+        j_cells = np.arange(n) // nv
+        phi_y = [(j, c) for j in range(n) for c in range(j_cells[j] - 1, j_cells[j] + 2) if 0 <= c < nc]
+        phi_y = np.array(phi_y)
+        # rates of state rows from the pressure at face k; phi of cells k-1, k from it
+        p_rows = np.array([(k, i) for k in range(nc) for c in range(k - reach, k + reach)
+                           if 0 <= c < nc for i in range(c * nv, (c + 1) * nv)])
+        p_phi = np.array([(k, c) for k in range(nc) for c in (k - 1, k) if 0 <= c < nc])
+        blocks = {
+            "rate_state": (state_z[self.rows], state_z[self.cols]),
+            "phi_state": (face_z[phi_y[:, 1]], state_z[phi_y[:, 0]]),
+            "rate_pressure": (state_z[p_rows[:, 1]], face_z[p_rows[:, 0]]),
+            "phi_pressure": (face_z[p_phi[:, 1]], face_z[p_phi[:, 0]]),
+            "diagonal": (np.arange(m), np.arange(m)),
+            "overburden_step": (face_z[:-1], face_z[1:]),
+        }
+        rows = np.concatenate([r for r, _ in blocks.values()])
+        cols = np.concatenate([c for _, c in blocks.values()])
+        key = cols * m + rows
+        unique, where = np.unique(key, return_inverse=True)
+        pattern = sparse.csc_matrix((np.zeros(unique.size), unique % m, np.concatenate(
+            [[0], np.cumsum(np.bincount(unique // m, minlength=m))])), shape=(m, m))
+        offsets = np.cumsum([0] + [r.size for r, _ in blocks.values()])
+        slots = {name: where[a:b] for name, a, b in zip(blocks, offsets[:-1], offsets[1:])}
+        return {"pattern": pattern, "slots": slots, "state_z": state_z, "face_z": face_z,
+                "phi_y": phi_y, "p_rows": p_rows, "p_phi": p_phi, "m": m}
+
+    def bordered(self, y: np.ndarray, start=None):
+        """The Jacobian with the dilatancy's pressure and depth coupling, as a
+        :class:`continuum.bdf.BorderedLinearisation`.
+
+        :meth:`values` freezes h and P; here the fields' dependence on them is linearised too:
+        with the overburden ``S_k = int_xi_k^1 phi`` at the faces as auxiliary unknowns (one
+        per cell, interleaved with the state), ``dS_k - dS_k+1 - w_k dphi_k = 0``, ``dP_k =
+        G (h dS_k + S_k dh)`` and the depth ``h = K / S_0`` as the border unknown, the system
+        stays banded. The blocks are differences from one batched RHS: the state's colours (as
+        :meth:`values`), each face's frozen pressure (colours mod ``2 PRESSURE_REACH + 1``) and
+        the frozen depth; phi of every perturbed copy comes with its rates.
+        """
+        from .bdf import BorderedLinearisation
+
+        system = self.system
+        model = system.field_model
+        p = model.params
+        nv, nc, n = system.n_vars, system.grid.cells, system.size
+        pat = self._bordered_pattern
+        f, v = system.unpack(y)
+        fl = system.fields(f, v, start=start)
+        h = float(fl["h"])
+        P = np.array(fl["P_f"][:nc], dtype=float)
+        G = closures.pressure_factor(self.system.theta, p["a"])
+        S = P / (G * h)
+        K = model.h_min * p["phi_max"]
+        w = model.geometry.widths
+        p_colours = 2 * self.PRESSURE_REACH + 1
+        copies = self.colors + p_colours + 2                 # state colours, pressure colours, depth, base
+        frozen = model.freeze(fl, copies)
+        step = 1e-7 * np.maximum(1e-3, np.abs(y))
+        Y = np.repeat(y[None, :], copies, axis=0)
+        Y[self.column_color, np.arange(n)] += step
+        p_step = 1e-7 * np.maximum(P, 1e-12)
+        faces = np.arange(nc)
+        frozen["P_f"][self.colors + faces % p_colours, faces] += p_step
+        h_step = 1e-7 * h
+        frozen["h"][-2] += h_step
+        F, fields = system.rhs(Y, frozen=frozen, return_fields=True)
+        D = F[:-1] - F[-1]
+        if system.all_evolved and system.n_species > 1:
+            # sum_i df_i/dt = 0 for any state, pressure and depth (see :meth:`values`)
+            cells = D.reshape(copies - 1, nc, nv)
+            ns = system.n_species
+            cells[..., ns - 1] = -cells[..., : ns - 1].sum(axis=-1)
+        dphi = fields["phi_c"][:-1] - fields["phi_c"][-1]
+        c0, c1 = self.colors, self.colors + p_colours
+        rate_state = D[self.row_color, self.rows] / step[self.cols]
+        jy, cy = pat["phi_y"][:, 0], pat["phi_y"][:, 1]
+        phi_state = dphi[self.column_color[jy], cy] / step[jy]
+        kp, ip = pat["p_rows"][:, 0], pat["p_rows"][:, 1]
+        rate_pressure = D[c0 + kp % p_colours, ip] / p_step[kp]
+        kq, cq = pat["p_phi"][:, 0], pat["p_phi"][:, 1]
+        phi_pressure = dphi[c0 + kq % p_colours, cq] / p_step[kq]
+        rate_depth = D[c1] / h_step
+        phi_depth = dphi[c1] / h_step
+        # the dense parts (every face's pressure times S_k, and the depth) go to the border column
+        rate_border = np.bincount(ip, weights=rate_pressure * (G * S[kp]), minlength=n) + rate_depth
+        phi_border = np.bincount(cq, weights=phi_pressure * (G * S[kq]), minlength=nc) + phi_depth
+        slots, size = pat["slots"], pat["pattern"].nnz
+        a0 = np.bincount(slots["diagonal"], minlength=size).astype(float)
+        a0 += np.bincount(slots["overburden_step"], weights=np.full(nc - 1, -1.0), minlength=size)
+        a0 += np.bincount(slots["phi_state"], weights=-w[cy] * phi_state, minlength=size)
+        a0 += np.bincount(slots["phi_pressure"], weights=-w[cq] * G * h * phi_pressure, minlength=size)
+        a1 = np.bincount(slots["rate_state"], weights=rate_state, minlength=size)
+        a1 += np.bincount(slots["rate_pressure"], weights=G * h * rate_pressure, minlength=size)
+        m = pat["m"]
+        u0, u1 = np.zeros(m), np.zeros(m)
+        u1[pat["state_z"]] = rate_border
+        u0[pat["face_z"]] = -w * phi_border
+        return BorderedLinearisation(pattern=pat["pattern"], a0=a0, a1=a1, u0=u0, u1=u1,
+                                     border_index=int(pat["face_z"][0]), border_value=K / S[0] ** 2,
+                                     state_index=pat["state_z"])
+
 
 def sweep_tolerance(rtol: float) -> float:
     """Change of phi (relative to phi_max) at which the dilatancy sweeps stop, for an integration at ``rtol``.
@@ -737,4 +880,5 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
                                  b=float(params["b"]), pairs=pairs, groups=groups,
                                  face_order=num["face_order"])
     return System(grid=grid, diameters=d, theta=scene.theta, params=params, h_min=h_min, field_model=field_model,
-                  transport=transport, evolved=evolved, left_out=left_out)
+                  transport=transport, evolved=evolved, left_out=left_out,
+                  exact_dilatancy=num["dilatancy_jacobian"] == "exact")

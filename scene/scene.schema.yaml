@@ -261,6 +261,7 @@ properties:
           max_step: {type: number, default: 0, description: "0: no limit"}
           face_order: {type: integer, enum: [2, 4], default: 2, description: "species face exchanges: 2 Scharfetter-Gummel; 4 blended towards fourth-order central exchanges in the bulk (SG at large cell Peclet numbers and next to empty cells), a five-cell stencil: about 8x less y_com error on the large-near-base starts at 288 cells (their files set it), 1.3-1.5x the cost per step; the well-mixed scenes stay second order overall (the fields are)"}
           newton_iterations: {type: integer, default: 4, description: "Newton iterations BDF may take per step before it cuts the step (scipy's 4; at least 2: convergence is judged by the ratio of two corrections); more pay where the frozen-h Jacobian converges slowly (tern-1.5-30's fast flow; benchmarks/continuum_grid.py SCENE CELLS:REFINEMENT:RTOL:NEWTON)"}
+          dilatancy_jacobian: {type: string, enum: [frozen, exact], default: frozen, description: "Newton matrix of a dilatant layer: frozen holds the depth h and the pressure P of the state (banded, cheapest); exact adds their coupling to phi (the overburden per face as auxiliary unknowns and h as a border, still banded: one band LU of about 1.5x the unknowns and a wider band); pays where the frozen one converges slowly, a fast flow whose layer crosses the phi_min floor (tern-1.5-30)"}
   dem:
     description: "DEM set-up; absent (null) for a model-only scene"
     default: null

@@ -166,6 +166,8 @@ SCENE_CASES = [
      "model.numerics.newton_iterations", "not of type 'integer'"),
     ("face-order-three", MODEL, {"model": {"numerics": {"face_order": 3}}}, [], "model.numerics.face_order",
      "3 is not one of [2, 4]"),
+    ("dilatancy-jacobian-dense", MODEL, {"model": {"numerics": {"dilatancy_jacobian": "dense"}}}, [],
+     "model.numerics.dilatancy_jacobian", "'dense' is not one of ['frozen', 'exact']"),
     ("numerics-unknown-field", MODEL, {"model": {"numerics": {"grid": 3}}}, [], "model.numerics.grid", "unknown field"),
     ("velocity-unknown", MODEL, {"model": {"velocity": "fast"}}, [], "model.velocity", "is not one of"),
     ("dilatancy-string", MODEL, {"model": {"dilatancy": "yes"}}, [], "model.dilatancy", "not of type 'boolean'"),

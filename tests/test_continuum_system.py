@@ -27,9 +27,11 @@ def state(system, profile):
 
 
 def closure_fluxes(system, f, fl, sc, with_diffusion=True):
-    """Segregation flux of the closures (plus ``-D df/dy``) at the interior faces, (N, nc-1)."""
+    """Segregation flux of the closures (plus ``-D df/dy``) at the interior faces, (N, nc-1), with the
+    pressure the Peclet numbers take (``Geometry.peclet_pressure_factor``: 1/P integrated between centres)."""
     f_face = 0.5 * (f[:, 1:] + f[:, :-1])
-    rate, mu, P = fl["rate"][1:], fl["mu"][1:], fl["P_f"][1:-1]
+    rate, mu = fl["rate"][1:], fl["mu"][1:]
+    P = fl["P_f"][1:-1] * system.transport.geometry.peclet_pressure_factor
     lift = sc.model["lift"] if sc.model["lift"]["enabled"] else None
     J = closures.segregation_flux(f_face, system.diameters, fl["phi_f"][1:-1], sc.theta, sc.params, rate, mu, P,
                                   lift=lift, groups=system.transport.groups)
@@ -46,6 +48,7 @@ def closure_fluxes(system, f, fl, sc, with_diffusion=True):
 def test_uniform_composition_face_flux_is_the_closure_segregation_flux(sp, model):
     # at uniform f the Scharfetter-Gummel exchange is the closure flux for any Peclet number
     # (B(-x) - B(x) = x) and diffusion vanishes: the integrated flux is segregation_flux itself
+    # (at the pressure whose inverse is 1/P averaged between the centres)
     sc = scene(sp=sp, **model)
     system = build_system(sc)
     fractions = np.array(sc.fractions)
@@ -57,6 +60,27 @@ def test_uniform_composition_face_flux_is_the_closure_segregation_flux(sp, model
     assert np.max(np.abs(expected[rows])) > 1e-4                        # segregating
     np.testing.assert_allclose(J[rows, 1:-1], expected[rows], rtol=1e-11, atol=1e-15)
     assert np.all(J[:, 0] == 0) and np.all(J[:, -1] == 0)               # closed base and surface
+
+
+def test_peclet_pressure_is_the_mean_of_one_over_p_between_centres():
+    from continuum.grid import Grid, stretched_grid
+    from continuum.system import Geometry
+
+    nc = 40
+    uniform = Geometry(Grid(faces=np.linspace(0.0, 1.0, nc + 1))).peclet_pressure_factor
+    # the top face: centres half a cell and 1.5 cells below the surface, the face one cell: ln 3
+    assert uniform[-1] == pytest.approx(1.0 / np.log(3.0), rel=1e-13)
+    # below it the face's P is right to second order: factor - 1 ~ -(dx / (1 - xi))^2 / 12
+    depth = 1.0 - np.linspace(0.0, 1.0, nc + 1)[1:-1]
+    np.testing.assert_allclose(uniform[:-8] - 1.0, -(1.0 / nc / depth[:-8]) ** 2 / 12, rtol=0.05)
+    # on a stretched grid: the centre spacing over the integral of 1/(1 - xi) by quadrature
+    geometry = Geometry(stretched_grid(24, 3.0))
+    c, faces = geometry.grid.centres, geometry.grid.faces
+    for k in (0, 11, 22):
+        xi = np.linspace(c[k], c[k + 1], 200001)
+        integral = np.trapezoid(1.0 / (1.0 - xi), xi)
+        assert geometry.peclet_pressure_factor[k] == pytest.approx((c[k + 1] - c[k]) / integral / (1 - faces[k + 1]),
+                                                                   rel=1e-9)
 
 
 @pytest.mark.parametrize("sp", [TERN2, QUAT])

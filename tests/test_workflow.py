@@ -495,20 +495,24 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
                                str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), *args, "--repeats", "1"],
                               capture_output=True, text=True, cwd=tmp_path)
 
-    done = grid("12", "48:2:1e-7", "default", "12:2:1e-4::4", "--ref-cells", "48", "--set", "t_end=40")
+    done = grid("12", "48:2:1e-7", "default", "12:2:1e-4::4", "12:2:1e-4:::exact", "--ref-cells", "48",
+                "--set", "t_end=40")
     assert done.returncode == 0, done.stderr
     errors = [float(e) for e in re.findall(r"max \|y_com - ref\| ([\d.e+-]+) d_s", done.stdout)]
-    assert len(errors) == 4 and 1e-6 < errors[0] < 1.0
+    assert len(errors) == 5 and 1e-6 < errors[0] < 1.0
     # "default": the scene file's own numerics (tern-1.5 names none: the schema's 224 cells)
-    assert re.findall(r"^ +(\d+) cells", done.stdout, re.M) == ["12", "48", "224", "12"]
-    # the fifth field is the face order (the empty fourth keeps the scene's Newton iterations)
-    assert re.findall(r"face order (\d), (\d+) Newton", done.stdout)[-1] == ("4", "4")
+    assert re.findall(r"^ +(\d+) cells", done.stdout, re.M) == ["12", "48", "224", "12", "12"]
+    # the fifth field is the face order (the empty fourth keeps the scene's Newton iterations), the
+    # sixth the dilatancy Jacobian (which changes the convergence, not the solution)
+    assert re.findall(r"face order (\d), (\d+) Newton iterations, (\w+)", done.stdout)[3:] == [
+        ("4", "4", "frozen"), ("2", "4", "exact")]
     assert 0 < errors[3] < 1.0 and errors[3] != errors[0]
+    assert abs(errors[4] - errors[0]) < 1e-3 * errors[0]
     # the point with the reference's own grid and tolerances is the reference (atol differs only)
     assert errors[1] < 1e-3 * errors[0]
     for args, field in ((("12", "--set", "model.nonsense=3"), "model.nonsense"), (("12", "--set", "theta=5"), "theta"),
                         (("12:0.8",), "surface_refinement"), (("12x3",), "point '12x3'"),
-                        (("12:2:1e-4:4:3",), "face_order")):
+                        (("12:2:1e-4:4:3",), "face_order"), (("12:2:1e-4:4:2:dense",), "dilatancy_jacobian")):
         refused = grid(*args)
         assert refused.returncode == 2 and len(refused.stderr.strip().splitlines()) == 1, refused.stderr
         assert field in refused.stderr and "Traceback" not in refused.stderr

@@ -14,10 +14,10 @@ theta: 30
 init: mixed
 depth: 28
 t_end: 5000
-# 352 cells and 8 Newton iterations per step (scipy's 4 cut the fast flow's long steps: 3528 RHS
-# instead of 1303): y_com within 1.3e-3 d_s of a 576-cell rtol 1e-7 run (2.0e-3 of a 1152-cell one) in 0.52 s, where the
-# default 224 cells leave 3.0e-3 in 0.37 s and the code of #16's filing at its defaults 2.4e-3 in
-# 0.58 s (`python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 224 352:2:1e-4:8`)
-model: {allow_accelerating: true, numerics: {cells: 352, newton_iterations: 8}}
+# 352 cells at surface refinement 4 and the exact dilatancy Jacobian (the depth and the pressure's
+# coupling to phi in BDF's Newton matrix, with 4 Newton iterations): the whole layer crosses phi's
+# floor near t = 2050, where the frozen-h-and-P Jacobian's iterations fail (2/3 of them on finer
+# surface cells); see README "Speed and accuracy of the model" for the error against a 1152-cell run
+model: {allow_accelerating: true, numerics: {cells: 352, surface_refinement: 4, dilatancy_jacobian: exact}}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 dem: {base: [20, 20], seeds: [1], mpi_ranks: 4}
