@@ -295,8 +295,9 @@ def integrate(fun, jac, t_span, y0, t_eval, rtol: float, atol, max_step: float =
         below Newton's tolerance. For an exact Jacobian of a right-hand side with kinks
         (phi's floor ``phi_min``, crossed by a whole layer at once on tern-1.5-30): there a
         second correction a little larger than a first one of about the tolerance is the
-        kink's, not a stale Jacobian's, and the third contracts (tern-1.5-30's default, 352
-        cells at surface refinement 4: 1025 RHS evaluations and 51 Jacobians instead of 5664 and 418).
+        kink's, not a stale Jacobian's, and the third contracts (tern-1.5-30 at 352 cells,
+        surface refinement 4: 1025 RHS evaluations and 51 Jacobians instead of 5664 and 418; its
+        default, 288 cells at face order 4: 911 and 45 instead of 1413 and 77).
     """
     t0, t_bound = float(t_span[0]), float(t_span[1])
     if not t_bound > t0:

@@ -15,10 +15,11 @@ from scene import read_scene_file
 FAST = Path(__file__).resolve().parents[1] / "config" / "scenes" / "tern-1.5-30.yaml"
 
 
-def fast_scene(cells=32, t_end=300.0, **numerics):
-    """tern-1.5-30 (30 deg: a fast, dilated flow) on a coarse grid."""
+def fast_scene(cells=32, t_end=300.0, dilatancy_jacobian="frozen", **numerics):
+    """tern-1.5-30 (30 deg: a fast, dilated flow) on a coarse grid (the file's other numerics)."""
+    numerics = {"cells": cells, "dilatancy_jacobian": dilatancy_jacobian, **numerics}
     return read_scene_file(FAST, overrides={"t_end": t_end, "output": {"profile_times": [0, t_end]},
-                                            "model": {"numerics": {"cells": cells, **numerics}}})[0]
+                                            "model": {"numerics": numerics}})[0]
 
 
 def flowing_state(system, scene):
@@ -92,6 +93,7 @@ def test_the_exact_newton_matrix_changes_the_convergence_not_the_solution():
     tight = {"rtol": 1e-6, "atol": 1e-9}
     frozen = run(fast_scene(cells=48, t_end=600.0, **tight))
     exact = run(fast_scene(cells=48, t_end=600.0, dilatancy_jacobian="exact", **tight))
+    assert frozen.stats["jacobian_evaluations"] != exact.stats["jacobian_evaluations"]   # two integrations
     assert np.abs(exact.y_com() - frozen.y_com()).max() < 2e-5
     assert np.abs(exact.h - frozen.h).max() < 1e-5
     for result in (frozen, exact):

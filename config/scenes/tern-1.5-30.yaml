@@ -14,10 +14,10 @@ theta: 30
 init: mixed
 depth: 28
 t_end: 5000
-# 352 cells at surface refinement 4 and the exact dilatancy Jacobian (the depth and the pressure's
-# coupling to phi in BDF's Newton matrix, with 4 Newton iterations): the whole layer crosses phi's
-# floor near t = 2050, where the frozen-h-and-P Jacobian's iterations fail (2/3 of them on finer
-# surface cells); see README "Speed and accuracy of the model" for the error against a 1152-cell run
-model: {allow_accelerating: true, numerics: {cells: 352, surface_refinement: 4, dilatancy_jacobian: exact}}
+# 288 cells at surface refinement 4, fourth-order face exchanges and the exact dilatancy Jacobian
+# (the depth and the pressure's coupling to phi in BDF's Newton matrix, with 4 Newton iterations):
+# the whole layer crosses phi's floor near t = 2050, where the frozen-h-and-P Jacobian's iterations
+# fail; the error is the surface cells' (README "Speed and accuracy of the model", against 1152 cells)
+model: {allow_accelerating: true, numerics: {cells: 288, surface_refinement: 4, face_order: 4, dilatancy_jacobian: exact}}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 dem: {base: [20, 20], seeds: [1], mpi_ranks: 4}
