@@ -75,6 +75,7 @@ import numpy as np
 from scipy import sparse
 
 from . import closures
+from .bdf import BorderedLinearisation
 from .grid import Grid
 
 
@@ -767,8 +768,6 @@ class ColouredJacobian:
         :meth:`values`), each face's frozen pressure (colours mod ``2 PRESSURE_REACH + 1``) and
         the frozen depth; phi of every perturbed copy comes with its rates.
         """
-        from .bdf import BorderedLinearisation
-
         system = self.system
         model = system.field_model
         p = model.params
@@ -778,7 +777,7 @@ class ColouredJacobian:
         fl = system.fields(f, v, start=start)
         h = float(fl["h"])
         P = np.array(fl["P_f"][:nc], dtype=float)
-        G = closures.pressure_factor(self.system.theta, p["a"])
+        G = closures.pressure_factor(system.theta, p["a"])
         S = P / (G * h)
         K = model.h_min * p["phi_max"]
         w = model.geometry.widths
