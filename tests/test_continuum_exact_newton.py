@@ -15,11 +15,11 @@ from scene import read_scene_file
 FAST = Path(__file__).resolve().parents[1] / "config" / "scenes" / "tern-1.5-30.yaml"
 
 
-def fast_scene(cells=32, t_end=300.0, dilatancy_jacobian="frozen", **numerics):
+def fast_scene(cells=32, t_end=300.0, dilatancy_jacobian="frozen", model=None, **numerics):
     """tern-1.5-30 (30 deg: a fast, dilated flow) on a coarse grid (the file's other numerics)."""
     numerics = {"cells": cells, "dilatancy_jacobian": dilatancy_jacobian, **numerics}
     return read_scene_file(FAST, overrides={"t_end": t_end, "output": {"profile_times": [0, t_end]},
-                                            "model": {"numerics": numerics}})[0]
+                                            "model": {**(model or {}), "numerics": numerics}})[0]
 
 
 def flowing_state(system, scene):
@@ -67,8 +67,11 @@ def test_the_bordered_solve_is_the_schur_complement_of_a_dense_one():
         np.testing.assert_allclose(matrix.solve(matrix.factor_newton(c, lin), b), expected, rtol=1e-11, atol=1e-12)
 
 
-def test_the_bordered_newton_matrix_is_the_dense_exact_one():
-    sc = fast_scene()
+@pytest.mark.parametrize("model, numerics", [({}, {}), ({"evolve": ["L", "S"]}, {"face_order": 2}),
+                                             ({"phi_composition": True}, {"face_order": 2, "cells": 24})])
+def test_the_bordered_newton_matrix_is_the_dense_exact_one(model, numerics):
+    # the file's fourth-order exchanges (a five-cell stencil), the N-1 form, phi_max of the composition
+    sc = fast_scene(model=model, **numerics)
     system = build_system(sc)
     y = flowing_state(system, sc)
     f, v = system.unpack(y)
@@ -85,7 +88,8 @@ def test_the_bordered_newton_matrix_is_the_dense_exact_one():
         scale = np.abs(expected).max()
         bordered = matrix.solve(matrix.factor_newton(c, lin), b)
         frozen_solve = np.linalg.solve(np.eye(n) - c * frozen, b)
-        assert np.abs(bordered - expected).max() < 1e-4 * scale          # difference noise only
+        # difference noise only (the dense columns carry the sweeps' tolerance, 1e-9, over steps of 1e-7)
+        assert np.abs(bordered - expected).max() < 1e-3 * scale
         assert np.abs(frozen_solve - expected).max() > 1e-2 * scale      # what the frozen matrix misses
 
 
