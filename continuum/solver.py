@@ -222,8 +222,14 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
                 step_phi["phi_c"][-1] = fl["phi_c"]
         return out
 
+    # the bordered (exact dilatancy) Jacobian needs continuum.bdf's iteration matrix; scipy's
+    # classes (SparseBDF) take the banded frozen one
+    bordered_ok = isinstance(integrator, BandedBDF)
+
     def jac(t, y):
-        return system.jacobian(y, start=last["phi_c"])
+        if bordered_ok:
+            return system.jacobian(y, start=last["phi_c"])
+        return system.colouring.matrix(y, start=last["phi_c"])
 
     start = time.perf_counter()
     try:

@@ -9,6 +9,7 @@ import pytest
 from scipy import sparse
 
 from continuum import bdf, run
+from continuum.solver import SparseBDF
 from continuum.system import build_system
 from scene import read_scene_file
 
@@ -104,6 +105,12 @@ def test_the_exact_newton_matrix_changes_the_convergence_not_the_solution():
         assert result.stats["sum_f_error"] < 1e-12
         assert result.stats["inventory_error"] < 1e-12
         assert min(result.stats["f_min"]) >= 0.0
+
+
+def test_scipys_bdf_takes_the_frozen_jacobian_of_an_exact_scene():
+    sc = fast_scene(cells=24, t_end=100.0, dilatancy_jacobian="exact", face_order=2)
+    ours, scipys = run(sc), run(sc, integrator=SparseBDF())
+    assert np.abs(ours.y_com() - scipys.y_com()).max() < 1e-4        # the same solution (3.5e-6 apart)
 
 
 def test_exact_newton_matrix_is_built_only_for_a_dilatant_layer():
