@@ -56,7 +56,7 @@ def point(text: str) -> dict:
             numerics["newton_iterations"] = int(parts[3])
         if len(parts) > 4 and parts[4]:
             numerics["face_order"] = int(parts[4])
-        if len(parts) > 5:
+        if len(parts) > 5 and parts[5]:
             numerics["dilatancy_jacobian"] = parts[5]
     except ValueError:
         raise ValueError(f"point {text!r}: expected CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]] or default") from None

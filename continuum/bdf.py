@@ -83,12 +83,16 @@ class BandedIterationMatrix:
         np.add.at(flat, self._positions(coo.row, coo.col), coo.data)
         return flat[self.position]
 
-    def newton_matrix(self, c: float, values: np.ndarray) -> np.ndarray:
-        """Band storage of ``I - c J`` (the array that :meth:`factor` takes); ``values``: J on the pattern."""
+    def band_array(self, values: np.ndarray) -> np.ndarray:
+        """Band storage (the array that :meth:`factor` takes) of the matrix with ``values`` on the pattern."""
         band_t = np.zeros((self.n, self.ldab))
-        flat = band_t.reshape(-1)
-        flat[self.position] = -c * values
-        flat[self.diagonal] += 1.0
+        band_t.reshape(-1)[self.position] = values
+        return band_t
+
+    def newton_matrix(self, c: float, values: np.ndarray) -> np.ndarray:
+        """Band storage of ``I - c J``; ``values``: J on the pattern."""
+        band_t = self.band_array(-c * values)
+        band_t.reshape(-1)[self.diagonal] += 1.0
         return band_t
 
     def factor(self, band_t):
@@ -155,9 +159,7 @@ class BorderedIterationMatrix:
 
     def factor_newton(self, c: float, lin: BorderedLinearisation):
         band = self.band
-        band_t = np.zeros((self.m, band.ldab))
-        band_t.reshape(-1)[band.position] = lin.a0 - c * lin.a1
-        factors = band.factor(band_t)
+        factors = band.factor(band.band_array(lin.a0 - c * lin.a1))
         border_column = band.solve(factors, lin.u0 - c * lin.u1)
         schur = 1.0 - lin.border_value * border_column[lin.border_index]
         return factors, border_column, lin.border_value, lin.border_index, schur

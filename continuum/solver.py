@@ -224,12 +224,10 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
 
     # the bordered (exact dilatancy) Jacobian needs continuum.bdf's iteration matrix; scipy's
     # classes (SparseBDF) take the banded frozen one
-    bordered_ok = isinstance(integrator, BandedBDF)
+    jacobian = system.jacobian if isinstance(integrator, BandedBDF) else system.colouring.matrix
 
     def jac(t, y):
-        if bordered_ok:
-            return system.jacobian(y, start=last["phi_c"])
-        return system.colouring.matrix(y, start=last["phi_c"])
+        return jacobian(y, start=last["phi_c"])
 
     start = time.perf_counter()
     try:

@@ -696,19 +696,29 @@ class ColouredJacobian:
         if model.nonlocal_fields:
             f, v = system.unpack(y)
             frozen = model.freeze(system.fields(f, v, start=start), self.colors + 1)
+        D, step, _ = self._differences(y, frozen, self.colors + 1)
+        return D[self.row_color, self.rows] / step[self.cols]
+
+    def _differences(self, y, frozen, copies: int, return_fields: bool = False):
+        """RHS differences of ``copies - 1`` states against the last (``y``), the first
+        :attr:`colors` of them with the state's columns perturbed by colour; ``frozen`` (fields
+        held per copy, or None) may perturb the others. Returns ``(D, step, fields or None)``."""
+        system = self.system
         step = 1e-7 * np.maximum(1e-3, np.abs(y))
-        Y = np.repeat(y[None, :], self.colors + 1, axis=0)
+        Y = np.repeat(y[None, :], copies, axis=0)
         Y[self.column_color, np.arange(system.size)] += step
-        F = system.rhs(Y, frozen=frozen)
+        F, fields = system.rhs(Y, frozen=frozen, return_fields=True) if return_fields else (
+            system.rhs(Y, frozen=frozen), None)
         D = F[:-1] - F[-1]
         if system.all_evolved and system.n_species > 1:
-            # every column's species rows sum to zero exactly (sum_i df_i/dt = 0 for any state),
-            # so that Newton's corrections keep sum_i f_i = 1 to round-off: the difference noise
-            # (~1e-9 relative) would otherwise leak into sum f at the size of each correction
-            cells = D.reshape(self.colors, system.grid.cells, system.n_vars)
+            # every column's species rows sum to zero exactly (sum_i df_i/dt = 0 for any state,
+            # pressure and depth), so that Newton's corrections keep sum_i f_i = 1 to round-off:
+            # the difference noise (~1e-9 relative) would otherwise leak into sum f at the size
+            # of each correction
+            cells = D.reshape(copies - 1, system.grid.cells, system.n_vars)
             ns = system.n_species
             cells[..., ns - 1] = -cells[..., : ns - 1].sum(axis=-1)
-        return D[self.row_color, self.rows] / step[self.cols]
+        return D, step, fields
 
     def matrix(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
         return sparse.csc_matrix((self.values(y, start), self.indices, self.indptr), shape=self.shape)
@@ -771,7 +781,7 @@ class ColouredJacobian:
         system = self.system
         model = system.field_model
         p = model.params
-        nv, nc, n = system.n_vars, system.grid.cells, system.size
+        nc, n = system.grid.cells, system.size
         pat = self._bordered_pattern
         f, v = system.unpack(y)
         fl = system.fields(f, v, start=start)
@@ -784,21 +794,12 @@ class ColouredJacobian:
         p_colours = 2 * self.PRESSURE_REACH + 1
         copies = self.colors + p_colours + 2                 # state colours, pressure colours, depth, base
         frozen = model.freeze(fl, copies)
-        step = 1e-7 * np.maximum(1e-3, np.abs(y))
-        Y = np.repeat(y[None, :], copies, axis=0)
-        Y[self.column_color, np.arange(n)] += step
         p_step = 1e-7 * np.maximum(P, 1e-12)
         faces = np.arange(nc)
         frozen["P_f"][self.colors + faces % p_colours, faces] += p_step
         h_step = 1e-7 * h
         frozen["h"][-2] += h_step
-        F, fields = system.rhs(Y, frozen=frozen, return_fields=True)
-        D = F[:-1] - F[-1]
-        if system.all_evolved and system.n_species > 1:
-            # sum_i df_i/dt = 0 for any state, pressure and depth (see :meth:`values`)
-            cells = D.reshape(copies - 1, nc, nv)
-            ns = system.n_species
-            cells[..., ns - 1] = -cells[..., : ns - 1].sum(axis=-1)
+        D, step, fields = self._differences(y, frozen, copies, return_fields=True)
         dphi = fields["phi_c"][:-1] - fields["phi_c"][-1]
         c0, c1 = self.colors, self.colors + p_colours
         rate_state = D[self.row_color, self.rows] / step[self.cols]
