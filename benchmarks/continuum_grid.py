@@ -63,6 +63,11 @@ def point(text: str) -> dict:
     return numerics
 
 
+def max_step_text(numerics: dict) -> str:
+    """``, max step X`` where a scene caps BDF's step (``model.numerics.max_step`` > 0), else nothing."""
+    return f", max step {numerics['max_step']:g}" if numerics["max_step"] > 0 else ""
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("scene", type=Path)
@@ -107,7 +112,8 @@ def main(argv=None) -> int:
     ref = run(reference)
     ref_num = reference.model["numerics"]
     print(f"{args.scene.stem}: reference {args.ref_cells} cells, refinement {ref_num['surface_refinement']:g}, "
-          f"face order {ref_num['face_order']}, rtol {REF_RTOL:g}: {time.process_time() - start:.1f} s CPU")
+          f"face order {ref_num['face_order']}, rtol {REF_RTOL:g}{max_step_text(ref_num)}: "
+          f"{time.process_time() - start:.1f} s CPU")
     for sc in points:
         cpus = []
         for _ in range(max(1, args.repeats)):
@@ -119,7 +125,7 @@ def main(argv=None) -> int:
         num, s = sc.model["numerics"], result.stats
         print(f"  {num['cells']:4d} cells, refinement {num['surface_refinement']:g}, rtol {num['rtol']:g}, "
               f"face order {num['face_order']}, {num['newton_iterations']} Newton iterations, "
-              f"{num['dilatancy_jacobian']} dilatancy Jacobian: "
+              f"{num['dilatancy_jacobian']} dilatancy Jacobian{max_step_text(num)}: "
               f"CPU {min(cpus):.3f} s, {s['rhs_evaluations']} RHS, {s['jacobian_evaluations']} Jacobians, "
               f"max |y_com - ref| {err:.2e} d_s (at t = {at:g})", flush=True)
     return 0

@@ -510,6 +510,13 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
     assert abs(errors[4] - errors[0]) < 1e-3 * errors[0]
     # the point with the reference's own grid and tolerances is the reference (atol differs only)
     assert errors[1] < 1e-3 * errors[0]
+    # a scene's step cap (model.numerics.max_step) is named on both lines, and taken: at least
+    # t_end / 0.2 = 200 steps, more than twice the RHS the point took uncapped
+    capped = grid("12", "--ref-cells", "48", "--set", "t_end=40", "--set", "model.numerics.max_step=0.2")
+    assert capped.returncode == 0, capped.stderr
+    assert capped.stdout.count("max step 0.2:") == 2 and "max step" not in done.stdout
+    rhs = [int(n) for n in re.findall(r"(\d+) RHS", done.stdout + capped.stdout)]
+    assert rhs[-1] > max(200, 2 * rhs[0])
     for args, field in ((("12", "--set", "model.nonsense=3"), "model.nonsense"), (("12", "--set", "theta=5"), "theta"),
                         (("12:0.8",), "surface_refinement"), (("12x3",), "point '12x3'"),
                         (("12:2:1e-4:4:3",), "face_order"), (("12:2:1e-4:4:2:dense",), "dilatancy_jacobian")):

@@ -17,7 +17,12 @@ t_end: 5000
 # 288 cells at surface refinement 4, fourth-order face exchanges and the exact dilatancy Jacobian
 # (the depth and the pressure's coupling to phi in BDF's Newton matrix, with 4 Newton iterations):
 # the whole layer crosses phi's floor near t = 2050, where the frozen-h-and-P Jacobian's iterations
-# fail; the error is the surface cells' (README "Speed and accuracy of the model", against 1152 cells)
-model: {allow_accelerating: true, numerics: {cells: 288, surface_refinement: 4, face_order: 4, dilatancy_jacobian: exact}}
+# fail. Steps of at most 50 time units: BDF's error estimate (an RMS over the layer) let single
+# steps of 60-400 units run across that crossing and the later slow segregation, 2.7e-4 d_s of
+# time error in y_com; capped, the error is the surface cells' (README "Speed and accuracy of the
+# model", against 1152 cells)
+model:
+  allow_accelerating: true
+  numerics: {cells: 288, surface_refinement: 4, face_order: 4, dilatancy_jacobian: exact, max_step: 50}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 dem: {base: [20, 20], seeds: [1], mpi_ranks: 4}
