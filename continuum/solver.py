@@ -201,7 +201,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     # iterate, within a correction of the accepted state): where the output states' sweeps start
     step_phi = {"t": [], "phi_c": []}
     integrator = integrator or BandedBDF(newton_iterations=num["newton_iterations"],
-                                         persist_below_tolerance=system.exact_dilatancy)
+                                         persist_below_tolerance=system.bordered_jacobian)
 
     def fun(t, y):
         counter["rhs"] += 1

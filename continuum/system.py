@@ -74,6 +74,8 @@ from typing import Mapping
 import numpy as np
 from scipy import sparse
 
+from scene.solids import solid_depth_at_rest
+
 from . import closures
 from .bdf import BorderedLinearisation
 from .grid import Grid
@@ -243,6 +245,11 @@ class FieldModel:
     #: then freezes them (:meth:`freeze`)
     nonlocal_fields = False
 
+    @functools.cached_property
+    def solid_depth(self) -> float:
+        """The layer's solid volume per base area, ``h phi`` integrated (h_min at phi_max), in d_s."""
+        return solid_depth_at_rest(self.h_min, self.params["phi_max"])
+
     def mixture_diameters(self, f):
         dmix_c = closures.mixture_diameter(f, self.diameters, species_axis=-2)
         return dmix_c, face_average(dmix_c)
@@ -272,7 +279,7 @@ class FieldModel:
     def uniform_pressure_constants(self):
         """(phi, h, P_f) of a layer of one phi that never changes (not for :class:`Dilatant`)."""
         phi_val = self.uniform_phi
-        h = self.h_min * self.params["phi_max"] / phi_val
+        h = self.solid_depth / phi_val
         P_f = np.zeros(self.geometry.grid.cells + 1)
         P_f[:-1] = closures.pressure(self.theta, self.params["a"], h * phi_val * self.geometry.tail)
         return phi_val, h, P_f
@@ -396,7 +403,7 @@ class Dilatant(FieldModel):
             phi_c[..., :-1] *= 0.5
             phi_c[..., -1] = phi_lo[..., -1]
         else:
-            K = self.h_min * p["phi_max"]
+            K = self.solid_depth
             if start is not None and np.shape(start) == batch + (nc,):
                 phi_c = np.array(start, dtype=float)
             else:
@@ -637,11 +644,16 @@ class System:
         out = out.reshape(y.shape)
         return (out, fl) if return_fields else out
 
+    @property
+    def bordered_jacobian(self) -> bool:
+        """Whether :meth:`jacobian` is the bordered one: :attr:`exact_dilatancy` on a layer whose
+        h and P follow the state (a dilatant one)."""
+        return self.exact_dilatancy and self.field_model.nonlocal_fields
+
     def jacobian(self, y: np.ndarray, start=None):
         """Banded finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` as for :meth:`rhs`):
-        a csc matrix, or with :attr:`exact_dilatancy` (and a dilatant layer) a
-        :class:`continuum.bdf.BorderedLinearisation`."""
-        if self.exact_dilatancy and self.field_model.nonlocal_fields:
+        a csc matrix, or with :attr:`bordered_jacobian` a :class:`continuum.bdf.BorderedLinearisation`."""
+        if self.bordered_jacobian:
             return self.colouring.bordered(y, start)
         return self.colouring.matrix(y, start)
 
@@ -789,7 +801,7 @@ class ColouredJacobian:
         P = np.array(fl["P_f"][:nc], dtype=float)
         G = closures.pressure_factor(system.theta, p["a"])
         S = P / (G * h)
-        K = model.h_min * p["phi_max"]
+        K = model.solid_depth
         w = model.geometry.widths
         p_colours = 2 * self.PRESSURE_REACH + 1
         copies = self.colors + p_colours + 2                 # state colours, pressure colours, depth, base
