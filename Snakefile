@@ -29,15 +29,3 @@ rule all:
     default_target: True
     input:
         all_targets,
-
-
-# The workflow's objects (snakemake's, pandas', the rules') live until snakemake exits: frozen,
-# the cyclic collector no longer walks them at each full collection while the DAG is built
-# and jobs are scheduled, nor at exit (`snakemake -n --forceall` 0.35-0.4 s less, README).
-import gc
-
-gc.freeze()
-
-
-onsuccess:
-    gc.freeze()

@@ -22,8 +22,6 @@ import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.colors import LinearSegmentedColormap  # noqa: E402
 
-from .png import write_png  # noqa: E402
-
 LARGE, SMALL = "#1f4fbf", "#4d8c00"
 MIDDLE = ("#d62728", "#8e44ad", "#ff7f0e", "#8c564b", "#17becf")
 BASE = "black"
@@ -67,42 +65,16 @@ def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: in
     paths = []
     for fmt in formats:
         path = stem.parent / f"{stem.name}.{fmt}"   # not with_suffix: case names hold dots
-        if fmt == "png":
-            # matplotlib renders (the same draw as its own PNG output), analysis.png encodes:
-            # Pillow's per-row filter search was most of a many-panel figure's encoding time
-            write_png(path, rendered_rgba(fig, dpi, crop), dpi, {"Software": PNG_SOFTWARE})
-        else:
-            fig.savefig(path, dpi=dpi, bbox_inches="tight" if crop else None)
+        # through a temporary sibling: a failed draw leaves no half-written figure
+        tmp = path.with_name(f".{path.name}.tmp")
+        try:
+            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight" if crop else None)
+            tmp.replace(path)
+        finally:
+            tmp.unlink(missing_ok=True)
         paths.append(path)
     plt.close(fig)
     return paths
-
-
-#: the tEXt entry matplotlib's own PNGs carry
-PNG_SOFTWARE = f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/"
-
-
-def rendered_rgba(fig, dpi: float, crop: bool = False) -> np.ndarray:
-    """The figure's pixels, ``(height, width, 4)`` uint8 RGBA, as ``savefig`` renders them at
-    ``dpi`` (cropped to the drawn content with ``crop``): a view of the renderer's buffer, valid
-    until the figure is drawn again (copy it to keep it)."""
-    image = _RenderedImage()
-    fig.savefig(image, format="rgba", dpi=dpi, bbox_inches="tight" if crop else None)
-    return image.rgba
-
-
-class _RenderedImage:
-    """What ``savefig(format="rgba")`` writes to it: the renderer's (height, width, 4) buffer,
-    kept as an array view (no copy of the raw bytes)."""
-
-    rgba = None
-
-    def seek(self, *args):          # matplotlib takes an object with seek for a file handle
-        return 0
-
-    def write(self, data):
-        self.rgba = np.asarray(data)
-        return self.rgba.nbytes
 
 
 def fixed_layout(fig, left: float = 0.8, right: float = 0.15, bottom: float = 0.55, top: float = 0.35,

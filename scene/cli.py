@@ -8,7 +8,6 @@ traceback.
 from __future__ import annotations
 
 import argparse
-import gc
 import sys
 from typing import Callable, Sequence
 
@@ -63,20 +62,3 @@ def positive_float(text: str) -> float:
     if not (value > 0 and value < float("inf")):
         raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
     return value
-
-
-def freeze_imports() -> None:
-    """Take every object alive now out of the cyclic garbage collector's passes (``gc.freeze``).
-
-    A job or command calls it once its imports are done. The objects of numpy, scipy, pandas
-    and matplotlib (some 130 000 the collector tracks) live until the process exits, yet
-    every full collection traverses them again: those a figure's thousands of artists
-    trigger, and the ones at interpreter exit. Objects made later are collected as before.
-
-    The collector is enabled again here: a job script disables it before its first import
-    (``gc.disable()``), since the collections the imports themselves trigger walk the same
-    growing heap again and again (the 13 model jobs' imports 7.7-9.1 s of CPU instead of
-    9.0-10.5 s: ``benchmarks/continuum_target.py --against 5eb8414``, README).
-    """
-    gc.freeze()
-    gc.enable()

@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+export PATH="$PWD/.venv/bin:$PATH"
 snakemake --cores "${CORES:-all}" "$@"
 # the whole run (no arguments): also the HTML report of every figure
 if [ "$#" -eq 0 ]; then

@@ -11,4 +11,5 @@ started=$(mktemp)
 trap '$SUDO bash scripts/slurm_stop.sh "$started"' EXIT
 $SUDO bash scripts/slurm_start.sh --record "$started"
 export MPLBACKEND=Agg
-python3 -m pytest -q -rs "$@"
+export PATH="$PWD/.venv/bin:$PATH"
+.venv/bin/python -m pytest -q -rs "$@"

@@ -451,38 +451,6 @@ def test_overlay_caption_renders_the_scene_file_s_overlays_and_their_differences
     assert "9.00e+00" not in text
 
 
-def test_every_job_script_freezes_its_imports_after_the_last_one():
-    """Each workflow script calls scene.cli.freeze_imports() once, at module level, after its
-    last import (before it, the heavy modules would still be traversed by every collection)."""
-    import ast
-
-    scripts = sorted((ROOT / "workflow" / "scripts").glob("*.py"))
-    assert len(scripts) >= 20
-    for path in scripts:
-        body = ast.parse(path.read_text()).body
-        calls = [k for k, node in enumerate(body) if isinstance(node, ast.Expr) and isinstance(node.value, ast.Call)
-                 and getattr(node.value.func, "id", None) == "freeze_imports"]
-        imports = [k for k, node in enumerate(body) if isinstance(node, (ast.Import, ast.ImportFrom))]
-        assert len(calls) == 1, f"{path.name}: {len(calls)} freeze_imports() calls at module level"
-        assert calls[0] > max(imports), f"{path.name}: freeze_imports() before an import"
-        # the collector off from before the first import but gc's own to freeze_imports()
-        disables = [k for k, node in enumerate(body) if isinstance(node, ast.Expr) and isinstance(node.value, ast.Call)
-                    and ast.unparse(node.value) == "gc.disable()"]
-        assert len(disables) == 1, f"{path.name}: {len(disables)} gc.disable() calls at module level"
-        assert [ast.unparse(body[k]) for k in imports if k < disables[0]] == ["import gc"], \
-            f"{path.name}: an import before gc.disable()"
-
-
-def test_freeze_imports_moves_the_live_objects_out_of_the_collector():
-    code = ("import gc; gc.disable(); import numpy; from scene.cli import freeze_imports; "
-            "before = gc.get_freeze_count(); freeze_imports(); "
-            "print(before, gc.get_freeze_count(), len(gc.get_objects()), int(gc.isenabled()))")
-    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
-    before, frozen, tracked, enabled = map(int, done.stdout.split())
-    assert before == 0 and frozen > 10000 and tracked < frozen / 10
-    assert enabled == 1                                # the collector runs again for what comes after
-
-
 def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_bad_ones(tmp_path):
     """benchmarks/continuum_grid.py --set: a short tern-1.5 (t_end 40) at 12 cells against 48
     has an error of a coarse grid (above round-off, below a diameter); the same grid as the

@@ -1,22 +1,15 @@
 """One DEM scene on its own and on rougher bases: slip at the base and the comparison (analysis.accuracy)."""
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import figures as fg
+from analysis.accuracy import base_roughness_effects_of, base_roughness_term_of
+from analysis.accuracy_figures import base_roughness_figure
+from analysis.compare import read_tables
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import figures as fg  # noqa: E402
-from analysis.accuracy import base_roughness_effects_of, base_roughness_term_of  # noqa: E402
-from analysis.accuracy_figures import base_roughness_figure  # noqa: E402
-from analysis.compare import read_tables  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 inp, out, par = snakemake.input, snakemake.output, snakemake.params
 own = load_scene(inp.ref_scene).dem["base_roughness"]

@@ -1,25 +1,18 @@
 """The small-scale DEM run of a scene against a larger box, the paper's depth (with and without
 start-up shear) and a second seed, with DEM costs; and the verdicts' small-scale terms."""
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import figures as fg
+from analysis.accuracy import dem_scale_differences, model_minus_dem, small_scale_terms_of
+from analysis.accuracy_figures import dem_scale_figure, small_scale_figure
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import pandas as pd  # noqa: E402
-
-from analysis import figures as fg  # noqa: E402
-from analysis.accuracy import dem_scale_differences, model_minus_dem, small_scale_terms_of  # noqa: E402
-from analysis.accuracy_figures import dem_scale_figure, small_scale_figure  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 inp, out, par = snakemake.input, snakemake.output, snakemake.params
 sc = load_scene(inp.scene)

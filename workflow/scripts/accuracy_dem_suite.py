@@ -1,23 +1,16 @@
 """One row per stiff/extreme DEM suite case: outcome, time step, steps, wall time, conservation, f bounds."""
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis.accuracy import dem_suite_row
+from lammps_inputs import measure_restitution
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import pandas as pd  # noqa: E402
-
-from analysis.accuracy import dem_suite_row  # noqa: E402
-from lammps_inputs import measure_restitution  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 rows = []
 for case, run, tables, scene_file in zip(snakemake.params.cases, snakemake.input.runs, snakemake.input.tables,

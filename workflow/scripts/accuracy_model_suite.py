@@ -1,22 +1,15 @@
 """Run every case of the stiff/extreme model suite at its own grid and t_end; one row per case."""
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from continuum.studies import run_case
+from scene import read_scene_file
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import pandas as pd  # noqa: E402
-
-from continuum.studies import run_case  # noqa: E402
-from scene import read_scene_file  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 rows = []
 for sc in read_scene_file(snakemake.input.suite):

@@ -1,22 +1,15 @@
 """Work-precision study of one model case: grids x tolerances against a finer reference."""
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import figures as fg
+from analysis.accuracy_figures import work_precision_figure
+from continuum.studies import work_precision
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import figures as fg  # noqa: E402
-from analysis.accuracy_figures import work_precision_figure  # noqa: E402
-from continuum.studies import work_precision  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 settings = snakemake.params.settings
 sc = load_scene(snakemake.input.scene)

@@ -1,18 +1,11 @@
 """Map of the medium species' net upward force alpha_M(f_L, f_S) with its zero contour (paper fig. 7)."""
 
-import gc
+import sys
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
+from analysis import figures as fg
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import figures as fg  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 sc = load_scene(snakemake.input[0])
 d = sc.diameters

@@ -1,19 +1,12 @@
 """Bin the per-atom DEM stress of one calibration case over its steady window; judge steadiness."""
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import calibration as cal
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import calibration as cal  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 cfg = snakemake.params.settings

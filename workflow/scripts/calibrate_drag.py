@@ -5,30 +5,23 @@ values of c, each holding the DEM layer's material (h_min = solid depth / phi_ma
 minimises the misfit of y_com_i(t) - y_com_i(0) over species and DEM frames (bounded Brent).
 """
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import numpy as np
+import pandas as pd
 
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import calibration as cal
+from analysis import calibration_figures as cf
+from analysis.figures import save
+from continuum import ModelError, run
+from continuum.closures import phi_max_of_composition
+from scene import PARAMETER_NAMES, load_scene
+from scene.parameter_sets import PAPER_PARAMETERS, write_parameter_set
+from scene.solids import depth_at_rest
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from analysis import calibration as cal  # noqa: E402
-from analysis import calibration_figures as cf  # noqa: E402
-from analysis.figures import save  # noqa: E402
-from continuum import ModelError, run  # noqa: E402
-from continuum.closures import phi_max_of_composition  # noqa: E402
-from scene import PARAMETER_NAMES, load_scene  # noqa: E402
-from scene.parameter_sets import PAPER_PARAMETERS, write_parameter_set  # noqa: E402
-from scene.solids import depth_at_rest  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 inp, out, cfg = snakemake.input, snakemake.output, snakemake.params.settings
 rheology = json.loads(Path(inp.rheology).read_text())
@@ -43,12 +36,10 @@ if not mixtures:
     raise SystemExit("no calibration mixture: c cannot be fitted (add one to config/calibration)")
 base = dict(mixtures[0][0].params)
 
-
 def model_run(sc, dem, c):
     """The model of a mixture with the fitted rheology and drag c, holding the DEM's material."""
     trial = sc.with_changes(model={**sc.model, **fitted, "c": float(c)})
     return run(trial, h_min=depth_at_rest(float(dem["solid_depth"].iloc[0]), fitted["phi_max"]))
-
 
 def sse(c):
     total = 0.0
@@ -63,7 +54,6 @@ def sse(c):
                               ts["t"].to_numpy(), ts[[f"y_com_{n}" for n in names]].to_numpy().T)[0]
     print(f"c = {c:.5g}: sse {total:.6g}", file=sys.stderr, flush=True)
     return total
-
 
 n_points = sum(len(dem) * len(sc.species) for sc, dem, _, _ in mixtures)
 drag = cal.fit_scalar(sse, tuple(cfg["drag_bounds"]), n_points, "c", xtol=1e-2)

@@ -1,23 +1,16 @@
 """Both models (one phi_max as in the paper; composition-dependent phi_max(f)) against one DEM case."""
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import calibration_figures as cf
+from analysis.compare import compare, gap_change
+from analysis.figures import save
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import pandas as pd  # noqa: E402
-
-from analysis import calibration_figures as cf  # noqa: E402
-from analysis.compare import compare, gap_change  # noqa: E402
-from analysis.figures import save  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)

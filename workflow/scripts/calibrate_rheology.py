@@ -5,21 +5,14 @@ Too few steady angles: no fit is written (the reason goes to results/calibration
 and the log), and the job fails, so no comparison runs on an unfitted set.
 """
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import calibration as cal
+from analysis import calibration_figures as cf
+from analysis.figures import save
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import calibration as cal  # noqa: E402
-from analysis import calibration_figures as cf  # noqa: E402
-from analysis.figures import save  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 dirs = [Path(p).parent for p in snakemake.input.bulk]
 out = snakemake.output

@@ -1,24 +1,17 @@
 """Compare a DEM case with its matched model: errors, facts for the captions, paper-style figures."""
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import figures as fg
+from analysis.compare import compare
+from analysis.dem import RunInfo, frames_near
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import pandas as pd  # noqa: E402
-
-from analysis import figures as fg  # noqa: E402
-from analysis.compare import compare  # noqa: E402
-from analysis.dem import RunInfo, frames_near  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)

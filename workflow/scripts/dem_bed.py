@@ -1,23 +1,16 @@
 """Settle one shared bed (rule dem_bed): write its settle-only deck and run it on one rank."""
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from lammps_inputs import LammpsError
+from lammps_inputs.deck import plan_deck, write_bed
+from lammps_inputs.run import run_bed
+from scene import load_scene
 
 log = open(snakemake.log[0], "w", buffering=1)
 sys.stderr = log
-
-from lammps_inputs import LammpsError  # noqa: E402
-from lammps_inputs.deck import plan_deck, write_bed  # noqa: E402
-from lammps_inputs.run import run_bed  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 beddir = Path(snakemake.output.settled).parent
 write_bed(plan_deck(load_scene(snakemake.input.scene), int(snakemake.wildcards.seed)), beddir)

@@ -1,20 +1,13 @@
 """Bin the DEM runs of a case (all seeds) into timeseries.csv and profiles.csv."""
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import dem
+from analysis.spanwise import SpanwiseSpec
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import dem  # noqa: E402
-from analysis.spanwise import SpanwiseSpec  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 runs = [Path(p).parent for p in snakemake.input.runs]

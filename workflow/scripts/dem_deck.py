@@ -1,19 +1,12 @@
 """Write the LAMMPS deck of one seed of a DEM case."""
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from lammps_inputs.deck import plan_deck, write_deck
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from lammps_inputs.deck import plan_deck, write_deck  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 workdir = Path(snakemake.output.deck).parent

@@ -7,29 +7,21 @@ with its wall time (to SLURM's SIGTERM at the limit, else to its last output lin
 ``complete.json`` carries the cost of all.
 """
 
-import gc
+import json
+import os
+import signal
+import sys
+import time
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import json  # noqa: E402
-import os  # noqa: E402
-import signal  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+from lammps_inputs import LammpsError, read_meta, restart_files, run_deck
 
 log = open(snakemake.log[0], "a", buffering=1)
 sys.stderr = log
 
-from lammps_inputs import LammpsError, read_meta, restart_files, run_deck  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
-
 ATTEMPTS_FILE = "attempts.json"
 #: seconds between updates of the running attempt's record
 HEARTBEAT_S = 10.0
-
 
 class AttemptRecord:
     """Echo of LAMMPS's output that keeps this attempt's entry in ``attempts.json`` current."""
@@ -58,7 +50,6 @@ class AttemptRecord:
     def flush(self):
         self.stream.flush()
 
-
 workdir = Path(snakemake.input.deck).parent
 ranks = int(snakemake.resources.tasks)
 mpi = getattr(snakemake.resources, "mpi", "") or None
@@ -72,13 +63,11 @@ record = AttemptRecord(workdir, log, {
     "finished": False,
 })
 
-
 def on_term(signum, _frame):
     """SLURM at the time limit (or a cancel): the attempt's record gets its cost, then exit."""
     record.entry["ended_by"] = signal.Signals(signum).name
     record.save()
     raise SystemExit(128 + signum)
-
 
 signal.signal(signal.SIGTERM, on_term)
 try:

@@ -3,27 +3,20 @@ its timeseries at the model's output times and its profiles at the DEM's bins an
 times (analysis.compare.model_at_dem, as the comparison evaluates the model), from the same
 solves."""
 
-import gc
+import json
+import sys
+import time
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import json  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
+from analysis.compare import model_at_dem
+from analysis.compare import matched_h_min
+from continuum import uncertainty
+from continuum.solver import output_times, run
+from scene import load_scene
+from scene.parameter_sets import read_parameter_set_file
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import pandas as pd  # noqa: E402
-
-from analysis.compare import model_at_dem  # noqa: E402
-from analysis.compare import matched_h_min  # noqa: E402
-from continuum import uncertainty  # noqa: E402
-from continuum.solver import output_times, run  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.parameter_sets import read_parameter_set_file  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
@@ -34,13 +27,11 @@ h_min = matched_h_min(dem_ts, sc.params["phi_max"])
 cov = uncertainty.fitted_covariance(sc, fit)
 start = time.perf_counter()
 
-
 def tables(scene, **run_kwargs):
     result = run(scene, t_eval=output_times(scene), **run_kwargs)
     timeseries = result.timeseries()
     profiles_at_dem = model_at_dem(timeseries, result.profiles(scene.profile_times()), dem_ts, dem_prof)[1]
     return {"timeseries": timeseries, "profiles": profiles_at_dem}
-
 
 bands = uncertainty.linear_bands(sc, cov, tables, {"timeseries": ("t",), "profiles": ("t", "y")}, h_min=h_min)
 band = bands["timeseries"]

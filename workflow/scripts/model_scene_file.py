@@ -1,26 +1,19 @@
 """The model-only cases of one scene file: resolved scenes, runs, panel figures, overlays."""
 
-import gc
-
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
-import time  # noqa: E402
+import sys
+import time
 
 sys.stderr = open(snakemake.log[0], "w")
 _clock = {"start": time.process_time()}
 
-from pathlib import Path  # noqa: E402
+from pathlib import Path
 
-import pandas as pd  # noqa: E402
+import pandas as pd
 
-from analysis import figures as fg  # noqa: E402
-from analysis.compare import formulation_differences, size_classes  # noqa: E402
-from continuum import run, write_outputs  # noqa: E402
-from scene import read_scene_file, write_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
+from analysis import figures as fg
+from analysis.compare import formulation_differences, size_classes
+from continuum import run, write_outputs
+from scene import read_scene_file, write_scene
 
 _clock["imported"] = time.process_time()
 out = snakemake.output

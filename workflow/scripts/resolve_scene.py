@@ -6,18 +6,11 @@ validated at DAG time; a refit that breaks it (e.g. moves the angle out of the s
 window) stops here with the same one-line message. scene.write_scene writes all or nothing.
 """
 
-import gc
+import sys
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
+from scene import SceneError, check_model_run, load_case, load_scene, write_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from scene import SceneError, check_model_run, load_case, load_scene, write_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 facts = snakemake.params.facts
 try:

@@ -1,21 +1,14 @@
 """Run the continuum model of a DEM case: matched to its DEM layer, restarted from DEM, or with a model option."""
 
-import gc
+import sys
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import sys  # noqa: E402
+from continuum import run, write_outputs
+from scene import load_scene
+from analysis.compare import matched_h_min
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import pandas as pd  # noqa: E402
-
-from continuum import run, write_outputs  # noqa: E402
-from scene import load_scene  # noqa: E402
-from analysis.compare import matched_h_min  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 overrides = snakemake.params.get("model_overrides", None)

@@ -1,21 +1,14 @@
 """One shear case over its steady window: binned as a calibration chute with its wall record, or
 (Lees-Edwards) its global stress record."""
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import calibration as cal
+from analysis.shear import analyse_shear_run
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import calibration as cal  # noqa: E402
-from analysis.shear import analyse_shear_run  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 settings = cal.Settings.from_config(snakemake.params.settings)

@@ -1,22 +1,15 @@
 """Mixtures in the shear cell against the monodisperse mu(I), phi(I) of the joint fit."""
 
-import gc
+import json
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import json  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from analysis import calibration as cal
+from analysis.calibration_figures import mixture_figure
+from analysis.figures import save
+from analysis.shear import mixture_deviation
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import calibration as cal  # noqa: E402
-from analysis.calibration_figures import mixture_figure  # noqa: E402
-from analysis.figures import save  # noqa: E402
-from analysis.shear import mixture_deviation  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 fit = json.loads(Path(snakemake.input.fit).read_text())
 cases = [cal.read_bulk(Path(p).parent) for p in snakemake.input.mixtures]

@@ -1,22 +1,15 @@
 """The joint fit's figure: chute and shear case points (mixtures drawn, not fitted), residuals below."""
 
-import gc
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import pandas as pd
 
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
-
-import pandas as pd  # noqa: E402
+from analysis import calibration as cal
+from analysis.calibration_figures import joint_rheology_figure
+from analysis.figures import save
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from analysis import calibration as cal  # noqa: E402
-from analysis.calibration_figures import joint_rheology_figure  # noqa: E402
-from analysis.figures import save  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 fit = snakemake.params.fit
 # the fitted points as the fit took them (rheology.json); the mixtures, not fitted, from their bulk files

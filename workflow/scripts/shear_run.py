@@ -1,23 +1,16 @@
 """Write the deck of one shear seed and run it; complete.json = dem.json of the finished run."""
 
-import gc
+import json
+import shutil
+import sys
+from pathlib import Path
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import json  # noqa: E402
-import shutil  # noqa: E402
-import sys  # noqa: E402
-from pathlib import Path  # noqa: E402
+from lammps_inputs import LammpsError
+from lammps_inputs.shear_deck import build_shear_deck, run_shear_deck
+from scene import load_scene
 
 log = open(snakemake.log[0], "w", buffering=1)
 sys.stderr = log
-
-from lammps_inputs import LammpsError  # noqa: E402
-from lammps_inputs.shear_deck import build_shear_deck, run_shear_deck  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 sc = load_scene(snakemake.input.scene)
 workdir = Path(snakemake.output.complete).parent

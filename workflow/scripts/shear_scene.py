@@ -1,17 +1,10 @@
 """Write the resolved shear scene of a case (every default, the derived wall velocity and t_end)."""
 
-import gc
+import sys
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
-
-import sys  # noqa: E402
+from scene import SceneError, load_scene, write_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-from scene import SceneError, load_scene, write_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 facts = snakemake.params.facts
 try:

@@ -1,24 +1,17 @@
 """Verdicts of one DEM case per observable, and its band figure (analysis.verdicts)."""
 
-import gc
+import json
+import sys
 
-gc.disable()  # no collections while the modules load: scene.cli.freeze_imports() turns them on again
+import numpy as np
+import pandas as pd
 
-import json  # noqa: E402
-import sys  # noqa: E402
+from analysis import figures as fg
+from analysis import verdicts as vd
+from analysis.verdict_report import band_figure
+from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
-
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from analysis import figures as fg  # noqa: E402
-from analysis import verdicts as vd  # noqa: E402
-from analysis.verdict_report import band_figure  # noqa: E402
-from scene import load_scene  # noqa: E402
-from scene.cli import freeze_imports  # noqa: E402
-
-freeze_imports()
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
