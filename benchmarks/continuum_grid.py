@@ -18,7 +18,8 @@ how a scene's own ``model.numerics`` is chosen (e.g. tern-3's 288 cells).
 
 ``--set KEY=VALUE`` overrides a scene field for the reference and every point alike (as
 ``python -m continuum --set``), e.g. another parameter set, to see what a change of the
-physics does to a scene's numerical error.
+physics does to a scene's numerical error. The result is written to
+``benchmarks/results/<date>-continuum_grid.json`` (``benchmarks/record.py``; ``--no-record``: not).
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+import record
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -83,8 +86,13 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene field for the reference and every point")
+    record.add_arguments(p)
     args = p.parse_args(argv)
+    with record.Recorder("continuum_grid", args) as rec:
+        return measure(args, rec)
 
+
+def measure(args, rec) -> int:
     def scene_at(numerics):
         overrides = deep_merge(fields, {"model": {"numerics": numerics}})
         if args.case:
@@ -114,6 +122,8 @@ def main(argv=None) -> int:
     print(f"{args.scene.stem}: reference {args.ref_cells} cells, refinement {ref_num['surface_refinement']:g}, "
           f"face order {ref_num['face_order']}, rtol {REF_RTOL:g}{max_step_text(ref_num)}: "
           f"{time.process_time() - start:.1f} s CPU")
+    rec.figures.update({"scene": args.scene.stem, "case": args.case, "reference_cells": args.ref_cells,
+                        "reference_numerics": dict(ref_num), "points": []})
     for sc in points:
         cpus = []
         for _ in range(max(1, args.repeats)):
@@ -128,6 +138,9 @@ def main(argv=None) -> int:
               f"{num['dilatancy_jacobian']} dilatancy Jacobian{max_step_text(num)}: "
               f"CPU {min(cpus):.3f} s, {s['rhs_evaluations']} RHS, {s['jacobian_evaluations']} Jacobians, "
               f"max |y_com - ref| {err:.2e} d_s (at t = {at:g})", flush=True)
+        rec.figures["points"].append({"numerics": dict(num), "cpu_s": round(min(cpus), 4),
+                                      "rhs": int(s["rhs_evaluations"]), "jacobians": int(s["jacobian_evaluations"]),
+                                      "y_com_error": err, "at_t": at})
     return 0
 
 

@@ -31,6 +31,9 @@ within minutes) that ratio is the steady figure: e.g. ``--against d768c00`` comp
 code and defaults of when #16 was filed, whose 0.49 s the 0.15 s target is set against;
 ``--same-numerics`` gives REF the same numerics (a change of code alone); ``--scene
 tern-1.5-30`` times another scene file's first case (each tree's own file and defaults).
+
+The result is written to ``benchmarks/results/<date>-continuum_speed.json`` (``benchmarks/record.py``;
+``--no-record``: not).
 """
 
 from __future__ import annotations
@@ -43,6 +46,8 @@ import timeit
 from pathlib import Path
 
 import numpy as np
+
+import record
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -77,7 +82,7 @@ print(json.dumps({"min": cpu[0], "median": cpu[4], "rhs": int(result.stats["rhs_
 
 
 def alternate(ref: str, numerics: dict, rounds: int, same_numerics: bool = False,
-              scene: str = "tern-1.5") -> int:
+              scene: str = "tern-1.5", rec=None) -> int:
     """Time this tree (``numerics``) and commit ``ref`` (its defaults, or the same ``numerics``) in
     alternation on the first case of ``config/scenes/<scene>.yaml`` (each tree's own file); print
     the ratio."""
@@ -99,12 +104,19 @@ def alternate(ref: str, numerics: dict, rounds: int, same_numerics: bool = False
                                          cwd=tree, capture_output=True, text=True, check=True)   # cwd: -c puts it first on sys.path
                     t = json.loads(out.stdout.strip().splitlines()[-1])
                     mins[label].append(t["min"])
+                    if rec is not None:
+                        rec.figures.setdefault("rounds", []).append(
+                            {"round": k + 1, "tree": label, "cpu_min_s": t["min"], "cpu_median_s": t["median"],
+                             "rhs": t["rhs"], "load": load_average()})
                     print(f"round {k + 1}: {label:>10}: CPU min {t['min']:.4f} s, median {t['median']:.4f} s, "
                           f"{t['rhs']} RHS (load {load_average()})")
     finally:
         subprocess.run(["git", "-C", str(ROOT), "worktree", "prune"], check=False)   # the worktree went with tmp
     ours, theirs = (statistics.median(mins[label]) for label in trees)
     print(f"median of the minima: this tree {ours:.4f} s, {ref} {theirs:.4f} s: ratio {ours / theirs:.3f}")
+    if rec is not None:
+        rec.figures.update({"scene": scene, "against": ref, "same_numerics": same_numerics, "numerics": numerics,
+                            "median_min_cpu_s": {"this tree": ours, ref: theirs}, "ratio": round(ours / theirs, 4)})
     return 0
 
 
@@ -173,8 +185,13 @@ def main(argv=None) -> int:
     p.add_argument("--rounds", type=int, default=4, help="alternations with --against")
     p.add_argument("--same-numerics", action="store_true", help="with --against: REF with these numerics too (a code A/B)")
     p.add_argument("--scene", default="tern-1.5", help="with --against: the scene file (config/scenes/<scene>.yaml) timed")
+    record.add_arguments(p)
     args = p.parse_args(argv)
+    with record.Recorder("continuum_speed", args) as rec:
+        return measure(args, rec)
 
+
+def measure(args, rec) -> int:
     t_end = 300.0 if args.quick else None
     repeats = 1 if args.quick else max(1, args.repeats)
     numerics = {k: v for k, v in (("cells", args.cells), ("rtol", args.rtol),
@@ -185,7 +202,7 @@ def main(argv=None) -> int:
     if args.rtol is not None:
         numerics["atol"] = args.rtol * ATOL_PER_RTOL      # as the scene defaults and the study
     if args.against:
-        return alternate(args.against, numerics, max(1, args.rounds), args.same_numerics, args.scene)
+        return alternate(args.against, numerics, max(1, args.rounds), args.same_numerics, args.scene, rec)
     sc = load(t_end, numerics)
     num = sc.model["numerics"]
     factor = 2 if args.quick else 4
@@ -214,6 +231,10 @@ def main(argv=None) -> int:
     print(f"           sum f - 1: {s['sum_f_error']:.1e}, inventory drift: {s['inventory_drift']:.1e}, "
           f"f in [{min(s['f_min']):.2e}, {max(s['f_max']):.6f}]")
     ok_time, ok_err = wall <= 0.15, float(err.max()) <= 1e-3
+    rec.figures.update({"scene": "tern-1.5", "t_end": sc.t_end, "numerics": dict(num), "quick": args.quick,
+                        "wall_s": wall, "wall_min_s": times["wall_min"], "cpu_s": times["cpu"],
+                        "rhs": int(s["rhs_evaluations"]), "jacobians": int(s["jacobian_evaluations"]),
+                        "y_com_error": float(err.max()), "rhs_us": rhs_us, "jacobian_ms": jac_ms})
     print(f"target 1:  wall <= 0.15 s: {'PASS' if ok_time else 'FAIL'}; error <= 1e-3 d: {'PASS' if ok_err else 'FAIL'}"
           f" (load average after: {load_average()})")
 
@@ -230,6 +251,7 @@ def main(argv=None) -> int:
         print("           max |y_com - ref| over time: " + ", ".join(f"{n} {e:.2e}" for n, e in zip(names, base_err))
               + f" d; max |y_com - ours| {np.max(np.abs(base.y_com() - ours.y_com())):.1e} d")
         ok_ratio = ratio >= 10
+        rec.figures.update({"baseline_wall_s": base_wall, "baseline_speedup": ratio})
         print(f"target 2:  speed-up {ratio:.1f}x (>= 10x): {'PASS' if ok_ratio else 'FAIL'}")
     if args.quick:
         print("(--quick: short run, the targets refer to t_end = 5000)")

@@ -13,7 +13,10 @@ the plugin runs `scontrol show config` as it is imported, which waits for the SL
 where a slurm.conf names a controller that is not running (about MessageTimeout - 1 s;
 scripts/slurm_stop.sh puts the test cluster's own slurm.conf aside once its daemons are gone).
 
-    python3 benchmarks/continuum_target.py [--repeats 3] [--against REF] [--cores 2]
+    python3 benchmarks/continuum_target.py [--repeats 3] [--against REF] [--cores 2] [--no-record]
+
+The result (every run's wall time and CPU split, the medians) is written to
+``benchmarks/results/<date>-continuum_target.json`` (``benchmarks/record.py``).
 """
 
 from __future__ import annotations
@@ -28,6 +31,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import record
 
 ROOT = Path(__file__).resolve().parents[1]
 SPLIT = re.compile(r"CPU: imports ([\d.]+) s, cases ([\d.]+) s, figures ([\d.]+) s")
@@ -76,13 +81,21 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=3, help="runs per commit (alternating with --against)")
     p.add_argument("--against", default=None, help="another commit to alternate with (e.g. the one before a change)")
     p.add_argument("--cores", type=int, default=2)
+    record.add_arguments(p)
     args = p.parse_args(argv)
+    with record.Recorder("continuum_target", args) as rec:
+        return measure(args, rec)
 
+
+def measure(args, rec) -> int:
     start = time.perf_counter()
     subprocess.run([sys.executable, "-c", "import snakemake_executor_plugin_slurm"], capture_output=True)
-    print(f"importing the SLURM executor plugin: {time.perf_counter() - start:.1f} s "
+    plugin = time.perf_counter() - start
+    print(f"importing the SLURM executor plugin: {plugin:.1f} s "
           f"(part of every snakemake start)")
+    rec.figures["slurm_plugin_import_s"] = round(plugin, 2)
     refs = ["HEAD"] + ([args.against] if args.against else [])
+    runs = []
     with tempfile.TemporaryDirectory(prefix="continuum-target-") as tmp:
         trees = {ref: worktree(ref, Path(tmp)) for ref in refs}
         walls = {ref: [] for ref in refs}
@@ -92,6 +105,9 @@ def main(argv=None) -> int:
                     r = one_run(trees[ref], args.cores)
                     walls[ref].append(r["wall"])
                     imports, cases, figures = r["split"]
+                    runs.append({"ref": ref, "commit": trees[ref].name, "run": k + 1, "wall_s": round(r["wall"], 2),
+                                 "cpu_imports_s": imports, "cpu_cases_s": cases, "cpu_figures_s": figures,
+                                 "load_before": r["load"]})
                     print(f"{ref:>12s} ({trees[ref].name}) run {k + 1}: {r['wall']:.1f} s wall; model jobs' CPU: "
                           f"imports {imports:.1f} s, cases {cases:.1f} s, figures {figures:.1f} s; "
                           f"load before {r['load']}", flush=True)
@@ -99,8 +115,12 @@ def main(argv=None) -> int:
             for tree in trees.values():
                 subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
                                capture_output=True)
+    rec.figures["runs"] = runs
+    rec.figures["median_wall_s"] = {}
     for ref in refs:
-        print(f"median {ref} ({trees[ref].name}): {statistics.median(walls[ref]):.1f} s wall over "
+        median = statistics.median(walls[ref])
+        rec.figures["median_wall_s"][f"{ref} ({trees[ref].name})"] = round(median, 2)
+        print(f"median {ref} ({trees[ref].name}): {median:.1f} s wall over "
               f"{len(walls[ref])} runs (target: under 25 s)")
     return 0
 

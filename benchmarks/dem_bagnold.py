@@ -9,7 +9,8 @@ last frames and prints the fitted exponent, the bulk phi and how steady the flow
     python benchmarks/dem_bagnold.py [--quick] [--ranks 2] [-o benchmarks/out/bagnold]
 
 Default: 10 x 10 base, 16 deep, t_end = 200, profile averaged over the last 60 (about 8 min
-on two cores); --quick: 12 deep, t_end = 80, last 30 (about 3 min).
+on two cores); --quick: 12 deep, t_end = 80, last 30 (about 3 min). The result is written to
+``benchmarks/results/<date>-dem_bagnold.json`` (``benchmarks/record.py``; ``--no-record``: not).
 """
 
 from __future__ import annotations
@@ -22,6 +23,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+import record
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -86,7 +89,13 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--ranks", type=int, default=2)
     ap.add_argument("-o", "--out", default=str(Path(__file__).parent / "out" / "bagnold"))
+    record.add_arguments(ap)
     args = ap.parse_args(argv)
+    with record.Recorder("dem_bagnold", args) as rec:
+        return measure(args, rec)
+
+
+def measure(args, rec) -> int:
     depth, t_end = (12, 80) if args.quick else (16, 200)
     window = 30 if args.quick else 60
     sc = scene.load_scene({
@@ -133,6 +142,10 @@ def main(argv=None):
           f"(Silbert et al. 2001: flat, ~0.55-0.58 at 24 deg)")
     print(f"Bagnold fit v = c + A (h^p - (h-y)^p): p = {p:.3f} (Bagnold 1.5), A = {coef[1]:.4f}, "
           f"slip c = {coef[0]:.4f}, rms misfit {100 * rel:.2f} % of the mean")
+    rec.figures.update({"quick": args.quick, "ranks": args.ranks, "flowing_spheres": info.n_flowing,
+                        "run_wall_s": round(time.time() - start, 1), "steadiness_change": drift, "surface_h": h,
+                        "bulk_phi": float(phi[bulk].mean()), "bagnold_exponent": p, "slip": float(coef[0]),
+                        "rms_misfit": rel})
     print(" y     phi     v_x")
     for yi, pi, vi in zip(y, phi, v):
         if pi > 0.01:

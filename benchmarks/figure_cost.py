@@ -9,6 +9,9 @@ matplotlib's "best" search; the profiles' legends ask for "best" and keep it) ar
 cheapening options tried for issue #16.
 
     python3 benchmarks/figure_cost.py [config/scenes/reduced-quat.yaml] [--dpi 200] [--fixed-legend]
+
+The result is written to ``benchmarks/results/<date>-figure_cost.json`` (``benchmarks/record.py``;
+``--no-record``: not).
 """
 
 from __future__ import annotations
@@ -18,6 +21,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import record
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -44,11 +49,16 @@ def main(argv=None) -> int:
     p.add_argument("--fixed-legend", action="store_true", help="legends at the upper left, no 'best' search")
     p.add_argument("--repeats", type=int, default=2)
     p.add_argument("--cells", type=int, default=None, help="override the cases' grid (a quick run)")
+    record.add_arguments(p)
     args = p.parse_args(argv)
     if not args.scene.is_file():
         print(f"figure_cost: {args.scene}: no such scene file", file=sys.stderr)
         return 2
+    with record.Recorder("figure_cost", args) as rec:
+        return measure(args, rec)
 
+
+def measure(args, rec) -> int:
     import matplotlib
 
     if args.fixed_legend:
@@ -67,8 +77,12 @@ def main(argv=None) -> int:
                 cpus.append(time.process_time() - start)
             total += min(cpus)
             print(f"{kind:>8}: CPU {min(cpus):.2f} s, {n_axes} axes, {1e3 * min(cpus) / n_axes:.0f} ms per axes")
+            rec.figures[f"{kind}_cpu_s"] = round(min(cpus), 3)
+            rec.figures[f"{kind}_axes"] = n_axes
     print(f"{args.scene.stem}: {len(cases)} cases, three figures {total:.2f} s of CPU (dpi {args.dpi}"
           f"{', fixed legends' if args.fixed_legend else ''})")
+    rec.figures.update({"scene": args.scene.stem, "cases": len(cases), "dpi": args.dpi, "cells": args.cells,
+                        "fixed_legend": args.fixed_legend, "total_cpu_s": round(total, 3)})
     return 0
 
 

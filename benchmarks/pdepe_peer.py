@@ -1,6 +1,6 @@
 """The pdepe-style peer side by side: our model against pde1dm under Octave on the peer problem.
 
-The peer problem (``../shared/anchors/continuum-peers.md``, ``pdepe-peer/pde1dm_tern.m``):
+The peer problem (``pde1dm_tern.m`` in the peer folder, ``--peer-dir``):
 ternary 1.5:1.25:1, 1/3 each, 25 deg, h = 25 fixed, phi = 0.6 fixed (no dilatancy),
 placeholder rheology (``parameter_set: default``), well mixed from rest, t = 0..3000.
 pde1dm (a MATLAB-pdepe-compatible solver, what a user of the paper's method would run) solves
@@ -19,7 +19,16 @@ Set-up (Octave from Debian; this script does it with ``--install-octave``)::
 
 Without Octave the script says so and stops (exit code 0, nothing measured).
 
-    python3 benchmarks/pdepe_peer.py [--repeats 3] [--points 81] [--cells 160] [--rtol 1e-4]
+The peer folder (``--peer-dir``, default ``benchmarks/peers/pdepe-peer``, not part of the
+repository) holds ``pde1dm_tern.m``, the peer problem in pdepe form (from the workbench
+developers' anchors), and ``pde1dm/``, the solver itself
+(``git clone https://github.com/wgreene310/pde1dm``, GPL-3.0; measured with its commit 97a21aa).
+Without it the script says so and stops (exit code 0, nothing measured).
+
+    python3 benchmarks/pdepe_peer.py [--repeats 3] [--points 81] [--cells 160] [--rtol 1e-4] [--peer-dir DIR]
+
+The result is written to ``benchmarks/results/<date>-pdepe_peer.json`` (``benchmarks/record.py``;
+``--no-record``: not).
 """
 
 from __future__ import annotations
@@ -36,6 +45,8 @@ from pathlib import Path
 
 import numpy as np
 
+import record
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
@@ -43,8 +54,8 @@ from continuum import run  # noqa: E402
 from continuum.studies import ATOL_PER_RTOL  # noqa: E402
 from scene import load_scene  # noqa: E402
 
-#: ../shared beside the repo root, wherever the repo is cloned
-PEER_DIR = ROOT.parent / "shared" / "anchors" / "pdepe-peer"
+#: the default peer folder (--peer-dir): pde1dm_tern.m and pde1dm/ (docstring); not in the repository
+PEER_DIR = ROOT / "benchmarks" / "peers" / "pdepe-peer"
 INSTALL = ["apt-get", "install", "-y", "--no-install-recommends", "octave"]
 TIMES = (1000.0, 2000.0, 3000.0)
 
@@ -65,12 +76,12 @@ def ours(cells: int, rtol: float, atol: float) -> dict:
     return {"wall": r.stats["wall_time_s"], "ycom": r.y_com()[1:], "fmin": float(r.f.min()), "fmax": float(r.f.max())}
 
 
-def peer(points: int, reltol: float | None, workdir: Path) -> dict:
+def peer(points: int, reltol: float | None, workdir: Path, peer_dir: Path = PEER_DIR) -> dict:
     """One pde1dm solve under Octave; its own printed solve time and its JSON result."""
     out = workdir / "peer.json"
     tol = "[]" if reltol is None else repr(reltol)
     cmd = ["octave", "--no-gui", "-q", "--eval", f"addpath('pde1dm'); pde1dm_tern({points}, {tol}, '{out}')"]
-    proc = subprocess.run(cmd, cwd=PEER_DIR, capture_output=True, text=True)
+    proc = subprocess.run(cmd, cwd=peer_dir, capture_output=True, text=True)
     if proc.returncode != 0 or not out.exists():
         raise RuntimeError(f"pde1dm failed (exit {proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
     printed = re.search(r"wall=([0-9.]+) s", proc.stdout)
@@ -91,7 +102,17 @@ def main(argv=None) -> int:
     p.add_argument("--rtol", type=float, default=1e-4, help="our rtol (atol = rtol x continuum.studies.ATOL_PER_RTOL)")
     p.add_argument("--reference-cells", type=int, default=576, help="cells of the tight reference (rtol 1e-8)")
     p.add_argument("--install-octave", action="store_true", help=f"run `{' '.join(INSTALL)}` first (root)")
+    p.add_argument("--peer-dir", type=Path, default=PEER_DIR,
+                   help="folder holding pde1dm_tern.m (the peer problem, from the workbench developers' anchors) "
+                        "and pde1dm/ (git clone https://github.com/wgreene310/pde1dm); default "
+                        "benchmarks/peers/pdepe-peer")
+    record.add_arguments(p)
     args = p.parse_args(argv)
+    with record.Recorder("pdepe_peer", args) as rec:
+        return measure(args, rec)
+
+
+def measure(args, rec) -> int:
 
     if args.install_octave and shutil.which("octave") is None:
         print("installing Octave from Debian: " + " ".join(INSTALL), flush=True)
@@ -101,8 +122,8 @@ def main(argv=None) -> int:
         print("Octave is not installed: the peer (pde1dm) cannot run, nothing measured. Install it with\n    "
               + " ".join(INSTALL) + "\nor run this script with --install-octave.")
         return 0
-    if not (PEER_DIR / "pde1dm_tern.m").exists():
-        print(f"the peer problem is not at {PEER_DIR} (../shared/anchors/pdepe-peer beside the repo): nothing measured")
+    if not (args.peer_dir / "pde1dm_tern.m").exists():
+        print(f"the peer problem is not at {args.peer_dir} (pde1dm_tern.m and pde1dm/; --peer-dir): nothing measured")
         return 0
 
     start = time.perf_counter()
@@ -116,7 +137,7 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         ours(args.cells, args.rtol, atol)                  # warm-up (imports, first-call costs)
         for k in range(max(1, args.repeats)):
-            last["peer"] = peer(args.points, args.peer_reltol, Path(tmp))
+            last["peer"] = peer(args.points, args.peer_reltol, Path(tmp), args.peer_dir)
             last["ours"] = ours(args.cells, args.rtol, atol)
             for side in walls:
                 walls[side].append(last[side]["wall"])
@@ -137,6 +158,12 @@ def main(argv=None) -> int:
     print(f"ratio (pde1dm / ours): {ratio:.1f}x at {'equal or better' if equal_or_better else 'WORSE'} accuracy; "
           f"our f {'inside' if bounded else 'OUTSIDE'} [0, 1]; target >= 10x: "
           f"{'PASS' if ratio >= 10 and equal_or_better and bounded else 'FAIL'}")
+    rec.figures.update({"peer_points": args.points, "peer_reltol": args.peer_reltol, "cells": args.cells,
+                        "rtol": args.rtol, "peer_solve_s": median["peer"], "ours_solve_s": median["ours"],
+                        "ratio": round(ratio, 2), "peer_y_com_error": errors["peer"], "ours_y_com_error": errors["ours"],
+                        "peer_f_range": [last["peer"]["fmin"], last["peer"]["fmax"]],
+                        "ours_f_range": [last["ours"]["fmin"], last["ours"]["fmax"]],
+                        "pairs": {side: w for side, w in walls.items()}})
     return 0
 
 

@@ -7,7 +7,8 @@ time ``s`` and CPU time). This sums them by part of the run (DEM scene runs, cal
 chutes, shear cells, the DEM accuracy studies, model jobs, analysis) and prints jobs,
 job-seconds (wall time summed over jobs: core-seconds for the one-core jobs) and CPU seconds per
 part, and the largest job of each. ``--wall`` (the run's measured wall time) adds how full the
-cores were. A job's wall time includes any time it waited for a core it shared.
+cores were. A job's wall time includes any time it waited for a core it shared. The table is
+written to ``benchmarks/results/<date>-run_cost.json`` (``benchmarks/record.py``; ``--no-record``: not).
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+
+import record
 
 #: DEM cases that belong to an accuracy study rather than to a scene's comparison
 STUDY_MARKERS = ("-box", "-depth", "-base")
@@ -75,16 +78,29 @@ def main(argv=None) -> int:
     p.add_argument("root", nargs="?", default="results/benchmarks", type=Path)
     p.add_argument("--wall", type=float, default=None, help="the run's wall time in s")
     p.add_argument("--cores", type=int, default=2)
+    record.add_arguments(p)
     args = p.parse_args(argv)
     costs = read_costs(args.root)
+    with record.Recorder("run_cost", args) as rec:
+        return table(args, costs, rec)
+
+
+def table(args, costs, rec) -> int:
+    rec.figures["parts"] = []
     print("| part | jobs | job-minutes | CPU minutes | largest job (min) |")
     print("|---|---|---|---|---|")
     for part, group in sorted(costs.groupby("part"), key=lambda kv: -kv[1]["wall_s"].sum()):
         top = group.loc[group["wall_s"].idxmax()]
         print(f"| {part} | {len(group)} | {group['wall_s'].sum() / 60:.1f} | {group['cpu_s'].sum() / 60:.1f} | "
               f"{top['job']} ({top['wall_s'] / 60:.1f}) |")
+        rec.figures["parts"].append({"part": part, "jobs": len(group), "job_minutes": round(group["wall_s"].sum() / 60, 1),
+                                     "cpu_minutes": round(group["cpu_s"].sum() / 60, 1), "largest_job": top["job"],
+                                     "largest_job_minutes": round(top["wall_s"] / 60, 1)})
     total = costs["wall_s"].sum()
     print(f"| all | {len(costs)} | {total / 60:.1f} | {costs['cpu_s'].sum() / 60:.1f} | |")
+    rec.figures.update({"jobs": len(costs), "job_minutes": round(total / 60, 1),
+                        "cpu_minutes": round(costs["cpu_s"].sum() / 60, 1), "run_wall_s": args.wall,
+                        "cores": args.cores})
     if args.wall:
         print(f"\nrun wall time {args.wall / 60:.1f} min on {args.cores} cores: the jobs' time fills "
               f"{100 * total / (args.cores * args.wall):.0f} % of the cores")

@@ -321,7 +321,7 @@ def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
 
 # --- benchmarks/run_cost.py: the cost of each part of a run, from the jobs' benchmark files ---------
 def _run_cost(*args):
-    return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "run_cost.py"), *map(str, args)],
+    return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "run_cost.py"), *map(str, args), "--no-record"],
                           capture_output=True, text=True)
 
 
@@ -364,7 +364,7 @@ def test_figure_cost_counts_each_figure_s_axes_and_refuses_a_missing_scene(tmp_p
     import sys
 
     def cost(*args):
-        return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "figure_cost.py"), *args],
+        return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "figure_cost.py"), *args, "--no-record"],
                               capture_output=True, text=True, cwd=tmp_path)
 
     done = cost(str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), "--cells", "16", "--repeats", "1", "--dpi", "50")
@@ -460,8 +460,8 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
 
     def grid(*args):
         return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "continuum_grid.py"),
-                               str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), *args, "--repeats", "1"],
-                              capture_output=True, text=True, cwd=tmp_path)
+                               str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), *args, "--repeats", "1",
+                               "--no-record"], capture_output=True, text=True, cwd=tmp_path)
 
     done = grid("12", "48:2:1e-7", "default", "12:2:1e-4::4", "12:2:1e-4:::exact", "--ref-cells", "48",
                 "--set", "t_end=40")
