@@ -8,7 +8,7 @@
 
 Errors in inputs (scene, dump, run directory, tables, arguments, an output path that is a
 file or an input folder) print one line naming the file and exit with status 2, before any
-output is written; a damaged DEM run (analysis.runs) or model table (analysis.compare) is
+output is written; a damaged DEM run (analysis.dem.runs) or model table (analysis.compare) is
 refused the same way. Each output folder is written into a temporary sibling and renamed
 into place when complete.
 """
@@ -37,8 +37,8 @@ def _scene(args):
 
 
 def cmd_dem(args) -> int:
-    from . import dem
-    from .spanwise import SpanwiseSpec
+    from analysis.dem import tables as dem
+    from analysis.dem.spanwise import SpanwiseSpec
 
     spanwise = None if args.no_spanwise else SpanwiseSpec(n_slices=args.slices)
     sc = _scene(args)
@@ -120,7 +120,7 @@ def cmd_figures(args) -> int:
         if grid is not None and not grid.empty:
             written += fg.save(fg.spanwise_map_figure(species, diameters, grid, t), out / f"spanwise_map_t{t:g}")
     if args.run:
-        from .dem import RunInfo, frames_near
+        from analysis.dem.tables import RunInfo, frames_near
 
         info = RunInfo.read(args.run)
         colours = fg.species_colours(list(info.species), list(info.diameters))
@@ -251,7 +251,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     from scene.cli import ArgumentParser, guarded, refuse
 
     from .compare import CompareError
-    from .dem import RunError
+    from analysis.dem.tables import RunError
     from scene.dump import DumpError
 
     def body() -> int:

@@ -2,7 +2,7 @@
 
 Target (the analysis issue): at least 2 million particle-frames per second on one core,
 reading gzipped ``dump custom`` files and binning them into depth profiles (exact sphere
-volumes per species, velocity), as ``analysis.dem.bin_run`` does for a run directory.
+volumes per species, velocity), as ``analysis.dem.tables.bin_run`` does for a run directory.
 
 The synthetic run is a ternary 2:1.5:1 layer like the paper's 20 x 20 box (about 9000
 flowing spheres plus a frozen base), one gzipped file per frame as ``lammps_inputs`` writes
@@ -24,8 +24,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from analysis import dem  # noqa: E402
-from analysis.synthetic import write_run  # noqa: E402
+from analysis.dem import tables as dem  # noqa: E402
+from analysis.dem.synthetic import write_run  # noqa: E402
 from scene.dump import dump_files  # noqa: E402
 
 

@@ -408,7 +408,7 @@ def phi_max_of_composition(f, diameters, phi_max: float, chi: float):
     ``phi_max(f) = phi_max + chi sum_{d_i > d_j} f_i f_j (1 - d_j/d_i)``: equal to the
     monodisperse ``phi_max`` for any single size, raised (``chi > 0``) where sizes mix, the
     more the further apart they are. ``f`` has shape ``(N, ...)``; ``chi`` is fitted from the
-    DEM mixtures' bulk phi (``analysis.calibration.fit_phi_composition``).
+    DEM mixtures' bulk phi (``analysis.calibration.rheology.fit_phi_composition``).
     """
     f = np.asarray(f, dtype=float)
     d = np.asarray(diameters, dtype=float)

@@ -4,33 +4,30 @@ Every other package (``continuum``, ``lammps_inputs``, ``analysis``, the workflo
 scenes through this package and nothing else; it imports none of them.
 """
 
-from .core import (
-    ALL_PARAMETERS,
-    BAND_DIAMETERS,
-    FILE_FIELDS,
-    OPTIONAL_PARAMETERS,
-    PARAMETER_NAMES,
-    VARIANTS,
-    bulk_band,
-    check_dem_run,
-    ParameterSet,
-    Scene,
-    SceneError,
-    Species,
-    deep_merge,
-    default_parameter_set,
-    load_case,
-    load_parameter_set,
-    parameter_set_file,
-    load_scene,
-    parse_overrides,
+from .case import VARIANTS, Scene, Species, resolve_mapping
+from .checks import check_dem_run
+from .errors import SceneError
+from .files import (
     Overlay,
     SceneFile,
+    deep_merge,
+    load_case,
+    load_scene,
+    parse_overrides,
     read_scene_document,
     read_scene_file,
-    resolve_mapping,
     write_scene,
 )
+from .observables import BAND_DIAMETERS, bulk_band
+from .parameter_sets import (
+    ALL_PARAMETERS,
+    OPTIONAL_PARAMETERS,
+    PARAMETER_NAMES,
+    ParameterSet,
+    load_parameter_set,
+    parameter_set_file,
+)
+from .schema import FILE_FIELDS, default_parameter_set
 from .flow import check_model_run, flow_window_refusal, steady_flow_window, stress_ratio
 from .init_table import InitTable, read_init_table
 from .outputs import atomic_output_dir, atomic_output_file, check_output_dir

@@ -11,7 +11,7 @@ import argparse
 import sys
 from typing import Callable, Sequence
 
-from .core import SceneError
+from .errors import SceneError
 from .outputs import COMMAND_LINE
 
 #: exit code of a refused input

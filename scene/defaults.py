@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .core import _schema  # the one reader of scene.schema.yaml (scene.yamlio: 1e-6 is a number)
+from .schema import scene_schema  # the one reader of scene.schema.yaml (scene.yamlio: 1e-6 is a number)
 
 
 def _with_properties(node: dict) -> dict:
@@ -30,7 +30,7 @@ def schema_default(field: str) -> Any:
     KeyError
         The field is not in the schema or has no default.
     """
-    node = _schema()
+    node = scene_schema()
     try:
         for key in field.split("."):
             node = _with_properties(node)["properties"][key]

@@ -36,7 +36,7 @@ from typing import Iterator, Sequence
 import numpy as np
 import pandas as pd
 
-from .core import SceneError
+from .errors import SceneError
 
 #: Directory of the particle dumps inside a run directory.
 DUMP_DIR = "dump"

@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 from typing import Mapping
 
-from .core import MIN_DEPTH_DIAMETERS, SceneError
+from .checks import MIN_DEPTH_DIAMETERS
+from .errors import SceneError
 
 
 def stress_ratio(theta: float, a: float) -> float:

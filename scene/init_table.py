@@ -18,7 +18,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .core import SceneError
+from .errors import SceneError
 
 #: largest relative difference of a table's inventory from the scene's fractions
 INVENTORY_TOLERANCE = 0.02

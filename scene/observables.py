@@ -1,7 +1,7 @@
 """Observables of MODEL.md from depth profiles: the one implementation for the model and the DEM.
 
 The model's result (:class:`continuum.solver.Result`) and the DEM binning
-(:mod:`analysis.observables`, :mod:`analysis.dem`) both call these functions, so their
+(:mod:`analysis.dem.observables`, :mod:`analysis.dem.tables`) both call these functions, so their
 tables compare like for like. They live in the bottom package because ``continuum`` may
 import nothing but ``scene``.
 
@@ -30,10 +30,22 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .core import BAND_DIAMETERS, bulk_band
 
 __all__ = ["BAND_DIAMETERS", "SURFACE_FRACTION", "bulk_band", "cell_widths", "layer_height", "phi_bulk",
            "phi_bulk_profiles", "profile_observables", "v_avg", "v_avg_profiles", "y_com", "y_com_profiles"]
+
+#: phi_avg leaves out this many largest diameters next to base and surface (at most h/4)
+BAND_DIAMETERS = 2.0
+
+
+def bulk_band(diameters, h: float) -> float:
+    """Band left out next to base and surface when averaging phi over the bulk: ``min(2 d_max, h/4)``.
+
+    One definition for the model and the DEM (MODEL.md, observables), so that their phi_avg
+    compare like for like.
+    """
+    return min(BAND_DIAMETERS * max(diameters), 0.25 * h)
+
 
 #: Free surface: where phi falls to this fraction of its bulk value.
 SURFACE_FRACTION = 0.5

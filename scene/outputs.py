@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 from typing import Iterable, Iterator
 
-from .core import SceneError
+from .errors import SceneError
 
 #: origin of refusals about command-line arguments
 COMMAND_LINE = "<command line>"

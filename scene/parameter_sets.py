@@ -19,6 +19,7 @@ from its own DEM (:data:`FITTED_PARAMETERS`).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import datetime
 import functools
 import math
@@ -28,8 +29,21 @@ from typing import Any, Mapping
 
 import yaml
 
-from .core import OPTIONAL_PARAMETERS, PARAMETER_NAMES, SceneError
+from .errors import SceneError
 from .yamlio import YamlError, parse_yaml, read_text
+
+PARAMETER_DIR = Path(__file__).with_name("parameters")
+
+#: Model parameters every parameter set must provide.
+PARAMETER_NAMES = (
+    "mu_s", "mu_m", "I0", "phi_max", "beta", "a", "c", "b",
+    "lambda1", "lambda2", "R1", "R2",
+)
+#: Optional model parameters and their value when a parameter set lacks them.
+#: chi_phi: composition dependence of phi_max (model.phi_composition, beyond the paper)
+OPTIONAL_PARAMETERS = {"chi_phi": 0.0}
+#: Every parameter a set or a scene may give.
+ALL_PARAMETERS = PARAMETER_NAMES + tuple(OPTIONAL_PARAMETERS)
 
 #: Parameters as the paper gives them (never fitted here).
 PAPER_PARAMETERS = ("b", "lambda1", "lambda2", "R1", "R2")
@@ -124,3 +138,63 @@ def write_parameter_set(path: str | Path, document: Mapping, header: str = "") -
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     tmp.write_text(text)
     tmp.replace(path)
+
+
+@dataclasses.dataclass(frozen=True)
+class ParameterSet:
+    """Model constants with where they came from."""
+
+    name: str
+    calibrated: bool
+    provenance: str
+    values: Mapping[str, float]
+    overridden: tuple[str, ...] = ()
+
+    def describe(self) -> str:
+        state = "calibrated" if self.calibrated else "UNCALIBRATED"
+        extra = f"; overridden by the scene: {', '.join(self.overridden)}" if self.overridden else ""
+        return f"parameter set '{self.name}' ({state}){extra}"
+
+
+
+def parameter_set_file(name_or_path: str, base_dir: Path | None = None) -> Path | None:
+    """The file of a parameter set named (``scene/parameters/NAME.yaml``) or given by path
+    (as is, or relative to ``base_dir``); None if there is none."""
+    path = Path(name_or_path)
+    candidates = [path]
+    if base_dir is not None and not path.is_absolute():
+        candidates.append(Path(base_dir) / path)
+    candidates.append(PARAMETER_DIR / f"{name_or_path}.yaml")
+    return next((c for c in candidates if c.is_file()), None)
+
+
+def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = None) -> ParameterSet:
+    """Read a parameter set by name (``scene/parameters/NAME.yaml``) or by path.
+
+    Raises :class:`SceneError` naming the set's file and field (malformed YAML, not a mapping,
+    a missing or non-numeric value).
+    """
+    cand = parameter_set_file(name_or_path, base_dir)
+    if cand is not None:
+        raw = read_parameter_set_file(cand, copy_document=False)   # read here, not changed
+        return ParameterSet(
+            name=str(raw.get("name", cand.stem)),
+            calibrated=bool(raw.get("calibrated", False)),
+            provenance=str(raw.get("provenance", "")).strip(),
+            values=parameter_values(raw["values"], str(cand), "values"),
+        )
+    raise SceneError(origin, "model.parameter_set", f"no parameter set '{name_or_path}' (looked in {PARAMETER_DIR})")
+
+
+def parameter_values(values: Mapping[str, Any], origin: str = "<parameters>", field: str = "values") -> dict[str, float]:
+    """Required parameters as given, optional ones defaulted (:data:`OPTIONAL_PARAMETERS`)."""
+    unknown = sorted(k for k in values if k not in ALL_PARAMETERS)
+    if unknown:
+        raise SceneError(origin, f"{field}.{unknown[0]}", f"unknown parameter (known: {', '.join(ALL_PARAMETERS)})")
+    out = {}
+    for k in ALL_PARAMETERS:
+        value = values.get(k, OPTIONAL_PARAMETERS.get(k))
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise SceneError(origin, f"{field}.{k}", f"must be a finite number, got {value!r}")
+        out[k] = float(value)
+    return out

@@ -9,7 +9,7 @@ tilt, its height under a barostat holding ``sigma_yy = P``. Units as everywhere:
 sqrt(d_s/g), stress in rho_p g d_s (rho_p = 1), velocity in sqrt(g d_s).
 
 Everything here is a pure function of the resolved mapping; :func:`check_shear` is called by
-:func:`scene.core.resolve_mapping`, so every entry point refuses a bad shear cell before
+:func:`scene.case.resolve_mapping`, so every entry point refuses a bad shear cell before
 anything runs (one line ``file: field: reason``).
 """
 
@@ -19,7 +19,7 @@ import dataclasses
 import math
 from typing import Any, Mapping, Sequence
 
-from .core import SceneError
+from .errors import SceneError
 
 #: the gap holds at least this many largest diameters (a bulk between the wall bands)
 MIN_GAP_DIAMETERS = 4.0

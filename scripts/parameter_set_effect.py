@@ -4,7 +4,7 @@
 
 Each CASE_DIR is a case's results folder (``results/<case>``: its resolved ``scene.yaml`` and
 ``dem/seed<k>/`` runs). The seeds whose LAMMPS run finished (its end marker) are binned as the
-workflow's ``dem_bin`` does (analysis.dem: a damaged run is refused; an unfinished seed is left
+workflow's ``dem_bin`` does (analysis.dem.tables: a damaged run is refused; an unfinished seed is left
 out and named); the
 model of the case (matched to the DEM layer's material, as ``model_matched``) runs once with
 each set, and the errors are the comparison's own (analysis.compare.timeseries_errors): RMS
@@ -42,9 +42,9 @@ def case_errors(case_dir: Path, sets: dict[str, Path]) -> list[dict]:
     finished seed)."""
     import pandas as pd
 
-    from analysis import dem
+    from analysis.dem import tables as dem
     from analysis.compare import matched_h_min, model_at_dem_times, timeseries_errors
-    from analysis.spanwise import SpanwiseSpec
+    from analysis.dem.spanwise import SpanwiseSpec
     from continuum import run
     from scene import load_scene
 
@@ -88,7 +88,7 @@ def main(argv=None) -> int:
 
     import pandas as pd
 
-    from analysis.dem import RunError
+    from analysis.dem.tables import RunError
     from scene import SceneError
     from scene.dump import DumpError
 

@@ -24,10 +24,10 @@ import pandas as pd
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from analysis import calibration as cal  # noqa: E402
-from analysis.calibration_figures import joint_rheology_figure, mixture_figure  # noqa: E402
+from analysis.calibration import rheology as cal  # noqa: E402
+from analysis.calibration.figures import joint_rheology_figure, mixture_figure  # noqa: E402
 from analysis.figures import save  # noqa: E402
-from analysis.shear import analyse_shear_run, mixture_deviation  # noqa: E402
+from analysis.calibration.shear import analyse_shear_run, mixture_deviation  # noqa: E402
 from scene import read_scene_file  # noqa: E402
 from scene.parameter_sets import read_parameter_set_file  # noqa: E402
 

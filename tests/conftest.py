@@ -29,7 +29,7 @@ RUN_DT, RUN_EVERY, RUN_FRAMES = 0.01, 1000, 5
 
 def _run_atoms(t):
     """Unit spheres on a 4 x 4 x 4 cubic lattice (L below y = 2, S above) on a frozen base monolayer."""
-    from analysis.synthetic import simple_cubic
+    from analysis.dem.synthetic import simple_cubic
 
     flow, base = simple_cubic(4, 4, 4, y0=1.0), simple_cubic(4, 1, 4)
     typ = np.where(flow[:, 1] < 3.0, 1, 2)
@@ -52,7 +52,7 @@ def make_dem_run(run_scene_file):
     """Factory ``make_dem_run(path, seed=1, gz=True, **dem_json_changes) -> run_dir``: a complete
     synthetic run of the tiny-run scene, 5 frames from the tilt (t = 0, 10, ..., 40), 64
     flowing spheres and 16 base spheres; ``dem_json_changes`` overwrite dem.json fields."""
-    from analysis.synthetic import deck_fields, write_run
+    from analysis.dem.synthetic import deck_fields, write_run
     from scene import load_scene
 
     fields = deck_fields(load_scene(run_scene_file).at_variant("small"))

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.accuracy import dem_scale_differences, dem_suite_row
+from analysis.accuracy.study import dem_scale_differences, dem_suite_row
 from continuum import run, write_outputs
 from continuum.grid import stretched_grid
 from continuum.studies import observed_order, project_cells, work_precision, work_precision_front

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from analysis.binning import Bins, cap_volume, slab_volume, slab_volumes
-from analysis.synthetic import simple_cubic
+from analysis.dem.binning import Bins, cap_volume, slab_volume, slab_volumes
+from analysis.dem.synthetic import simple_cubic
 
 
 def test_cap_volume_analytic():

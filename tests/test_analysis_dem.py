@@ -6,11 +6,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import dem
+from analysis.dem import tables as dem
 from analysis.__main__ import main
 from scene.dump import DumpError
-from analysis.spanwise import SpanwiseSpec, zvar
-from analysis.synthetic import deck_fields, simple_cubic, write_run
+from analysis.dem.spanwise import SpanwiseSpec, zvar
+from analysis.dem.synthetic import deck_fields, simple_cubic, write_run
 from scene import load_scene
 
 SPECIES = [{"name": "L", "d": 1.0, "type": 1}, {"name": "S", "d": 1.0, "type": 2}]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from scene.dump import DumpError, dump_files, dump_step, iter_frames, iter_run_frames, read_frames
-from analysis.synthetic import format_frame, write_dump
+from analysis.dem.synthetic import format_frame, write_dump
 
 BOX = np.array([[0.0, 4.0], [-1.0, 9.0], [0.0, 3.0]])
 

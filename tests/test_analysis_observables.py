@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from analysis.observables import bulk_band, cell_widths, layer_height, phi_bulk, profile_observables, v_avg, y_com
+from analysis.dem.observables import bulk_band, cell_widths, layer_height, phi_bulk, profile_observables, v_avg, y_com
 
 
 def dem_like(h=10.0, w=0.5, phi0=0.6, top=16.0):

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from analysis.__main__ import main
-from analysis.synthetic import format_frame, write_dump
+from analysis.dem.synthetic import format_frame, write_dump
 from scene.dump import read_frame
 
 
@@ -203,8 +203,8 @@ def test_sunk_into_base_limit_follows_the_hollows_of_coarser_bases(make_dem_run,
     the same on a d_s base is refused."""
     import math
 
-    from analysis import dem
-    from analysis.runs import SUNK_MARGIN, check_settled, sunk_into_base_limit
+    from analysis.dem import tables as dem
+    from analysis.dem.runs import SUNK_MARGIN, check_settled, sunk_into_base_limit
 
     assert sunk_into_base_limit(1.0, 1.0) == pytest.approx(math.sqrt(0.5) - 0.5 - SUNK_MARGIN)
     assert sunk_into_base_limit(1.0, 1.0) == pytest.approx(-0.243, abs=1e-3)

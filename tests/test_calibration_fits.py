@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from analysis import calibration as cal
+from analysis.calibration import rheology as cal
 from continuum.closures import mu_of_I, phi_max_of_composition
 
 
@@ -144,7 +144,7 @@ def test_angles_that_do_not_determine_mu_s_are_reported_not_fitted():
 def _frames(rng, n_frames, mu=0.45, gammadot=0.3, pressure=10.0, phi=0.58, noise=0.05):
     """Frames of a uniform plane shear (20 bins of 1 d): per frame, tau, P, the shear rate and
     phi each off by an independent relative ``noise`` (what a frame-to-frame DEM scatter is)."""
-    from analysis.stress import StressFrame
+    from analysis.calibration.stress import StressFrame
 
     y = np.arange(20) + 0.5
     frames = []

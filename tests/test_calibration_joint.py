@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import calibration as cal
+from analysis.calibration import rheology as cal
 from continuum.closures import mu_of_I
 
 TRUE = {"mu_s": 0.36, "mu_m": 0.95, "I0": 0.45, "phi_max": 0.60, "beta": 0.20}

@@ -8,8 +8,8 @@ import pytest
 
 import lammps_inputs as li
 import scene
-from analysis.calibration import bulk_state
-from analysis.stress import stress_frames
+from analysis.calibration.rheology import bulk_state
+from analysis.calibration.stress import stress_frames
 from scene.dump import STRESS_COLUMNS
 
 pytestmark = pytest.mark.lammps

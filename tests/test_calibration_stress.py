@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from analysis.binning import Bins, slab_pieces, slab_volumes
-from analysis.stress import bin_stress
+from analysis.dem.binning import Bins, slab_pieces, slab_volumes
+from analysis.calibration.stress import bin_stress
 
 DENSITY = 6 / np.pi
 

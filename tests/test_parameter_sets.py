@@ -87,7 +87,7 @@ def test_parameter_set_effect_compares_both_sets_on_the_completed_seeds(tmp_path
     import pandas as pd
 
     from scene import load_scene, write_scene
-    from scene.core import PARAMETER_DIR
+    from scene.parameter_sets import PARAMETER_DIR
 
     case = tmp_path / "tiny-run.small"
     write_scene(load_scene(run_scene_file).at_variant("small"), case / "scene.yaml")
@@ -109,7 +109,7 @@ def test_parameter_set_effect_compares_both_sets_on_the_completed_seeds(tmp_path
 
 
 def test_parameter_set_effect_refuses_bad_input_in_one_line(tmp_path):
-    from scene.core import PARAMETER_DIR
+    from scene.parameter_sets import PARAMETER_DIR
 
     calibrated = PARAMETER_DIR / "calibrated.yaml"
     (tmp_path / "empty" / "dem" / "seed1").mkdir(parents=True)

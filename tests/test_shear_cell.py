@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 import scene
-from analysis.calibration import Settings
-from analysis.shear import analyse_shear_run, read_wall_record
+from analysis.calibration.rheology import Settings
+from analysis.calibration.shear import analyse_shear_run, read_wall_record
 from lammps_inputs import contact as ct
-from analysis.shear import read_lees_edwards_record
+from analysis.calibration.shear import read_lees_edwards_record
 from lammps_inputs.shear_deck import (build_lees_edwards_layout, build_shear_deck, build_shear_layout, plan_shear_deck,
                                        run_shear_deck, wall_monolayer)
 from scene.shear import mixture_diameter, wall_velocity
@@ -226,7 +226,7 @@ def test_lees_edwards_point_is_the_records_stress_and_a_drift_is_not_steady(tmp_
 
 
 def test_a_damaged_lees_edwards_record_is_refused_not_averaged(tmp_path):
-    from analysis.runs import RunError
+    from analysis.dem.runs import RunError
 
     sc = _fake_lees_edwards_run(tmp_path, lambda t: 0.45, nan_row=150)
     with pytest.raises(RunError, match="shear.txt: <file>: non-finite values"):

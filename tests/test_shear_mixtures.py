@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.shear import mean_diameters, mixture_deviation
+from analysis.calibration.shear import mean_diameters, mixture_deviation
 from continuum.closures import mu_of_I
 
 FIT_MU = {"values": {"mu_s": 0.36, "mu_m": 0.9, "I0": 0.4}}

@@ -5,8 +5,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import calibration as cal
-from analysis import verdicts as vd
+from analysis.calibration import rheology as cal
+from analysis.verdicts import rules as vd
 from continuum import uncertainty as unc
 from continuum.closures import mu_of_I
 from scene import load_scene
@@ -189,7 +189,7 @@ def _run_tables(folder, t, ycom_dem, ycom_model, v_dem, v_model, sd=None, n_seed
 def test_small_scale_terms_are_the_change_of_the_model_minus_dem_difference(tmp_path):
     """A deeper layer whose DEM and model both rise more: no term; a base that adds a DEM-only
     offset of 0.4 d_s: that term is 0.4 d_s; a variant that stops flowing: not measured."""
-    from analysis.accuracy import small_scale_terms
+    from analysis.accuracy.study import small_scale_terms
 
     t = np.linspace(0, 150, 31)
     rise = 3.0 * t / 150
@@ -240,7 +240,7 @@ def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
     term is taken against the roughest (the lowest slip excess): the change of the relative
     v_avg difference, and of the y_com difference (0.4 -> 0.3 d_s: 0.1 d_s); it is carried as
     ``base_slip``, in the case's units."""
-    from analysis.accuracy import BASE_TERMS, base_roughness_term_of
+    from analysis.accuracy.study import BASE_TERMS, base_roughness_term_of
     from analysis.compare import read_tables
 
     t = np.linspace(0, 150, 31)
@@ -355,7 +355,7 @@ def test_linear_bands_of_a_linear_model_are_exact_for_every_table():
 
 
 def test_verdict_page_states_the_threshold_it_was_judged_at_and_colours_by_the_worst_verdict():
-    from analysis.verdict_report import COLOURS, verdict_html
+    from analysis.verdicts.report import COLOURS, verdict_html
 
     table = pd.DataFrame([
         {"case": "a", "n_seeds": 3, "observable": "v_avg", "verdict": "agrees", "z": 1.0, "note": "",

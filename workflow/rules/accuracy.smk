@@ -135,7 +135,7 @@ rule accuracy_dem_suite:
 
 
 rule accuracy_dem_scale:
-    """The small DEM run of a scene against a larger box and a second seed (analysis.accuracy)."""
+    """The small DEM run of a scene against a larger box and a second seed (analysis.accuracy.study)."""
     input:
         scene=lambda wc: f"results/{ACCURACY['dem_scale']['scene']}.{VARIANT}/scene.yaml",
         ref_timeseries=lambda wc: f"results/{ACCURACY['dem_scale']['scene']}.{VARIANT}/dem/timeseries.csv",
@@ -195,7 +195,7 @@ rule accuracy_base_roughness:
         models=expand("results/{case}/model/timeseries.csv", case=ROUGHNESS_CASES),
     output:
         table="results/accuracy/base_roughness/roughness.csv",
-        # the verdicts' base term (analysis.accuracy.base_roughness_term_of)
+        # the verdicts' base term (analysis.accuracy.study.base_roughness_term_of)
         term="results/accuracy/base_roughness/base_term.csv",
         figure=report(
             "results/accuracy/base_roughness/roughness.png",

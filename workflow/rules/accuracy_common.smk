@@ -93,7 +93,7 @@ def _accuracy_cases():
                 },
             )
         # the terms of the verdicts' budget: each run with the model matched to it (the
-        # model carries what the change does to the physics; analysis.accuracy.small_scale_terms)
+        # model carries what the change does to the physics; analysis.accuracy.study.small_scale_terms)
         matched = dict(base, seeds=[facts["seeds"][0]], matched_model=True)
         table[f"{reference}-box{box[0]:g}x{box[1]:g}"] = dict(
             matched,

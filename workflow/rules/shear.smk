@@ -1,5 +1,5 @@
 # Plane shear at imposed pressure for the rheology calibration (kind: shear scenes of
-# config/calibration/shear/, lammps_inputs.shear_deck, analysis.shear).
+# config/calibration/shear/, lammps_inputs.shear_deck, analysis.calibration.shear).
 #
 # Each case runs in results/shear/<case>/seed<k>/ (deck, LAMMPS, wall record, dumps) and is
 # binned like a calibration chute into results/shear/<case>/calibration/. The monodisperse

@@ -1,4 +1,4 @@
-# Verdicts: every DEM-vs-model comparison read against its error budget (analysis.verdicts).
+# Verdicts: every DEM-vs-model comparison read against its error budget (analysis.verdicts.rules).
 #
 # Per DEM case: the model's one-sigma calibration band (linear sensitivities to the fitted
 # parameters, continuum.uncertainty; one extra solve per parameter), then the verdict per

@@ -34,8 +34,8 @@ properties:
     type: object
     default: {}
     # the analysis's settings (steady test, v_arrest, stress bins, drag bounds) and their defaults
-    # are owned by analysis/calibration.schema.yaml; this section adds the workflow's own
-    $ref: "../../analysis/calibration.schema.yaml#/$defs/settings"
+    # are owned by analysis/calibration/calibration.schema.yaml; this section adds the workflow's own
+    $ref: "../../analysis/calibration/calibration.schema.yaml#/$defs/settings"
     unevaluatedProperties: false
     description: >
       calibration of mu_s, mu_m, I0, phi_max, beta, a, c (and chi_phi) from this run's own DEM

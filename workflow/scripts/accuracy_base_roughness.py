@@ -1,11 +1,11 @@
-"""One DEM scene on its own and on rougher bases: slip at the base and the comparison (analysis.accuracy)."""
+"""One DEM scene on its own and on rougher bases: slip at the base and the comparison (analysis.accuracy.study)."""
 
 import sys
 from pathlib import Path
 
 from analysis import figures as fg
-from analysis.accuracy import base_roughness_effects_of, base_roughness_term_of
-from analysis.accuracy_figures import base_roughness_figure
+from analysis.accuracy.study import base_roughness_effects_of, base_roughness_term_of
+from analysis.accuracy.figures import base_roughness_figure
 from analysis.compare import read_tables
 from scene import load_scene
 

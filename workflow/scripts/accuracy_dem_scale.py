@@ -8,8 +8,8 @@ from pathlib import Path
 import pandas as pd
 
 from analysis import figures as fg
-from analysis.accuracy import dem_scale_differences, model_minus_dem, small_scale_terms_of
-from analysis.accuracy_figures import dem_scale_figure, small_scale_figure
+from analysis.accuracy.study import dem_scale_differences, model_minus_dem, small_scale_terms_of
+from analysis.accuracy.figures import dem_scale_figure, small_scale_figure
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from analysis.accuracy import dem_suite_row
+from analysis.accuracy.study import dem_suite_row
 from lammps_inputs import measure_restitution
 from scene import load_scene
 

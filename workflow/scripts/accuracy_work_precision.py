@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 from analysis import figures as fg
-from analysis.accuracy_figures import work_precision_figure
+from analysis.accuracy.figures import work_precision_figure
 from continuum.studies import work_precision
 from scene import load_scene
 

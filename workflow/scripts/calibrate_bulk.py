@@ -3,7 +3,7 @@
 import sys
 from pathlib import Path
 
-from analysis import calibration as cal
+from analysis.calibration import rheology as cal
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from analysis import calibration as cal
-from analysis import calibration_figures as cf
+from analysis.calibration import rheology as cal
+from analysis.calibration import figures as cf
 from analysis.figures import save
 from continuum import ModelError, run
 from continuum.closures import phi_max_of_composition

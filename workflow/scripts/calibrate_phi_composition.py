@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from analysis import calibration_figures as cf
+from analysis.calibration import figures as cf
 from analysis.compare import compare, gap_change
 from analysis.figures import save
 from scene import load_scene

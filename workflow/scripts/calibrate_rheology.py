@@ -8,8 +8,8 @@ and the log), and the job fails, so no comparison runs on an unfitted set.
 import sys
 from pathlib import Path
 
-from analysis import calibration as cal
-from analysis import calibration_figures as cf
+from analysis.calibration import rheology as cal
+from analysis.calibration import figures as cf
 from analysis.figures import save
 
 sys.stderr = open(snakemake.log[0], "w")

@@ -8,7 +8,7 @@ import pandas as pd
 
 from analysis import figures as fg
 from analysis.compare import compare
-from analysis.dem import RunInfo, frames_near
+from analysis.dem.tables import RunInfo, frames_near
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")

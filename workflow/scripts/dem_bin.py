@@ -3,8 +3,8 @@
 import sys
 from pathlib import Path
 
-from analysis import dem
-from analysis.spanwise import SpanwiseSpec
+from analysis.dem import tables as dem
+from analysis.dem.spanwise import SpanwiseSpec
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")

@@ -4,8 +4,8 @@
 import sys
 from pathlib import Path
 
-from analysis import calibration as cal
-from analysis.shear import analyse_shear_run
+from analysis.calibration import rheology as cal
+from analysis.calibration.shear import analyse_shear_run
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")

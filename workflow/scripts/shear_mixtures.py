@@ -4,10 +4,10 @@ import json
 import sys
 from pathlib import Path
 
-from analysis import calibration as cal
-from analysis.calibration_figures import mixture_figure
+from analysis.calibration import rheology as cal
+from analysis.calibration.figures import mixture_figure
 from analysis.figures import save
-from analysis.shear import mixture_deviation
+from analysis.calibration.shear import mixture_deviation
 
 sys.stderr = open(snakemake.log[0], "w")
 

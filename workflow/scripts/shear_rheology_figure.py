@@ -5,8 +5,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from analysis import calibration as cal
-from analysis.calibration_figures import joint_rheology_figure
+from analysis.calibration import rheology as cal
+from analysis.calibration.figures import joint_rheology_figure
 from analysis.figures import save
 
 sys.stderr = open(snakemake.log[0], "w")

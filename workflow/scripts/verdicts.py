@@ -4,7 +4,7 @@ import sys
 
 import pandas as pd
 
-from analysis.verdict_report import verdict_html
+from analysis.verdicts.report import verdict_html
 
 sys.stderr = open(snakemake.log[0], "w")
 

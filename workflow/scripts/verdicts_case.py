@@ -1,4 +1,4 @@
-"""Verdicts of one DEM case per observable, and its band figure (analysis.verdicts)."""
+"""Verdicts of one DEM case per observable, and its band figure (analysis.verdicts.rules)."""
 
 import json
 import sys
@@ -7,8 +7,8 @@ import numpy as np
 import pandas as pd
 
 from analysis import figures as fg
-from analysis import verdicts as vd
-from analysis.verdict_report import band_figure
+from analysis.verdicts import rules as vd
+from analysis.verdicts.report import band_figure
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")

@@ -6,7 +6,7 @@
 # (boundaries: walls) an 8 d gap localised the flow (the velocity gradient at one wall or the
 # other, seed by seed) and its per-cell points scattered by up to 0.1 in mu between two seeds.
 # 6 x 6 x 6 d at phi_max: 248 spheres; P = 10 rho_p g d_s (k_n / (P d) ~ 1e4, as in the
-# chutes' bulk). Steady as the chutes, judged on mu and phi (analysis.shear). The cost is the
+# chutes' bulk). Steady as the chutes, judged on mu and phi (analysis.calibration.shear). The cost is the
 # number of steps, strain / (gammadot dt): the lowest I dominates, so the strain falls with I
 # (the steady window is the last 30 % of it).
 name: shear-mono

@@ -5,7 +5,7 @@ per-atom contact stress x volume of LAMMPS's ``compute stress/atom NULL virial``
 ``c_satom[1..4]`` = xx, yy, zz, xy; LAMMPS's sign: minus the pressure tensor times volume;
 units m_s g d_s). Each sphere's stress x volume is shared among the depth bins by the
 fraction of its volume in each bin (the exact sphere-slab volumes of
-:mod:`analysis.binning`) and divided by the bin volume. The kinetic part is the mass-weighted
+:mod:`analysis.dem.binning`) and divided by the bin volume. The kinetic part is the mass-weighted
 velocity fluctuation about each bin's mean velocity, from the dumped velocities, shared the
 same way (so the streaming motion does not count as pressure).
 
@@ -26,8 +26,8 @@ import numpy as np
 from scene.dump import STRESS_COLUMNS, dump_step, iter_run_frames
 from scene.solids import sphere_volume
 
-from .binning import Bins, slab_pieces
-from .runs import FrameChecker, RunError, RunInfo, check_complete, checked_dump_files
+from analysis.dem.binning import Bins, slab_pieces
+from analysis.dem.runs import FrameChecker, RunError, RunInfo, check_complete, checked_dump_files
 #: components of a stress profile, in this order
 COMPONENTS = ("Pxx", "Pyy", "Pzz", "tau")
 
@@ -119,7 +119,7 @@ def stress_frames(run_dir: str | Path, bin_width: float, t_min: float = 0.0) -> 
     ------
     RunError
         Dumps without the stress columns (the deck lacked ``dem.sampling.stress``), or a run
-        the checks of :mod:`analysis.runs` refuse (unfinished, gaps, a lost atom).
+        the checks of :mod:`analysis.dem.runs` refuse (unfinished, gaps, a lost atom).
     """
     info = RunInfo.read(run_dir)
     check_complete(info)

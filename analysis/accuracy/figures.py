@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import NullFormatter
 
-from .figures import LABEL_T, LABEL_V, LINESTYLES, MARKERS, plt, species_colours
+from analysis.figures import LABEL_T, LABEL_V, LINESTYLES, MARKERS, plt, species_colours
 
 LABEL_WALL = "wall time / s"
 LABEL_ERR_YCOM = r"max$_{t,i}\,|y_{com,i} - y_{com,i}^{ref}|\,/\,d_s$"
@@ -92,7 +92,7 @@ def small_scale_figure(species: Sequence[str], diameters: Sequence[float],
     """The model-minus-DEM difference of y_com(t) (top) and v_avg(t) (bottom, relative) of each
     small-scale term's variant (lines) and its baseline (symbols), one column per term.
 
-    ``differences`` maps a run label to :func:`analysis.accuracy.model_minus_dem`'s table;
+    ``differences`` maps a run label to :func:`analysis.accuracy.study.model_minus_dem`'s table;
     ``terms`` are ``(term, variant_label, baseline_label)``. The term is what moves between the
     symbols and the line of one colour.
     """
@@ -122,8 +122,8 @@ def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
 
     ``runs`` maps a label to ``((dem_ts, dem_prof), (model_ts, model_prof))``; times up to ``t_max``.
     """
-    from .compare import model_at_dem
-    from .verdicts import base_slip
+    from analysis.compare import model_at_dem
+    from analysis.verdicts.rules import base_slip
 
     fig, (ax_s, ax_v) = plt.subplots(1, 2, figsize=(11, 4.2))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]

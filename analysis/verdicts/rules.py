@@ -8,9 +8,9 @@ Each compared observable ``q(t)`` (``y_com`` of a species, ``v_avg``, ``phi_avg`
   ``calibration`` (the model's one-sigma band from the parameter covariance) and
   ``small_scale_box``, ``small_scale_depth``, ``small_scale_start_shear`` (measured systematics
   of the small DEM variant: what a larger base, the paper's depth and no start-up shear change in
-  the model-minus-DEM difference, :func:`analysis.accuracy.small_scale_terms`) and ``base_slip``
+  the model-minus-DEM difference, :func:`analysis.accuracy.study.small_scale_terms`) and ``base_slip``
   (what going from the most- to the least-slipping base changes in it, carried where the DEM
-  slips at its base, in proportion to that slip: :func:`analysis.accuracy.base_roughness_term_of`);
+  slips at its base, in proportion to that slip: :func:`analysis.accuracy.study.base_roughness_term_of`);
   the combined sigma is
   their root sum of squares, ``sigma(t) = sqrt(sum_k s_k(t)^2)`` (terms taken as independent);
 - ``z = RMS_t d / RMS_t sigma``: about 1 for a model that differs from the DEM by noise of
@@ -35,7 +35,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .compare import rms
+from analysis.compare import rms
 
 AGREES, DEVIATES, INCONCLUSIVE = "agrees", "deviates", "inconclusive"
 Z_THRESHOLD = 2.0   # "within 2 sigma"
@@ -270,14 +270,14 @@ def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame, observabl
                             known: Mapping[str, str] | None = None) -> dict[str, dict[str, float]]:
     """The measured systematic budget terms of one case from a study's table.
 
-    ``terms`` is :func:`analysis.accuracy.small_scale_terms`' table (or the no-slip check's,
-    :func:`analysis.accuracy.base_roughness_term_of`, with ``family="base"`` and ``known=
+    ``terms`` is :func:`analysis.accuracy.study.small_scale_terms`' table (or the no-slip check's,
+    :func:`analysis.accuracy.study.base_roughness_term_of`, with ``family="base"`` and ``known=
     BASE_TERMS``); ``y_com`` values (d_s) are taken as they are, relative ones times this case's
     own RMS DEM level. Every term of ``known`` (default
-    :data:`analysis.accuracy.SMALL_SCALE_TERMS`) is returned (``<family>_<term>``), NaN where
+    :data:`analysis.accuracy.study.SMALL_SCALE_TERMS`) is returned (``<family>_<term>``), NaN where
     the study did not measure it, so that the table shows what is missing.
     """
-    from .accuracy import SMALL_SCALE_TERMS
+    from analysis.accuracy.study import SMALL_SCALE_TERMS
 
     known = SMALL_SCALE_TERMS if known is None else known
     out = {f"{family}_{term}": {obs: float("nan") for obs in observables} for term in known}
@@ -298,13 +298,13 @@ def base_slip_systematics(base_terms: pd.DataFrame, dem_ts: pd.DataFrame, observ
                           slip_excess: float, threshold: float) -> tuple[dict[str, dict[str, float]], str]:
     """The no-slip check's base term as one case carries it, and the note saying how.
 
-    ``base_terms`` is :func:`analysis.accuracy.base_roughness_term_of`' table (its
+    ``base_terms`` is :func:`analysis.accuracy.study.base_roughness_term_of`' table (its
     ``slip_excess`` the check's most-slipping run's). A case whose own ``slip_excess`` (its DEM
     velocity next to the base over v_avg, beyond the no-slip model's, :func:`base_slip`) is not
     above ``threshold`` carries 0; one above it the term times its excess over the check's, at
     most 1 (a stated assumption: the effect in proportion to the slip).
     """
-    from .accuracy import BASE_TERMS
+    from analysis.accuracy.study import BASE_TERMS
 
     terms = small_scale_systematics(base_terms, dem_ts, observables, family="base", known=BASE_TERMS)
     if not slip_excess > threshold:

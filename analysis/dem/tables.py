@@ -7,9 +7,9 @@ velocity, and exact particle sums for the centres of mass. From these:
 
 - ``timeseries.csv``, one row per frame: ``t, h, v_avg, phi_avg, y_com_<species>`` and the
   extras ``solid_depth`` (flowing solid volume per base area, d_s) and ``n_flowing``
-  (and ``zvar``, ``zvar_<species>`` with spanwise analysis, see :mod:`analysis.spanwise`).
+  (and ``zvar``, ``zvar_<species>`` with spanwise analysis, see :mod:`analysis.dem.spanwise`).
   ``y_com`` and ``v_avg`` are exact particle sums (a sphere's centroid is its centre);
-  ``h`` and ``phi_avg`` come from the frame's profile (:mod:`analysis.observables`).
+  ``h`` and ``phi_avg`` come from the frame's profile (:mod:`analysis.dem.observables`).
 - ``profiles.csv``, at the scene's profile times: frames within the averaging window
   centred on the requested time are averaged (solid volumes, and momentum for ``v``).
   The window is ``dem.sampling.average_window`` wide, shrunk symmetrically near the ends
@@ -22,9 +22,9 @@ Several seeds: each seed's tables, then mean columns under the plain names and t
 standard deviation over seeds as ``<column>_sd`` (with ``n_seeds``), rows matched on time
 (and ``y``).
 
-No run is trusted blindly (:mod:`analysis.runs`): an unfinished run, a gap or duplicate in
+No run is trusted blindly (:mod:`analysis.dem.runs`): an unfinished run, a gap or duplicate in
 the frame sequence, a frame whose atom set differs from the deck's, seeds of different decks
-or a deck of another scene are refused with a :class:`~analysis.runs.RunError` before any
+or a deck of another scene are refused with a :class:`~analysis.dem.runs.RunError` before any
 table is written; with ``Settings.skip_damaged`` such runs are left out instead and named,
 with the reason, under ``skipped_runs`` in ``dem_analysis.json``.
 """
@@ -93,14 +93,14 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
         Depth bin width (d_s); bins start at the base surface (``y = 0``).
     species : sequence of str, optional
         Species order of the output (default: dem.json's).
-    spanwise : analysis.spanwise.SpanwiseSpec, optional
+    spanwise : analysis.dem.spanwise.SpanwiseSpec, optional
         Also accumulate (y, z) fields.
 
     Raises
     ------
     RunError
         The run is unfinished, its frame sequence has a gap or a duplicate, or a frame's atom
-        set is not the deck's (:mod:`analysis.runs`); a damaged dump raises its ``DumpError``.
+        set is not the deck's (:mod:`analysis.dem.runs`); a damaged dump raises its ``DumpError``.
     """
     info = RunInfo.read(run_dir)
     check_complete(info)
@@ -343,7 +343,7 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
     ``out_dir`` as it was). Writes ``timeseries.csv`` and ``profiles.csv`` (means, and
     ``_sd`` columns when there are several seeds), per seed
     ``seeds/<seed>/{timeseries,profiles}.csv`` (several seeds only), spanwise tables per seed
-    (see :mod:`analysis.spanwise`) and ``dem_analysis.json`` describing what was done
+    (see :mod:`analysis.dem.spanwise`) and ``dem_analysis.json`` describing what was done
     (``skipped_runs``: runs left out by ``settings.skip_damaged``, with the reason). Returns
     that description.
 
@@ -396,7 +396,7 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
         "profile_times": list(settings.profile_times),
         "box": list(run.info.box),
         "base_area": run.area,
-        "free_surface": f"phi falls to {obs.SURFACE_FRACTION} of its bulk value (analysis.observables.layer_height)",
+        "free_surface": f"phi falls to {obs.SURFACE_FRACTION} of its bulk value (analysis.dem.observables.layer_height)",
         "bulk_band": f"min({obs.BAND_DIAMETERS} d_max, h/4) from base and surface",
         "y_com, v_avg": "exact particle sums over flowing spheres",
         "frames": int(len(run.times)),
@@ -409,7 +409,7 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
 def frames_near(run_dir: str | Path, times: Sequence[float],
                 columns: Sequence[str] = ("type", "radius", "x", "y", "z")) -> list:
     """The frame nearest each of ``times`` (for snapshots) of a run that passes the checks of
-    :mod:`analysis.runs`; reads only the files it needs."""
+    :mod:`analysis.dem.runs`; reads only the files it needs."""
     info = RunInfo.read(run_dir)
     check_complete(info)
     files = checked_dump_files(info)

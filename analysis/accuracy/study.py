@@ -33,7 +33,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from .compare import compare, read_tables, rms, species_of
+from analysis.compare import compare, read_tables, rms, species_of
 
 
 def _run_cost(complete_jsons: Sequence[str | Path]) -> dict:
@@ -79,7 +79,7 @@ def dem_scale_differences(reference: tuple[str | Path, Sequence[str | Path]],
     return pd.DataFrame(rows)
 
 
-#: the systematic terms of the small DEM variant and what each one changes (analysis.verdicts)
+#: the systematic terms of the small DEM variant and what each one changes (analysis.verdicts.rules)
 SMALL_SCALE_TERMS = {"box": "larger base", "depth": "the paper's depth", "start_shear": "no start-up shear"}
 #: the systematic term of the DEM's base: what the least-slipping rougher base changes
 #: (:func:`base_roughness_term_of`, the no-slip check)
@@ -89,7 +89,7 @@ BASE_TERMS = {"slip": "rougher base"}
 def model_minus_dem(dem_dir: str | Path, model_dir: str | Path) -> pd.DataFrame:
     """``model - DEM`` of every timeseries observable at the DEM's times (index rounded to 1e-9),
     with the DEM level (``dem_<obs>``) and, from several seeds, the seed sd and count."""
-    from .compare import model_at_dem
+    from analysis.compare import model_at_dem
 
     dem_ts, dem_prof = read_tables(dem_dir)
     model_ts, model_prof = read_tables(model_dir)
@@ -220,7 +220,7 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
     DataFrame
         ``label, base_d, base_layers, t_compared``; ``slip_fraction_mean``/``_max`` (the DEM
         velocity of the first bin above the base over its ``v_avg``, over the profile times
-        after t = 0, :func:`analysis.verdicts.base_slip`), ``model_fraction_mean`` (the no-slip
+        after t = 0, :func:`analysis.verdicts.rules.base_slip`), ``model_fraction_mean`` (the no-slip
         model at that bin: what shear alone gives there), ``slip_excess_mean`` (the difference);
         the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
         RMS DEM level) and ``ycom_rms_<sp>`` (d_s).
@@ -232,8 +232,8 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
 def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
     """:func:`base_roughness_effects` from tables already read: label ->
     ``((dem_ts, dem_prof), (model_ts, model_prof))``."""
-    from .compare import model_at_dem
-    from .verdicts import base_slip
+    from analysis.compare import model_at_dem
+    from analysis.verdicts.rules import base_slip
 
     t_common = min(min(d[0]["t"].max(), m[0]["t"].max()) for d, m in tables.values())
     rows = []
@@ -276,7 +276,7 @@ def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t
         excess (a verdict scales the term by its own case's slip excess over it) and ``note``
         both runs' slip.
     """
-    from .compare import model_at_dem_times
+    from analysis.compare import model_at_dem_times
 
     if len(effects) < 2:
         raise ValueError("the base term needs runs on at least two bases")

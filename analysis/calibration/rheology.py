@@ -1,7 +1,7 @@
 """Calibration of the model constants from the workbench's own DEM (MODEL.md, Parameters).
 
 From the steady states of monodisperse chutes at several angles, with the DEM stress per bin
-(:mod:`analysis.stress`: contact plus kinetic parts), in the bulk (a band of ``min(2 d_max,
+(:mod:`analysis.calibration.stress`: contact plus kinetic parts), in the bulk (a band of ``min(2 d_max,
 h/4)`` next to base and surface left out, as for ``phi_avg``):
 
 - ``mu = tau/P`` and ``I = gammadot d / sqrt(P/rho_p)`` fitted to ``mu_s + (mu_m - mu_s)/(1 + I0/I)``;
@@ -32,7 +32,7 @@ from scipy.optimize import curve_fit, minimize_scalar
 from continuum.closures import mu_of_I, phi_max_of_composition
 from scene.parameter_sets import FIT_BLOCKS, parameter_set_document
 
-from . import observables as obs
+from analysis.dem import observables as obs
 from .stress import StressFrame
 
 
@@ -136,7 +136,7 @@ def bulk_state(frames: Sequence[StressFrame], y: np.ndarray, t_start: float, dia
 
     ``gammadot`` is the centred difference of the averaged velocity profile; the bulk leaves
     out ``min(2 d_max, h/4)`` next to the base and below the free surface ``h``
-    (:func:`analysis.observables.layer_height`), and bins without pressure.
+    (:func:`analysis.dem.observables.layer_height`), and bins without pressure.
     """
     sel = [f for f in frames if f.t >= t_start - 1e-9]
     if not sel:
@@ -237,7 +237,7 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
     """
     import pandas as pd
 
-    from .runs import RunInfo, check_same_deck
+    from analysis.dem.runs import RunInfo, check_same_deck
     from .stress import stress_frames
 
     infos = [RunInfo.read(r) for r in run_dirs]
@@ -413,7 +413,7 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     """Fit mu(I), phi(I) and a from the monodisperse cases, one point per steady case.
 
     ``cases``: ``(summary, profiles)`` of :func:`analyse_calibration_run` (the chutes);
-    ``shear_cases``: the same of :func:`analysis.shear.analyse_shear_run` (plane shear at
+    ``shear_cases``: the same of :func:`analysis.calibration.shear.analyse_shear_run` (plane shear at
     imposed pressure). Each steady case is one point (:func:`case_points`: its bulk means with
     standard errors from time blocks), weighted by those errors, I's carried through the
     curve's slope; the covariance is scaled by the reduced chi-square where that exceeds 1

@@ -74,7 +74,7 @@ def zvar(volume: np.ndarray) -> np.ndarray:
 
 
 class SpanAccumulator:
-    """Collects the spanwise grids of every frame of a run (used by :func:`analysis.dem.bin_run`)."""
+    """Collects the spanwise grids of every frame of a run (used by :func:`analysis.dem.tables.bin_run`)."""
 
     def __init__(self, spec: SpanwiseSpec, n_species: int, bins: Bins, box: np.ndarray,
                  diameters: Sequence[float]):
@@ -123,7 +123,7 @@ class SpanResult:
 
         ``cell_area`` (d_s^2, default ``Lx dz``) is the base area of a cell.
         """
-        from .dem import window_frames
+        from .tables import window_frames
 
         data, ybins = (self.slices, self.bins) if grid == "slices" else (self.maps, self.map_bins)
         nz = data.shape[2]

@@ -17,8 +17,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from . import figures as fg
-from .verdicts import AGREES, DEVIATES, INCONCLUSIVE
+from analysis import figures as fg
+from .rules import AGREES, DEVIATES, INCONCLUSIVE
 
 COLOURS = {AGREES: "#c8e6c9", DEVIATES: "#ffcdd2", INCONCLUSIVE: "#fff3c4"}
 

@@ -9,7 +9,7 @@ import pandas as pd
 
 from continuum.closures import mu_of_I
 
-from .figures import plt, species_colours
+from analysis.figures import plt, species_colours
 
 
 def _bulk(profiles: pd.DataFrame) -> pd.DataFrame:
@@ -148,7 +148,7 @@ def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mappin
     """mu(I) and phi(I) over every fitted point, chute and shear points distinguished, the joint
     fits, and the residuals (data - fit) below each; log I axis.
 
-    ``points``: ``source, I, I_se, mu, mu_se, phi, phi_se`` (:func:`analysis.calibration.case_points`,
+    ``points``: ``source, I, I_se, mu, mu_se, phi, phi_se`` (:func:`analysis.calibration.rheology.case_points`,
     drawn with their one-sigma bars);
     ``extra``: points drawn but not fitted (e.g. mixtures, ``source`` = ``mixture``);
     ``mu_I_max``: mu(I) was fitted to I <= this (a dashed line marks it).
@@ -197,7 +197,7 @@ def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mappin
 
 def mixture_figure(table: pd.DataFrame, fit_mu: Mapping, fit_phi: Mapping):
     """Mixtures' bulk mu and phi (case means) against the monodisperse fit, I on each mean diameter
-    (:func:`analysis.shear.mixture_deviation`): one marker per mixture, one colour per mean."""
+    (:func:`analysis.calibration.shear.mixture_deviation`): one marker per mixture, one colour per mean."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9.0, 3.6))
     v, w = fit_mu["values"], fit_phi["values"]
     if len(table):
