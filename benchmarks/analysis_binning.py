@@ -9,6 +9,9 @@ flowing spheres plus a frozen base), one gzipped file per frame as ``lammps_inpu
 them, values printed with ``%g`` as LAMMPS does. Writing the files is not timed.
 
     python3 benchmarks/analysis_binning.py [--frames 40] [--atoms 9000] [--keep DIR]
+
+The result is written to ``benchmarks/results/<date>-analysis_binning.json`` (``benchmarks/record.py``;
+``--no-record``: not).
 """
 
 from __future__ import annotations
@@ -21,6 +24,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+import record
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -61,7 +66,13 @@ def main(argv=None) -> int:
     p.add_argument("--atoms", type=int, default=9000)
     p.add_argument("--repeat", type=int, default=3, help="best of this many passes")
     p.add_argument("--keep", help="write the run here (and keep it) instead of a temporary directory")
+    record.add_arguments(p)
     args = p.parse_args(argv)
+    with record.Recorder("analysis_binning", args) as rec:
+        return measure(args, rec)
+
+
+def measure(args, rec) -> int:
     tmp = None
     if args.keep:
         root = Path(args.keep)
@@ -87,6 +98,9 @@ def main(argv=None) -> int:
     print(f"read + bin, CPU time of this single-threaded process: {best_cpu / 1e6:.2f} million particle-frames/s")
     print("target: 2.00 million particle-frames/s on one core:", "MET" if best_cpu >= 2e6 else "NOT MET",
           "(CPU time; wall clock equals it on an idle core)")
+    rec.figures.update({"frames": len(files), "atoms_per_frame": args.atoms + 400, "repeat": args.repeat,
+                        "million_particle_frames_per_s_wall": round(best_wall / 1e6, 3),
+                        "million_particle_frames_per_s_cpu": round(best_cpu / 1e6, 3)})
     if tmp is not None:
         tmp.cleanup()
     return 0
