@@ -6,6 +6,7 @@ properties:
   scenes_dir:
     type: string
     default: config/scenes
+    description: folder of the scene files (one file per paper figure, schema scene/scene.schema.yaml)
   scenes:
     type: array
     items: {type: string}
@@ -15,9 +16,13 @@ properties:
     type: string
     enum: [small, paper]
     default: small
+    description: >
+      DEM size: small (each scene's dem.small variant, sized for two cores) or paper (the paper's
+      boxes and times: a cluster job, workflow/profiles/slurm)
   dem:
     type: boolean
     default: true
+    description: "false: model scenes only, no DEM jobs (no LAMMPS, no calibration runs, no comparisons)"
   lmp:
     type: string
     default: lmp
@@ -42,7 +47,7 @@ properties:
       (workflow/rules/calibration.smk); the DEM comparisons of the default run use the refitted set
     properties:
       enabled: {type: boolean, default: true, description: "false: the DEM comparisons use the committed set"}
-      scenes_dir: {type: string, default: config/calibration}
+      scenes_dir: {type: string, default: config/calibration, description: "folder of the calibration chutes' scene files"}
       shear:
         type: object
         default: {}
@@ -63,7 +68,7 @@ properties:
               they are the calibration's slowest runs (to t = 250: 1107-1328 s each, against
               563-631 s at 24-26 deg). null: every chute. The binary chute always runs (c).
           min_steady_angles: {type: integer, minimum: 2, default: 2, description: "with the cells, fewer steady chute angles than this: no set is written (a needs two)"}
-          scenes_dir: {type: string, default: config/calibration/shear}
+          scenes_dir: {type: string, default: config/calibration/shear, description: "folder of the shear cells' scene files (kind: shear)"}
           mu_I_max:
             type: [number, "null"]
             default: null
@@ -88,8 +93,8 @@ properties:
         description: model cases (names) of the work-precision study; cases not in this run are skipped
       cells: {type: array, items: {type: integer, minimum: 8}, default: [36, 72, 144, 288], description: "grids; the reference has 4x the finest"}
       rtols: {type: array, items: {type: number}, default: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7], description: "solver tolerances (atol = 1e-3 rtol)"}
-      reference_rtol: {type: number, default: 1.0e-8}
-      suites_dir: {type: string, default: config/suites}
+      reference_rtol: {type: number, default: 1.0e-8, description: "rtol of the work-precision study's reference runs (4x the finest grid)"}
+      suites_dir: {type: string, default: config/suites, description: "folder of the stiff/extreme suites' scene files"}
       model_suite: {type: string, default: model-stiff, description: "scene file stem of the model suite"}
       dem_suite: {type: string, default: dem-stiff, description: "scene file stem of the DEM suite (runs only with dem: true)"}
       dem_scale:
@@ -98,11 +103,11 @@ properties:
         additionalProperties: false
         description: "the small variant of one DEM scene against a larger box and a second seed (small variant only)"
         properties:
-          enabled: {type: boolean, default: true}
+          enabled: {type: boolean, default: true, description: "false: no DEM scale study (the verdicts then carry no small-scale terms)"}
           scene: {type: string, default: tern-1.5, description: "DEM scene (case name) whose small run is the reference"}
           t_end: {type: number, default: 150, description: "duration of the extra runs (compared over the times both cover)"}
           t_min: {type: number, default: 0, minimum: 0, description: "the small-scale terms compare the model-minus-DEM differences from this time on"}
-          larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16]}
+          larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16], description: "[Lx, Lz] (d_s) of the larger-box run: the box term of the verdicts"}
           second_seed: {type: integer, default: 2, description: "a run of the reference with this seed, unless the reference runs it itself (its own seeds then give the seed spread)"}
           paper_depth: {type: boolean, default: true, description: "a run at the scene's paper depth (small base, start-up shear kept): the depth term of the verdicts"}
           no_start_shear: {type: boolean, default: true, description: "the paper-depth run again without start-up shear (the start-shear term, where that layer flows without it); needs paper_depth"}
@@ -112,7 +117,7 @@ properties:
         additionalProperties: false
         description: "the no-slip check: one DEM scene on rougher bases (small variant only), each run with its matched model: slip at the base and the comparison (results/accuracy/base_roughness/)"
         properties:
-          enabled: {type: boolean, default: true}
+          enabled: {type: boolean, default: true, description: "false: no no-slip check (the verdicts then carry no base-slip term)"}
           scene: {type: string, default: tern-2-lnb, description: "DEM scene (case name) whose large spheres lie on the base (the largest slip); it runs on its own base (tern-2-lnb: two layers of its largest spheres)"}
           t_end: {type: number, default: 150, description: "duration of the other-base runs (compared with the scene's own run over the times both cover)"}
           bases:
