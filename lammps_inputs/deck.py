@@ -46,7 +46,7 @@ from scene.dump import DUMP_DIR, FINISHED_FILE, dump_columns, dump_pattern
 from scene.solids import solid_depth, sphere_volume
 
 from . import contact as ct
-from .layout import Layout, build_layout, check_scene
+from .layout import Layout, auto_ranks, build_layout, check_scene
 
 RESTART_DIR = "restart"
 SETUP_FILE = "setup.txt"
@@ -109,12 +109,6 @@ def neighbor_skin(dt: float) -> float:
     """Neighbour skin (d_s): 0.1 at dt = 1e-4 (best at k_n = 2e5, LAMMPS_NOTES.md), growing
     like sqrt(dt) for softer contacts (about 0.18 at k_n = 2e4), at most 0.3."""
     return float(min(0.3, max(0.1, 0.1 * math.sqrt(dt / 1e-4))))
-
-
-def auto_ranks(n_atoms: int) -> int:
-    """MPI ranks for ``dem.mpi_ranks = 0``: one below 5000 atoms (communication eats the gain,
-    LAMMPS_NOTES.md), else up to two (the cores of the developers' machine)."""
-    return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
 
 
 STRESS_TEXT = """\

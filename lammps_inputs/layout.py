@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from typing import Sequence
 
 import numpy as np
@@ -94,10 +95,14 @@ def flowing_counts(scene: Scene) -> list[int]:
     return particle_counts(scene.fractions, scene.diameters, volume)
 
 
-def planned_ranks(scene: Scene) -> int:
-    """MPI ranks a scene's run will use: ``dem.mpi_ranks``, or by its size (see ``deck.auto_ranks``)."""
-    from .deck import auto_ranks
+def auto_ranks(n_atoms: int) -> int:
+    """MPI ranks for ``dem.mpi_ranks = 0``: one below 5000 atoms (communication eats the gain,
+    LAMMPS_NOTES.md), else up to two (the cores of the developers' machine)."""
+    return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
 
+
+def planned_ranks(scene: Scene) -> int:
+    """MPI ranks a scene's run will use: ``dem.mpi_ranks``, or by its size (:func:`auto_ranks`)."""
     return int(scene.dem["mpi_ranks"]) or auto_ranks(sum(flowing_counts(scene)))
 
 

@@ -132,3 +132,21 @@ def slab_volumes(y: np.ndarray, radius: np.ndarray, channel: np.ndarray, n_chann
         weighted = np.bincount(idx, weights=piece * weights[keep][atom], minlength=size)
     shape = (n_channels, nb)
     return volume.reshape(shape), None if weighted is None else weighted.reshape(shape)
+
+
+def window_frames(times: np.ndarray, t: float, window: float) -> np.ndarray:
+    """Indices of the frames averaged for a profile at ``t``; empty if none.
+
+    The frames within ``window / 2`` of ``t``, the half-window shrunk at the run's ends so
+    that the window stays centred on ``t`` (:mod:`analysis.dem.tables`); frames sparser
+    than the window give the nearest one, if it lies within the window.
+    """
+    tol = 1e-9 * max(1.0, abs(t))
+    if len(times) == 0 or t < times[0] - tol or t > times[-1] + tol:
+        return np.array([], int)
+    half = min(0.5 * window, t - times[0], times[-1] - t)
+    sel = np.flatnonzero(np.abs(times - t) <= max(half, 0.0) + tol)
+    if sel.size == 0:  # frames sparser than the window: the nearest one, if within the window
+        k = int(np.argmin(np.abs(times - t)))
+        sel = np.array([k]) if abs(times[k] - t) <= 0.5 * window + tol else sel
+    return sel

@@ -35,7 +35,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
-from .binning import Bins, slab_volumes
+from .binning import Bins, slab_volumes, window_frames
 
 
 @dataclasses.dataclass(frozen=True)
@@ -123,8 +123,6 @@ class SpanResult:
 
         ``cell_area`` (d_s^2, default ``Lx dz``) is the base area of a cell.
         """
-        from .tables import window_frames
-
         data, ybins = (self.slices, self.bins) if grid == "slices" else (self.maps, self.map_bins)
         nz = data.shape[2]
         dz = self.lz / nz

@@ -45,9 +45,10 @@ from scene.dump import dump_step, iter_run_frames
 from scene.solids import solid_depth, sphere_volume
 
 from . import observables as obs
-from .binning import Bins, slab_volumes
+from .binning import Bins, slab_volumes, window_frames
 from .runs import (ExpectedDeck, FrameChecker, RunError, RunInfo, check_complete, check_same_deck, check_scene,
                    checked_dump_files)
+from .spanwise import SpanAccumulator, SpanwiseSpec
 
 #: Columns read from the dumps for depth profiles (z for spanwise fields, x for snapshots).
 PROFILE_COLUMNS = ("type", "y", "vx")
@@ -152,8 +153,6 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
             lengths = frame.lengths
             area, lz = float(lengths[0] * lengths[2]), float(lengths[2])
             if spanwise is not None:
-                from .spanwise import SpanAccumulator
-
                 acc = SpanAccumulator(spanwise, n_s, bins, frame.box, diameters)
         vol, mom = slab_volumes(y, r, group, n_s, bins, vx)
         pv = sphere_volume(2.0 * r)
@@ -198,19 +197,6 @@ def timeseries_table(run: RunBins) -> pd.DataFrame:
         for col, values in run.span.zvar_columns(run.species).items():
             table[col] = values
     return table
-
-
-def window_frames(times: np.ndarray, t: float, window: float) -> np.ndarray:
-    """Indices of the frames averaged for a profile at ``t`` (see module doc); empty if none."""
-    tol = 1e-9 * max(1.0, abs(t))
-    if len(times) == 0 or t < times[0] - tol or t > times[-1] + tol:
-        return np.array([], int)
-    half = min(0.5 * window, t - times[0], times[-1] - t)
-    sel = np.flatnonzero(np.abs(times - t) <= max(half, 0.0) + tol)
-    if sel.size == 0:  # frames sparser than the window: the nearest one, if within the window
-        k = int(np.argmin(np.abs(times - t)))
-        sel = np.array([k]) if abs(times[k] - t) <= 0.5 * window + tol else sel
-    return sel
 
 
 def profiles_table(run: RunBins, times: Sequence[float], window: float) -> pd.DataFrame:
@@ -286,7 +272,7 @@ class Settings:
     window: float = _sampling_default("average_window")
     profile_times: tuple[float, ...] = ()
     species: tuple[str, ...] | None = None
-    spanwise: object | None = None
+    spanwise: SpanwiseSpec | None = None
     label: str = ""
     expected: ExpectedDeck | None = None
     skip_damaged: bool = False
