@@ -7,10 +7,11 @@
     python -m analysis alpha-map --scene SCENE.yaml [--case C] [--phi PHI] [--species NAME] -o OUT
 
 Errors in inputs (scene, dump, run directory, tables, arguments, an output path that is a
-file or an input folder) print one line naming the file and exit with status 2, before any
-output is written; a damaged DEM run (analysis.dem.runs) or model table (analysis.compare) is
-refused the same way. Each output folder is written into a temporary sibling and renamed
-into place when complete.
+file, an input or holds what the subcommand did not write) print one line naming the file and
+exit with status 2, before any output is written; a damaged DEM run (analysis.dem.runs) or
+table (analysis.compare) is refused the same way. Each output folder is written into a
+temporary sibling and renamed into place when complete; it replaces only a folder whose
+manifest (scene.outputs) says it holds a previous output of the same subcommand.
 """
 
 from __future__ import annotations
@@ -228,22 +229,23 @@ OUTPUTS = {
 }
 
 
-def _input_dirs(args) -> list[Path]:
-    """Folders a subcommand reads (its output must not replace them)."""
+#: the kind of output folder each subcommand writes (scene.outputs: its manifest)
+OUTPUT_KINDS = {"dem": "dem-analysis", "compare": "compare", "summary": "summary", "figures": "figures",
+                "alpha-map": "alpha-map"}
+
+
+def _inputs(args) -> list[Path]:
+    """Files and folders a subcommand reads (its output folder must not be or hold them)."""
     found = [*(getattr(args, "runs", None) or []), *(getattr(args, "dirs", None) or [])]
-    found += [getattr(args, key, None) for key in ("model", "dem", "model_dashed", "run")]
-    return [Path(p).resolve() for p in found if p]
+    found += [getattr(args, key, None) for key in ("model", "dem", "model_dashed", "run", "scene")]
+    return [Path(p) for p in found if p]
 
 
 def _check_output(args) -> Path:
-    from scene import SceneError, check_output_dir
+    from scene import check_output_dir
 
-    out = check_output_dir(args.output, OUTPUTS[args.command])
-    target = out.resolve()
-    for source in _input_dirs(args):
-        if target == source or target in source.parents:
-            raise SceneError("<command line>", "-o", f"'{args.output}' would replace the input folder '{source}'")
-    return out
+    return check_output_dir(args.output, OUTPUTS[args.command], kind=OUTPUT_KINDS[args.command],
+                            inputs=_inputs(args))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -260,7 +262,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         report = io.StringIO()
         try:
             # the whole output folder appears at once, or not at all
-            with atomic_output_dir(out) as tmp:
+            with atomic_output_dir(out, kind=OUTPUT_KINDS[args.command]) as tmp:
                 args.output = str(tmp)
                 try:
                     with contextlib.redirect_stdout(report):

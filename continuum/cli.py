@@ -9,7 +9,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from scene import (atomic_output_dir, check_model_run, check_output_dir, load_case, load_scene, parse_overrides,
+from scene import (atomic_output_dir, check_model_run, check_output_dir, load_case, load_scene, parameter_set_file,
+                   parse_overrides,
                    write_scene)
 from scene.cli import ArgumentParser, guarded, positive_float, refuse
 
@@ -17,6 +18,17 @@ from .solver import IntegrationError, ModelError, run, write_outputs
 
 #: what the command writes into its output folder
 OUTPUTS = ("timeseries.csv", "profiles.csv", "run.json", "scene.yaml")
+#: its kind of output (scene.outputs: the manifest; only a previous model run is replaced)
+OUTPUT_KIND = "model"
+
+
+def scene_inputs(scene) -> list[Path]:
+    """Files a scene reads beside its own: an init table, a parameter set given as a file."""
+    found = []
+    if isinstance(scene.init, dict) and scene.init.get("table"):
+        found.append(Path(scene.init["table"]))
+    pset = parameter_set_file(str(scene.model.get("parameter_set", "")), Path(str(scene.origin)).parent)
+    return found + ([pset] if pset is not None else [])
 
 
 def build_parser() -> ArgumentParser:
@@ -44,7 +56,8 @@ def _main(argv) -> int:
         # the variant's depth and duration, then the user's overrides on top of them
         scene = load_case(args.scene, scene.name, args.variant, overrides)
     check_model_run(scene, h_min=args.h_min)
-    out = check_output_dir(args.out, OUTPUTS)
+    # the scene file, and its init table and parameter set when it names files, are inputs
+    out = check_output_dir(args.out, OUTPUTS, kind=OUTPUT_KIND, inputs=[args.scene, *scene_inputs(scene)])
     for note in scene.notes:
         print(f"{scene.name}: {note}", file=sys.stderr)
     try:
@@ -54,7 +67,7 @@ def _main(argv) -> int:
     except IntegrationError as exc:
         print(f"error: {scene.origin}: {scene.name}: {exc}", file=sys.stderr)
         return 3
-    with atomic_output_dir(out) as tmp:
+    with atomic_output_dir(out, kind=OUTPUT_KIND) as tmp:
         paths = write_outputs(result, scene, tmp)
         write_scene(scene, tmp / "scene.yaml")
     s = result.stats

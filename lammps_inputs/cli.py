@@ -3,8 +3,10 @@
 Writes the DEM deck of one scene case into DIR and, with ``--run``, runs (or resumes) it.
 Exit codes: 0 done, 2 bad input (one line naming the file, the field and the reason, before
 anything is written), 3 LAMMPS failed (its ERROR line). The deck is written into a temporary
-sibling folder and renamed into place when complete; a run then works in DIR (its restart
-files let a killed run resume) and ``dem.json`` says whether it is complete.
+sibling folder and renamed into place when complete; it replaces only an earlier deck that
+never ran (recognised by its manifest, scene.outputs). A run then works in DIR (its restart
+files let a killed run resume) and ``dem.json`` says whether it is complete; a deck is never
+written over a run, finished or started: ``--run`` with the same scene and seed resumes it.
 """
 
 from __future__ import annotations
@@ -15,13 +17,16 @@ from pathlib import Path
 
 import scene
 from scene.cli import ArgumentParser, guarded, positive_int
+from scene.outputs import COMMAND_LINE
 
 from .deck import build_deck, deck_key
 from .layout import check_scene
-from .run import LammpsError, run_deck
+from .run import LammpsError, run_deck, run_state
 
 #: files of a deck, refused as folders in DIR
 OUTPUTS = ("in.chute", "in.contact", "in.flow", "in.resume", "data.init", "dem.json")
+#: the output kinds (scene.outputs manifest) of a chute deck and a plane-shear deck
+DECK_KIND, SHEAR_DECK_KIND = "dem-deck", "shear-deck"
 
 
 def build_parser() -> ArgumentParser:
@@ -54,11 +59,13 @@ def _main(argv) -> int:
     sc = scene.load_case(args.scene, sc.name, args.variant, overrides)
     check_scene(sc)
     _require_lmp(args.lmp)
-    out = scene.check_output_dir(args.out, OUTPUTS)
-    meta = out / "dem.json"
+    out = Path(args.out)
     # a directory with a deck of the same scene and seed is resumed, not rebuilt
-    if not (args.run and meta.is_file() and _same_deck(meta, sc, args.seed)):
-        with scene.atomic_output_dir(out) as tmp:
+    resume = args.run and (out / "dem.json").is_file() and _same_deck(out / "dem.json", sc, args.seed)
+    if not resume:
+        _refuse_a_run(out, args)
+        out = scene.check_output_dir(out, OUTPUTS, kind=DECK_KIND, inputs=[args.scene])
+        with scene.atomic_output_dir(out, kind=DECK_KIND) as tmp:
             info = build_deck(sc, args.seed, tmp, lmp=args.lmp)
         print(f"lammps_inputs: wrote {out}/in.chute: {info.n_flowing} flowing spheres {info.counts}, "
               f"dt = {info.dt:.6g} (shortest collision time {info.collision_time:.6g}), "
@@ -70,6 +77,20 @@ def _main(argv) -> int:
         print(f"lammps_inputs: {args.out} complete (resumed from step {res.resumed_from})" if res.resumed_from
               is not None else f"lammps_inputs: {args.out} complete", flush=True)
     return 0
+
+
+def _refuse_a_run(out: Path, args) -> None:
+    """Refuse to write a deck over a run (finished or started): its frames and restarts are
+    hours of LAMMPS; resuming it (``--run`` with its own scene, case, variant and seed) is the
+    only way into it."""
+    state = run_state(out)
+    if state is None:
+        return
+    what = ("a finished DEM run (dem.json complete: true)" if state == "finished"
+            else "a started DEM run (its log, frames or restarts)")
+    how = "the same" if args.run else "--run and the same"
+    raise scene.SceneError(COMMAND_LINE, "-o", f"'{out}' holds {what}; a deck is never written over a run: "
+                           f"resume it with {how} scene, case, variant and seed, or give another folder")
 
 
 def _require_lmp(lmp: str) -> None:
@@ -94,8 +115,10 @@ def _shear_main(args, sc) -> int:
 
     check_shear_scene(sc)
     _require_lmp(args.lmp)
-    out = scene.check_output_dir(args.out, (DECK_FILE, "in.contact", "data.init", "dem.json"))
-    with scene.atomic_output_dir(out) as tmp:
+    _refuse_a_run(Path(args.out), args)
+    out = scene.check_output_dir(args.out, (DECK_FILE, "in.contact", "data.init", "dem.json"), kind=SHEAR_DECK_KIND,
+                                 inputs=[args.scene])
+    with scene.atomic_output_dir(out, kind=SHEAR_DECK_KIND) as tmp:
         meta = build_shear_deck(sc, args.seed, tmp, lmp=args.lmp)
     print(f"lammps_inputs: wrote {out}/{DECK_FILE}: {meta['n_atoms']['flowing']} flowing spheres, walls "
           f"{meta['n_atoms']['bottom_wall']} + {meta['n_atoms']['top_wall']}, V = {meta['shear']['velocity']:.4g}, "

@@ -38,6 +38,7 @@ import numpy as np
 
 from scene import Scene, SceneError, check_dem_run, resolve_mapping
 from scene.solids import solid_depth_at_rest, sphere_volume
+from scene.defaults import schema_default
 
 #: lattice spacing of the flowing spheres in largest diameters (gap of 5 %)
 LATTICE_GAP = 1.05
@@ -128,12 +129,25 @@ def check_scene(scene: Scene) -> None:
     # every interval a whole number of time steps at least (a shorter one would round to 0 steps)
     from . import contact as ct
 
-    dt = ct.time_step(ct.pair_table(d, float(rough["d"]), contact), contact["collision_steps"])
+    pairs = ct.pair_table(d, float(rough["d"]), contact)
+    dt = ct.time_step(pairs, contact["collision_steps"])
+    collision = min(p.collision_time for p in pairs)
+    # an interval no shorter than one collision of the default contact is a sensible one: then
+    # the stiffness made the step long (a soft contact), and the refusal names it
+    default_kn = float(schema_default("dem.contact.kn"))
+    default_collision = min(p.collision_time for p in ct.pair_table(d, float(rough["d"]),
+                                                                    {**contact, "kn": default_kn}))
     for key in ("dump_interval", "restart_interval", "thermo_interval"):
         if sampling[key] < dt:
+            if sampling[key] >= default_collision:
+                raise SceneError(origin, "dem.contact.kn",
+                                 f"{contact['kn']:g} sets the shortest collision time {collision:.4g} and the time "
+                                 f"step {dt:.4g} (/ dem.contact.collision_steps), longer than dem.sampling.{key} = "
+                                 f"{sampling[key]:g}: the contact is too soft (default {default_kn:g})")
             raise SceneError(origin, f"dem.sampling.{key}",
                              f"{sampling[key]:g} is shorter than the time step {dt:.4g} (shortest collision "
-                             f"time / dem.contact.collision_steps)")
+                             f"time {collision:.4g} of dem.contact.kn = {contact['kn']:g}, / "
+                             f"dem.contact.collision_steps)")
     volume = solid_depth_at_rest(scene.depth, scene.params["phi_max"]) * lx * lz
     counts = particle_counts(f, d, volume)
     for s, n in zip(scene.species, counts):

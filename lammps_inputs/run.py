@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import TextIO
 
-from scene.dump import FINISHED_FILE
+from scene.dump import DUMP_DIR, FINISHED_FILE
 
 from .deck import BED_RESTART, RESTART_DIR, SETUP_FILE, read_meta, write_meta
 
@@ -79,6 +79,27 @@ def prune_restarts(workdir: str | Path, keep: int = KEEP_RESTARTS) -> None:
     files = restart_files(workdir)
     for step in [s for s in files if s != 0][:-keep]:
         files[step].unlink(missing_ok=True)
+
+
+#: what a run leaves in its directory beside the deck (its start, its frames, its end)
+RUN_TRACES = ("log.lammps", SETUP_FILE, FINISHED_FILE, DUMP_DIR, RESTART_DIR, "attempts.json", "complete.json")
+
+
+def run_state(workdir: str | Path) -> str | None:
+    """What a run directory holds of a run: ``"finished"`` (``dem.json`` says complete),
+    ``"started"`` (LAMMPS wrote into it: its log, a frame, a restart, the end marker) or None
+    (no deck, or a deck that never ran). The deck generator rebuilds only the last."""
+    workdir = Path(workdir)
+    try:
+        if json.loads((workdir / "dem.json").read_text()).get("complete"):
+            return "finished"
+    except (OSError, ValueError, AttributeError):
+        pass
+    for name in RUN_TRACES:
+        path = workdir / name
+        if path.is_file() or (path.is_dir() and any(path.iterdir())):
+            return "started"
+    return None
 
 
 def read_setup(workdir: str | Path) -> dict[str, float]:

@@ -25,7 +25,7 @@ import yaml
 from analysis.__main__ import main as analysis_main
 from continuum.cli import main as continuum_main
 from lammps_inputs.cli import main as lammps_main
-from scene import deep_merge
+from scene import deep_merge, write_manifest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -393,16 +393,18 @@ def write_scene_file(folder: Path, base: dict, changes: dict) -> Path:
     return path
 
 
-def sentinel_output(folder: Path) -> Path:
-    """An existing output folder holding a previous result, to prove a refusal leaves it alone."""
-    out = folder / "out"
+def sentinel_output(folder: Path, kind: str = "model", name: str = "out") -> Path:
+    """An existing output folder holding a previous result of ``kind`` (its manifest says so:
+    the command may replace it), to prove a refusal leaves it alone."""
+    out = folder / name
     out.mkdir()
     (out / "previous.txt").write_text("previous result")
+    write_manifest(out, kind)
     return out
 
 
 def assert_untouched(out: Path):
-    assert sorted(p.name for p in out.iterdir()) == ["previous.txt"]
+    assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "previous.txt"]
     assert (out / "previous.txt").read_text() == "previous result"
     # no temporary sibling left behind
     assert [p.name for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.")] == []
@@ -455,7 +457,7 @@ def test_continuum_refuses_unusable_output_paths(tmp_path, capsys):
     (out / "run.json").mkdir()
     assert_refused(continuum_main([str(path), "-o", str(out)]), capsys, "<command line>", "-o",
                    "is a folder where the output file run.json goes")
-    assert sorted(p.name for p in out.iterdir()) == ["previous.txt", "run.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "previous.txt", "run.json"]
     assert_refused(continuum_main([str(path)]), capsys, "<command line>", "python -m continuum",
                    "the following arguments are required: -o/--out")
     assert_refused(continuum_main([str(tmp_path / "none.yaml"), "-o", str(tmp_path / "o")]), capsys,
@@ -482,7 +484,10 @@ def test_continuum_failure_leaves_the_previous_output(tmp_path, capsys, monkeypa
     assert_untouched(out)
     monkeypatch.undo()
     assert cli.main([str(path), "-o", str(out)]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["profiles.csv", "run.json", "scene.yaml", "timeseries.csv"]
+    assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "profiles.csv", "run.json", "scene.yaml",
+                                                     "timeseries.csv"]
+    assert json.loads((out / "manifest.json").read_text())["entries"] == ["profiles.csv", "run.json", "scene.yaml",
+                                                                          "timeseries.csv"]
 
 
 # -- the deck generator -------------------------------------------------------------------------
@@ -564,7 +569,7 @@ LAMMPS_CASES = [
 def test_deck_generator_refuses_bad_input(tmp_path, capsys, case):
     _, base, changes, extra, origin, field, words = case
     path = write_scene_file(tmp_path, base, changes)
-    out = sentinel_output(tmp_path)
+    out = sentinel_output(tmp_path, "shear-deck" if base is SHEAR else "dem-deck")
     rc = lammps_main([str(path), "-o", str(out), *extra])
     assert_refused(rc, capsys, str(path) if origin == "SCENE" else origin, field, words)
     assert_untouched(out)
@@ -582,15 +587,16 @@ def test_deck_generator_refuses_unusable_output_paths_and_reads_2e4(tmp_path, ca
     afile = tmp_path / "afile"
     afile.write_text("x")
     assert_refused(lammps_main([str(path), "-o", str(afile)]), capsys, "<command line>", "-o", "existing file")
-    out = sentinel_output(tmp_path)
+    out = sentinel_output(tmp_path, "dem-deck")
     (out / "dem.json").mkdir()
     assert_refused(lammps_main([str(path), "-o", str(out)]), capsys, "<command line>", "-o",
                    "is a folder where the output file dem.json goes")
-    # the deck's own --help example: 2e4 is a number; the deck replaces the folder whole
+    # the deck's own --help example: 2e4 is a number; the deck replaces a previous deck whole
     (out / "dem.json").rmdir()
     assert lammps_main([str(path), "-o", str(out), "--set", "dem.contact.kn=2e4"]) == 0
     meta = json.loads((out / "dem.json").read_text())
     assert meta["contact"]["kn"] == 2e4 and not (out / "previous.txt").exists()
+    assert json.loads((out / "manifest.json").read_text())["kind"] == "dem-deck"
 
 
 # -- the analysis command line (its top-level wrapper and output checks) --------------------------
@@ -602,7 +608,9 @@ def test_analysis_refuses_bad_input(tmp_path, capsys):
     afile.write_text("x")
     model_dir = tmp_path / "model"
     model_dir.mkdir()
-    out = sentinel_output(tmp_path)
+    # a previous output of each subcommand (its manifest): refusals leave them as they were
+    outs = {kind: sentinel_output(tmp_path, kind, f"out-{kind}") for kind in ("alpha-map", "dem-analysis", "summary",
+                                                                             "figures")}
     busy = tmp_path / "busy"
     busy.mkdir()
     (busy / "summary.csv").mkdir()
@@ -611,28 +619,28 @@ def test_analysis_refuses_bad_input(tmp_path, capsys):
         (["summary", str(tmp_path / "none"), "-o", str(busy)], "<command line>", "-o",
          "is a folder where the output file summary.csv goes"),
         (["compare", "--model", str(model_dir), "--dem", str(tmp_path / "dem"), "-o", str(model_dir)],
-         "<command line>", "-o", "would replace the input folder"),
+         "<command line>", "-o", "holds the command's input"),
         (["compare", "--model", str(model_dir), "--dem", str(tmp_path / "dem"), "-o", str(tmp_path)],
-         "<command line>", "-o", "would replace the input folder"),
+         "<command line>", "-o", "holds the command's input"),
         (["figures", "--dem", str(model_dir), "-o", str(model_dir)], "<command line>", "-o",
-         "would replace the input folder"),
-        (["alpha-map", "--scene", str(scene_file), "-o", str(out)], str(scene_file), "theta", "not of type 'number'"),
-        (["alpha-map", "--scene", str(binary), "-o", str(out)], None, None, "the map is for ternaries"),
-        (["alpha-map", "-o", str(out)], None, None, "--scene is required"),
-        (["alpha-map", "--scene", str(tmp_path / "none.yaml"), "-o", str(out)], str(tmp_path / "none.yaml"),
+         "holds the command's input"),
+        (["alpha-map", "--scene", str(scene_file), "-o", str(outs["alpha-map"])], str(scene_file), "theta", "not of type 'number'"),
+        (["alpha-map", "--scene", str(binary), "-o", str(outs["alpha-map"])], None, None, "the map is for ternaries"),
+        (["alpha-map", "-o", str(outs["alpha-map"])], None, None, "--scene is required"),
+        (["alpha-map", "--scene", str(tmp_path / "none.yaml"), "-o", str(outs["alpha-map"])], str(tmp_path / "none.yaml"),
          "<file>", "cannot read"),
-        (["dem", str(tmp_path / "norun"), "--scene", str(scene_file), "-o", str(out)], str(scene_file), "theta",
+        (["dem", str(tmp_path / "norun"), "--scene", str(scene_file), "-o", str(outs["dem-analysis"])], str(scene_file), "theta",
          "not of type 'number'"),
-        (["dem", str(tmp_path / "norun"), "--bin-width", "wide", "-o", str(out)], "<command line>", "--bin-width",
+        (["dem", str(tmp_path / "norun"), "--bin-width", "wide", "-o", str(outs["dem-analysis"])], "<command line>", "--bin-width",
          "invalid float value"),
-        (["dem", str(tmp_path / "norun"), "--variant", "huge", "-o", str(out)], "<command line>", "--variant",
+        (["dem", str(tmp_path / "norun"), "--variant", "huge", "-o", str(outs["dem-analysis"])], "<command line>", "--variant",
          "invalid choice"),
-        (["dem", str(tmp_path / "norun"), "-o", str(out)], None, None, "norun"),
-        (["summary", str(tmp_path / "none"), "-o", str(out)], None, None, "summary.csv"),
+        (["dem", str(tmp_path / "norun"), "-o", str(outs["dem-analysis"])], None, None, "norun"),
+        (["summary", str(tmp_path / "none"), "-o", str(outs["summary"])], None, None, "summary.csv"),
         (["bogus"], "<command line>", "command", "invalid choice"),
         (["dem", str(tmp_path / "norun")], "<command line>", "python -m analysis dem",
          "the following arguments are required: -o/--output"),
-        (["figures", "-o", str(out)], None, None, "give --scene or a DEM directory"),
+        (["figures", "-o", str(outs["figures"])], None, None, "give --scene or a DEM directory"),
     ]
     for argv, origin, field, words in cases:
         rc = analysis_main(argv)
@@ -642,7 +650,8 @@ def test_analysis_refuses_bad_input(tmp_path, capsys):
         if origin is not None:
             assert f"{origin}: {field}: " in lines[0], (argv, lines[0])
         assert words in lines[0], (argv, lines[0])
-        assert_untouched(out)
+        for out in outs.values():
+            assert_untouched(out)
     assert afile.read_text() == "x" and [p.name for p in busy.iterdir()] == ["summary.csv"]
     assert list(model_dir.iterdir()) == []
 
@@ -651,9 +660,10 @@ def test_analysis_output_appears_whole(tmp_path, capsys):
     compared = tmp_path / "compare"
     compared.mkdir()
     (compared / "summary.csv").write_text("scene,rms_f_L,dem_flow\ntern,0.05,flowing\n")
-    out = sentinel_output(tmp_path)
+    out = sentinel_output(tmp_path, "summary")
     assert analysis_main(["summary", str(compared), "-o", str(out)]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["summary.csv", "summary.md"]      # replaced whole
+    # a previous summary is replaced whole
+    assert sorted(p.name for p in out.iterdir()) == ["manifest.json", "summary.csv", "summary.md"]
     assert pd.read_csv(out / "summary.csv")["rms_f_L"].tolist() == [0.05]
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".out.")] == []
 

@@ -15,6 +15,98 @@ from snakemake.utils import validate
 
 import scene as scenes
 
+CONFIG_SCHEMA = Path(
+    workflow.current_basedir.join("../schemas/config.schema.yaml").get_path_or_uri(
+        secret_free=False
+    )
+).resolve()
+
+
+def _resolved_schema(node, base):
+    """``node`` of a JSON schema read from the file ``base``, its ``$ref`` (to another
+    file's ``$defs``) merged in; returns (node, the file its references are relative to).
+    """
+    ref = node.get("$ref")
+    if not ref:
+        return node, base
+    file, _, pointer = ref.partition("#")
+    target_file = (base.parent / file).resolve() if file else base
+    target = scenes.read_yaml(target_file)
+    for part in filter(None, pointer.split("/")):
+        target = target[part]
+    target, target_file = _resolved_schema(target, target_file)
+    merged = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+    merged["properties"] = {
+        **target.get("properties", {}),
+        **node.get("properties", {}),
+    }
+    return merged, target_file
+
+
+def _schema_types(node):
+    """The JSON types a schema node accepts (its ``type``, its alternatives', its constants')."""
+    kinds = node.get("type", [])
+    kinds = {kinds} if isinstance(kinds, str) else set(kinds)
+    for alternative in node.get("oneOf", []) + node.get("anyOf", []):
+        kinds |= _schema_types(alternative)
+    constants = list(node.get("enum", [])) + (
+        [node["const"]] if "const" in node else []
+    )
+    for value in constants:
+        kinds.add("string" if isinstance(value, str) else "other")
+    return kinds
+
+
+def typed_config(value, node, base=CONFIG_SCHEMA):
+    """``value`` with the strings Snakemake hands over for ``--config`` read as the types the
+    schema asks for: ``--config 'calibration={enabled: false}'`` arrives as
+    ``{'enabled': 'false'}`` (Snakemake reads nested values as YAML strings). A string where
+    the schema takes no string is read as YAML (``false``, ``3``, ``[1, 2]``, ``null``); the
+    schema then validates the result as if the user had written it in the config file.
+    """
+    node, base = _resolved_schema(node, base)
+    if isinstance(value, str):
+        kinds = _schema_types(node)
+        if kinds and "string" not in kinds:
+            try:
+                value = scenes.parse_yaml(value)
+            except scenes.YamlError:
+                return value  # left a string: the schema names the key and its type
+        else:
+            return value
+    if isinstance(value, dict):
+        properties = node.get("properties", {})
+        return {
+            k: typed_config(v, properties[k], base) if k in properties else v
+            for k, v in value.items()
+        }
+    if isinstance(value, list) and isinstance(node.get("items"), dict):
+        return [typed_config(v, node["items"], base) for v in value]
+    return value
+
+
+def _refuse_duplicate_keys():
+    """A key given twice in a config file is refused (YAML keeps the last without a word)."""
+    for path in workflow.configfiles:
+        try:
+            scenes.read_yaml(path)
+        except scenes.YamlError as exc:
+            refuse_scene(
+                scenes.SceneError(
+                    str(path), getattr(exc, "field", "<file>"), exc.reason
+                )
+            )
+
+
+def refuse_scene(exc):
+    """A bad scene stops the workflow before any job as the command lines do: one line
+    ``file: field: reason`` (the same message) and exit code 2."""
+    print(f"error: {exc}", file=sys.stderr)
+    sys.exit(2)
+
+
+_refuse_duplicate_keys()
+config.update(typed_config(dict(config), scenes.read_yaml(CONFIG_SCHEMA)))
 validate(config, schema="../schemas/config.schema.yaml")
 
 VARIANT = config["variant"]
@@ -22,7 +114,18 @@ VARIANT = config["variant"]
 
 def _scene_files():
     folder = Path(config["scenes_dir"])
+    if not folder.is_dir():
+        what = "is a file, not a folder" if folder.exists() else "does not exist"
+        refuse_scene(scenes.SceneError("config", "scenes_dir", f"'{folder}' {what}"))
     files = sorted(folder.glob("*.yaml"))
+    if not files:
+        refuse_scene(
+            scenes.SceneError(
+                "config",
+                "scenes_dir",
+                f"'{folder}' holds no scene file (*.yaml)",
+            )
+        )
     if config["scenes"]:
         wanted = set(config["scenes"])
         unknown = wanted - {f.stem for f in files}
@@ -36,13 +139,6 @@ def _scene_files():
             )
         files = [f for f in files if f.stem in wanted]
     return files
-
-
-def refuse_scene(exc):
-    """A bad scene stops the workflow before any job as the command lines do: one line
-    ``file: field: reason`` (the same message) and exit code 2."""
-    print(f"error: {exc}", file=sys.stderr)
-    sys.exit(2)
 
 
 def checked_scene_file(path):
