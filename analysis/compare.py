@@ -1,6 +1,6 @@
 """Model vs DEM: the model evaluated at the DEM's bins and times, and the errors.
 
-Both sides are read as the shared tables (``timeseries.csv``, ``profiles.csv``; INTERFACES.md).
+Both sides are read as the shared tables (``timeseries.csv``, ``profiles.csv``; docs/INTERFACES.md).
 The model is interpolated onto the DEM:
 
 - profiles: linearly in ``y`` at the DEM bin centres, and linearly in time between the two
@@ -57,7 +57,7 @@ def read_tables(directory: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     for name in ("timeseries.csv", "profiles.csv"):
         path = directory / name
         if not path.is_file():
-            raise CompareError(path, name, "missing (expected the tables of INTERFACES.md)")
+            raise CompareError(path, name, "missing (expected the tables of docs/INTERFACES.md)")
         try:
             table = pd.read_csv(path)
         except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:

@@ -1,6 +1,6 @@
 """Write the LAMMPS deck of a scene's DEM chute (``in.chute`` and its include files).
 
-Files of a run directory (see INTERFACES.md, "DEM run directory"):
+Files of a run directory (see docs/INTERFACES.md, "DEM run directory"):
 
 ``in.chute``    the deck, read top to bottom: settling (``in.settle``, or a shared settled
                 bed), tilt, flow. Run by hand with ``lmp -in in.chute``.
@@ -589,7 +589,7 @@ include         in.flow
 
 
 def deck_meta(plan: DeckPlan) -> dict[str, Any]:
-    """The content of ``dem.json`` of a freshly written deck (INTERFACES.md)."""
+    """The content of ``dem.json`` of a freshly written deck (docs/INTERFACES.md)."""
     sc, layout = plan.scene, plan.layout
     placed = np.asarray(layout.counts) * sphere_volume(sc.diameters)
     stress = plan.outputs.stress

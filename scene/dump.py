@@ -1,6 +1,6 @@
 """The particle dumps of a DEM run directory: their file names and columns, and their reader.
 
-One owner for what the deck writes and the analysis reads (INTERFACES.md, "DEM run
+One owner for what the deck writes and the analysis reads (docs/INTERFACES.md, "DEM run
 directory"): the dump directory and file-name pattern ``dump/flow.<timestep>[.gz]``
 (:func:`dump_pattern`, :func:`dump_step`, :func:`dump_files`), the columns
 (:func:`dump_columns`), and the streaming reader of LAMMPS ``dump custom`` text files,

@@ -1,6 +1,6 @@
 """Synthetic LAMMPS output for tests and benchmarks: dump frames and run directories.
 
-Writes what ``lammps_inputs`` runs write (INTERFACES.md): ``dump custom`` text frames with
+Writes what ``lammps_inputs`` runs write (docs/INTERFACES.md): ``dump custom`` text frames with
 the deck's columns (:data:`scene.dump.DUMP_COLUMNS`; one space after every value, as LAMMPS
 does), plain or gzipped, named as the deck names them, a ``dem.json`` and (complete runs) the end marker.
 """

@@ -1,6 +1,6 @@
 """A DEM run directory -> ``timeseries.csv`` and ``profiles.csv`` (the continuum's columns).
 
-A run directory (INTERFACES.md) holds ``dem.json`` and ``dump/flow.<timestep>[.gz]``. Every
+A run directory (docs/INTERFACES.md) holds ``dem.json`` and ``dump/flow.<timestep>[.gz]``. Every
 frame after the tilt is binned once (:func:`bin_run`): exact solid volume per species and
 bin (frozen base left out, ``y`` from the base surface), the volume-weighted streamwise
 velocity, and exact particle sums for the centres of mass. From these:
