@@ -5,6 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from analysis.accuracy.terms import base_slip, slip_excess
 from analysis.calibration import rheology as cal
 from analysis.verdicts import rules as vd
 from continuum import uncertainty as unc
@@ -88,12 +89,29 @@ def test_base_slip_is_the_first_bin_velocity_over_v_avg_beside_the_no_slip_model
     model = pd.concat([pd.DataFrame({"t": t, "y": y, "v": v_model}) for t in (50.0, 100.0)])
     v_avg = float(np.mean(v_dem))
     ts = pd.DataFrame({"t": [0.0, 100.0], "v_avg": [v_avg, v_avg]})
-    slip = vd.base_slip(prof, ts, model)
+    slip = base_slip(prof, ts, model)
     assert slip["t"].tolist() == [50.0, 100.0]                # t = 0 (the start) left out
     assert slip["y_first"].iloc[0] == 0.25
     expected_model = 2.0 * (1 - (1 - 0.025) ** 1.5) / v_avg
     np.testing.assert_allclose(slip["model_fraction"], expected_model, rtol=1e-12)
     np.testing.assert_allclose(slip["slip_fraction"] - slip["model_fraction"], 0.3 / v_avg, rtol=1e-12)
+    # the run's excess: the largest over the profile times (one definition, verdicts and study)
+    slower = pd.concat([model[model["t"] == 50.0], model[model["t"] == 100.0].assign(v=v_model + 0.1)])
+    assert slip_excess(slip) == pytest.approx(0.3 / v_avg, rel=1e-12)
+    assert slip_excess(base_slip(prof, ts, slower)) == pytest.approx(0.3 / v_avg, rel=1e-12)
+    assert np.isnan(slip_excess(slip.iloc[:0]))
+
+
+def test_the_verdict_threshold_is_the_config_schema_default():
+    """One owner: ``verdicts.z_threshold`` of workflow/schemas/config.schema.yaml; a z just
+    above it deviates, one at it agrees, when the caller gives no threshold."""
+    schema = vd.read_yaml(vd.CONFIG_SCHEMA)["properties"]["verdicts"]["properties"]
+    assert vd.z_threshold() == schema["z_threshold"]["default"] == 2.0
+    assert vd.verdicts_default("base_slip_threshold") == 0.05
+    at = vd.judge("v_avg", [0.2, -0.2], {"dem_seeds": 0.1}, 1.0, 0.1)
+    above = vd.judge("v_avg", [0.201, -0.201], {"dem_seeds": 0.1}, 1.0, 0.1)
+    assert at.z == pytest.approx(2.0) and at.verdict == vd.AGREES
+    assert above.z == pytest.approx(2.01) and above.verdict == vd.DEVIATES
 
 
 def test_judge_refuses_a_non_finite_difference():
@@ -249,7 +267,7 @@ def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
             "rough": _run_tables(tmp_path / "rough", t, 7.1 + rise, 7.4 + rise, 2.4, 2.0),
             "roughest": _run_tables(tmp_path / "roughest", t, 7.1 + rise, 7.4 + rise, 2.0 / 0.95, 2.0)}
     tables = {label: (read_tables(d), read_tables(m)) for label, (d, m) in runs.items()}
-    effects = pd.DataFrame({"label": ["own", "rough", "roughest"], "slip_excess_mean": [0.3, 0.12, 0.02]})
+    effects = pd.DataFrame({"label": ["own", "rough", "roughest"], "slip_excess": [0.3, 0.12, 0.02]})
     term = base_roughness_term_of(tables, effects).set_index("observable")
     assert set(term["term"]) == {"slip"} and set(term["variant"]) == {"roughest"}
     own_rel, roughest_rel = (2.0 - 2.6) / 2.6, (2.0 - 2.0 / 0.95) / (2.0 / 0.95)

@@ -260,8 +260,8 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     rough = pd.read_csv(res / "accuracy/base_roughness/roughness.csv")
     assert rough["base_d"].tolist() == [1.0, 1.5] and np.allclose(rough["t_compared"], 2.0)
     # the table is written at 6 significant digits
-    assert np.allclose(rough["slip_excess_mean"], rough["slip_fraction_mean"] - rough["model_fraction_mean"],
-                       rtol=0, atol=2e-6)
+    # the slip excess is the verdicts' (the largest over the profile times): at least the mean one
+    assert (rough["slip_excess"] >= rough["slip_fraction_mean"] - rough["model_fraction_mean"] - 2e-6).all()
     assert ((rough["slip_fraction_mean"] > 0) & (rough["slip_fraction_mean"] < 1.5)).all()
     assert ((rough["model_fraction_mean"] >= 0) & (rough["model_fraction_mean"] < rough["slip_fraction_max"] + 1)).all()
     terms = pd.read_csv(res / "accuracy/dem_scale/small_scale.csv")
@@ -284,7 +284,8 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         assert verdicts.loc["v_avg", "sigma_small_scale_box"] == pytest.approx(box.loc["v_avg", "value"] * level, rel=0.05)
     # the no-slip check's base term: carried where this case's DEM slips beyond the threshold, else 0
     base = pd.read_csv(res / "accuracy/base_roughness/base_term.csv").set_index("observable")
-    least, most = (rough.loc[rough["slip_excess_mean"].idxmin(), "label"], rough.loc[rough["slip_excess_mean"].idxmax(), "label"])
+    least, most = (rough.loc[rough["slip_excess"].idxmin(), "label"], rough.loc[rough["slip_excess"].idxmax(), "label"])
+    assert float(base["slip_excess"].iloc[0]) == pytest.approx(rough["slip_excess"].max(), rel=1e-5)
     assert set(base["term"]) == {"slip"} and set(base["variant"]) == {least} and set(base["baseline"]) == {most}
     excess = float(verdicts["base_slip_excess"].iloc[0])
     if excess > 0.05:

@@ -12,7 +12,10 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import NullFormatter
 
+from analysis.compare import model_at_dem
 from analysis.figures import LABEL_T, LABEL_V, LINESTYLES, MARKERS, plt, species_colours
+
+from .terms import base_slip
 
 LABEL_WALL = "wall time / s"
 LABEL_ERR_YCOM = r"max$_{t,i}\,|y_{com,i} - y_{com,i}^{ref}|\,/\,d_s$"
@@ -122,9 +125,6 @@ def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
 
     ``runs`` maps a label to ``((dem_ts, dem_prof), (model_ts, model_prof))``; times up to ``t_max``.
     """
-    from analysis.compare import model_at_dem
-    from analysis.verdicts.rules import base_slip
-
     fig, (ax_s, ax_v) = plt.subplots(1, 2, figsize=(11, 4.2))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, (label, ((dem_ts, dem_prof), (model_ts, model_prof))) in enumerate(runs.items()):

@@ -33,7 +33,9 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from analysis.compare import compare, read_tables, rms, species_of
+from analysis.compare import compare, model_at_dem, model_at_dem_times, read_tables, rms, species_of
+
+from .terms import BASE_TERMS, SMALL_SCALE_TERMS, base_slip, slip_excess
 
 
 def _run_cost(complete_jsons: Sequence[str | Path]) -> dict:
@@ -79,18 +81,9 @@ def dem_scale_differences(reference: tuple[str | Path, Sequence[str | Path]],
     return pd.DataFrame(rows)
 
 
-#: the systematic terms of the small DEM variant and what each one changes (analysis.verdicts.rules)
-SMALL_SCALE_TERMS = {"box": "larger base", "depth": "the paper's depth", "start_shear": "no start-up shear"}
-#: the systematic term of the DEM's base: what the least-slipping rougher base changes
-#: (:func:`base_roughness_term_of`, the no-slip check)
-BASE_TERMS = {"slip": "rougher base"}
-
-
 def model_minus_dem(dem_dir: str | Path, model_dir: str | Path) -> pd.DataFrame:
     """``model - DEM`` of every timeseries observable at the DEM's times (index rounded to 1e-9),
     with the DEM level (``dem_<obs>``) and, from several seeds, the seed sd and count."""
-    from analysis.compare import model_at_dem
-
     dem_ts, dem_prof = read_tables(dem_dir)
     model_ts, model_prof = read_tables(model_dir)
     at, _ = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
@@ -220,8 +213,10 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
     DataFrame
         ``label, base_d, base_layers, t_compared``; ``slip_fraction_mean``/``_max`` (the DEM
         velocity of the first bin above the base over its ``v_avg``, over the profile times
-        after t = 0, :func:`analysis.verdicts.rules.base_slip`), ``model_fraction_mean`` (the no-slip
-        model at that bin: what shear alone gives there), ``slip_excess_mean`` (the difference);
+        after t = 0, :func:`analysis.accuracy.terms.base_slip`), ``model_fraction_mean`` (the no-slip
+        model at that bin: what shear alone gives there), ``slip_excess`` (the largest excess of
+        the DEM's fraction over the model's, :func:`analysis.accuracy.terms.slip_excess`, as the
+        verdicts take it);
         the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
         RMS DEM level) and ``ycom_rms_<sp>`` (d_s).
     """
@@ -232,9 +227,6 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
 def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
     """:func:`base_roughness_effects` from tables already read: label ->
     ``((dem_ts, dem_prof), (model_ts, model_prof))``."""
-    from analysis.compare import model_at_dem
-    from analysis.verdicts.rules import base_slip
-
     t_common = min(min(d[0]["t"].max(), m[0]["t"].max()) for d, m in tables.values())
     rows = []
     for label, ((dem_ts, dem_prof), (model_ts, model_prof)) in tables.items():
@@ -247,8 +239,8 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
                "t_compared": float(t_common),
                "slip_fraction_mean": float(slip["slip_fraction"].mean()) if len(slip) else np.nan,
                "slip_fraction_max": float(slip["slip_fraction"].max()) if len(slip) else np.nan,
-               "model_fraction_mean": float(slip["model_fraction"].mean()) if len(slip) else np.nan}
-        row["slip_excess_mean"] = row["slip_fraction_mean"] - row["model_fraction_mean"]
+               "model_fraction_mean": float(slip["model_fraction"].mean()) if len(slip) else np.nan,
+               "slip_excess": slip_excess(slip)}
         row["v_avg_rel"] = rms(at["v_avg"].to_numpy() - dem["v_avg"].to_numpy()) / rms(dem["v_avg"].to_numpy())
         for c in [c for c in at.columns if c.startswith("y_com_")]:
             row[f"ycom_rms_{c[6:]}"] = rms(at[c].to_numpy() - dem[c].to_numpy())
@@ -258,7 +250,7 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
 
 def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t_min: float = 0.0) -> pd.DataFrame:
     """The base's systematic term of the verdicts: the change of the model-minus-DEM difference
-    from the base that slips most to the one that slips least (``slip_excess_mean`` of
+    from the base that slips most to the one that slips least (``slip_excess`` of
     ``effects``), every run with the model matched to it.
 
     Parameters
@@ -276,20 +268,18 @@ def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t
         excess (a verdict scales the term by its own case's slip excess over it) and ``note``
         both runs' slip.
     """
-    from analysis.compare import model_at_dem_times
-
     if len(effects) < 2:
         raise ValueError("the base term needs runs on at least two bases")
-    most = effects.loc[effects["slip_excess_mean"].idxmax()]
-    least = effects.loc[effects["slip_excess_mean"].idxmin()]
+    most = effects.loc[effects["slip_excess"].idxmax()]
+    least = effects.loc[effects["slip_excess"].idxmin()]
     differences = {}
     for label in (most["label"], least["label"]):
         (dem_ts, _), (model_ts, _) = tables[label]
         differences[label] = _minus(model_at_dem_times(model_ts, dem_ts), dem_ts)
     out = small_scale_terms_of(differences, [("slip", least["label"], most["label"])], t_min, known=BASE_TERMS)
-    out["slip_excess"] = float(most["slip_excess_mean"])
-    out["note"] = ["; ".join(filter(None, [n, f"slip excess {most['slip_excess_mean']:.3f} -> "
-                                              f"{least['slip_excess_mean']:.3f} of v_avg"])) for n in out["note"]]
+    out["slip_excess"] = float(most["slip_excess"])
+    out["note"] = ["; ".join(filter(None, [n, f"slip excess {most['slip_excess']:.3f} -> "
+                                              f"{least['slip_excess']:.3f} of v_avg"])) for n in out["note"]]
     return out
 
 

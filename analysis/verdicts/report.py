@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from analysis import figures as fg
-from .rules import AGREES, DEVIATES, INCONCLUSIVE
+from .rules import AGREES, DEVIATES, INCONCLUSIVE, z_threshold
 
 COLOURS = {AGREES: "#c8e6c9", DEVIATES: "#ffcdd2", INCONCLUSIVE: "#fff3c4"}
 
@@ -107,10 +107,12 @@ def _fmt(x) -> str:
 
 
 def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]], title: str = "Verdicts",
-                 threshold: float = 2.0) -> str:
+                 threshold: float | None = None) -> str:
     """A self-contained HTML page: a row per case (observables, verdict each, coloured by the
     worst), linking to the case's figures embedded (base64 PNG) below, then the full table.
-    ``threshold`` is the z the verdicts were judged at (config ``verdicts.z_threshold``)."""
+    ``threshold`` is the z the verdicts were judged at (config ``verdicts.z_threshold``;
+    default the config schema's, :func:`analysis.verdicts.rules.z_threshold`)."""
+    threshold = z_threshold() if threshold is None else threshold
     rows, sections = [], []
     for case, block in table.groupby("case", sort=True):
         worst = worst_verdict(list(block["verdict"]))

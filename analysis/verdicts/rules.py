@@ -22,23 +22,41 @@ Each compared observable ``q(t)`` (``y_com`` of a species, ``v_avg``, ``phi_avg`
   twice its own uncertainty (for ``y_com`` the RMS over time of the change since ``t = 0``;
   for a level such as ``v_avg`` its RMS), or the DEM's own uncertainty is not measured (one
   seed: a difference could then be the reference's noise); else ``agrees``
-  when ``z <= 2`` and ``deviates`` beyond, naming the largest term (the one whose reduction
+  when ``z`` is at most the threshold (config ``verdicts.z_threshold``, :func:`z_threshold`)
+  and ``deviates`` beyond, naming the largest term (the one whose reduction
   would sharpen the verdict most).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
-from typing import Mapping, Sequence
+from pathlib import Path
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
+from analysis.accuracy.terms import BASE_TERMS, SMALL_SCALE_TERMS
 from analysis.compare import rms
+from scene import read_yaml
 
 AGREES, DEVIATES, INCONCLUSIVE = "agrees", "deviates", "inconclusive"
-Z_THRESHOLD = 2.0   # "within 2 sigma"
+#: the workflow's config schema: its ``verdicts`` section owns the verdicts' settings and defaults
+CONFIG_SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+@functools.lru_cache(maxsize=None)
+def verdicts_default(key: str) -> Any:
+    """Default of the config's ``verdicts.<key>`` (``z_threshold``, ``base_slip_threshold``),
+    read from the config schema, its one owner."""
+    return read_yaml(CONFIG_SCHEMA)["properties"]["verdicts"]["properties"][key]["default"]
+
+
+def z_threshold() -> float:
+    """The ``z`` up to which a model agrees when the config sets none (``verdicts.z_threshold``)."""
+    return float(verdicts_default("z_threshold"))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,7 +86,7 @@ class Verdict:
 
 
 def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequence[float] | float],
-          signal: float, signal_sigma: float, threshold: float = Z_THRESHOLD,
+          signal: float, signal_sigma: float, threshold: float | None = None,
           required: Sequence[str] = ()) -> Verdict:
     """The verdict on one observable (module docstring).
 
@@ -85,12 +103,13 @@ def judge(observable: str, difference: Sequence[float], terms: Mapping[str, Sequ
         The DEM signal and its one-sigma; ``signal <= threshold * signal_sigma`` gives
         ``inconclusive``.
         ``signal_sigma`` NaN: not measured (the check is not made, and the note says so).
-    threshold : float
-        ``z`` up to which the model agrees (default 2).
+    threshold : float, optional
+        ``z`` up to which the model agrees (default: :func:`z_threshold`, the config schema's).
     required : sequence of str
         Terms without which no verdict is given (``inconclusive``): the reference's own
         uncertainty, without which a "deviates" could be the reference's noise.
     """
+    threshold = z_threshold() if threshold is None else threshold
     d = np.asarray(difference, dtype=float)
     if d.ndim != 1 or d.size == 0 or not np.all(np.isfinite(d)):
         raise ValueError(f"{observable}: the difference must be a non-empty finite 1D array")
@@ -168,7 +187,7 @@ def compared_observables(model_ts: pd.DataFrame, dem_ts: pd.DataFrame) -> list[s
 def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
                   model_band_at: pd.DataFrame | None = None,
                   systematic: Mapping[str, float] | None = None,
-                  observables: Sequence[str] | None = None, threshold: float = Z_THRESHOLD) -> pd.DataFrame:
+                  observables: Sequence[str] | None = None, threshold: float | None = None) -> pd.DataFrame:
     """Verdicts on every compared observable of one case, one row each.
 
     Parameters
@@ -187,8 +206,8 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
         measured".
     observables : sequence of str, optional
         Default: every ``y_com_<sp>`` and ``v_avg``, ``phi_avg``, ``h`` both tables hold.
-    threshold : float
-        ``z`` up to which the model agrees (:func:`judge`).
+    threshold : float, optional
+        ``z`` up to which the model agrees (:func:`judge`; default the config schema's).
     """
     times = model_ts_at["t"].round(9)
     dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[times].reset_index(drop=True)
@@ -217,7 +236,7 @@ def case_verdicts(case: str, model_ts_at: pd.DataFrame, dem_ts: pd.DataFrame,
 
 def profile_verdicts(case: str, model_prof_at: pd.DataFrame, dem_prof: pd.DataFrame, dem_ts: pd.DataFrame,
                      band_prof_at: pd.DataFrame | None = None, t: float | None = None,
-                     threshold: float = Z_THRESHOLD) -> pd.DataFrame:
+                     threshold: float | None = None) -> pd.DataFrame:
     """Verdicts on the concentration profiles ``f_i(y)`` at one DEM profile time (default the
     last: the steady profiles of a run long enough to reach them), one row per species.
 
@@ -274,11 +293,9 @@ def small_scale_systematics(terms: pd.DataFrame, dem_ts: pd.DataFrame, observabl
     :func:`analysis.accuracy.study.base_roughness_term_of`, with ``family="base"`` and ``known=
     BASE_TERMS``); ``y_com`` values (d_s) are taken as they are, relative ones times this case's
     own RMS DEM level. Every term of ``known`` (default
-    :data:`analysis.accuracy.study.SMALL_SCALE_TERMS`) is returned (``<family>_<term>``), NaN where
+    :data:`analysis.accuracy.terms.SMALL_SCALE_TERMS`) is returned (``<family>_<term>``), NaN where
     the study did not measure it, so that the table shows what is missing.
     """
-    from analysis.accuracy.study import SMALL_SCALE_TERMS
-
     known = SMALL_SCALE_TERMS if known is None else known
     out = {f"{family}_{term}": {obs: float("nan") for obs in observables} for term in known}
     for _, row in terms.iterrows():
@@ -300,12 +317,11 @@ def base_slip_systematics(base_terms: pd.DataFrame, dem_ts: pd.DataFrame, observ
 
     ``base_terms`` is :func:`analysis.accuracy.study.base_roughness_term_of`' table (its
     ``slip_excess`` the check's most-slipping run's). A case whose own ``slip_excess`` (its DEM
-    velocity next to the base over v_avg, beyond the no-slip model's, :func:`base_slip`) is not
+    velocity next to the base over v_avg, beyond the no-slip model's,
+    :func:`analysis.accuracy.terms.slip_excess`) is not
     above ``threshold`` carries 0; one above it the term times its excess over the check's, at
     most 1 (a stated assumption: the effect in proportion to the slip).
     """
-    from analysis.accuracy.study import BASE_TERMS
-
     terms = small_scale_systematics(base_terms, dem_ts, observables, family="base", known=BASE_TERMS)
     if not slip_excess > threshold:
         scale = 0.0
@@ -314,29 +330,3 @@ def base_slip_systematics(base_terms: pd.DataFrame, dem_ts: pd.DataFrame, observ
         scale = min(1.0, slip_excess / float(base_terms["slip_excess"].iloc[0]))
         note = f"base term x {scale:.2f} (slip excess {slip_excess:.3f} of v_avg)"
     return {name: {obs: scale * v for obs, v in values.items()} for name, values in terms.items()}, note
-
-
-def base_slip(dem_prof: pd.DataFrame, dem_ts: pd.DataFrame, model_prof_at: pd.DataFrame | None = None) -> pd.DataFrame:
-    """The velocity next to the base, DEM and model, at each DEM profile time after ``t = 0``.
-
-    The model has no slip at ``y = 0``; a DEM layer sliding on its base does not satisfy that.
-    Per profile time: the lowest bin above the base (``y > 0``), the DEM velocity there and,
-    as fractions of the DEM's mass-averaged ``v_avg``, ``slip_fraction`` (DEM) and
-    ``model_fraction`` (the no-slip model at the same bin: what shear alone gives there). The
-    excess ``slip_fraction - model_fraction`` is what the no-slip assumption leaves out.
-    """
-    rows = []
-    for t, block in dem_prof[dem_prof["t"] > 0].groupby("t", sort=True):
-        block = block[block["y"] > 0].sort_values("y")
-        if block.empty:
-            continue
-        first = block.iloc[0]
-        v_avg = float(np.interp(t, dem_ts["t"], dem_ts["v_avg"]))
-        row = {"t": float(t), "y_first": float(first["y"]), "v_first_dem": float(first["v"]), "v_avg_dem": v_avg,
-               "slip_fraction": float(first["v"]) / v_avg if v_avg > 0 else float("nan")}
-        if model_prof_at is not None:
-            m = model_prof_at[np.isclose(model_prof_at["t"], t) & np.isclose(model_prof_at["y"], first["y"])]
-            v_model = float(m["v"].iloc[0]) if len(m) else float("nan")
-            row.update(v_first_model=v_model, model_fraction=v_model / v_avg if v_avg > 0 else float("nan"))
-        rows.append(row)
-    return pd.DataFrame(rows)
