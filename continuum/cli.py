@@ -9,9 +9,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from scene import (atomic_output_dir, check_model_run, check_output_dir, load_case, load_scene, parameter_set_file,
-                   parse_overrides,
-                   write_scene)
+from scene import (atomic_output_dir, check_model_run, check_output_dir, check_overrides_applied, load_case, load_scene,
+                   overrides_named, parameter_set_file, parse_overrides, write_scene)
 from scene.cli import ArgumentParser, guarded, positive_float, refuse
 
 from .solver import IntegrationError, ModelError, run, write_outputs
@@ -51,11 +50,13 @@ def main(argv: list[str] | None = None) -> int:
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     overrides = parse_overrides(args.overrides)
-    scene = load_scene(args.scene, case=args.case, overrides=overrides)
-    if args.variant:
-        # the variant's depth and duration, then the user's overrides on top of them
-        scene = load_case(args.scene, scene.name, args.variant, overrides)
-    check_model_run(scene, h_min=args.h_min)
+    with overrides_named(overrides):          # a refused --set value names the command line
+        scene = load_scene(args.scene, case=args.case, overrides=overrides)
+        if args.variant:
+            # the variant's depth and duration (dem.small overrides reach them), the other overrides on top
+            scene = load_case(args.scene, scene.name, args.variant, overrides)
+        check_overrides_applied(scene, overrides)
+        check_model_run(scene, h_min=args.h_min)
     # the scene file, and its init table and parameter set when it names files, are inputs
     out = check_output_dir(args.out, OUTPUTS, kind=OUTPUT_KIND, inputs=[args.scene, *scene_inputs(scene)])
     for note in scene.notes:

@@ -52,11 +52,18 @@ def main(argv: list[str] | None = None) -> int:
 def _main(argv) -> int:
     args = build_parser().parse_args(argv)
     overrides = scene.parse_overrides(args.set)
+    with scene.overrides_named(overrides):       # a refused --set value names the command line
+        return _deck_main(args, overrides)
+
+
+def _deck_main(args, overrides) -> int:
     sc = scene.load_scene(args.scene, case=args.case, overrides=overrides)
     if sc.kind == "shear":
+        scene.check_overrides_applied(sc, overrides)
         return _shear_main(args, sc)
-    # the variant's box, depth and duration, then the user's overrides on top of them
+    # the variant's box, depth and duration (dem.small overrides reach them), the other overrides on top
     sc = scene.load_case(args.scene, sc.name, args.variant, overrides)
+    scene.check_overrides_applied(sc, overrides)
     check_scene(sc)
     _require_lmp(args.lmp)
     out = Path(args.out)

@@ -10,6 +10,8 @@ from .errors import SceneError
 from .files import (
     Overlay,
     SceneFile,
+    check_overrides_applied,
+    overrides_named,
     deep_merge,
     load_case,
     load_scene,
@@ -36,7 +38,7 @@ from .yamlio import YamlError, parse_yaml, read_yaml
 
 __all__ = [
     "ALL_PARAMETERS", "BAND_DIAMETERS", "FILE_FIELDS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "check_dem_run", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
-    "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
+    "check_overrides_applied", "overrides_named", "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
     "Overlay", "SceneFile", "read_scene_document",
     "resolve_mapping", "write_scene",
     "check_model_run", "flow_window_refusal", "steady_flow_window", "stress_ratio",

@@ -3,16 +3,17 @@ overrides (``--set``, a workflow case's changes) and writing a resolved scene.""
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable, Iterator, Mapping
 
 import yaml
 
 from .case import Scene, resolve_mapping
 from .errors import SceneError
-from .outputs import atomic_output_file
+from .outputs import COMMAND_LINE, atomic_output_file
 from .schema import FILE_FIELDS, _file_fields_schema, validate_with_defaults
 from .yamlio import YamlError, parse_yaml, read_yaml
 
@@ -41,7 +42,8 @@ def parse_overrides(items: Iterable[str]) -> dict[str, Any]:
         try:
             value = parse_yaml(raw)
         except YamlError as exc:
-            raise SceneError("<command line>", f"--set {key.strip()}", exc.reason) from None
+            inner = "" if exc.field == "<file>" else f" ({exc.field})"
+            raise SceneError("<command line>", f"--set {key.strip()}", exc.reason + inner) from None
         node = result
         for depth, part in enumerate(parts[:-1]):
             node = node.setdefault(part, {})
@@ -100,7 +102,7 @@ def read_scene_document(path: str | Path, overrides: Mapping[str, Any] | None = 
     try:
         raw = read_yaml(path)
     except YamlError as exc:
-        raise SceneError(origin, "<file>", exc.reason) from None
+        raise SceneError(origin, exc.field, exc.reason) from None
     if not isinstance(raw, dict):
         raise SceneError(origin, "<top>", f"a scene file must be a mapping, got {type(raw).__name__}"
                                           + (" (the file is empty)" if raw is None else ""))
@@ -202,15 +204,80 @@ def load_case(path: str | Path, case: str, variant: str | None = None,
     """A workflow case: ``case`` of the scene file at ``path``, at a DEM ``variant`` if given,
     with ``changes`` (top-level fields, merged into the scene's own) on top, re-validated.
 
-    ``changes`` derive a case from a scene (accuracy: a second seed, a larger box, a shorter run).
+    ``changes`` derive a case from a scene (accuracy: a second seed, a larger box, a shorter
+    run; a command line's ``--set``). Changes of the small variant itself (``dem.small``) are
+    made before the variant is taken, so that they reach it; every other change is made on
+    top of the variant (``t_end`` is the run's, whatever the variant says).
     """
-    sc = load_scene(path, case=case)
+    changes = dict(changes or {})
+    small = (changes.get("dem") or {}).get("small") if isinstance(changes.get("dem"), Mapping) else None
+    sc = load_scene(path, case=case, overrides={"dem": {"small": small}} if small is not None else None)
     if variant:
         sc = sc.at_variant(variant)
     if changes:
         merged = deep_merge(sc.data, changes)
         sc = sc.with_changes(**{key: merged[key] for key in changes})
     return sc
+
+
+def _leaves(tree: Mapping[str, Any], prefix: str = "") -> Iterator[tuple[str, Any]]:
+    """``(dotted key, value)`` of every leaf of a nested mapping of overrides."""
+    for key, value in tree.items():
+        here = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping) and value:
+            yield from _leaves(value, here)
+        else:
+            yield here, value
+
+
+def _set_key_of(field: str, overrides: Mapping[str, Any]) -> str | None:
+    """The ``--set`` key a refused ``field`` lies in (the key itself or a field under it), or None."""
+    for key, _ in _leaves(overrides):
+        if field == key or field.startswith((f"{key}.", f"{key}[")):
+            return key
+    return None
+
+
+@contextlib.contextmanager
+def overrides_named(overrides: Mapping[str, Any]) -> Iterator[None]:
+    """Name the command line, not the scene file, in a refusal of a field a ``--set`` gave:
+    ``<command line>: --set theta: ...``; the scene file named it before, wrongly."""
+    try:
+        yield
+    except SceneError as exc:
+        key = _set_key_of(exc.field, overrides) if exc.origin != COMMAND_LINE else None
+        if key is None:
+            raise
+        field = f"--set {exc.field}"
+        raise SceneError(COMMAND_LINE, field, exc.reason) from None
+
+
+def check_overrides_applied(scene: Scene, overrides: Mapping[str, Any]) -> None:
+    """Refuse a ``--set`` that the resolved ``scene`` does not carry: a key the run does not
+    use (``dem.small`` away from the small variant) or a value the variant dropped or replaced
+    (profile times beyond its t_end): every option takes effect or is refused.
+
+    Raises
+    ------
+    SceneError
+        Naming ``<command line>: --set KEY`` and what became of it.
+    """
+    for key, value in _leaves(overrides):
+        if key.startswith("dem.small") and scene.variant != "small":
+            at = f"the {scene.variant} variant" if scene.variant else "no DEM variant (give --variant small)"
+            raise SceneError(COMMAND_LINE, f"--set {key}", f"dem.small is the small DEM variant's, and this run "
+                             f"is at {at}: it would have no effect")
+        node: Any = scene.data
+        for part in key.split("."):
+            if not isinstance(node, Mapping) or part not in node:
+                raise SceneError(COMMAND_LINE, f"--set {key}", "resolves to no field of the scene: it would "
+                                 "have no effect")
+            node = node[part]
+        if isinstance(value, (str, Mapping)) or (isinstance(value, list) and any(isinstance(v, Mapping) for v in value)):
+            continue                    # paths are resolved (init.table), mappings filled with defaults
+        if node != value:
+            raise SceneError(COMMAND_LINE, f"--set {key}", f"{value!r} cannot be honoured: the run "
+                             f"{'at the ' + scene.variant + ' variant ' if scene.variant else ''}has {node!r}")
 
 
 def write_scene(scene: Scene, path: str | Path) -> None:

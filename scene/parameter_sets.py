@@ -115,7 +115,7 @@ def _checked_document(path: str, text: str) -> dict:
     try:
         document = parse_yaml(text)    # the workbench's one YAML reader: 1e-6 is a number
     except YamlError as exc:
-        raise SceneError(path, "<file>", exc.reason) from None
+        raise SceneError(path, exc.field, exc.reason) from None
     return check_document(document if document is not None else {}, path)
 
 
