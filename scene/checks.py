@@ -148,13 +148,13 @@ def _check_output(data: dict, origin: str) -> None:
     bad = [t for t in out["profile_times"] if t < 0]
     if bad:
         raise SceneError(origin, "output.profile_times", f"times must be >= 0, got {bad}")
+    if len(out["profile_times"]) > MAX_PROFILE_TIMES:
+        raise SceneError(origin, "output.profile_times",
+                         f"{len(out['profile_times'])} times, at most {MAX_PROFILE_TIMES}")
     late = [t for t in out["profile_times"] if t > t_end]
     if late:
         raise SceneError(origin, "output.profile_times", f"times {late} lie beyond t_end = {t_end:g}: the run "
                          "cannot write them")
-    if len(out["profile_times"]) > MAX_PROFILE_TIMES:
-        raise SceneError(origin, "output.profile_times",
-                         f"{len(out['profile_times'])} times, at most {MAX_PROFILE_TIMES}")
     dt = out["timeseries_dt"]
     if dt < 0:
         raise SceneError(origin, "output.timeseries_dt", f"must be >= 0 (0: t_end/500), got {dt}")
