@@ -115,7 +115,7 @@ properties:
   figure:
     type: string
     default: ""
-    description: paper scene (SCENES.md id) this case belongs to
+    description: paper scene (figure id) this case belongs to
   description:
     type: string
     default: ""
@@ -205,7 +205,7 @@ properties:
       phi_min:
         type: number
         default: 0.45
-        description: "lower bound of phi = phi_max - beta I, reached in the top cells where I is large; in a fast flow the whole layer can reach it (tern-1.5-30 with the calibrated set from t ~ 2200: h = depth phi_max/phi_min, so its late h and profiles follow this bound)"
+        description: "lower bound of phi = phi_max - beta I, reached in the top cells where I is large; in a fast flow the whole layer can reach it, and h = depth phi_max/phi_min then follows this bound (docs/model.md, open point 7)"
       dilatancy:
         type: boolean
         default: true
@@ -240,7 +240,7 @@ properties:
       same_size_is_one_material:
         type: boolean
         default: true
-        description: "MODEL.md open point 2: species of equal diameter share alpha0 = 0 and the group concentration"
+        description: "species of equal diameter share alpha0 = 0 and the group concentration (docs/model.md, open point 2); false: each species' own concentration, the literal reading of the paper"
       shear_rate_regularisation:
         type: number
         default: 1.0e-5
@@ -254,13 +254,13 @@ properties:
         default: {}
         additionalProperties: false
         properties:
-          cells: {type: integer, default: 224, description: "finite volumes across the layer; with the defaults below and the committed parameter set y_com is within 2.3e-4 to 4.3e-4 d of a 1152-cell fourth-order rtol 1e-7 run on the well-mixed and small-near-base paper scenes (2026-12-22); tern-3 sets 352 cells (3.5e-4), tern-2-comp 288 (at most 3.6e-4), the large-near-base tern-2-lnb and tern-3-lnb 288 uniform cells, face_order 4 and rtol 5e-4 (1.4e-4 and 2.6e-4), tern-1.5-30 288 cells at surface_refinement 4, face_order 4 and the exact dilatancy Jacobian (5.6e-4 against a 1152-cell run at refinement 4); was 144 cells, refinement 4, rtol 1e-5 (README \"Speed and accuracy\", benchmarks/continuum_grid.py SCENE default --ref-cells 1152 --ref-face-order 4, results/accuracy/continuum)"}
-          surface_refinement: {type: number, default: 2.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base); 2 beats 4 at equal cells (tern-1.5, 144 cells: 6.1e-4 against 8.1e-4)"}
-          rtol: {type: number, default: 1.0e-4, description: "relative tolerance of the time integration; at 1e-4 the time error stays below the space error (1e-5 bought nothing at 144 cells)"}
+          cells: {type: integer, default: 224, description: "finite volumes across the layer; a scene file sets more (or face_order 4) where the default misses the 5e-4 d_s aim in y_com: how each file's numerics were chosen and the errors they reach are in docs/accuracy.md (benchmarks/continuum_grid.py, results/accuracy/continuum)"}
+          surface_refinement: {type: number, default: 2.0, description: "ratio of largest to smallest cell (cells shrink towards the surface and base)"}
+          rtol: {type: number, default: 1.0e-4, description: "relative tolerance of the time integration (at the default the time error stays below the space error on the 25 deg scenes: docs/accuracy.md)"}
           atol: {type: number, default: 1.0e-7}
           max_step: {type: number, default: 0, description: "longest time step, in sqrt(d_s/g); 0: no limit"}
-          face_order: {type: integer, enum: [2, 4], default: 2, description: "species face exchanges: 2 Scharfetter-Gummel; 4 blended towards fourth-order central exchanges in the bulk (SG at large cell Peclet numbers and next to empty cells), a five-cell stencil: about 8x less y_com error on the large-near-base starts at 288 cells (their files set it), 1.3-1.5x the cost per step; the well-mixed scenes stay second order overall (the fields are)"}
-          newton_iterations: {type: integer, default: 4, description: "Newton iterations BDF may take per step before it cuts the step (scipy's 4; at least 2: convergence is judged by the ratio of two corrections); more pay where the frozen-h Jacobian converges slowly (benchmarks/continuum_grid.py SCENE CELLS:REFINEMENT:RTOL:NEWTON); with dilatancy_jacobian exact 4 suffice (tern-1.5-30)"}
+          face_order: {type: integer, enum: [2, 4], default: 2, description: "species face exchanges: 2 Scharfetter-Gummel; 4 blended towards fourth-order central exchanges in the bulk (SG at large cell Peclet numbers and next to empty cells), a five-cell stencil: it pays where the transport at a sharp interface dominates, the large-near-base starts (their files set it), at a higher cost per step; the well-mixed scenes stay second order overall (the fields are). docs/accuracy.md"}
+          newton_iterations: {type: integer, default: 4, description: "Newton iterations BDF may take per step before it cuts the step (at least 2: convergence is judged by the ratio of two corrections); more pay where the frozen-h Jacobian converges slowly (benchmarks/continuum_grid.py SCENE CELLS:REFINEMENT:RTOL:NEWTON); with dilatancy_jacobian exact 4 suffice"}
           dilatancy_jacobian: {type: string, enum: [frozen, exact], default: frozen, description: "Newton matrix of a dilatant layer: frozen holds the depth h and the pressure P of the state (banded, cheapest); exact adds their coupling to phi (the overburden per face as auxiliary unknowns and h as a border, still banded: one band LU of about 1.5x the unknowns and a wider band); pays where the frozen one converges slowly, a fast flow whose layer crosses the phi_min floor (tern-1.5-30)"}
   dem:
     description: "DEM set-up; absent (null) for a model-only scene"
@@ -355,7 +355,7 @@ properties:
             additionalProperties: false
             properties:
               max_time: {type: number, default: 120.0, description: "cap on settling at theta = 0 (pour and free settling together); a layer not settled by then stops the run before the tilt (exit 3). 120: the tall 3:1 lattice of tern-3-lnb needs about 30 to come down"}
-              ke_per_particle: {type: number, default: 1.0e-4, description: "settled when the mean kinetic energy per flowing sphere is below this (m_s g d_s), at the end of the drag-limited pour and again after free settling; 1e-4 is an rms speed of 0.014 sqrt(g d_s), 1.4 % of the start shear. The linear-spring bed creeps at 1e-6 to 1e-5 for tens of time units (measured, tern-2-snb small), so 1e-6 was rarely reached"}
+              ke_per_particle: {type: number, default: 1.0e-4, description: "settled when the mean kinetic energy per flowing sphere is below this (m_s g d_s), at the end of the drag-limited pour and again after free settling; 1e-4 is an rms speed of 0.014 sqrt(g d_s), 1.4 % of the start shear; the linear-spring bed creeps just below it (docs/dem.md)"}
           mpi_ranks:
             type: integer
             default: 0

@@ -56,7 +56,7 @@ properties:
           plane-shear cells at imposed pressure (kind: shear scenes, workflow/rules/shear.smk): the
           monodisperse ones join the chutes in the fit of mu(I) and phi(I); mixtures are compared with it
         properties:
-          enabled: {type: boolean, default: true, description: "true: the Lees-Edwards sweep (I = 0.002-0.94) carries mu(I) and phi(I), the chutes named in `chutes` join it; false: mu(I) and phi(I) from every chute of config/calibration alone (I <= 0.3: mu_m and I0 undetermined)"}
+          enabled: {type: boolean, default: true, description: "true: the Lees-Edwards sweep (I from 0.002 to about 1) carries mu(I) and phi(I), the chutes named in `chutes` join it; false: mu(I) and phi(I) from every chute of config/calibration alone (I <= 0.3: mu_m and I0 undetermined)"}
           chutes:
             type: [array, "null"]
             items: {type: string}
@@ -65,8 +65,8 @@ properties:
               the monodisperse calibration chutes (case names) that run beside the cells: they give
               a (P/sigma_yy against tan theta) and test the cells' mu(I) in a flowing layer. The
               21-23 deg chutes are left out by default: the cells cover their I (0.06-0.14), and
-              they are the calibration's slowest runs (to t = 250: 1107-1328 s each, against
-              563-631 s at 24-26 deg). null: every chute. The binary chute always runs (c).
+              they are the calibration's slowest runs (to t = 250, about twice the cost of a 24-26 deg
+              chute). null: every chute. The binary chute always runs (c).
           min_steady_angles: {type: integer, minimum: 2, default: 2, description: "with the cells, fewer steady chute angles than this: no set is written (a needs two)"}
           scenes_dir: {type: string, default: config/calibration/shear, description: "folder of the shear cells' scene files (kind: shear)"}
           mu_I_max:
@@ -74,9 +74,8 @@ properties:
             default: null
             description: >
               fit mu(I) to the points at I <= this only (chutes and shear); phi(I) and the residuals
-              cover every point. null (default): every point: the Lees-Edwards cells saturate (mu 0.58
-              at I = 0.53, 0.60-0.61 at 0.66-0.94) and the form follows them to I = 0.94 within 0.02
-              (the walls cells of the first design kept rising beyond 0.5, from their localised flow)
+              cover every point. null (default): every point: the Lees-Edwards cells saturate and the
+              form follows them over the whole sweep (docs/calibration.md)
   accuracy:
     type: object
     default: {}
