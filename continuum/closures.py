@@ -30,15 +30,18 @@ from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-#: Yennemadi et al. constants (given by the paper).
-YENNEMADI = {"lambda1": 20.3, "lambda2": 2.11, "R1": 0.25, "R2": 4.17}
-
+# the mixture diameter and the inertial number are owned by the bottom package (a shear cell
+# needs them to be defined); the model and the analysis call them from here
+from scene.granular import inertial_number, mixture_diameter, shear_rate_of_inertial_number  # noqa: F401
 
 # --------------------------------------------------------------------------------------
 # segregation
 # --------------------------------------------------------------------------------------
-def alpha0_yennemadi(r, phi, lambda1=20.3, lambda2=2.11, R1=0.25, R2=4.17):
+def alpha0_yennemadi(r, phi, lambda1, lambda2, R1, R2):
     """Dimensionless net upward force on a dilute large intruder, ``r = d_L/d_S >= 1``.
+
+    ``lambda1, lambda2, R1, R2``: Yennemadi et al.'s constants, owned by the parameter sets
+    (``scene/parameters/*.yaml``, as the paper gives them: :data:`scene.parameter_sets.PAPER_PARAMETERS`).
 
     ``F(r) - 1`` with one subtraction (MODEL.md open point 1): about 0 at r = 1 for
     phi ~ 0.6, +0.36 at r = 1.5 for phi = 0.58.
@@ -46,7 +49,7 @@ def alpha0_yennemadi(r, phi, lambda1=20.3, lambda2=2.11, R1=0.25, R2=4.17):
     return phi * yennemadi_shape(r, lambda1, lambda2, R1, R2) - 1.0
 
 
-def yennemadi_shape(r, lambda1=20.3, lambda2=2.11, R1=0.25, R2=4.17):
+def yennemadi_shape(r, lambda1, lambda2, R1, R2):
     """Shape factor ``C(r) = (1 - l1 exp(-r/R1)) (1 + l2 exp(-r/R2))``, so that ``alpha0 = phi C(r) - 1``."""
     r = np.asarray(r, dtype=float)
     return (1.0 - lambda1 * np.exp(-r / R1)) * (1.0 + lambda2 * np.exp(-r / R2))
@@ -307,17 +310,6 @@ def diffusivity(shear_rate, d_mix, b: float):
     return b * np.abs(shear_rate) * d_mix**2
 
 
-def mixture_diameter(f, diameters, species_axis: int = 0) -> np.ndarray:
-    """Volume-fraction weighted diameter ``d_mix = sum_i f_i d_i``.
-
-    ``species_axis``: 0 (the module's convention) or -2 (a solver's ``(..., N, cells)`` arrays).
-    """
-    d = np.asarray(diameters, dtype=float)
-    if species_axis == -2:
-        return np.matmul(d, f)
-    return np.tensordot(d, np.asarray(f, dtype=float), axes=1)
-
-
 # --------------------------------------------------------------------------------------
 # rheology
 # --------------------------------------------------------------------------------------
@@ -339,22 +331,9 @@ def inertial_number_of_mu(mu, mu_s: float, mu_m: float, I0: float):
     return I0 * (mu - mu_s) / (mu_m - mu)
 
 
-def inertial_number(shear_rate, d_mix, pressure):
-    """``I = |gammadot| d_mix / sqrt(P/rho_p)``; infinite where P = 0 and the material shears.
-
-    No ``np.errstate`` here (it costs more than the arithmetic on the solver's hot path): at
-    P = 0 numpy warns of the division.
-    """
-    return np.abs(shear_rate) * d_mix / np.sqrt(pressure)
-
-
-def shear_rate_of_inertial_number(I, d_mix, pressure):
-    """Inverse of :func:`inertial_number`: ``|gammadot| = I sqrt(P/rho_p) / d_mix``."""
-    return I * np.sqrt(pressure) / d_mix
-
-
-def phi_of_I(I, phi_max: float, beta: float, phi_min: float):
-    """Dilatancy law ``phi = phi_max - beta I``, bounded below by ``phi_min`` (reached only at large I, the top cells)."""
+def phi_of_I(I, phi_max: float, beta: float, phi_min: float = -np.inf):
+    """Dilatancy law ``phi = phi_max - beta I``, bounded below by ``phi_min`` (reached only at
+    large I, the top cells; default no bound: the law itself, as the calibration fits it)."""
     return np.maximum(phi_min, phi_max - beta * np.asarray(I, dtype=float))
 
 

@@ -17,9 +17,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
 from .errors import SceneError
+from .granular import inertial_number, mixture_diameter, shear_rate_of_inertial_number
 
 #: the gap holds at least this many largest diameters (a bulk between the wall bands)
 MIN_GAP_DIAMETERS = 4.0
@@ -29,26 +30,21 @@ MIN_BOX_DIAMETERS = 4.0
 CHUTE_ONLY_FIELDS = ("theta", "depth")
 
 
-def mixture_diameter(diameters: Sequence[float], fractions: Sequence[float]) -> float:
-    """Volume-weighted mean diameter ``sum_i f_i d_i`` of the whole mixture (d_s)."""
-    return float(sum(f * d for f, d in zip(fractions, diameters)))
-
-
-def wall_velocity(inertial_number: float, pressure: float, gap: float, d_mix: float) -> float:
-    """Top-wall velocity (sqrt(g d_s)) that shears a gap at ``I``: ``V = I sqrt(P/rho_p) gap / d_mix``.
+def wall_velocity(target_I: float, pressure: float, gap: float, d_mix: float) -> float:
+    """Top-wall velocity (sqrt(g d_s)) that shears a gap at ``I``: ``V = gammadot(I) gap``.
 
     Parameters
     ----------
-    inertial_number : float
-        Target I = gammadot d_mix / sqrt(P/rho_p).
+    target_I : float
+        Target inertial number (:func:`scene.granular.inertial_number`).
     pressure : float
         Normal load, rho_p g d_s (rho_p = 1).
     gap : float
         Gap between the wall surfaces, d_s.
     d_mix : float
-        Mean diameter the inertial number is built on, d_s.
+        Mean diameter the inertial number is built on (:func:`scene.granular.mixture_diameter`), d_s.
     """
-    return float(inertial_number * math.sqrt(pressure) * gap / d_mix)
+    return float(shear_rate_of_inertial_number(target_I, d_mix, pressure) * gap)
 
 
 def sheared_time(velocity: float, gap: float, strain: float, t_min: float) -> float:
@@ -89,10 +85,10 @@ class ShearCell:
     @classmethod
     def from_data(cls, data: Mapping[str, Any]) -> "ShearCell":
         s = data["shear"]
-        d_mix = mixture_diameter([x["d"] for x in data["species"]], [x["fraction"] for x in data["species"]])
+        d_mix = float(mixture_diameter([x["fraction"] for x in data["species"]], [x["d"] for x in data["species"]]))
         if s["wall_velocity"] is not None:
             v = float(s["wall_velocity"])
-            target = v * d_mix / (math.sqrt(s["pressure"]) * s["gap"])
+            target = float(inertial_number(v / s["gap"], d_mix, s["pressure"]))
         else:
             target = float(s["inertial_number"])
             v = wall_velocity(target, s["pressure"], s["gap"], d_mix)

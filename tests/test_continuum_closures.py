@@ -6,13 +6,20 @@ import numpy as np
 import pytest
 
 from continuum import closures
+from scene import load_parameter_set
 
-PARAMS = dict(closures.YENNEMADI, c=3.0)
+#: Yennemadi et al.'s constants from their owner, the default parameter set
+YENNEMADI = {k: load_parameter_set("default", "<test>").values[k] for k in ("lambda1", "lambda2", "R1", "R2")}
+PARAMS = dict(YENNEMADI, c=3.0)
+
+
+def test_the_yennemadi_constants_are_the_paper_s():
+    assert YENNEMADI == {"lambda1": 20.3, "lambda2": 2.11, "R1": 0.25, "R2": 4.17}
 
 
 def test_alpha0_values_quoted_in_model_md():
     # MODEL.md open point 1: one subtraction; -0.03 at r = 1, +0.36, +0.33, +0.18 at r = 1.5, 2, 3 (phi = 0.58)
-    a0 = closures.alpha0_yennemadi([1.0, 1.5, 2.0, 3.0], 0.58)
+    a0 = closures.alpha0_yennemadi([1.0, 1.5, 2.0, 3.0], 0.58, **YENNEMADI)
     np.testing.assert_allclose(a0, [-0.03, 0.36, 0.33, 0.18], atol=0.005)
 
 
@@ -46,7 +53,7 @@ def test_largest_rises_smallest_sinks_at_moderate_ratios():
     f = rng.dirichlet(np.ones(4), size=200).T
     J = closures.segregation_flux(f, d, 0.58, math.radians(25), PARAMS, 0.3, 0.45, 5.0)
     assert np.all(J[0] > 0) and np.all(J[-1] < 0)
-    assert closures.alpha0_yennemadi(5.0, 0.58) < 0
+    assert closures.alpha0_yennemadi(5.0, 0.58, **YENNEMADI) < 0
 
 
 def test_binary_net_force_reduces_to_paper_form():
@@ -54,7 +61,7 @@ def test_binary_net_force_reduces_to_paper_form():
     fL = np.linspace(0, 1, 11)
     f = np.vstack([fL, 1 - fL])
     alpha = closures.net_upward_force(f, [1.5, 1.0], 0.58, PARAMS)
-    a0 = closures.alpha0_yennemadi(1.5, 0.58)
+    a0 = closures.alpha0_yennemadi(1.5, 0.58, **YENNEMADI)
     np.testing.assert_allclose(alpha[0], a0 * (1 + 1.5 * fL) * (1 - fL), rtol=1e-13, atol=1e-15)
 
 
@@ -103,7 +110,7 @@ def test_forces_declared_affine_in_phi_are_and_pair_alpha_takes_them_so():
     import dataclasses
 
     rng = np.random.default_rng(11)
-    params = dict(closures.YENNEMADI)
+    params = dict(YENNEMADI)
     for force in closures.AFFINE_IN_PHI:
         names = next(n for f, n in closures.DILUTE_FORCES.values() if f is force)
         args = [params[k] for k in names]

@@ -20,7 +20,8 @@ from lammps_inputs import contact as ct
 from analysis.calibration.shear import read_lees_edwards_record
 from lammps_inputs.shear_deck import (build_lees_edwards_layout, build_shear_deck, build_shear_layout, plan_shear_deck,
                                        run_shear_deck, wall_monolayer)
-from scene.shear import mixture_diameter, wall_velocity
+from continuum.closures import inertial_number, mixture_diameter
+from scene.shear import wall_velocity
 
 TINY = {"name": "tiny", "kind": "shear", "species": [{"name": "S", "d": 1.0, "fraction": 1.0}],
         "shear": {"pressure": 10, "gap": 8, "box": [5, 5], "inertial_number": 0.1, "strain": 2, "t_min": 6,
@@ -38,8 +39,10 @@ def test_shear_scene_derives_velocity_and_duration():
     assert sc.t_end == pytest.approx(2 * 8 / cell.velocity)
     assert cell.dump_interval == pytest.approx(sc.t_end / 20)
     # a 50/50 2:1 binary: d_mix = 1.5 slows the wall by 1.5
-    assert mixture_diameter([2.0, 1.0], [0.5, 0.5]) == 1.5
+    assert mixture_diameter([0.5, 0.5], [2.0, 1.0]) == 1.5
     assert wall_velocity(0.1, 10, 8, 1.5) == pytest.approx(cell.velocity / 1.5)
+    # the velocity shears the gap at the target I (the closure's definition of I)
+    assert inertial_number(cell.velocity / 8, 1.0, 10) == pytest.approx(0.1, rel=1e-14)
     # a resolved scene (with its derived t_end) reads back the same
     again = scene.resolve_mapping({k: v for k, v in sc.to_dict().items() if k != "variant"})
     assert again.t_end == sc.t_end

@@ -7,7 +7,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from continuum.closures import mu_of_I
+from continuum.closures import mu_of_I, phi_of_I
 
 from analysis.figures import plt, species_colours
 
@@ -54,7 +54,7 @@ def phi_I_figure(cases: Sequence[tuple[Mapping, pd.DataFrame]], fit_phi: Mapping
         I_all += list(b["I"])
     v, sd = fit_phi["values"], fit_phi["sd"]
     I = np.linspace(0, 1.2 * max(I_all or [0.5]), 50)
-    ax1.plot(I, v["phi_max"] - v["beta"] * I, "k-",
+    ax1.plot(I, phi_of_I(I, v["phi_max"], v["beta"]), "k-",
              label=f"phi_max = {v['phi_max']:.4f}$\\pm${sd['phi_max']:.4f}\nbeta = {v['beta']:.3f}$\\pm${sd['beta']:.3f}")
     ax1.set_xlabel("I")
     ax1.set_ylabel("$\\phi$")
@@ -160,7 +160,7 @@ def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mappin
     I_lo = max(1e-4, 0.7 * float(shown["I"].min()))
     I_hi = 1.4 * float(shown["I"].max())
     grid = np.geomspace(I_lo, I_hi, 300)
-    curves = (mu_of_I(grid, v["mu_s"], v["mu_m"], v["I0"]), w["phi_max"] - w["beta"] * grid)
+    curves = (mu_of_I(grid, v["mu_s"], v["mu_m"], v["I0"]), phi_of_I(grid, w["phi_max"], w["beta"]))
     for col, (key, curve) in enumerate(zip(("mu", "phi"), curves)):
         ax, res = axes[0, col], axes[1, col]
         for source, group in shown.groupby("source"):
@@ -171,7 +171,7 @@ def joint_rheology_figure(points: pd.DataFrame, fit_mu: Mapping, fit_phi: Mappin
             ax.errorbar(group["I"], group[key], xerr=group["I_se"], yerr=group[f"{key}_se"],
                         label=f"{label}, n = {len(group)}", **style)
             model = (mu_of_I(group["I"], v["mu_s"], v["mu_m"], v["I0"]) if key == "mu"
-                     else w["phi_max"] - w["beta"] * group["I"])
+                     else phi_of_I(group["I"], w["phi_max"], w["beta"]))
             res.errorbar(group["I"], group[key] - model, yerr=group[f"{key}_se"], **style)
         ax.plot(grid, curve, "k-", lw=1.4, label=(
             f"joint fit: $\\mu_s$ = {v['mu_s']:.3f}$\\pm${sd['mu_s']:.3f}, $\\mu_m$ = {v['mu_m']:.3f}$\\pm${sd['mu_m']:.3f},"
@@ -206,7 +206,7 @@ def mixture_figure(table: pd.DataFrame, fit_mu: Mapping, fit_phi: Mapping):
         lo, hi = 1e-2, 1.0
     grid = np.geomspace(lo, hi, 200)
     ax1.plot(grid, mu_of_I(grid, v["mu_s"], v["mu_m"], v["I0"]), "k-", label="monodisperse fit")
-    ax2.plot(grid, w["phi_max"] - w["beta"] * grid, "k-", label="monodisperse fit")
+    ax2.plot(grid, phi_of_I(grid, w["phi_max"], w["beta"]), "k-", label="monodisperse fit")
     colours = {"volume": "tab:green", "harmonic": "tab:purple", "number": "tab:orange"}
     markers = dict(zip(sorted(table["species"].unique()) if len(table) else [], "^vDsp"))
     for (species, mean), g in table.groupby(["species", "mean"]):

@@ -29,7 +29,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 from scipy.optimize import curve_fit, minimize_scalar
 
-from continuum.closures import mu_of_I, phi_max_of_composition
+from continuum.closures import inertial_number, mixture_diameter, mu_of_I, phi_max_of_composition, phi_of_I
 from scene.parameter_sets import FIT_BLOCKS, parameter_set_document
 
 from analysis.dem import observables as obs
@@ -118,9 +118,9 @@ class BulkState:
             return np.abs(self.tau) / self.pressure
 
     def inertial_number(self, d_mix: np.ndarray | float = 1.0) -> np.ndarray:
-        """``I = |gammadot| d / sqrt(P/rho_p)`` (rho_p = 1)."""
+        """``I = |gammadot| d / sqrt(P/rho_p)`` (rho_p = 1; :func:`continuum.closures.inertial_number`)."""
         with np.errstate(invalid="ignore", divide="ignore"):
-            return np.abs(self.shear_rate) * d_mix / np.sqrt(self.pressure)
+            return inertial_number(self.shear_rate, d_mix, self.pressure)
 
 
 def frame_v_avg(frames: Sequence[StressFrame]) -> tuple[np.ndarray, np.ndarray]:
@@ -264,7 +264,7 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
     phi_sp = np.mean([f.phi_species for f in frames if f.t >= t_start - 1e-9], axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
         f_sp = np.where(bulk.phi > 0, phi_sp / bulk.phi, np.nan)
-    d_mix = np.tensordot(np.asarray(diameters, float), np.nan_to_num(f_sp), axes=1)
+    d_mix = mixture_diameter(np.nan_to_num(f_sp), diameters)
     prof = {"y": bulk.y, "phi": bulk.phi}
     prof.update({f"phi_{n}": phi_sp[k] for k, n in enumerate(species)})
     prof.update(v=bulk.v, shear_rate=bulk.shear_rate, P=bulk.pressure, sigma_yy=bulk.sigma_yy, tau=bulk.tau,
@@ -295,7 +295,8 @@ def _bulk_means(frames: Sequence[StressFrame], y: np.ndarray, diameters: Sequenc
     state = bulk_state(frames, y, -math.inf, diameters)
     phi_sp = np.mean([f.phi_species for f in frames], axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        d_mix = np.tensordot(np.asarray(diameters, float), phi_sp, axes=1) / state.phi
+        # sum_i d_i phi_i / phi: the fractions phi_i / phi normalised after the sum
+        d_mix = mixture_diameter(phi_sp, diameters) / state.phi
     m = mask & (state.pressure > 0) & (state.phi > 0)
     return {"mu": float(np.mean(state.mu[m])), "I": float(np.mean(state.inertial_number(d_mix)[m])),
             "phi": float(np.mean(state.phi[m]))}
@@ -390,9 +391,9 @@ def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Seq
     mu_p, phi_p = [fit_mu.values[k] for k in FIT_BLOCKS["mu_of_I"]], [fit_phi.values[k] for k in FIT_BLOCKS["phi_of_I"]]
     I, I_se = points["I"].to_numpy(float), points["I_se"].to_numpy(float)
     r_mu = points["mu"].to_numpy(float) - mu_of_I(I, *mu_p)
-    r_phi = points["phi"].to_numpy(float) - _phi_model(I, *phi_p)
+    r_phi = points["phi"].to_numpy(float) - _phi_law(I, *phi_p)
     se_mu = _effective_sigma(mu_of_I, I, mu_p, points["mu_se"].to_numpy(float), I_se)
-    se_phi = _effective_sigma(_phi_model, I, phi_p, points["phi_se"].to_numpy(float), I_se)
+    se_phi = _effective_sigma(_phi_law, I, phi_p, points["phi_se"].to_numpy(float), I_se)
     out = []
     for lo, hi in zip(edges[:-1], edges[1:]):
         for source in sorted(points["source"].unique()):
@@ -540,8 +541,9 @@ def _effective_sigma(model, x, params, sigma, x_sd) -> np.ndarray:
     return np.hypot(np.asarray(sigma, float), slope * np.asarray(x_sd, float))
 
 
-def _phi_model(I, phi_max, beta):
-    return phi_max - beta * np.asarray(I, float)
+def _phi_law(I, phi_max, beta):
+    """The dilatancy law as the fit sees it: :func:`continuum.closures.phi_of_I` unbounded."""
+    return phi_of_I(I, phi_max, beta)
 
 
 def fit_mu_of_I(I, mu, mu_sd=None, I_sd=None, p0=(0.35, 0.6, 0.3)) -> Fit:
@@ -553,7 +555,7 @@ def fit_mu_of_I(I, mu, mu_sd=None, I_sd=None, p0=(0.35, 0.6, 0.3)) -> Fit:
 
 def fit_phi_of_I(I, phi, phi_sd=None, I_sd=None) -> Fit:
     """Fit ``phi_max, beta`` of ``phi = phi_max - beta I`` (weighted as :func:`fit_mu_of_I`)."""
-    return _fit(_phi_model, I, phi, [0.6, 0.2], FIT_BLOCKS["phi_of_I"], sigma=phi_sd, x_sd=I_sd)
+    return _fit(_phi_law, I, phi, [0.6, 0.2], FIT_BLOCKS["phi_of_I"], sigma=phi_sd, x_sd=I_sd)
 
 
 def fit_pressure_ratio(tan_theta, ratio, sigma=None) -> Fit:

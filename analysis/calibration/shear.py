@@ -16,13 +16,13 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
 import pandas as pd
 
+from continuum.closures import inertial_number, mixture_diameter, mu_of_I, phi_of_I
 from .rheology import CalibrationError, Settings, analyse_calibration_run, point_from_blocks, steady_state
 from analysis.dem.runs import RunError, RunInfo, check_complete
 
@@ -148,7 +148,7 @@ def _lees_edwards_record(run_dir: str | Path) -> tuple[RunInfo, pd.DataFrame]:
 def _record_means(rec: pd.DataFrame, d_mix: float) -> dict[str, float]:
     """``mu, I, phi`` of a stretch of a Lees-Edwards record (ratios of its means)."""
     P = float(rec["P"].mean())
-    return {"mu": float(rec["tau"].mean()) / P, "I": float(rec["gammadot"].mean()) * d_mix / math.sqrt(P),
+    return {"mu": float(rec["tau"].mean()) / P, "I": float(inertial_number(float(rec["gammadot"].mean()), d_mix, P)),
             "phi": float(rec["phi"].mean())}
 
 
@@ -184,7 +184,7 @@ def analyse_lees_edwards_run(run_dirs: Sequence[str | Path], species: Sequence[s
         info, rec = _lees_edwards_record(run_dir)
         shear = info.raw["shear"]
         fractions = np.array([float(s["fraction_placed"]) for s in info.raw["species"]])
-        d_mix = float(np.dot(fractions, np.asarray(diameters, float)))
+        d_mix = float(mixture_diameter(fractions, diameters))
         records.append(rec.assign(seed=str(run_dir)))
         t = rec["t"].to_numpy()
         mu_state, mu_change = steady_state(t, rec["mu"].to_numpy(), t_end - t_start, settings.tolerance, 0.0)
@@ -313,7 +313,7 @@ def mean_diameters(f: np.ndarray, diameters: Sequence[float]) -> dict[str, np.nd
     d = np.asarray(diameters, float)[:, None]
     f = np.asarray(f, float)
     n = f / d ** 3
-    return {"volume": np.sum(f * d, axis=0), "harmonic": 1.0 / np.sum(f / d, axis=0),
+    return {"volume": mixture_diameter(f, diameters), "harmonic": 1.0 / np.sum(f / d, axis=0),
             "number": np.sum(n * d, axis=0) / np.sum(n, axis=0)}
 
 
@@ -334,8 +334,6 @@ def mixture_deviation(cases: Sequence[tuple[Mapping, pd.DataFrame]], fit_mu: Map
         ``rms_dphi``) and the mean relative mu deviation; ``best`` names the mean with the
         smallest RMS of dmu; ``cases_rejected`` those not steady.
     """
-    from continuum.closures import mu_of_I
-
     v, w = fit_mu["values"], fit_phi["values"]
     rows, pooled = [], {}
     rejected = {}
@@ -350,9 +348,9 @@ def mixture_deviation(cases: Sequence[tuple[Mapping, pd.DataFrame]], fit_mu: Map
         f = np.array([b[f"phi_{n}"].to_numpy() / phi for n in names])
         means = mean_diameters(f, diameters)
         for mean, d in means.items():
-            I = np.abs(b["shear_rate"].to_numpy()) * d / np.sqrt(b["P"].to_numpy())
+            I = inertial_number(b["shear_rate"].to_numpy(), d, b["P"].to_numpy())
             mu_mono = mu_of_I(I, v["mu_s"], v["mu_m"], v["I0"])
-            phi_mono = w["phi_max"] - w["beta"] * I
+            phi_mono = phi_of_I(I, w["phi_max"], w["beta"])
             dmu, dphi = b["mu"].to_numpy() - mu_mono, phi - phi_mono
             pooled.setdefault(mean, []).append((dmu, dphi, dmu / mu_mono))
             n = len(b)
