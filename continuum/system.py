@@ -1,4 +1,4 @@
-"""The semi-discrete 1D system: species transport, momentum, dilatancy (MODEL.md).
+"""The semi-discrete 1D system: species transport, momentum, dilatancy (docs/model.md).
 
 Discretisation (finite volumes on ``xi = y/h``, see :mod:`continuum.grid`)
 --------------------------------------------------------------------------

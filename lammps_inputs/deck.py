@@ -106,7 +106,7 @@ def lammps_styles(lmp: str = "lmp") -> frozenset[str]:
 
 
 def neighbor_skin(dt: float) -> float:
-    """Neighbour skin (d_s): 0.1 at dt = 1e-4 (best at k_n = 2e5, LAMMPS_NOTES.md), growing
+    """Neighbour skin (d_s): 0.1 at dt = 1e-4 (best at k_n = 2e5, docs/dem.md), growing
     like sqrt(dt) for softer contacts (about 0.18 at k_n = 2e4), at most 0.3."""
     return float(min(0.3, max(0.1, 0.1 * math.sqrt(dt / 1e-4))))
 
@@ -268,7 +268,7 @@ dimension       3
 boundary        p fm p
 newton          on
 comm_modify     vel yes
-# ranks split the base (x, z) only: splitting along y was slower (LAMMPS_NOTES.md)
+# ranks split the base (x, z) only: splitting along y was slower (docs/dem.md)
 processors      * 1 *
 """
 
@@ -391,7 +391,7 @@ def header_text(plan: DeckPlan) -> str:
                       for k, s in enumerate(sc.species))
     return f"""\
 # LAMMPS deck for scene '{sc.name}' (variant {sc.variant or 'as given'}), seed {plan.seed}.
-# Written by lammps_inputs; periodic chute of the paper's DEM (MODEL.md, DEM section).
+# Written by lammps_inputs; periodic chute of the paper's DEM (docs/model.md, DEM section).
 # Species (frozen base: type {plan.base_type}, d = {plan.base_d:g}):
 {species}\
 # Run by hand:   lmp -in in.chute               (from the start)

@@ -98,7 +98,7 @@ def flowing_counts(scene: Scene) -> list[int]:
 
 def auto_ranks(n_atoms: int) -> int:
     """MPI ranks for ``dem.mpi_ranks = 0``: one below 5000 atoms (communication eats the gain,
-    LAMMPS_NOTES.md), else up to two (the cores of the developers' machine)."""
+    docs/dem.md), else up to two (the cores of the developers' machine)."""
     return 1 if n_atoms < 5000 else max(1, min(2, os.cpu_count() or 1))
 
 

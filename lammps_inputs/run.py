@@ -277,7 +277,7 @@ def run_deck(workdir: str | Path, ranks: int | None = None, lmp: str = "lmp",
     ranks : int, optional
         MPI ranks; 1 runs ``lmp`` directly, more go through the launcher ``mpi``. None: the deck's
         choice (``mpi_ranks`` in dem.json: the scene's ``dem.mpi_ranks``, or for 0 one rank
-        below 5000 atoms and up to two above, LAMMPS_NOTES.md).
+        below 5000 atoms and up to two above, docs/dem.md).
     lmp : str
         LAMMPS executable.
     out : text stream, optional

@@ -1,4 +1,4 @@
-"""Observables of MODEL.md from depth profiles: the one implementation for the model and the DEM.
+"""Observables of docs/model.md from depth profiles: the one implementation for the model and the DEM.
 
 The model's result (:class:`continuum.solver.Result`) and the DEM binning
 (:mod:`analysis.dem.observables`, :mod:`analysis.dem.tables`) both call these functions, so their
@@ -9,7 +9,7 @@ Profiles are given at cell (bin) centres ``y`` (d_s, from the base) with cell wi
 (uniform DEM bins, or the model's non-uniform finite volumes; inferred from the centres when
 not given). The vectorised functions take any leading (time) axes, cells on the last axis.
 
-Definitions (MODEL.md "Observables"):
+Definitions (docs/model.md "Observables"):
 
 - ``y_com,i = int y phi f_i dy / int phi f_i dy`` (NaN where the species is absent);
 - ``v_avg = int phi v dy / int phi dy`` (mass average; same density for all species);
@@ -41,7 +41,7 @@ BAND_DIAMETERS = 2.0
 def bulk_band(diameters, h: float) -> float:
     """Band left out next to base and surface when averaging phi over the bulk: ``min(2 d_max, h/4)``.
 
-    One definition for the model and the DEM (MODEL.md, observables), so that their phi_avg
+    One definition for the model and the DEM (docs/model.md, observables), so that their phi_avg
     compare like for like.
     """
     return min(BAND_DIAMETERS * max(diameters), 0.25 * h)

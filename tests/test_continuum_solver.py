@@ -145,7 +145,7 @@ def test_prescribed_steady_velocity_is_bagnold_and_solves_no_momentum():
 
 
 def test_peer_anchor_converged_centres_of_mass():
-    # shared/anchors/continuum-peers.md: h = 25, phi = 0.6 fixed, t = 3000 -> L 17.189, M 11.974, S 8.337
+    # the peer problem of benchmarks/pdepe_peer.py: h = 25, phi = 0.6 fixed, t = 3000 -> L 17.189, M 11.974, S 8.337
     sc = scene(depth=25, t_end=3000, cells=120, dilatancy=False, phi_fixed=0.6)
     y = ycom(run(sc, t_eval=[0.0, 3000.0]))[-1]
     np.testing.assert_allclose(y, [17.189, 11.974, 8.337], atol=3e-3)

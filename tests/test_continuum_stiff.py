@@ -76,7 +76,7 @@ def test_ratio_5_moves_the_way_its_net_force_points(outcomes):
 
 
 def test_ten_species_with_two_sizes_equals_the_binary():
-    # species of equal diameter are one material (MODEL.md point 2): ten species of two sizes
+    # species of equal diameter are one material (docs/model.md point 2): ten species of two sizes
     # are the 2:1 half-half binary to solver tolerance
     tight = {"cells": 40, "rtol": 1e-9, "atol": 1e-12}
     ten = [{"name": f"s{k}", "d": 2.0 if k < 5 else 1.0, "fraction": 0.1} for k in range(10)]

@@ -37,7 +37,7 @@ def test_damping_gives_restitution_analytically():
     w_d = omega * math.sqrt(1 - zeta ** 2)
     t_c = li.collision_time(kn, m, e)
     assert t_c == pytest.approx(math.pi / w_d)
-    assert t_c == pytest.approx(4.97e-3, rel=1e-3)   # LAMMPS_NOTES.md, small-small
+    assert t_c == pytest.approx(4.97e-3, rel=1e-3)   # docs/dem.md, small-small
     # analytic solution x(t) = exp(-zeta w t) sin(w_d t) / w_d (unit entry speed)
     v_exit = -math.exp(-zeta * omega * t_c)
     assert -v_exit == pytest.approx(e, rel=1e-12)

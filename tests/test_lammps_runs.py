@@ -87,7 +87,7 @@ def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
         assert flow.sum() == meta["n_atoms"]["flowing"]
         vx.append(fr["vx"][flow].mean())
         # nobody sinks into the base (a sphere may nestle in a hole of the monolayer, not
-        # wedge in: LAMMPS_NOTES saw overlaps of 0.05-0.07 d with a badly built base)
+        # wedge in: docs/dem.md: overlaps of 0.05-0.07 d with a badly built base)
         assert fr["y"][flow].min() > meta["base_surface_y"] - 0.5 * meta["base_d"]
         assert max_overlap(fr, meta["box"]) < 0.01
     vx = np.array(vx)

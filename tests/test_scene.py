@@ -15,7 +15,7 @@ BASE = {"name": "t", "species": [{"name": "L", "d": 2.0, "fraction": 0.5}, {"nam
 def test_every_paper_scene_resolves():
     files = sorted(glob.glob(str(ROOT / "config/scenes/*.yaml")))
     figures = {read_scene_file(f)[0].data["figure"] for f in files}
-    # every scene of shared/SCENES.md is defined
+    # every scene of the paper's figures is defined
     assert figures == {"binary-r2", "tern-1.5", "tern-1.5-30", "tern-2", "tern-2-comp", "alpha-M-map", "quat-2",
                        "tern-2-snb", "tern-2-lnb", "tern-3", "tern-3-lnb", "lift", "pair-choice", "reduced-quat"}
     comp = read_scene_file(ROOT / "config/scenes/tern-2-comp.yaml")

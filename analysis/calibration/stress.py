@@ -9,7 +9,7 @@ fraction of its volume in each bin (the exact sphere-slab volumes of
 velocity fluctuation about each bin's mean velocity, from the dumped velocities, shared the
 same way (so the streaming motion does not count as pressure).
 
-Signs and units of the results (the model's, MODEL.md): stresses in rho_p g d_s;
+Signs and units of the results (the model's, docs/model.md): stresses in rho_p g d_s;
 ``Pxx, Pyy, Pzz`` are the pressure-tensor diagonal (compressive positive), so the normal
 stress is ``sigma_yy = Pyy`` and the mean pressure ``P = (Pxx + Pyy + Pzz)/3``; ``tau`` is the
 shear stress of the momentum balance, ``rho_b dv/dt = rho_b g sin(theta) + d tau/dy``, i.e.

@@ -1,4 +1,4 @@
-"""Observables of MODEL.md from depth profiles (y_com, v_avg, phi_avg, h, the bulk band).
+"""Observables of docs/model.md from depth profiles (y_com, v_avg, phi_avg, h, the bulk band).
 
 One implementation serves the model and the DEM: :mod:`scene.observables` (the bottom
 package, so that ``continuum`` can use it too); this module is the analysis side's name for

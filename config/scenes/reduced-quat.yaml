@@ -1,5 +1,5 @@
 # Paper SM fig. Quat_ternary: a quaternary with two species of equal size equals the ternary
-# (MODEL.md open point 2: equal sizes are one material). Generated layout: *-tern vs *-quat.
+# (docs/model.md open point 2: equal sizes are one material). Generated layout: *-tern vs *-quat.
 name: reduced-quat
 figure: reduced-quat
 description: quaternary with two equal sizes (medium split in halves) vs the ternary, 25 deg

@@ -1,7 +1,7 @@
 # The UNCALIBRATED placeholder, kept for reference (model.parameter_set: default); scenes use the
 # committed fit scene/parameters/calibrated.yaml unless they name another set.
 # UNCALIBRATED: mu_s, mu_m, I0, c are the placeholder rheology of the peer-solver anchors
-# (shared/anchors/continuum-peers.md); phi_max, beta are guesses in the range MODEL.md gives
+# (benchmarks/pdepe_peer.py); phi_max, beta are guesses in the range docs/model.md gives
 # (bulk phi 0.55-0.60); a = 0. The calibration target replaces this with a fitted set.
 name: default
 calibrated: false

@@ -435,7 +435,7 @@ def has_matched_model(case):
 def model_inputs(wildcards):
     inputs = {"scene": model_scene(wildcards)}
     if has_matched_model(wildcards.case):
-        # the model holds as much material as the DEM layer (MODEL.md, layer dilation)
+        # the model holds as much material as the DEM layer (docs/model.md, layer dilation)
         inputs["dem_timeseries"] = f"results/{wildcards.case}/dem/timeseries.csv"
     return inputs
 

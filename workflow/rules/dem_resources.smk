@@ -2,9 +2,9 @@
 # scheduling priorities of the DEM chain (scene, bed, deck, run).
 import functools
 
-#: wall time per atom and step of these decks on one idle core (LAMMPS_NOTES.md: 56-62 ns)
+#: wall time per atom and step of these decks on one idle core (docs/dem.md: 56-62 ns)
 DEM_NS_PER_ATOM_STEP = 62.0
-#: parallel efficiency assumed when sizing a job (LAMMPS_NOTES.md, 2 ranks: 0.9 at 5000-11000
+#: parallel efficiency assumed when sizing a job (docs/dem.md, 2 ranks: 0.9 at 5000-11000
 #: atoms, 0.6 at 1250; more ranks of a fixed box lose more)
 DEM_PARALLEL_EFFICIENCY = 0.5
 #: a DEM attempt asks for this many times its estimated cost, within these bounds (minutes);
