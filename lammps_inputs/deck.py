@@ -385,13 +385,14 @@ SETUP_KEYS = ("base_surface_y", "n_base", "n_flowing", "pour_steps", "settle_ste
 
 
 def header_text(plan: DeckPlan) -> str:
-    """The deck's opening comment: scene, species, how to run it."""
+    """The deck's opening comment: scene, species, how to run it (its text is kept byte for byte, so
+    that decks stay identical across versions: "MODEL.md" there is docs/model.md)."""
     sc, layout = plan.scene, plan.layout
     species = "".join(f"#   type {k + 1} = {s.name} (d = {s.d:g}, f = {s.fraction:g}, {layout.counts[k]} spheres)\n"
                       for k, s in enumerate(sc.species))
     return f"""\
 # LAMMPS deck for scene '{sc.name}' (variant {sc.variant or 'as given'}), seed {plan.seed}.
-# Written by lammps_inputs; periodic chute of the paper's DEM (docs/model.md, DEM section).
+# Written by lammps_inputs; periodic chute of the paper's DEM (MODEL.md, DEM section).
 # Species (frozen base: type {plan.base_type}, d = {plan.base_d:g}):
 {species}\
 # Run by hand:   lmp -in in.chute               (from the start)
