@@ -41,10 +41,21 @@ def test_readme_is_a_short_guide_that_stands_alone():
         assert name in text, f"README.md does not point to {name}"
 
 
-def test_no_document_points_outside_the_repository():
-    for path in DOCS + [ROOT / "config" / "README.md", *sorted((ROOT / "benchmarks").glob("*.py"))]:
-        text = path.read_text()
-        assert "../shared" not in text and "shared/anchors" not in text, path
+def _tracked_text_files() -> list[Path]:
+    done = subprocess.run(["git", "-C", str(ROOT), "ls-files"], capture_output=True, text=True)
+    if done.returncode != 0:                                   # not a git checkout: the documents alone
+        return DOCS + [ROOT / "config" / "README.md", *sorted((ROOT / "benchmarks").glob("*.py"))]
+    paths = [ROOT / line for line in done.stdout.splitlines()]
+    return [p for p in paths if p.suffix in {".py", ".md", ".yaml", ".smk", ".rst", ".sh", ".toml", ".json", ""}
+            and p.is_file() and p != Path(__file__).resolve()]
+
+
+def test_nothing_points_outside_the_repository():
+    """A user's clone has no ../shared beside it: no file of the repository may send them there."""
+    outside = ("../shared", "shared/anchors", "shared/MODEL", "shared/SCENES", "LAMMPS_NOTES")
+    found = [str(p.relative_to(ROOT)) for p in _tracked_text_files()
+             if any(word in p.read_text(errors="replace") for word in outside)]
+    assert found == []
 
 
 @pytest.mark.parametrize("doc", DOCS, ids=lambda p: str(p.relative_to(ROOT)))
@@ -155,9 +166,10 @@ def test_no_record_and_nothing_measured_write_nothing(tmp_path, monkeypatch):
 
 
 def test_every_benchmark_script_records_and_takes_no_record():
+    tracked = {p for p in _tracked_text_files() if p.parent == ROOT / "benchmarks"}
     for script in sorted((ROOT / "benchmarks").glob("*.py")):
-        if script.name == "record.py":
-            continue
+        if script.name == "record.py" or (tracked and script not in tracked):
+            continue                                            # not (yet) part of the repository
         text = script.read_text()
         if "def main" not in text:
             continue
