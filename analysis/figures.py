@@ -33,7 +33,7 @@ LABEL_V = r"$v_{avg}\,/\,(g d_s)^{1/2}$"
 #: titles at the top of their axes: matplotlib's automatic placement (y=None) measures every
 #: axes' x ticks to clear any on top, which these figures never have; fixed, the pixels are the
 #: same and a many-panel figure costs less CPU (about a tenth for reduced-quat's three,
-#: benchmarks/figure_cost.py alternating with the code before; README)
+#: benchmarks/figure_cost.py alternating with the code before)
 TITLE_Y = 1.0
 
 

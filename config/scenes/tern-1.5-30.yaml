@@ -19,8 +19,8 @@ t_end: 5000
 # the whole layer crosses phi's floor near t = 2050, where the frozen-h-and-P Jacobian's iterations
 # fail. Steps of at most 50 time units: BDF's error estimate (an RMS over the layer) let single
 # steps of 60-400 units run across that crossing and the later slow segregation, 2.7e-4 d_s of
-# time error in y_com; capped, the error is the surface cells' (README "Speed and accuracy of the
-# model", against 1152 cells)
+# time error in y_com; capped, the error is the surface cells' (docs/accuracy.md, "What decides the
+# error", against 1152 cells)
 model:
   allow_accelerating: true
   numerics: {cells: 288, surface_refinement: 4, face_order: 4, dilatancy_jacobian: exact, max_step: 50}

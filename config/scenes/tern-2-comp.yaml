@@ -17,7 +17,7 @@ dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, small: {t_end: 300}}
 # 224 3.5e-4 to 6.5e-4, b, d and e above the 5e-4 aim), for 0.74 of the CPU of the code and defaults of #16's filing (`python3
 # benchmarks/continuum_grid.py config/scenes/tern-2-comp.yaml --case tern-2-comp-e default 224:2:1e-4
 # --ref-cells 1152 --ref-face-order 4`, `python3 benchmarks/continuum_speed.py --against d768c00
-# --scene tern-2-comp`; README "Speed and accuracy")
+# --scene tern-2-comp`; docs/accuracy.md)
 model: {numerics: {cells: 288}}
 cases:
   # a: the medium species rises clearly; 3 small seeds for the verdicts' DEM uncertainty

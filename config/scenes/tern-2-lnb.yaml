@@ -19,12 +19,12 @@ t_end: 5000
 # error reached 4e-4 at 336 cells on tern-2-lnb): CPU 0.85 of the code and
 # defaults of #16's filing (`python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default
 # 288:1:1e-4:4:2 --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00
-# --scene tern-2-lnb`; README "Speed and accuracy"). 288 is a multiple of 3: the layers' interfaces
+# --scene tern-2-lnb`; docs/accuracy.md). 288 is a multiple of 3: the layers' interfaces
 # start on faces (304-352 cells, which cut a cell, leave 5-7e-4 on tern-3-lnb)
 model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-4, atol: 5.0e-7}}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 # the base: two layers of spheres as large as the largest species, not the paper's single layer
 # of d_s spheres, on which this layer (large spheres on the base) slid at 32 % of v_avg against
-# the no-slip model's 2 % (the no-slip check, README "Verdicts"); 3 small seeds: the verdicts' DEM uncertainty
+# the no-slip model's 2 % (the no-slip check, docs/verdicts.md); 3 small seeds: the verdicts' DEM uncertainty
 dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000, base_roughness: {d: 2.0, layers: 2.0},
       small: {restart_model_at: 200, seeds: [1, 2, 3]}}

@@ -20,7 +20,7 @@ t_end: 1000
 # error reached 4e-4 at 336 cells on tern-2-lnb): CPU 0.81 of the code and
 # defaults of #16's filing (`python3 benchmarks/continuum_grid.py config/scenes/tern-3-lnb.yaml default
 # 288:1:1e-4:4:2 --ref-cells 1152`, `python3 benchmarks/continuum_speed.py --against d768c00
-# --scene tern-3-lnb`; README "Speed and accuracy"). 288 is a multiple of 3: the layers' interfaces
+# --scene tern-3-lnb`; docs/accuracy.md). 288 is a multiple of 3: the layers' interfaces
 # start on faces (304-352 cells, which cut a cell, leave 5-7e-4 on tern-3-lnb)
 model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-4, atol: 5.0e-7}}
 output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}

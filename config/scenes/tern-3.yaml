@@ -16,7 +16,7 @@ output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 # for more CPU), for 0.85 of the CPU of the code and defaults of #16's filing (`python3
 # benchmarks/continuum_grid.py config/scenes/tern-3.yaml default 288:2:1e-4 --ref-cells 1152
 # --ref-face-order 4`, `python3 benchmarks/continuum_speed.py --against d768c00 --scene tern-3`);
-# README "Speed and accuracy"
+# docs/accuracy.md
 model: {numerics: {cells: 352}}
 # No small variant: the well-mixed 3:2:1 layer does not flow at 25 deg in a small box. Measured
 # on a 12 x 12 base: 15, 22 and 30 d_s deep, with and without the start-up shear, v_avg fell to
