@@ -1,10 +1,10 @@
-"""Model closures of Kumawat & Tripathi (MODEL.md), as pure functions of numpy arrays.
+"""Model closures of Kumawat & Tripathi (docs/model.md), as pure functions of numpy arrays.
 
 Units: lengths in d_s, time in sqrt(d_s/g), stress in rho_p g d_s, so g = rho_p = 1.
 Concentration arrays carry the species on their first axis: ``f`` has shape ``(N, ...)``;
 all other arguments broadcast against ``f[0]``. Nothing here knows about grids or time.
 
-Segregation (paper eq. generalised_segflux_multi, with MODEL.md open points 1-5)
+Segregation (paper eq. generalised_segflux_multi, with docs/model.md open points 1-5)
 ------------------------------------------------------------------------------
 For a pair with ``d_i > d_j``::
 
@@ -43,7 +43,7 @@ def alpha0_yennemadi(r, phi, lambda1, lambda2, R1, R2):
     ``lambda1, lambda2, R1, R2``: Yennemadi et al.'s constants, owned by the parameter sets
     (``scene/parameters/*.yaml``, as the paper gives them: :data:`scene.parameter_sets.PAPER_PARAMETERS`).
 
-    ``F(r) - 1`` with one subtraction (MODEL.md open point 1): about 0 at r = 1 for
+    ``F(r) - 1`` with one subtraction (docs/model.md open point 1): about 0 at r = 1 for
     phi ~ 0.6, +0.36 at r = 1.5 for phi = 0.58.
     """
     return phi * yennemadi_shape(r, lambda1, lambda2, R1, R2) - 1.0
@@ -109,7 +109,7 @@ def alpha0_matrix(diameters, phi, params: Mapping[str, float], theta: float = 0.
                     a0 = a0 * lift_factor(r, theta, lift["A"], lift["B"])
                 out[i, j] = a0
                 # smaller member: alpha0_ji = -alpha0_ij (c_j/c_i) r^2 (1 + k_ij); one drag
-                # coefficient for all species (MODEL.md open point 5), so c_j/c_i = 1
+                # coefficient for all species (docs/model.md open point 5), so c_j/c_i = 1
                 out[j, i] = -a0 * r**2 * (1.0 + r)
     return out
 
@@ -288,7 +288,7 @@ def segregation_flux(f, diameters, phi, theta: float, params: Mapping[str, float
                      model: str = "yennemadi") -> np.ndarray:
     """Literal per-species segregation flux ``J_i = A_i f_i sum_j alpha_ij f_j`` (volume fraction x velocity).
 
-    ``sum_i J_i = 0`` holds pairwise (MODEL.md open point 4).
+    ``sum_i J_i = 0`` holds pairwise (docs/model.md open point 4).
     """
     f = np.asarray(f, dtype=float)
     shape = f.shape[1:]

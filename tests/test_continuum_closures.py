@@ -1,4 +1,4 @@
-"""Closures of the segregation model and the rheology: identities and values from MODEL.md."""
+"""Closures of the segregation model and the rheology: identities and values from docs/model.md."""
 
 import math
 
@@ -18,7 +18,7 @@ def test_the_yennemadi_constants_are_the_paper_s():
 
 
 def test_alpha0_values_quoted_in_model_md():
-    # MODEL.md open point 1: one subtraction; -0.03 at r = 1, +0.36, +0.33, +0.18 at r = 1.5, 2, 3 (phi = 0.58)
+    # docs/model.md open point 1: one subtraction; -0.03 at r = 1, +0.36, +0.33, +0.18 at r = 1.5, 2, 3 (phi = 0.58)
     a0 = closures.alpha0_yennemadi([1.0, 1.5, 2.0, 3.0], 0.58, **YENNEMADI)
     np.testing.assert_allclose(a0, [-0.03, 0.36, 0.33, 0.18], atol=0.005)
 

@@ -1,4 +1,4 @@
-"""Calibration of the model constants from the workbench's own DEM (MODEL.md, Parameters).
+"""Calibration of the model constants from the workbench's own DEM (docs/model.md, Parameters).
 
 From the steady states of monodisperse chutes at several angles, with the DEM stress per bin
 (:mod:`analysis.calibration.stress`: contact plus kinetic parts), in the bulk (a band of ``min(2 d_max,
