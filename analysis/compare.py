@@ -360,3 +360,31 @@ def size_classes(timeseries: pd.DataFrame, species: Sequence[str], diameters: Se
         out[f"y_com_{name}"] = cols @ weights / weights.sum()
         names[d] = name
     return out, names
+
+
+def overlay_differences(overlays: Sequence[Mapping], panels: Mapping[str, Mapping]) -> tuple[pd.DataFrame, list[dict]]:
+    """Two cases of a scene file drawn together: their y_com by size class and the largest difference.
+
+    ``overlays``: the file's overlays in its order (``name``, ``cases``, ``legend``);
+    ``panels``: each case's panel (:func:`analysis.figures.case_panel`). Size classes (species
+    of one diameter together: a quaternary that splits the medium species in two compares with
+    the ternary) are matched by diameter and named by an unsplit one. Returns the table
+    ``pair, first, second, species, max_abs_diff_y_com`` and the pairs for
+    :func:`analysis.figures.overlays_figure`.
+    """
+    pairs, tables = [], []
+    for overlay in overlays:
+        pair, (a, b) = overlay["name"], overlay["cases"]
+        first, second = panels[a], panels[b]
+        classes = [size_classes(c["timeseries"], c["species"], c["diameters"], c["fractions"]) for c in (first, second)]
+        (first_ts, first_names), (second_ts, second_names) = classes
+        diameters = [d for d in first_names if d in second_names]
+        common = [second_names[d] if "+" in first_names[d] else first_names[d] for d in diameters]
+        first_ts, second_ts = (ts.rename(columns={f"y_com_{names[d]}": f"y_com_{c}" for d, c in zip(diameters, common)})
+                               for ts, names in ((first_ts, first_names), (second_ts, second_names)))
+        table = formulation_differences(first_ts, second_ts, common)
+        tables.append(table.assign(pair=pair, first=a, second=b))
+        pairs.append({"label": pair, "names": (a, b), "legend": overlay["legend"], "species": common,
+                      "diameters": diameters, "first": first_ts, "second": second_ts,
+                      "worst": float(table["max_abs_diff_y_com"].max())})
+    return pd.concat(tables)[["pair", "first", "second", "species", "max_abs_diff_y_com"]], pairs

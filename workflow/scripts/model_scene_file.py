@@ -8,10 +8,8 @@ _clock = {"start": time.process_time()}
 
 from pathlib import Path
 
-import pandas as pd
-
 from analysis import figures as fg
-from analysis.compare import formulation_differences, size_classes
+from analysis.compare import overlay_differences
 from continuum import run, write_outputs
 from scene import read_scene_file, write_scene
 
@@ -39,24 +37,9 @@ fg.save(fg.cases_figure("ycom", cases), out.ycom[:-4], formats, crop=False)
 fg.save(fg.cases_figure("profiles", cases), out.profiles_figure[:-4], formats, crop=False)
 fg.save(fg.cases_figure("vavg", cases), out.vavg[:-4], formats, crop=False)
 
-if snakemake.params.overlays:
-    pairs, tables = [], []
-    for overlay in snakemake.params.overlays:           # as the scene file declares them, in its order
-        pair, (a, b) = overlay["name"], overlay["cases"]
-        first, second = panels[a], panels[b]
-        # size classes (species of one diameter together: a quaternary that splits the medium
-        # species in two compares with the ternary), matched by diameter, named by an unsplit one
-        classes = [size_classes(c["timeseries"], c["species"], c["diameters"], c["fractions"]) for c in (first, second)]
-        (first_ts, first_names), (second_ts, second_names) = classes
-        diameters = [d for d in first_names if d in second_names]
-        common = [second_names[d] if "+" in first_names[d] else first_names[d] for d in diameters]
-        first_ts, second_ts = (ts.rename(columns={f"y_com_{names[d]}": f"y_com_{c}" for d, c in zip(diameters, common)})
-                               for ts, names in ((first_ts, first_names), (second_ts, second_names)))
-        table = formulation_differences(first_ts, second_ts, common)
-        tables.append(table.assign(pair=pair, first=a, second=b))
-        pairs.append({"label": pair, "names": (a, b), "legend": overlay["legend"], "species": common, "diameters": diameters, "first": first_ts,
-                      "second": second_ts, "worst": float(table["max_abs_diff_y_com"].max())})
-    pd.concat(tables)[["pair", "first", "second", "species", "max_abs_diff_y_com"]].to_csv(out.overlay_table[0], index=False)
+if snakemake.params.overlays:               # as the scene file declares them, in its order
+    table, pairs = overlay_differences(snakemake.params.overlays, panels)
+    table.to_csv(out.overlay_table[0], index=False)
     fg.save(fg.overlays_figure(pairs), out.overlays[0][:-4], formats, crop=False)
 
 _clock["drawn"] = time.process_time()

@@ -1,0 +1,59 @@
+"""One DEM case against its model (analysis.case_report): the comparison's facts for the
+captions and its five figures, from known tables and a synthetic run."""
+
+import json
+
+import pytest
+
+from analysis.case_report import compare_case
+from scene import load_scene
+
+
+def test_compare_case_gives_the_facts_and_figures(tables, make_dem_run, run_scene_file, tmp_path):
+    sc = load_scene(run_scene_file).at_variant("small")
+    model = tables.write(tmp_path / "model", *tables.model())
+    dem = tables.write(tmp_path / "dem", *tables.dem(sd=True))
+    runs = []
+    for seed in (1, 2):
+        run_dir = make_dem_run(tmp_path / f"seed{seed}", seed=seed)
+        complete = run_dir / "complete.json"
+        complete.write_text(json.dumps({"n_atoms": {"flowing": 64}, "wall_time_s_this_attempt": 10.0 * seed,
+                                        "ranks": 2}))
+        runs.append(complete)
+    model_run = tmp_path / "model" / "run.json"
+    model_run.write_text(json.dumps({"cells": 30, "wall_time_s": 0.5, "rhs_evaluations": 123}))
+    report = compare_case(sc, "tiny-run.small", model, dem, tmp_path / "cmp", runs, model_run)
+    facts = report.facts
+    assert facts["case"] == "tiny-run.small" and facts["variant"] == "small"
+    assert facts["seeds"] == 2 and facts["dem_atoms"] == 64 and facts["dem_ranks"] == 2
+    assert facts["dem_wall_time_s"] == pytest.approx(30.0)
+    assert facts["model_cells"] == 30 and facts["model_rhs_evaluations"] == 123
+    assert facts["depth"] == 4 and facts["t_end"] == 40
+    # the comparison's errors (y_com offset 0.2 of the DEM tables) and its tables on disk
+    assert facts["errors"]["ycom_max_L"] == pytest.approx(0.2) and "scene" not in facts["errors"]
+    assert (tmp_path / "cmp" / "errors.json").is_file()
+    assert sorted(report.figures) == ["phi", "profiles", "snapshots", "vavg", "ycom"]
+    # the snapshots: the start, half-way and the end of the run, one panel each
+    assert [ax.get_title() for ax in report.figures["snapshots"].axes] == ["t = 0", "t = 20", "t = 40"]
+
+
+def test_overlay_differences_match_size_classes_by_diameter():
+    """A quaternary whose medium species (Ma, Mb) share one size against the ternary: the class
+    Ma+Mb (inventory-weighted) is compared with M and named M."""
+    import numpy as np
+    import pandas as pd
+
+    from analysis.compare import overlay_differences
+
+    t = np.linspace(0, 10, 11)
+    tern = {"species": ["L", "M", "S"], "diameters": [2.0, 1.5, 1.0], "fractions": [1 / 3] * 3,
+            "timeseries": pd.DataFrame({"t": t, "y_com_L": 6 + 0.1 * t, "y_com_M": 5.0 + 0 * t, "y_com_S": 4 - 0.1 * t})}
+    quat = {"species": ["L", "Ma", "Mb", "S"], "diameters": [2.0, 1.5, 1.5, 1.0], "fractions": [1 / 3, 1 / 6, 1 / 6, 1 / 3],
+            "timeseries": pd.DataFrame({"t": t, "y_com_L": 6 + 0.1 * t, "y_com_Ma": 5.2 + 0 * t,
+                                        "y_com_Mb": 5.0 + 0 * t, "y_com_S": 4 - 0.12 * t})}
+    overlay = {"name": "quat-vs-tern", "cases": ("quat", "tern"), "legend": ("quaternary", "ternary")}
+    table, pairs = overlay_differences([overlay], {"quat": quat, "tern": tern})
+    assert table["species"].tolist() == ["L", "M", "S"]
+    np.testing.assert_allclose(table["max_abs_diff_y_com"], [0.0, 0.1, 0.2], atol=1e-12)
+    assert pairs[0]["worst"] == pytest.approx(0.2) and pairs[0]["diameters"] == [2.0, 1.5, 1.0]
+    assert set(table["pair"]) == {"quat-vs-tern"} and set(table["first"]) == {"quat"}
