@@ -32,6 +32,7 @@ import numpy as np
 import pandas as pd
 
 from scene import SceneError
+from scene.solids import depth_at_rest
 
 #: Columns every model table must hold, without NaN (``y_com_<sp>`` / ``f_<sp>`` per species too).
 MODEL_TIMESERIES_COLUMNS = ("t", "h", "v_avg", "phi_avg")
@@ -149,9 +150,18 @@ def _profile_at(model: pd.DataFrame, t: float, y: np.ndarray, columns: Sequence[
 def matched_h_min(dem_ts: pd.DataFrame, phi_max: float) -> float:
     """Depth at rest (d_s) of the model matched to a DEM layer: the DEM's flowing solid volume
     per base area at t = 0 (``solid_depth``) over the model's ``phi_max`` (the same material)."""
-    from scene.solids import depth_at_rest
-
     return depth_at_rest(float(dem_ts["solid_depth"].iloc[0]), phi_max)
+
+
+def restart_state(dem_ts: pd.DataFrame, dem_prof: pd.DataFrame, t0: float) -> tuple[pd.DataFrame, float]:
+    """The DEM's binned state at its profile time nearest ``t0``, as an initial table of the
+    model (:mod:`scene.init_table`): the profiles there with the layer height ``h`` of the DEM
+    frame nearest that time (it maps ``y`` to ``xi = y/h``). Returns the table and its time."""
+    times = dem_prof["t"].unique()
+    t_near = times[abs(times - t0).argmin()]
+    state = dem_prof[dem_prof["t"] == t_near].copy()
+    state["h"] = float(dem_ts["h"].iloc[(dem_ts["t"] - t_near).abs().argmin()])
+    return state, float(t_near)
 
 
 def model_at_dem_times(model_ts: pd.DataFrame, dem_ts: pd.DataFrame) -> pd.DataFrame:

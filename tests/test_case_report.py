@@ -57,3 +57,14 @@ def test_overlay_differences_match_size_classes_by_diameter():
     np.testing.assert_allclose(table["max_abs_diff_y_com"], [0.0, 0.1, 0.2], atol=1e-12)
     assert pairs[0]["worst"] == pytest.approx(0.2) and pairs[0]["diameters"] == [2.0, 1.5, 1.0]
     assert set(table["pair"]) == {"quat-vs-tern"} and set(table["first"]) == {"quat"}
+
+
+def test_restart_state_is_the_nearest_profile_with_its_frame_s_height(tables):
+    from analysis.compare import restart_state
+
+    dem_ts, dem_prof = tables.dem()
+    dem_ts["h"] = 10.0 + 0.01 * dem_ts["t"]
+    state, t = restart_state(dem_ts, dem_prof, 60.0)
+    assert t == 50.0 and set(state["t"]) == {50.0} and len(state) == 24
+    assert set(state["h"]) == {10.5}
+    assert list(state.columns) == ["t", "y", "phi", "v", "f_L", "f_S", "h"]

@@ -6,7 +6,7 @@ import pandas as pd
 
 from continuum import run, write_outputs
 from scene import load_scene
-from analysis.compare import matched_h_min
+from analysis.compare import matched_h_min, restart_state
 
 sys.stderr = open(snakemake.log[0], "w")
 
@@ -20,16 +20,12 @@ if "dem_timeseries" in snakemake.input.keys():
     dem_ts = pd.read_csv(snakemake.input.dem_timeseries)
     h_min = matched_h_min(dem_ts, sc.params["phi_max"])
 if "dem_profiles" in snakemake.input.keys():
-    t0 = float(snakemake.params.restart_time)
-    prof = pd.read_csv(snakemake.input.dem_profiles)
-    times = prof["t"].unique()
-    t_near = times[abs(times - t0).argmin()]
-    state = prof[prof["t"] == t_near].copy()
-    state["h"] = float(dem_ts["h"].iloc[(dem_ts["t"] - t_near).abs().argmin()])  # maps y to xi = y/h
+    state, t_near = restart_state(dem_ts, pd.read_csv(snakemake.input.dem_profiles),
+                                  float(snakemake.params.restart_time))
     state.to_csv(snakemake.output.init, index=False)
     # the binned DEM state holds the scene's material, not exactly its fractions in the model's
     # measure (int f dxi): rescaled to them, and the log says so (scene.read_init_table)
-    sc = sc.with_changes(init={"table": snakemake.output.init, "time": float(t_near), "inventory": "renormalise"})
+    sc = sc.with_changes(init={"table": snakemake.output.init, "time": t_near, "inventory": "renormalise"})
     for note in sc.notes:
         print(f"{sc.name}: {note}", file=sys.stderr)
 result = run(sc, h_min=h_min)
