@@ -41,15 +41,17 @@ def synthetic_run(directory: Path, frames: int, atoms: int, seed: int = 0) -> Pa
     n_base = int(lx * lz)
     species = rng.integers(0, 3, atoms)
     d = diam[species]
+    # the base is frozen, as in a real run (the frame checks refuse a base sphere that moves)
+    base_x, base_y, base_z = rng.random(n_base) * lx, rng.random(n_base) * 0.5, rng.random(n_base) * lz
     steps = []
     for k in range(frames):
         y = 1.0 + rng.random(atoms) * 28.0
         atoms_k = {
             "type": np.concatenate([species + 1, np.full(n_base, 4)]),
             "radius": np.concatenate([0.5 * d, np.full(n_base, 0.5)]),
-            "x": np.concatenate([rng.random(atoms) * lx, rng.random(n_base) * lx]),
-            "y": np.concatenate([y, rng.random(n_base) * 0.5]),
-            "z": np.concatenate([rng.random(atoms) * lz, rng.random(n_base) * lz]),
+            "x": np.concatenate([rng.random(atoms) * lx, base_x]),
+            "y": np.concatenate([y, base_y]),
+            "z": np.concatenate([rng.random(atoms) * lz, base_z]),
             "vx": np.concatenate([0.1 * y + rng.normal(0, 0.1, atoms), np.zeros(n_base)]),
             "vy": np.concatenate([rng.normal(0, 0.1, atoms), np.zeros(n_base)]),
             "vz": np.concatenate([rng.normal(0, 0.1, atoms), np.zeros(n_base)]),

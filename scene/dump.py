@@ -410,6 +410,27 @@ def _tokenize(block: bytes, single_space: bool, usecols: list[int]) -> np.ndarra
     return table.to_numpy(dtype=np.float64)[:, order]
 
 
+def _bad_atom_line(raw: _Raw) -> str | None:
+    """Why the first bad atom line of a frame is bad, naming the atom (its id) and the column:
+    a value that is not a finite number (LAMMPS writes ``nan``, ``inf``), or a short line.
+    Only called once parsing failed, so a slow pass over the lines costs nothing otherwise."""
+    lines = raw.block.decode(errors="replace").splitlines()
+    for k, line in enumerate(lines):
+        words = line.split()
+        atom = f"atom {words[0]}" if words and raw.file_columns[0] == "id" else f"atom line {k + 1}"
+        if len(words) != len(raw.file_columns):
+            return (f"{atom}: atom line {k + 1} of {raw.n_atoms} has {len(words)} values, expected "
+                    f"{len(raw.file_columns)}: incomplete")
+        for column, word in zip(raw.file_columns, words):
+            try:
+                finite = np.isfinite(float(word))
+            except ValueError:
+                finite = False
+            if not finite:
+                return f"{atom}: finite values: {column} = '{word}' is not a finite number: a damaged frame"
+    return None
+
+
 def _parse_one(raw: _Raw, wanted: Sequence[str]) -> np.ndarray:
     """Parse one frame's ATOMS block with checks that name the bad line."""
     if raw.n_atoms == 0:
@@ -418,13 +439,13 @@ def _parse_one(raw: _Raw, wanted: Sequence[str]) -> np.ndarray:
     try:
         data = _tokenize(raw.block, raw.single_space, idx)
     except (pd.errors.ParserError, ValueError) as exc:
-        raw.fail(f"atom lines are not {len(raw.file_columns)} numbers each ({str(exc).strip()})")
+        raw.fail(_bad_atom_line(raw) or f"atom lines are not {len(raw.file_columns)} numbers each ({str(exc).strip()})")
     if data.shape[0] != raw.n_atoms:
         raw.fail(f"expected {raw.n_atoms} atom lines, found {data.shape[0]}: file truncated or frame corrupt")
     bad = ~np.isfinite(data).all(axis=1)
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
-        raw.fail(f"atom line {k + 1} of {raw.n_atoms} is incomplete or not numeric")
+        raw.fail(_bad_atom_line(raw) or f"atom line {k + 1} of {raw.n_atoms} is incomplete or not numeric")
     return data
 
 

@@ -117,3 +117,35 @@ def tables():
     DEM layer of species L, S whose f_L differ by ``df`` and y_com by ``dy``;
     ``tables.write(dir, ts, prof)`` writes them as an output directory."""
     return types.SimpleNamespace(model=_model_tables, dem=_dem_tables, write=_write_tables)
+
+
+# ----------------------------------------------------------------------------------------
+# a real tiny LAMMPS chute, run once per session (deck generator command line, --run)
+# ----------------------------------------------------------------------------------------
+#: a 6 x 6 base, 5 deep ternary chute (~120 flowing spheres + ~35 base) at 30 degrees, from
+#: rest, to t = 2 with frames every 0.5 (tests/test_lammps_runs.py tells why 30 degrees)
+TINY_CHUTE = {"name": "tiny", "theta": 30, "depth": 5, "t_end": 2.0,
+              "species": [{"name": "L", "d": 1.5, "fraction": 1 / 3}, {"name": "M", "d": 1.25, "fraction": 1 / 3},
+                          {"name": "S", "d": 1.0, "fraction": 1 / 3}],
+              "dem": {"small": {"base": [6, 6], "depth": 5, "t_end": 2.0, "start_shear": 0.0},
+                      "sampling": {"dump_interval": 0.5, "restart_interval": 0.5, "thermo_interval": 0.1},
+                      "settle": {"max_time": 40}}}
+
+
+@pytest.fixture(scope="session")
+def tiny_lammps_run(tmp_path_factory):
+    """``scene_file``, ``run`` (its directory) and ``scene`` (at the small variant) of a real
+    LAMMPS run of :data:`TINY_CHUTE`, seed 1, made once per session by ``python -m
+    lammps_inputs SCENE --run`` (in-process). Tests that change it work on a copy."""
+    import yaml
+
+    import scene
+    from lammps_inputs.cli import main as lammps_main
+
+    work = tmp_path_factory.mktemp("tiny-lammps")
+    scene_file = work / "tiny.yaml"
+    scene_file.write_text(yaml.safe_dump(TINY_CHUTE, sort_keys=False))
+    run = work / "run"
+    assert lammps_main([str(scene_file), "--variant", "small", "--seed", "1", "-o", str(run), "--run"]) == 0
+    return types.SimpleNamespace(scene_file=scene_file, run=run,
+                                 scene=scene.load_scene(scene_file).at_variant("small"))

@@ -135,7 +135,7 @@ def test_frame_missing_a_flowing_atom_is_refused(make_dem_run, tmp_path, capsys)
     path = run / "dump" / "flow.3000.gz"
     rewrite_frame(path, keep=lambda fr: np.arange(fr.n_atoms) != 5)      # atom 6 is an L sphere
     err = refused(capsys, [run], tmp_path / "out")
-    assert f"{path}: atoms of type 1: 31 in the frame, 32 in the deck (species L" in err
+    assert f"{path}: timestep 3000, atoms of type 1: 31 in the frame, 32 in the deck (species L" in err
     assert "atom set differs from the deck's" in err
 
 

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+import types
 
 import numpy as np
 import pytest
@@ -62,12 +63,13 @@ def test_head_on_restitution_every_pair_of_a_321_mixture(tmp_path):
 
 
 @pytest.fixture(scope="module")
-def tiny_run(tmp_path_factory):
-    work = tmp_path_factory.mktemp("tiny")
-    sc = tiny_chute(t_end=2.0, restart_interval=0.5)
-    info = li.build_deck(sc, 1, work)
-    res = li.run_deck(work, ranks=1, out=io.StringIO())
-    return sc, info, res, work
+def tiny_run(tiny_lammps_run):
+    """The session's tiny LAMMPS run (conftest: tiny_chute(t_end=2.0, restart_interval=0.5),
+    seed 1, run once): its scene, its deck's step counts (dem.json), the run and its folder."""
+    meta = li.read_meta(tiny_lammps_run.run)
+    info = types.SimpleNamespace(end_step=meta["end_step"], dump_steps=meta["dump"]["interval_steps"])
+    res = types.SimpleNamespace(complete=meta["complete"])
+    return tiny_lammps_run.scene, info, res, tiny_lammps_run.run
 
 
 def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):

@@ -27,7 +27,7 @@ from scene.dump import STRESS_COLUMNS, dump_step, iter_run_frames
 from scene.solids import sphere_volume
 
 from analysis.dem.binning import Bins, slab_pieces
-from analysis.dem.runs import FrameChecker, RunError, RunInfo, check_complete, checked_dump_files
+from analysis.dem.runs import FRAME_CHECK_COLUMNS, FrameChecker, RunError, RunInfo, check_complete, checked_dump_files
 #: components of a stress profile, in this order
 COMPONENTS = ("Pxx", "Pyy", "Pzz", "tau")
 
@@ -132,7 +132,7 @@ def stress_frames(run_dir: str | Path, bin_width: float, t_min: float = 0.0) -> 
     # every file is checked by name; only those from t_min on are read
     files = [p for p in files if info.time(dump_step(p)) >= t_min - 0.5 * info.dt]
     check_frame = FrameChecker(info, files)
-    columns = ("type", "radius", "y", "vx", "vy", "vz", *STRESS_COLUMNS)
+    columns = (*FRAME_CHECK_COLUMNS, *STRESS_COLUMNS)      # the frame checks' and the stress
     bins, out = None, []
     for frame in iter_run_frames(files, columns):
         check_frame(frame)

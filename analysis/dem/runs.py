@@ -5,8 +5,8 @@ The analysis trusts no run blindly (issue #13.3). A run is refused, with a
 reason), when
 
 - ``dem.json`` lacks a field the analysis needs, or does not say ``complete: true``, or the
-  end marker LAMMPS writes (``finished.txt``) is missing (:meth:`RunInfo.read`,
-  :func:`check_complete`);
+  end marker LAMMPS writes (``finished.txt``) is missing, or its log (``log.lammps``) reports
+  an ERROR (:meth:`RunInfo.read`, :func:`check_complete`, :func:`check_log`);
 - it was tilted before its layer settled: ``dem.json`` ``settle.settled`` false (mean kinetic
   energy per flowing sphere above ``dem.settle.ke_per_particle``), or a flowing sphere below the
   base surface (``settle.lowest_flowing_y`` under -0.24 d_s on a d_s base, lower on coarser ones:
@@ -15,8 +15,10 @@ reason), when
 - its frame sequence has a gap or a duplicate: a missing or zero-byte dump, a plain and a
   gzipped dump of one step, a file whose name and frame disagree, a frame off the dump
   interval or beyond the last step (:func:`checked_dump_files`, :func:`check_frame`);
-- a frame's atom set differs from the deck's (atoms per type against ``dem.json``'s species
-  counts and base count: a lost flowing atom; :func:`check_frame`);
+- a frame is impossible (:class:`FrameChecker`, per frame): a non-finite value, an atom id
+  missing or repeated, atoms per type against ``dem.json``'s species counts and base count (a
+  lost flowing atom), a radius other than its type's, a frozen base sphere that moved, a
+  flowing sphere outside the periodic box or far above the bed;
 - the seeds of one case come from different decks, or a deck from another scene than the
   one analysed (:func:`check_same_deck`, :func:`check_scene`).
 
@@ -175,7 +177,25 @@ def check_complete(info: RunInfo) -> None:
         raise RunError(marker, FINISHED_FILE, "garbled (expected 'finished step <N> time <t>')") from None
     if step != info.end_step:
         raise RunError(marker, "step", f"{step}, but the deck's last step is {info.end_step} (dem.json end_step)")
+    check_log(info)
     check_settled(info)
+
+
+#: the log the deck has LAMMPS write in a run directory (``log log.lammps append``)
+LOG_FILE = "log.lammps"
+
+
+def check_log(info: RunInfo) -> None:
+    """Refuse a run whose LAMMPS log reports an ``ERROR``: it is damaged, whatever
+    ``dem.json`` and the end marker say (a run without its log passes)."""
+    log = info.path / LOG_FILE
+    if not log.is_file():
+        return
+    with open(log, errors="replace") as fh:
+        for number, line in enumerate(fh, 1):
+            if line.startswith("ERROR"):
+                raise RunError(log, f"line {number}", f"{line.strip()}: LAMMPS reported an error, so the run is "
+                               f"damaged whatever dem.json and {FINISHED_FILE} say; rerun it")
 
 
 #: a flowing sphere's centre this far (d_s) below where the smallest flowing sphere rests in a
@@ -248,8 +268,34 @@ def checked_dump_files(info: RunInfo) -> list[Path]:
     return [p for _, p in files]
 
 
+#: the per-atom columns :class:`FrameChecker` reads in every frame (a caller reads at least these)
+FRAME_CHECK_COLUMNS = ("id", "type", "radius", "x", "y", "z", "vx", "vy", "vz")
+#: distance (d_s) a frozen base sphere may lie from where it lay in the first frame checked:
+#: the dump's six significant digits, not a motion
+BASE_TOLERANCE = 1e-3
+#: distance (d_s) a flowing sphere's centre may lie outside the periodic box in x and z, or
+#: below its floor: LAMMPS wraps atoms into the box only when it rebuilds its neighbour lists
+BOX_MARGIN = 1.0
+#: a flowing sphere's centre lies at most this many deck heights (the initial box height Ly of
+#: dem.json ``box``, the loose packing before settling) above the base surface: no chute flows or
+#: bounces that high
+ABOVE_BED_HEIGHTS = 3.0
+#: relative tolerance of a radius against its type's d/2 (the dump's six significant digits)
+RADIUS_RTOL = 1e-4
+
+
 class FrameChecker:
-    """Checks each frame of a run as it streams: one frame per file, the file's step, the atom set."""
+    """Checks each frame of a run as it streams: the one owner of "an impossible frame".
+
+    Per frame (read with at least :data:`FRAME_CHECK_COLUMNS`): one frame per file and the
+    file's step; finite values; atom types of the deck, and its count per type; every atom id
+    once, the same ids as the first frame checked; radii equal to their type's d/2; frozen
+    base spheres where they lay in the first frame (within :data:`BASE_TOLERANCE`), inside the
+    base (below its surface by construction); flowing spheres inside the periodic box (within
+    :data:`BOX_MARGIN`) and at most :data:`ABOVE_BED_HEIGHTS` deck heights above the base
+    surface. A refusal (:class:`RunError`) names the file, the frame's time step, the atom and
+    the check.
+    """
 
     def __init__(self, info: RunInfo, files: Sequence[Path]):
         self.info = info
@@ -258,28 +304,132 @@ class FrameChecker:
         self.want = np.zeros(n_types, np.int64)
         self.want[list(info.types)] = info.counts
         self.want[info.base_type] = info.n_base
+        self.known = np.zeros(n_types, bool)
+        self.known[[*info.types, info.base_type]] = True
+        self.radius = np.zeros(n_types)
+        for d, t in zip(info.diameters, info.types):
+            self.radius[t] = 0.5 * d
+        self.radius[info.base_type] = 0.5 * float(info.raw.get("base_d", 1.0))
+        box = info.raw.get("box") or [math.nan] * 3
+        self.lengths = (float(box[0]), float(box[2]))
+        self.height_limit = info.base_surface_y + ABOVE_BED_HEIGHTS * float(box[1])
+        # the first frame checked: its ids, its base spheres (by id) and their positions
+        self.ids: np.ndarray | None = None
+        self.base_ids: np.ndarray | None = None
+        self.base_xyz: np.ndarray | None = None
+        self.first_step: int | None = None
 
     def __call__(self, frame: Frame) -> None:
-        """Raise :class:`RunError` naming the frame's file when the frame is not the deck's."""
+        """Raise :class:`RunError` naming the frame's file, time step and atom when the frame is
+        not one the deck can have written."""
         path = self.pending.pop(frame.source, None)
         if path is None or frame.index != 0:
             raise RunError(frame.source, f"frame {frame.index} (timestep {frame.timestep})",
                            "a second frame in one file (the deck writes one frame per file)")
         if dump_step(path) != frame.timestep:
             raise RunError(path, "TIMESTEP", f"{frame.timestep} but the file name says {dump_step(path)}")
-        typ = frame["type"].astype(np.int64)
-        have = np.bincount(typ[(typ >= 0) & (typ < self.want.size)], minlength=self.want.size)
-        known = np.zeros(self.want.size, bool)
-        known[[*self.info.types, self.info.base_type]] = True
-        bad = sorted(set(typ[(typ < 0) | (typ >= self.want.size)].tolist()) | set(np.flatnonzero((have > 0) & ~known).tolist()))
-        if bad:
-            raise RunError(path, "type", f"atom types {[int(b) for b in bad]} are neither a species nor the base "
-                           f"in {self.info.meta_path}")
+        step, info = frame.timestep, self.info
+
+        def refuse(atom, check: str, reason: str):
+            raise RunError(path, f"timestep {step}, atom {atom}", f"{check}: {reason}")
+
+        data = np.column_stack([frame[c] for c in FRAME_CHECK_COLUMNS])
+        bad = ~np.isfinite(data)
+        if bad.any():
+            row, col = (int(k) for k in np.argwhere(bad)[0])
+            atom = int(data[row, 0]) if np.isfinite(data[row, 0]) else f"in row {row + 1}"
+            refuse(atom, "finite values", f"{FRAME_CHECK_COLUMNS[col]} = {data[row, col]} "
+                   f"({int(bad.any(axis=1).sum())} atom(s) with a non-finite value): a damaged frame")
+        ids_raw, typ_raw = frame["id"], frame["type"]
+        typ = typ_raw.astype(np.int64)
+        unknown = (typ != typ_raw) | (typ < 0) | (typ >= self.want.size)
+        unknown[~unknown] = ~self.known[typ[~unknown]]
+        if unknown.any():
+            k = int(np.flatnonzero(unknown)[0])
+            types = sorted({int(t) if t == int(t) else float(t) for t in typ_raw[unknown]})
+            raise RunError(path, f"timestep {step}, atom {int(ids_raw[k])}",
+                           f"atom types {types} are neither a species nor the base in {info.meta_path}")
+        have = np.bincount(typ, minlength=self.want.size)
         if not np.array_equal(have, self.want):
             t = int(np.flatnonzero(have != self.want)[0])
-            what = "base" if t == self.info.base_type else f"species {self.info.species[self.info.types.index(t)]}"
-            raise RunError(path, f"atoms of type {t}", f"{have[t]} in the frame, {self.want[t]} in the deck "
-                           f"({what}, {self.info.meta_path}): the atom set differs from the deck's")
+            what = "base" if t == info.base_type else f"species {info.species[info.types.index(t)]}"
+            raise RunError(path, f"timestep {step}, atoms of type {t}", f"{have[t]} in the frame, {self.want[t]} in "
+                           f"the deck ({what}, {info.meta_path}): the atom set differs from the deck's")
+        ids = ids_raw.astype(np.int64)
+        if np.any(ids != ids_raw) or np.any(ids < 1):
+            k = int(np.flatnonzero((ids != ids_raw) | (ids < 1))[0])
+            refuse(ids_raw[k], "atom ids", "not a positive whole number: a damaged frame")
+        order = np.argsort(ids, kind="stable")
+        sorted_ids = ids[order]
+        repeated = np.flatnonzero(sorted_ids[1:] == sorted_ids[:-1])
+        if repeated.size:
+            atom = int(sorted_ids[repeated[0]])
+            refuse(atom, "every atom id once", f"id {atom} appears {int(np.sum(ids == atom))} times in the frame")
+        if self.ids is None:
+            self.ids, self.first_step = sorted_ids, step
+        elif not np.array_equal(sorted_ids, self.ids):
+            lost = np.setdiff1d(self.ids, sorted_ids)
+            atom = int(lost[0]) if lost.size else int(np.setdiff1d(sorted_ids, self.ids)[0])
+            refuse(atom, "every atom id once", ("missing" if lost.size else "new") + " in this frame, against the "
+                   f"frame at timestep {self.first_step}: another atom took its place")
+        radius = frame["radius"]
+        off = np.abs(radius - self.radius[typ]) > RADIUS_RTOL * self.radius[typ]
+        if off.any():
+            k = int(np.flatnonzero(off)[0])
+            what = "the base" if typ[k] == info.base_type else f"species {info.species[info.types.index(typ[k])]}"
+            refuse(int(ids[k]), "radius", f"{radius[k]:g}, but type {typ[k]} ({what}) has radius "
+                   f"{self.radius[typ[k]]:g} (dem.json): a damaged frame")
+        self._check_positions(frame, ids, typ, refuse)
+
+    def _check_positions(self, frame: Frame, ids: np.ndarray, typ: np.ndarray, refuse) -> None:
+        """Frozen base spheres where they lay; flowing spheres inside the box and near the bed."""
+        info = self.info
+        xyz = np.column_stack([frame["x"], frame["y"], frame["z"]])
+        for axis, name in ((0, "x"), (2, "z")):
+            length = self.lengths[0 if axis == 0 else 1]
+            if abs(frame.lengths[axis] - length) > 1e-6 * max(1.0, length):
+                raise RunError(frame.source, f"timestep {frame.timestep}, box",
+                               f"{name} length {frame.lengths[axis]:g}, the deck's {length:g} (dem.json box): "
+                               "not this run's frame")
+        base = typ == info.base_type
+        order = np.argsort(ids[base], kind="stable")
+        base_ids, base_xyz = ids[base][order], xyz[base][order]
+        if self.base_xyz is None:
+            top = float(info.raw.get("base_d", 1.0)) * 0.5 + info.base_surface_y
+            high = np.flatnonzero(base_xyz[:, 1] > top + BASE_TOLERANCE)
+            if high.size:
+                k = int(high[0])
+                refuse(int(base_ids[k]), "frozen base", f"y = {base_xyz[k, 1]:g}, above the base (surface "
+                       f"{info.base_surface_y:g} + half a base diameter): a damaged frame")
+            self.base_ids, self.base_xyz = base_ids, base_xyz
+        else:
+            moved = np.linalg.norm(base_xyz - self.base_xyz, axis=1)
+            far = np.flatnonzero(moved > BASE_TOLERANCE)
+            if far.size:
+                k = int(far[np.argmax(moved[far])])
+                refuse(int(base_ids[k]), "frozen base", f"moved {moved[k]:.3g} d_s from where it lay at timestep "
+                       f"{self.first_step} ({np.array2string(self.base_xyz[k], precision=4, separator=', ')} -> "
+                       f"{np.array2string(base_xyz[k], precision=4, separator=', ')}): a damaged frame")
+        flowing = ~base
+        fx = xyz[flowing]
+        lo, hi = frame.box[:, 0], frame.box[:, 1]
+        for axis, name in ((0, "x"), (2, "z")):
+            out = np.flatnonzero((fx[:, axis] < lo[axis] - BOX_MARGIN) | (fx[:, axis] > hi[axis] + BOX_MARGIN))
+            if out.size:
+                k = int(out[0])
+                refuse(int(ids[flowing][k]), "inside the periodic box", f"{name} = {fx[k, axis]:g} outside "
+                       f"[{lo[axis]:g}, {hi[axis]:g}] by more than {BOX_MARGIN:g} d_s: a damaged frame")
+        below = np.flatnonzero(fx[:, 1] < lo[1] - BOX_MARGIN)
+        if below.size:
+            k = int(below[0])
+            refuse(int(ids[flowing][k]), "inside the periodic box", f"y = {fx[k, 1]:g} below the floor of the box "
+                   f"({lo[1]:g}): a damaged frame")
+        above = np.flatnonzero(fx[:, 1] > self.height_limit)
+        if above.size:
+            k = int(above[np.argmax(fx[above, 1])])
+            refuse(int(ids[flowing][k]), "above the bed", f"y = {fx[k, 1]:g}, {fx[k, 1] - info.base_surface_y:.4g} "
+                   f"d_s above the base surface, more than {ABOVE_BED_HEIGHTS:g} deck heights "
+                   f"({self.height_limit - info.base_surface_y:.4g} d_s, dem.json box): a damaged frame")
 
     def finish(self) -> None:
         """Refuse files that gave no frame (a dump holding only whitespace)."""

@@ -46,13 +46,9 @@ from scene.solids import solid_depth, sphere_volume
 
 from . import observables as obs
 from .binning import Bins, slab_volumes, window_frames
-from .runs import (ExpectedDeck, FrameChecker, RunError, RunInfo, check_complete, check_same_deck, check_scene,
+from .runs import (FRAME_CHECK_COLUMNS, ExpectedDeck, FrameChecker, RunError, RunInfo, check_complete, check_same_deck, check_scene,
                    checked_dump_files)
 from .spanwise import SpanAccumulator, SpanwiseSpec
-
-#: Columns read from the dumps for depth profiles (z for spanwise fields, x for snapshots).
-PROFILE_COLUMNS = ("type", "y", "vx")
-
 
 @dataclasses.dataclass
 class RunBins:
@@ -116,35 +112,13 @@ def bin_run(run_dir: str | Path, bin_width: float, species: Sequence[str] | None
     bins = area = lz = None
     acc = None
     n_s = len(order)
-    # Radii: the first file is read with its radius column and checked against dem.json's
-    # diameters; if every flowing sphere has its species' d/2 the other files are read
-    # without it (a third less parsing), else radii are read from every frame.
-    r_lut = np.zeros(lut.size)
-    for name, t in zip(info.species, info.types):
-        r_lut[t] = 0.5 * info.diameters[info.species.index(name)]
-    extra = ("z",) if spanwise is not None else ()
-    with_radius = (*PROFILE_COLUMNS, "radius", *extra)
-    read_radius = None
-
-    def frames():
-        nonlocal read_radius
-        yield from iter_run_frames(files[:1], with_radius)
-        rest = files[1:]
-        if rest:
-            yield from iter_run_frames(rest, with_radius if read_radius else (*PROFILE_COLUMNS, *extra))
-
-    for frame in frames():
+    # every frame is read whole: the frame checks need ids, radii and positions (FrameChecker)
+    for frame in iter_run_frames(files, FRAME_CHECK_COLUMNS):
         check_frame(frame)
         t = float(info.time(frame.timestep))
         typ = frame["type"].astype(np.int64)
         group = lut[typ]
-        if "radius" in frame.columns:
-            r = frame["radius"]
-            if read_radius is None:
-                flowing = group >= 0
-                read_radius = not np.allclose(r[flowing], r_lut[typ[flowing]], rtol=1e-5, atol=0)
-        else:
-            r = r_lut[typ]
+        r = frame["radius"]
         y = frame["y"] - info.base_surface_y
         vx = frame["vx"]
         if bins is None:
