@@ -153,12 +153,17 @@ def matched_h_min(dem_ts: pd.DataFrame, phi_max: float) -> float:
     return depth_at_rest(float(dem_ts["solid_depth"].iloc[0]), phi_max)
 
 
+def nearest_time(table: pd.DataFrame, t: float) -> float:
+    """The time of ``table`` (its ``t`` column, e.g. a profile table's) nearest ``t``."""
+    times = table["t"].unique()
+    return times[np.argmin(np.abs(times - t))]
+
+
 def restart_state(dem_ts: pd.DataFrame, dem_prof: pd.DataFrame, t0: float) -> tuple[pd.DataFrame, float]:
     """The DEM's binned state at its profile time nearest ``t0``, as an initial table of the
     model (:mod:`scene.init_table`): the profiles there with the layer height ``h`` of the DEM
     frame nearest that time (it maps ``y`` to ``xi = y/h``). Returns the table and its time."""
-    times = dem_prof["t"].unique()
-    t_near = times[abs(times - t0).argmin()]
+    t_near = nearest_time(dem_prof, t0)
     state = dem_prof[dem_prof["t"] == t_near].copy()
     state["h"] = float(dem_ts["h"].iloc[(dem_ts["t"] - t_near).abs().argmin()])
     return state, float(t_near)

@@ -22,6 +22,9 @@ import pandas as pd  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 from matplotlib.colors import LinearSegmentedColormap  # noqa: E402
 
+from analysis.compare import nearest_time  # noqa: E402
+from continuum.closures import net_upward_force  # noqa: E402  (the model's closure, not a copy of it)
+
 LARGE, SMALL = "#1f4fbf", "#4d8c00"
 MIDDLE = ("#d62728", "#8e44ad", "#ff7f0e", "#8c564b", "#17becf")
 BASE = "black"
@@ -100,8 +103,7 @@ def _times(table: pd.DataFrame | None) -> list[float]:
 
 def _pick(table: pd.DataFrame, t: float, exact: bool = False) -> pd.DataFrame:
     """Rows of the time nearest ``t`` (``exact``: only if that time is ``t``; else empty)."""
-    times = table["t"].unique()
-    tk = times[np.argmin(np.abs(times - t))]
+    tk = nearest_time(table, t)
     if exact and not np.isclose(tk, t, rtol=1e-6, atol=1e-9):
         return table.iloc[:0]
     return table[np.isclose(table["t"], tk)].sort_values("y")
@@ -306,8 +308,6 @@ def alpha_map(diameters: Sequence[float], phi: float, params: Mapping[str, float
     ``f_L`` is the fraction of the largest species, ``f_S`` of the smallest, the third is
     ``1 - f_L - f_S``. Uses ``continuum.closures.net_upward_force``.
     """
-    from continuum.closures import net_upward_force  # the model's closure, not a copy of it
-
     if len(diameters) != 3:
         raise ValueError(f"the alpha map is for ternary mixtures, got {len(diameters)} species")
     large, small = int(np.argmax(diameters)), int(np.argmin(diameters))

@@ -104,12 +104,16 @@ def _within(module: str, prefix: str) -> bool:
     return module == prefix or module.startswith(prefix + ".")
 
 
-def test_graph_sees_function_level_imports():
+def test_graph_sees_module_and_function_level_imports(tmp_path):
+    source = tmp_path / "probe.py"
+    source.write_text("from scene import errors\nimport continuum.closures as cl\n\n"
+                      "def late():\n    from analysis.dem.tables import bin_run\n    from .compare import rms\n")
+    modules = {"scene", "scene.errors", "continuum", "continuum.closures", "analysis", "analysis.compare",
+               "analysis.dem", "analysis.dem.tables", "analysis.probe"}
+    found = _imports("analysis.probe", source, dict.fromkeys(modules, source))
+    assert found == {"scene.errors", "continuum.closures", "analysis.dem.tables", "analysis.compare"}
     graph = import_graph()
-    # analysis.figures imports the closure inside alpha_map, lammps_inputs.cli the shear deck
-    # inside a function: both are edges of the graph
-    assert "continuum.closures" in graph["analysis.figures"]
-    assert "lammps_inputs.shear_deck" in graph["lammps_inputs.cli"]
+    assert "scene.errors" in graph["scene.case"] and "continuum.closures" in graph["analysis.calibration.shear"]
     assert len(graph) >= 50
 
 

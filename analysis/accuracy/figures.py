@@ -12,10 +12,9 @@ import numpy as np
 import pandas as pd
 from matplotlib.ticker import NullFormatter
 
-from analysis.compare import model_at_dem
 from analysis.figures import LABEL_T, LABEL_V, LINESTYLES, MARKERS, plt, species_colours
 
-from .terms import base_slip
+from .study import slip_of_run
 
 LABEL_WALL = "wall time / s"
 LABEL_ERR_YCOM = r"max$_{t,i}\,|y_{com,i} - y_{com,i}^{ref}|\,/\,d_s$"
@@ -127,12 +126,9 @@ def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
     """
     fig, (ax_s, ax_v) = plt.subplots(1, 2, figsize=(11, 4.2))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k, (label, ((dem_ts, dem_prof), (model_ts, model_prof))) in enumerate(runs.items()):
+    for k, (label, (dem, model)) in enumerate(runs.items()):
         c = colours[k % len(colours)]
-        dem_ts = dem_ts[dem_ts["t"] <= t_max + 1e-9]
-        dem_prof = dem_prof[dem_prof["t"] <= t_max + 1e-9]
-        at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
-        slip = base_slip(dem_prof, dem_ts, prof_at)
+        dem_ts, at, slip = slip_of_run(dem, model, t_max)
         ax_s.plot(slip["t"], slip["slip_fraction"], "o", color=c, ms=4, label=f"DEM, {label}")
         ax_s.plot(slip["t"], slip["model_fraction"], "-", color=c, label=f"model (no slip), {label}")
         ax_v.plot(dem_ts["t"], dem_ts["v_avg"], "o", color=c, ms=3, label=f"DEM, {label}")

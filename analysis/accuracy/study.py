@@ -229,11 +229,8 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
     ``((dem_ts, dem_prof), (model_ts, model_prof))``."""
     t_common = min(min(d[0]["t"].max(), m[0]["t"].max()) for d, m in tables.values())
     rows = []
-    for label, ((dem_ts, dem_prof), (model_ts, model_prof)) in tables.items():
-        dem_ts = dem_ts[dem_ts["t"] <= t_common + 1e-9]
-        dem_prof = dem_prof[dem_prof["t"] <= t_common + 1e-9]
-        at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
-        slip = base_slip(dem_prof, dem_ts, prof_at)
+    for label, (dem_tables, model_tables) in tables.items():
+        dem_ts, at, slip = slip_of_run(dem_tables, model_tables, t_common)
         dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[at["t"].round(9)]
         row = {"label": label, "base_d": float(bases[label]["d"]), "base_layers": float(bases[label]["layers"]),
                "t_compared": float(t_common),
@@ -246,6 +243,17 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
             row[f"ycom_rms_{c[6:]}"] = rms(at[c].to_numpy() - dem[c].to_numpy())
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def slip_of_run(dem: tuple[pd.DataFrame, pd.DataFrame], model: tuple[pd.DataFrame, pd.DataFrame],
+                t_max: float) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """A run up to ``t_max``: the DEM's timeseries, the model at its times and the slip at its
+    base (:func:`analysis.accuracy.terms.base_slip`), from ``(timeseries, profiles)`` of both."""
+    (dem_ts, dem_prof), (model_ts, model_prof) = dem, model
+    dem_ts = dem_ts[dem_ts["t"] <= t_max + 1e-9]
+    dem_prof = dem_prof[dem_prof["t"] <= t_max + 1e-9]
+    at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
+    return dem_ts, at, base_slip(dem_prof, dem_ts, prof_at)
 
 
 def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t_min: float = 0.0) -> pd.DataFrame:

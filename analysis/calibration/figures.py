@@ -9,6 +9,7 @@ import pandas as pd
 
 from continuum.closures import mu_of_I, phi_of_I
 
+from analysis.compare import nearest_time
 from analysis.figures import plt, species_colours
 
 
@@ -119,12 +120,10 @@ def phi_composition_figure(names: Sequence[str], diameters: Sequence[float], dem
     for k, (label, (ts, prof)) in enumerate(models.items()):
         for n in names:
             ax1.plot(ts["t"], ts[f"y_com_{n}"], styles[k % 3], color=colours[n], label=label if n == names[0] else None)
-        times = prof["t"].unique()
-        tp = times[abs(times - t_profile).argmin()]
+        tp = nearest_time(prof, t_profile)
         p = prof[prof["t"] == tp]
         ax2.plot(p["phi"], p["y"], styles[k % 3], color="k", label=f"{label} (t = {tp:g})")
-    times = dem_prof["t"].unique()
-    tp = times[abs(times - t_profile).argmin()]
+    tp = nearest_time(dem_prof, t_profile)
     p = dem_prof[dem_prof["t"] == tp]
     ax2.plot(p["phi"], p["y"], "o", ms=3, color="0.4", label=f"DEM (t = {tp:g})")
     ax1.set_xlabel("t")
