@@ -92,13 +92,35 @@ def _read(directory, name):
     if directory is None:
         return None
     path = Path(directory) / name
+    if path.is_dir():
+        from scene import SceneError
+
+        raise SceneError(str(path), name, "is a folder, not a table")
     return pd.read_csv(path) if path.is_file() else None
+
+
+def _refuse_idle_figure_options(args, sc) -> None:
+    """Refuse a figure option for a figure this call does not draw: it would do nothing."""
+    from scene import COMMAND_LINE, SceneError
+
+    if not args.run:
+        for option, value in (("--snapshot-times", args.snapshot_times), ("--slice-width", args.slice_width)):
+            if value:
+                raise SceneError(COMMAND_LINE, option, "sets the snapshots of a DEM run, and no --run is given: it "
+                                 "would have no effect")
+    if args.model_dashed and not (args.dem or args.model):
+        raise SceneError(COMMAND_LINE, "--model-dashed", "is drawn in the y_com figure of --dem or --model, and "
+                         "neither is given: it would have no effect")
+    if sc is not None and sc.kind != "chute":
+        raise SceneError(COMMAND_LINE, "--scene", f"{sc.name} is a {sc.kind} case: it has none of these figures "
+                         "(profiles, y_com, v_avg, snapshots of a chute)")
 
 
 def cmd_figures(args) -> int:
     from . import figures as fg
 
     sc = _scene(args)
+    _refuse_idle_figure_options(args, sc)
     dem_dir = Path(args.dem) if args.dem else None
     species, diameters = _species(dem_dir, sc)
     out = Path(args.output)

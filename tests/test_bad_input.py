@@ -633,11 +633,131 @@ def test_deck_generator_refuses_unusable_output_paths_and_reads_2e4(tmp_path, ca
     assert json.loads((out / "manifest.json").read_text())["kind"] == "dem-deck"
 
 
+# -- output folders: only a previous output of the same kind is replaced -------------------------
+def _user_folder(tmp_path):
+    """A user's folder of notes (no manifest)."""
+    folder = tmp_path / "notes"
+    folder.mkdir()
+    (folder / "notes.txt").write_text("my notes")
+    return folder
+
+
+def _model_output(tmp_path):
+    """A previous model run, and a user's file put beside it."""
+    folder = sentinel_output(tmp_path, "model", "modelrun")
+    (folder / "notes.txt").write_text("my notes")
+    return folder
+
+
+def _deck_output(tmp_path):
+    return sentinel_output(tmp_path, "dem-deck", "deck")
+
+
+def _cwd(tmp_path):
+    return Path(".")
+
+
+def _parent_of_cwd(tmp_path):
+    return Path("..")
+
+
+def _scene_folder(tmp_path):
+    return tmp_path / "input"
+
+
+#: (id, command, the output folder (made from tmp_path; tmp_path/input/scene.yaml is the
+#: command's input, tmp_path/cwd the current directory), words of the reason)
+OUTPUT_CASES = [
+    ("model-over-its-scene", "continuum", _scene_folder, "holds the command's input"),
+    ("model-over-a-user-folder", "continuum", _user_folder, "holds notes.txt and no manifest.json"),
+    ("model-beside-a-user-file", "continuum", _model_output, "holds notes.txt beside its previous output"),
+    ("model-over-a-deck", "continuum", _deck_output, "holds a DEM deck (python -m lammps_inputs) (manifest.json), "
+     "not a model run"),
+    ("model-over-the-cwd", "continuum", _cwd, "'.' is the current directory"),
+    ("model-over-a-parent-of-the-cwd", "continuum", _parent_of_cwd, "'..' holds the current directory"),
+    ("deck-over-its-scene", "lammps", _scene_folder, "holds the command's input"),
+    ("deck-over-a-user-folder", "lammps", _user_folder, "holds notes.txt and no manifest.json"),
+    ("deck-over-a-model-run", "lammps", _model_output, "holds a model run (python -m continuum)"),
+    ("deck-over-the-cwd", "lammps", _cwd, "'.' is the current directory"),
+    ("summary-over-a-user-folder", "summary", _user_folder, "holds notes.txt and no manifest.json"),
+    ("summary-over-a-model-run", "summary", _model_output, "holds a model run (python -m continuum)"),
+    ("compare-over-the-cwd", "compare", _cwd, "'.' is the current directory"),
+]
+
+
+def _snapshot(folder: Path) -> dict:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.mark.parametrize("name, command, output, words", OUTPUT_CASES, ids=[c[0] for c in OUTPUT_CASES])
+def test_an_output_folder_that_holds_what_the_command_did_not_write_is_refused(tmp_path, capsys, monkeypatch, name,
+                                                                             command, output, words):
+    (tmp_path / "cwd").mkdir()
+    monkeypatch.chdir(tmp_path / "cwd")
+    (tmp_path / "input").mkdir()
+    path = write_scene_file(tmp_path / "input", DEM, {})
+    (tmp_path / "compare").mkdir()
+    (tmp_path / "compare" / "summary.csv").write_text("scene,rms_f_L\nd,0.05\n")
+    out = output(tmp_path)
+    before = _snapshot(tmp_path)
+    argv = {"continuum": [str(path), "-o", str(out)], "lammps": [str(path), "-o", str(out)],
+            "summary": ["summary", str(tmp_path / "compare"), "-o", str(out)],
+            "compare": ["compare", "--model", str(tmp_path / "m"), "--dem", str(tmp_path / "d"), "-o", str(out)]}[command]
+    entry = {"continuum": continuum_main, "lammps": lammps_main}.get(command, analysis_main)
+    assert_refused(entry(argv), capsys, "<command line>", "-o", words)
+    assert _snapshot(tmp_path) == before            # every file as it was, nothing added
+    assert [p.name for p in tmp_path.rglob(".*tmp-*")] == []
+
+
+def test_the_deck_generator_never_writes_over_a_finished_run_and_resumes_it(tiny_lammps_run, tmp_path, capsys):
+    """A finished DEM run (hours of LAMMPS) is refused as an output folder, with or without
+    --run under another seed; --run with its own scene and seed resumes it: nothing rewritten."""
+    import shutil
+
+    run = tmp_path / "run"
+    shutil.copytree(tiny_lammps_run.run, run)
+    before = _snapshot(run)
+    scene_file = str(tiny_lammps_run.scene_file)
+    for extra in ([], ["--run", "--seed", "2"], ["--set", "dem.small.t_end=1.5", "--run"]):
+        rc = lammps_main([scene_file, "--variant", "small", "-o", str(run), *extra])
+        assert_refused(rc, capsys, "<command line>", "-o", "holds a finished DEM run (dem.json complete: true); a "
+                       "deck is never written over a run")
+        assert _snapshot(run) == before
+    assert lammps_main([scene_file, "--variant", "small", "--seed", "1", "-o", str(run), "--run"]) == 0
+    assert f"{run} complete" in capsys.readouterr().out
+    assert _snapshot(run) == before
+    # a run that started and was killed (no dem.json complete) is refused as well
+    meta = json.loads((run / "dem.json").read_text())
+    (run / "dem.json").write_text(json.dumps({**meta, "complete": False}))
+    assert_refused(lammps_main([scene_file, "--variant", "small", "--seed", "2", "-o", str(run)]), capsys,
+                   "<command line>", "-o", "holds a started DEM run (its log, frames or restarts)")
+
+
+def test_set_on_a_small_variant_key_reaches_the_deck(tmp_path, capsys):
+    """--set dem.small.t_end=12 sets the duration of the small deck (it was applied after the
+    variant was resolved, and the deck kept the variant's t_end)."""
+    path = write_scene_file(tmp_path, DEM, {})
+    assert lammps_main([str(path), "-o", str(tmp_path / "deck"), "--set", "dem.small.t_end=12"]) == 0
+    meta = json.loads((tmp_path / "deck" / "dem.json").read_text())
+    assert meta["t_end"] == 12 and meta["end_step"] == round(12 / meta["dt"])
+    assert lammps_main([str(path), "-o", str(tmp_path / "deck20")]) == 0      # the scene's own: 20
+    meta20 = json.loads((tmp_path / "deck20" / "dem.json").read_text())
+    assert meta20["t_end"] == 20 and meta20["end_step"] == round(20 / meta20["dt"]) and meta20["dt"] == meta["dt"]
+    # the model at the small variant takes it too
+    assert continuum_main([str(path), "-o", str(tmp_path / "model"), "--variant", "small",
+                           "--set", "dem.small.t_end=12"]) == 0
+    assert json.loads((tmp_path / "model" / "run.json").read_text())["t_end"] == 12
+
+
 # -- the analysis command line (its top-level wrapper and output checks) --------------------------
 def test_analysis_refuses_bad_input(tmp_path, capsys):
     scene_file = write_scene_file(tmp_path, MODEL, {"theta": "steep"})
     (tmp_path / "b").mkdir()
     binary = write_scene_file(tmp_path / "b", MODEL, {})
+    (tmp_path / "sh").mkdir()
+    shear = write_scene_file(tmp_path / "sh", SHEAR, {})
+    folder_tables = tmp_path / "tables"
+    (folder_tables / "timeseries.csv").mkdir(parents=True)
     afile = tmp_path / "afile"
     afile.write_text("x")
     model_dir = tmp_path / "model"
@@ -675,6 +795,18 @@ def test_analysis_refuses_bad_input(tmp_path, capsys):
         (["dem", str(tmp_path / "norun")], "<command line>", "python -m analysis dem",
          "the following arguments are required: -o/--output"),
         (["figures", "-o", str(outs["figures"])], None, None, "give --scene or a DEM directory"),
+        # a figure option for a figure the call does not draw
+        (["figures", "--dem", str(model_dir), "--snapshot-times", "0", "5", "-o", str(outs["figures"])],
+         "<command line>", "--snapshot-times", "sets the snapshots of a DEM run, and no --run is given"),
+        (["figures", "--dem", str(model_dir), "--slice-width", "2", "-o", str(outs["figures"])],
+         "<command line>", "--slice-width", "no --run is given: it would have no effect"),
+        (["figures", "--scene", str(binary), "--model-dashed", str(model_dir), "-o", str(outs["figures"])],
+         "<command line>", "--model-dashed", "is drawn in the y_com figure of --dem or --model"),
+        (["figures", "--scene", str(shear), "--dem", str(model_dir), "-o", str(outs["figures"])],
+         "<command line>", "--scene", "s is a shear case: it has none of these figures"),
+        # a folder where a table goes
+        (["figures", "--scene", str(binary), "--dem", str(folder_tables), "-o", str(outs["figures"])],
+         str(folder_tables / "timeseries.csv"), "timeseries.csv", "is a folder, not a table"),
     ]
     for argv, origin, field, words in cases:
         rc = analysis_main(argv)
