@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 import time
 from typing import Sequence
 
@@ -220,3 +221,26 @@ def run_case(scene, grid: Grid | None = None) -> dict:
             "sum_f_error": s["sum_f_error"], "inventory_error": s["inventory_error"],
             "f_min": s["f_min"], "f_max": s["f_max"],
             "y_com_end": [float(y) for y in r.y_com()[-1]], "h_end": float(r.h[-1])}
+
+
+def run_suite(scenes) -> tuple[list[dict], pd.DataFrame]:
+    """Every case of a stiff/extreme suite at its own grid and t_end (:func:`run_case`, with the
+    scene's ``description``), and the table of them: one row per case, each species' bounds
+    of ``f`` and the message last."""
+    rows = []
+    for sc in scenes:
+        out = run_case(sc)
+        out["description"] = sc.data["description"]
+        rows.append(out)
+        print(f"{out['case']}: {out['outcome']} in {out['wall_time_s']:.2f} s {out['message']}", file=sys.stderr)
+    flat = []
+    for r in rows:
+        row = {k: r.get(k) for k in ("case", "outcome", "cells", "steps", "rhs_evaluations", "wall_time_s",
+                                     "sum_f_error", "inventory_error", "t_reached")}
+        for name, lo, hi in zip(r["species"], r.get("f_min", []), r.get("f_max", [])):
+            row[f"f_min_{name}"], row[f"f_max_{name}"] = lo, hi
+        row["message"] = r["message"]
+        flat.append(row)
+    table = pd.DataFrame(flat)
+    table = table[[c for c in table.columns if c != "message"] + ["message"]]     # species bounds before the message
+    return rows, table

@@ -3,6 +3,7 @@ captions and its five figures, from known tables and a synthetic run."""
 
 import json
 
+import numpy as np
 import pytest
 
 from analysis.case_report import compare_case
@@ -40,7 +41,6 @@ def test_compare_case_gives_the_facts_and_figures(tables, make_dem_run, run_scen
 def test_overlay_differences_match_size_classes_by_diameter():
     """A quaternary whose medium species (Ma, Mb) share one size against the ternary: the class
     Ma+Mb (inventory-weighted) is compared with M and named M."""
-    import numpy as np
     import pandas as pd
 
     from analysis.compare import overlay_differences
@@ -68,3 +68,23 @@ def test_restart_state_is_the_nearest_profile_with_its_frame_s_height(tables):
     assert t == 50.0 and set(state["t"]) == {50.0} and len(state) == 24
     assert set(state["h"]) == {10.5}
     assert list(state.columns) == ["t", "y", "phi", "v", "f_L", "f_S", "h"]
+
+
+def test_compare_phi_composition_tables_both_models_and_the_gap(tables, run_scene_file, tmp_path):
+    from analysis.calibration.phi_composition import compare_phi_composition
+
+    sc = load_scene(run_scene_file)
+    paper = tables.write(tmp_path / "model", *tables.model())
+    ts, prof = tables.model()
+    ts["y_com_L"] += 0.1                          # the option's model nearer the DEM (0.2 above)
+    ts["y_com_S"] -= 0.1
+    option = tables.write(tmp_path / "model_phicomp", ts, prof)
+    dem = tables.write(tmp_path / "dem", *tables.dem())
+    result = compare_phi_composition(sc, "tiny", paper, option, dem, tmp_path / "out")
+    assert result.table["model"].tolist() == ["phi_max (paper)", "phi_max(f)"]
+    assert result.table["chi_phi"].tolist() == [sc.params["chi_phi"]] * 2
+    np.testing.assert_allclose(result.table["ycom_max_L"], [0.2, 0.1])
+    gap = result.gap.set_index("measure")
+    assert gap.loc["ycom_rms_L", "ratio"] == pytest.approx(0.5)
+    assert (tmp_path / "out" / "model" / "errors.json").is_file()
+    assert (tmp_path / "out" / "model_phicomp" / "errors.json").is_file()
