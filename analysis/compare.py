@@ -251,7 +251,7 @@ def flow_state(timeseries: pd.DataFrame, v_arrest: float | None = None, last_fra
     workflow config): a layer below its flow threshold, which no flowing model matches;
     else ``"flowing"``."""
     if v_arrest is None:
-        from analysis.calibration.rheology import calibration_default
+        from analysis.calibration.settings import calibration_default
 
         v_arrest = float(calibration_default("v_arrest"))
     t = timeseries["t"].to_numpy()

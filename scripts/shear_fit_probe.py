@@ -25,6 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from analysis.calibration import rheology as cal  # noqa: E402
+from analysis.calibration.bulk import plain_json  # noqa: E402
+from analysis.calibration.settings import Settings  # noqa: E402
 from analysis.calibration.figures import joint_rheology_figure, mixture_figure  # noqa: E402
 from analysis.figures import save  # noqa: E402
 from analysis.calibration.shear import analyse_shear_run, mixture_deviation  # noqa: E402
@@ -41,7 +43,7 @@ def scene_of(run_dir: Path):
     raise SystemExit(f"{run_dir}: no shear scene named {name}")
 
 
-def shear_cases(run_dirs: list[Path], settings: cal.Settings):
+def shear_cases(run_dirs: list[Path], settings: Settings):
     """One (summary, profiles) per scene, its run directories pooled as seeds."""
     by_scene: dict[str, list[Path]] = {}
     for d in run_dirs:
@@ -76,12 +78,12 @@ def main(argv=None) -> int:
     ap.add_argument("--mu-I-max", type=float, default=0.5, help="fit mu(I) to I <= this (the config's default)")
     ap.add_argument("-o", "--out", type=Path, required=True)
     args = ap.parse_args(argv)
-    settings = cal.Settings()
+    settings = Settings()
     args.out.mkdir(parents=True, exist_ok=True)
     shear = shear_cases(args.shear, settings)
     chutes = committed_chutes(args.chutes)
     res = cal.calibrate_rheology(chutes, 4, shear, args.mu_I_max)
-    (args.out / "rheology.json").write_text(json.dumps(cal._plain(res), indent=1))
+    (args.out / "rheology.json").write_text(json.dumps(plain_json(res), indent=1))
     rows = [{k: s.get(k) for k in ("case", "state", "target_I", "I", "mu", "phi", "P_over_sigma_yy", "n_bulk_bins")}
             | {f"point_{k}": v for k, v in s.get("point", {}).items() if k != "seed_values"}
             | {f"wall_{k}": v for k, v in s.get("wall", {}).items()}
@@ -103,7 +105,7 @@ def main(argv=None) -> int:
     if mixtures:
         table, summary = mixture_deviation(mixtures, res["mu_of_I"], res["phi_of_I"])
         table.to_csv(args.out / "shear_mixtures.csv", index=False)
-        (args.out / "shear_mixtures.json").write_text(json.dumps(cal._plain(summary), indent=1))
+        (args.out / "shear_mixtures.json").write_text(json.dumps(plain_json(summary), indent=1))
         save(mixture_figure(table, res["mu_of_I"], res["phi_of_I"]), str(args.out / "shear_mixtures"), ["png"])
         print(table.to_string(index=False))
         print(json.dumps(summary["means"], indent=1), "best:", summary.get("best"))

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from analysis.calibration import rheology as cal
+from analysis.calibration.bulk import case_point, steady_state, write_bulk
 from continuum.closures import mu_of_I, phi_max_of_composition
 
 
@@ -68,10 +69,10 @@ def test_composition_dependent_packing_fit_recovers_chi():
 
 def test_steady_state_tells_steady_accelerating_and_arrested_apart():
     t = np.linspace(0, 200, 101)
-    assert cal.steady_state(t, 3 - 3 * np.exp(-t / 20), 80, 0.03, 0.05)[0] == "steady"
-    assert cal.steady_state(t, 0.05 * t, 80, 0.03, 0.05)[0] == "accelerating"
-    assert cal.steady_state(t, 2 * np.exp(-t / 10), 80, 0.03, 0.05)[0] == "arrested"
-    assert cal.steady_state(t[:3], t[:3], 80, 0.03, 0.05)[0] == "too short"
+    assert steady_state(t, 3 - 3 * np.exp(-t / 20), 80, 0.03, 0.05)[0] == "steady"
+    assert steady_state(t, 0.05 * t, 80, 0.03, 0.05)[0] == "accelerating"
+    assert steady_state(t, 2 * np.exp(-t / 10), 80, 0.03, 0.05)[0] == "arrested"
+    assert steady_state(t[:3], t[:3], 80, 0.03, 0.05)[0] == "too short"
 
 
 def test_too_few_parameters_or_angles_is_an_error_not_a_fit():
@@ -119,7 +120,7 @@ def test_a_calibration_without_enough_steady_angles_is_reported_not_written(tmp_
              synthetic_case(23, "steady", rng), synthetic_case(26, "accelerating", rng)]
     dirs = []
     for k, (summary, prof) in enumerate(cases):
-        cal.write_bulk(tmp_path / f"case{k}", summary, prof, prof[["y"]].rename(columns={"y": "t"}).assign(v_avg=1.0))
+        write_bulk(tmp_path / f"case{k}", summary, prof, prof[["y"]].rename(columns={"y": "t"}).assign(v_avg=1.0))
         dirs.append(tmp_path / f"case{k}")
     out, report = tmp_path / "rheology.json", tmp_path / "FAILED.txt"
     with pytest.raises(cal.CalibrationError, match="only 2 steady angle"):
@@ -166,7 +167,7 @@ def test_case_point_standard_errors_are_the_scatter_of_independent_windows():
     points = []
     for _ in range(200):
         seeds = [_frames(rng, 12) for _ in range(2)]
-        points.append(cal.case_point([f for _, f in seeds], seeds[0][0], [1.0], mask, blocks_per_seed=4))
+        points.append(case_point([f for _, f in seeds], seeds[0][0], [1.0], mask, blocks_per_seed=4))
     for key, truth in (("mu", 0.45), ("I", 0.3 / math.sqrt(10.0)), ("phi", 0.58)):
         values = np.array([p[key] for p in points])
         reported = np.mean([p[f"{key}_se"] for p in points])

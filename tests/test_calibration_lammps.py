@@ -8,7 +8,7 @@ import pytest
 
 import lammps_inputs as li
 import scene
-from analysis.calibration.rheology import bulk_state
+from analysis.calibration.bulk import bulk_state
 from analysis.calibration.stress import stress_frames
 from scene.dump import STRESS_COLUMNS
 

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import scene
-from analysis.calibration.rheology import Settings
+from analysis.calibration.settings import Settings
 from analysis.calibration.shear import analyse_shear_run, read_wall_record
 from lammps_inputs import contact as ct
 from analysis.calibration.shear import read_lees_edwards_record

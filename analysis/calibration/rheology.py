@@ -1,43 +1,39 @@
-"""Calibration of the model constants from the workbench's own DEM (docs/model.md, Parameters).
+"""The fits of the model constants to the workbench's own DEM (docs/model.md, Parameters).
 
-From the steady states of monodisperse chutes at several angles, with the DEM stress per bin
-(:mod:`analysis.calibration.stress`: contact plus kinetic parts), in the bulk (a band of ``min(2 d_max,
-h/4)`` next to base and surface left out, as for ``phi_avg``):
+From the steady bulk states of monodisperse chutes at several angles (and plane-shear cells,
+fitted together with them), each a point of :mod:`analysis.calibration.bulk`:
 
 - ``mu = tau/P`` and ``I = gammadot d / sqrt(P/rho_p)`` fitted to ``mu_s + (mu_m - mu_s)/(1 + I0/I)``;
 - ``phi`` against ``I`` fitted to ``phi_max - beta I``;
 - ``a`` from ``P/sigma_yy = 1 - a tan(theta)`` (the model's P is the mean pressure);
 
 and from a binary mixture, the drag coefficient ``c`` by matching the model's ``y_com(t)`` to
-the DEM's (:func:`fit_scalar` with a misfit the caller builds, since running the model is
-the workflow's business), and optionally the composition-dependent ``phi_max(f)``
-(:func:`fit_phi_composition`). Units: the model's (lengths d_s, stress rho_p g d_s, rho_p = 1).
+the DEM's (:func:`fit_scalar` with a misfit the caller builds, :mod:`analysis.calibration.drag`),
+and optionally the composition-dependent ``phi_max(f)`` (:func:`fit_phi_composition`). Units:
+the model's (lengths d_s, stress rho_p g d_s, rho_p = 1).
 
-A calibration with fewer steady angles than asked raises :class:`CalibrationError`; nothing
-is written then. Fits use ``scipy.optimize.curve_fit``; uncertainties are one standard
-deviation from its covariance (scaled by the residuals).
+A calibration with fewer steady angles than asked raises
+:class:`~analysis.calibration.bulk.CalibrationError`; nothing is written then. Fits use
+``scipy.optimize.curve_fit``; uncertainties are one standard deviation from its covariance
+(scaled by the residuals).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import functools
+import json
 import math
 from pathlib import Path
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
+import pandas as pd
 from scipy.optimize import curve_fit, minimize_scalar
 
-from continuum.closures import inertial_number, mixture_diameter, mu_of_I, phi_max_of_composition, phi_of_I
+from continuum.closures import mu_of_I, phi_max_of_composition, phi_of_I
 from scene.parameter_sets import FIT_BLOCKS, parameter_set_document
 
-from analysis.dem import observables as obs
-from .stress import StressFrame
-
-
-class CalibrationError(ValueError):
-    """The DEM does not support a fit (too few steady angles, no steady state ...)."""
+from .bulk import CalibrationError, plain_json, read_bulk
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,292 +59,10 @@ class Fit:
         return out
 
 
-# ----------------------------------------------------------------------------------------
-# steady state and bulk profiles of one run
-# ----------------------------------------------------------------------------------------
-def steady_state(t: np.ndarray, v_avg: np.ndarray, window: float, tolerance: float,
-                 v_arrest: float) -> tuple[str, float]:
-    """Whether a run reached a steady flow over its last ``window`` time units.
-
-    The window is split in halves; the relative change of the mean ``v_avg`` between them
-    must stay below ``tolerance``.
-
-    Returns
-    -------
-    state : str
-        ``"steady"``, ``"arrested"`` (``v_avg`` at the end below ``v_arrest``),
-        ``"accelerating"`` or ``"decelerating"`` (change above the tolerance), or
-        ``"too short"`` (fewer than 4 samples in the window).
-    change : float
-        Relative change of the mean velocity between the halves of the window.
-    """
-    t, v = np.asarray(t, float), np.asarray(v_avg, float)
-    sel = t >= t[-1] - window
-    if sel.sum() < 4:
-        return "too short", float("nan")
-    tw, vw = t[sel], v[sel]
-    mid = 0.5 * (tw[0] + tw[-1])
-    first, second = vw[tw <= mid].mean(), vw[tw > mid].mean()
-    if abs(vw[-max(1, sel.sum() // 4):].mean()) < v_arrest:
-        return "arrested", float("nan")
-    change = float((second - first) / max(abs(vw.mean()), 1e-12))
-    if abs(change) <= tolerance:
-        return "steady", change
-    return ("accelerating" if change > 0 else "decelerating"), change
-
-
-@dataclasses.dataclass(frozen=True)
-class BulkState:
-    """Time-averaged profiles of a steady window, and the bulk bins (model units)."""
-
-    y: np.ndarray
-    phi: np.ndarray
-    v: np.ndarray
-    shear_rate: np.ndarray
-    pressure: np.ndarray      # mean pressure (Pxx + Pyy + Pzz)/3
-    sigma_yy: np.ndarray
-    tau: np.ndarray
-    bulk: np.ndarray          # bool mask of the bulk bins
-    h: float
-    n_frames: int
-
-    @property
-    def mu(self) -> np.ndarray:
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.abs(self.tau) / self.pressure
-
-    def inertial_number(self, d_mix: np.ndarray | float = 1.0) -> np.ndarray:
-        """``I = |gammadot| d / sqrt(P/rho_p)`` (rho_p = 1; :func:`continuum.closures.inertial_number`)."""
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return inertial_number(self.shear_rate, d_mix, self.pressure)
-
-
-def frame_v_avg(frames: Sequence[StressFrame]) -> tuple[np.ndarray, np.ndarray]:
-    """Times and mass-weighted mean velocity of binned stress frames."""
-    t = np.array([f.t for f in frames])
-    v = np.array([np.nansum(f.phi * f.v) / max(f.phi.sum(), 1e-300) for f in frames])
-    return t, v
-
-
-def bulk_state(frames: Sequence[StressFrame], y: np.ndarray, t_start: float, diameters: Sequence[float],
-               extra: Mapping[str, np.ndarray] | None = None) -> BulkState:
-    """Average frames at ``t >= t_start`` and mark the bulk bins.
-
-    ``gammadot`` is the centred difference of the averaged velocity profile; the bulk leaves
-    out ``min(2 d_max, h/4)`` next to the base and below the free surface ``h``
-    (:func:`analysis.dem.observables.layer_height`), and bins without pressure.
-    """
-    sel = [f for f in frames if f.t >= t_start - 1e-9]
-    if not sel:
-        raise CalibrationError(f"no frame after t = {t_start:g}")
-    phi = np.mean([f.phi for f in sel], axis=0)
-    mom = np.mean([f.phi * f.v for f in sel], axis=0)
-    stress = np.mean([f.stress for f in sel], axis=0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        v = np.where(phi > 0, mom / phi, np.nan)
-    dy = float(y[1] - y[0]) if len(y) > 1 else 1.0
-    h = obs.layer_height(y, phi, diameters, dy=dy)
-    band = obs.bulk_band(diameters, h)
-    pressure = stress[:3].mean(axis=0)
-    shear = np.gradient(np.nan_to_num(v), y)
-    bulk = (y >= band) & (y <= h - band) & (pressure > 0) & (phi > 0) & (stress[1] > 0)
-    return BulkState(y=y, phi=phi, v=v, shear_rate=shear, pressure=pressure, sigma_yy=stress[1], tau=stress[3],
-                     bulk=bulk, h=float(h), n_frames=len(sel))
-
-
-def angle_summary(state: BulkState, theta_deg: float) -> dict[str, float]:
-    """Bulk means of one steady run: mu, I, phi, P/sigma_yy and the momentum check tau/sigma_yy vs tan(theta)."""
-    b = state.bulk
-    I = state.inertial_number()[b]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = (state.pressure / state.sigma_yy)[b]
-        tau_ratio = (state.tau / state.sigma_yy)[b]
-    return {
-        "theta": float(theta_deg), "tan_theta": math.tan(math.radians(theta_deg)),
-        "mu": float(np.mean(state.mu[b])), "mu_sd": float(np.std(state.mu[b], ddof=1)),
-        "I": float(np.mean(I)), "I_sd": float(np.std(I, ddof=1)),
-        "phi": float(np.mean(state.phi[b])), "phi_sd": float(np.std(state.phi[b], ddof=1)),
-        "P_over_sigma_yy": float(np.mean(ratio)), "P_over_sigma_yy_sd": float(np.std(ratio, ddof=1)),
-        "tau_over_sigma_yy": float(np.mean(tau_ratio)),
-        "h": state.h, "n_bulk_bins": int(b.sum()), "n_frames": state.n_frames,
-    }
-
-
-#: The calibration settings' schema: the owner of their defaults and meanings (user settings,
-#: ``calibration.*`` in ``config/config.yaml``, whose schema takes them from here by ``$ref``).
-SETTINGS_SCHEMA = Path(__file__).with_name("calibration.schema.yaml")
-
-
-@functools.lru_cache(maxsize=None)
-def calibration_default(key: str):
-    """Default of the calibration setting ``key`` (e.g. ``v_arrest`` -> 0.05), from :data:`SETTINGS_SCHEMA`."""
-    from scene import read_yaml
-
-    return read_yaml(SETTINGS_SCHEMA)["$defs"]["settings"]["properties"][key]["default"]
-
-
-def _config_default(key: str):
-    return dataclasses.field(default_factory=lambda: calibration_default(key))
-
-
-@dataclasses.dataclass(frozen=True)
-class Settings:
-    """How calibration runs are judged and averaged: the workflow config's ``calibration``
-    section (defaults from its schema, :func:`calibration_default`).
-
-    ``steady_fraction``: the last fraction of each run (steady test and averages);
-    ``tolerance``: largest relative change of v_avg between the halves of that window;
-    ``v_arrest``: below this v_avg (sqrt(g d_s)) a run has stopped; ``bin_width``: stress
-    bins (d_s); ``min_steady_angles``: fewer steady angles give no parameter set;
-    ``blocks_per_seed``: time blocks of each seed's window behind a case point's standard
-    errors (:func:`case_point`).
-    """
-
-    steady_fraction: float = _config_default("steady_fraction")
-    tolerance: float = _config_default("steady_tolerance")
-    v_arrest: float = _config_default("v_arrest")
-    bin_width: float = _config_default("bin_width")
-    min_steady_angles: int = _config_default("min_steady_angles")
-    blocks_per_seed: int = _config_default("blocks_per_seed")
-
-    @classmethod
-    def from_config(cls, calibration: Mapping) -> "Settings":
-        """From the config's ``calibration`` mapping (keys as there: ``steady_tolerance`` ...)."""
-        names = {"steady_fraction": "steady_fraction", "steady_tolerance": "tolerance", "v_arrest": "v_arrest",
-                 "bin_width": "bin_width", "min_steady_angles": "min_steady_angles",
-                 "blocks_per_seed": "blocks_per_seed"}
-        return cls(**{field: calibration[key] for key, field in names.items() if key in calibration})
-
-
-def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, species: Sequence[str],
-                            diameters: Sequence[float], t_end: float, settings: Settings):
-    """Steady state and bulk state of one calibration case (its seeds pooled).
-
-    Returns
-    -------
-    summary : dict
-        ``state`` (steady only if every seed is), per-seed states and velocity changes, the
-        window, and (steady or not) the bulk means of :func:`angle_summary`.
-    profiles : pandas.DataFrame
-        Time-averaged profiles of the window: ``y, phi, phi_<sp>, v, shear_rate, P,
-        sigma_yy, tau, mu, I, d_mix, bulk``.
-    series : pandas.DataFrame
-        ``t, v_avg`` of every seed (column ``seed``).
-    """
-    import pandas as pd
-
-    from analysis.dem.runs import RunInfo, check_same_deck
-    from .stress import stress_frames
-
-    infos = [RunInfo.read(r) for r in run_dirs]
-    for other in infos[1:]:
-        check_same_deck(infos[0], other)
-    t_start = t_end * (1.0 - settings.steady_fraction)
-    window = t_end - t_start
-    frames, seed_frames, states, changes, series = [], [], [], [], []
-    read = [stress_frames(run_dir, settings.bin_width) for run_dir in run_dirs]
-    # seeds may cover different heights (a shear cell's lid settles per seed): the same bins
-    # from y = 0, the shorter ones padded with empty bins
-    ys = max((bins.centres for bins, _ in read), key=len)
-    for run_dir, (_, fr) in zip(run_dirs, read):
-        fr = [_padded(f, len(ys)) for f in fr]
-        seed_frames.append([f for f in fr if f.t >= t_start - 1e-9])
-        t, v = frame_v_avg(fr)
-        state, change = steady_state(t, v, window, settings.tolerance, settings.v_arrest)
-        states.append(state)
-        changes.append(change)
-        series.append(pd.DataFrame({"seed": str(run_dir), "t": t, "v_avg": v}))
-        frames += fr
-    state = "steady" if all(s == "steady" for s in states) else next(s for s in states if s != "steady")
-    bulk = bulk_state(frames, ys, t_start, diameters)
-    phi_sp = np.mean([f.phi_species for f in frames if f.t >= t_start - 1e-9], axis=0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        f_sp = np.where(bulk.phi > 0, phi_sp / bulk.phi, np.nan)
-    d_mix = mixture_diameter(np.nan_to_num(f_sp), diameters)
-    prof = {"y": bulk.y, "phi": bulk.phi}
-    prof.update({f"phi_{n}": phi_sp[k] for k, n in enumerate(species)})
-    prof.update(v=bulk.v, shear_rate=bulk.shear_rate, P=bulk.pressure, sigma_yy=bulk.sigma_yy, tau=bulk.tau,
-                mu=bulk.mu, I=bulk.inertial_number(np.where(d_mix > 0, d_mix, 1.0)), d_mix=d_mix, bulk=bulk.bulk)
-    filled = np.flatnonzero(bulk.phi > 0)
-    top = int(filled[-1]) + 2 if filled.size else 0        # the layer and one empty bin above it
-    prof = {k: v[:top] for k, v in prof.items()}
-    summary = {"theta": float(theta_deg), "state": state, "seed_states": states, "v_avg_change": changes,
-               "window": [t_start, t_end], "v_avg_end": float(series[0]["v_avg"].iloc[-1])}
-    if bulk.bulk.sum() >= 2:
-        summary.update(angle_summary(bulk, theta_deg))
-        summary["point"] = case_point(seed_frames, ys, diameters, bulk.bulk, settings.blocks_per_seed)
-    return summary, pd.DataFrame(prof), pd.concat(series, ignore_index=True)
-
-
-def _padded(frame: StressFrame, n: int) -> StressFrame:
-    """``frame`` with empty bins (no material, no stress) appended up to ``n`` bins."""
-    extra = n - frame.phi.shape[-1]
-    if extra <= 0:
-        return frame
-    pad = lambda a: np.concatenate([a, np.zeros(a.shape[:-1] + (extra,))], axis=-1)  # noqa: E731
-    return dataclasses.replace(frame, phi=pad(frame.phi), phi_species=pad(frame.phi_species), v=pad(frame.v),
-                               stress=pad(frame.stress), contact=pad(frame.contact))
-
-
-def _bulk_means(frames: Sequence[StressFrame], y: np.ndarray, diameters: Sequence[float], mask: np.ndarray) -> dict:
-    """Bulk means (over the bins ``mask``) of mu, I (on the local mean diameter) and phi of averaged frames."""
-    state = bulk_state(frames, y, -math.inf, diameters)
-    phi_sp = np.mean([f.phi_species for f in frames], axis=0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        # sum_i d_i phi_i / phi: the fractions phi_i / phi normalised after the sum
-        d_mix = mixture_diameter(phi_sp, diameters) / state.phi
-    m = mask & (state.pressure > 0) & (state.phi > 0)
-    return {"mu": float(np.mean(state.mu[m])), "I": float(np.mean(state.inertial_number(d_mix)[m])),
-            "phi": float(np.mean(state.phi[m]))}
-
-
-def case_point(seed_frames: Sequence[Sequence[StressFrame]], y: np.ndarray, diameters: Sequence[float],
-               mask: np.ndarray, blocks_per_seed: int) -> dict:
-    """One steady case as one point of mu(I) and phi(I), with standard errors from time blocks.
-
-    Each seed's window (``seed_frames``: its frames at ``t >= t_start``) is cut into
-    ``blocks_per_seed`` consecutive blocks (fewer if it has fewer frames); each block's frames
-    are averaged and reduced to the bulk means (bins ``mask``, the whole window's bulk) of mu,
-    I and phi, as the window's summary is. The point is the mean over all blocks of all
-    seeds; its standard errors are the blocks' standard deviation over sqrt(blocks). Blocks
-    of one seed are consecutive and may be correlated where a block spans little strain, so
-    where a case has several seeds their spread is reported beside it (``seed_values``).
-
-    Returns
-    -------
-    dict
-        ``mu, I, phi`` and ``mu_se, I_se, phi_se`` (NaN with one block), ``n_blocks``,
-        ``seed_values`` (per seed: ``mu, I, phi`` over its whole window).
-    """
-    blocks, per_seed = [], []
-    for frames in seed_frames:
-        if not frames:
-            continue
-        per_seed.append(_bulk_means(frames, y, diameters, mask))
-        for part in np.array_split(np.arange(len(frames)), min(blocks_per_seed, len(frames))):
-            blocks.append(_bulk_means([frames[i] for i in part], y, diameters, mask))
-    return point_from_blocks(blocks, per_seed)
-
-
-def point_from_blocks(blocks: Sequence[Mapping[str, float]], seed_values: Sequence[Mapping[str, float]]) -> dict:
-    """A case point from its time blocks' ``mu, I, phi``: their means, and standard errors from
-    their spread (NaN with one block); ``seed_values`` (each seed's whole window) kept beside."""
-    if not blocks:
-        raise CalibrationError("no sample in the steady window: no case point")
-    out: dict = {}
-    for key in ("mu", "I", "phi"):
-        values = np.array([b[key] for b in blocks], float)
-        out[key] = float(values.mean())
-        out[f"{key}_se"] = float(values.std(ddof=1) / math.sqrt(values.size)) if values.size > 1 else float("nan")
-    out["n_blocks"] = len(blocks)
-    out["seed_values"] = [dict(v) for v in seed_values]
-    return out
-
-
 POINT_COLUMNS = ("source", "case", "I", "I_se", "mu", "mu_se", "phi", "phi_se")
 
 
-def case_points(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], source: str) -> "pd.DataFrame":
+def case_points(cases: Sequence[tuple[Mapping, pd.DataFrame]], source: str) -> pd.DataFrame:
     """The steady cases as fit points (one row a case, :func:`case_point`): ``source, case, I,
     I_se, mu, mu_se, phi, phi_se``.
 
@@ -357,8 +71,6 @@ def case_points(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], source: str) ->
     with finite standard errors is refused (:class:`CalibrationError`, naming it): its
     weight in the fit would be a guess.
     """
-    import pandas as pd
-
     rows = []
     for s, _ in cases:
         if s["state"] != "steady":
@@ -380,7 +92,7 @@ def case_points(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], source: str) ->
 RESIDUAL_EDGES = (1e-4, 3e-3, 1e-2, 3e-2, 0.1, 0.2, 0.3, 0.45, 0.7, 1.0, 10.0)
 
 
-def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Sequence[float] = RESIDUAL_EDGES) -> list[dict]:
+def residuals_by_I(points: pd.DataFrame, fit_mu: Fit, fit_phi: Fit, edges: Sequence[float] = RESIDUAL_EDGES) -> list[dict]:
     """Mean residuals (data - fit) of mu and phi per range of I and source, with their standard errors.
 
     The points are :func:`case_points`; a range's standard error combines its points' own
@@ -409,8 +121,8 @@ def residuals_by_I(points: "pd.DataFrame", fit_mu: Fit, fit_phi: Fit, edges: Seq
     return out
 
 
-def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_steady: int,
-                       shear_cases: Sequence[tuple[Mapping, "pd.DataFrame"]] = (), mu_I_max: float | None = None) -> dict:
+def calibrate_rheology(cases: Sequence[tuple[Mapping, pd.DataFrame]], min_steady: int,
+                       shear_cases: Sequence[tuple[Mapping, pd.DataFrame]] = (), mu_I_max: float | None = None) -> dict:
     """Fit mu(I), phi(I) and a from the monodisperse cases, one point per steady case.
 
     ``cases``: ``(summary, profiles)`` of :func:`analyse_calibration_run` (the chutes);
@@ -430,8 +142,6 @@ def calibrate_rheology(cases: Sequence[tuple[Mapping, "pd.DataFrame"]], min_stea
     keeps rising at large I); phi(I) and the residuals of ``residuals_by_I`` cover every point,
     so the ranges left out show how far the curve misses there. None: every point.
     """
-    import pandas as pd
-
     summaries = [c[0] for c in cases]
     check_angles(summaries, min_steady)
     used = [(s, p) for s, p in cases if s["state"] == "steady"]
@@ -628,20 +338,7 @@ def parameter_set(name: str, fitted: Mapping[str, float], base: Mapping[str, flo
     """
     values = {k: float(v) for k, v in base.items()}
     values.update({k: float(v) for k, v in fitted.items()})
-    return parameter_set_document(name, values, provenance, calibrated=True, fit=_plain(fit))
-
-
-def _plain(obj):
-    """numpy scalars and tuples -> plain YAML types."""
-    if isinstance(obj, Mapping):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_plain(v) for v in obj]
-    if isinstance(obj, (np.floating, float)):
-        return float(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    return obj
+    return parameter_set_document(name, values, provenance, calibrated=True, fit=plain_json(fit))
 
 
 def check_conditioning(fit: Fit, angles: Sequence[float], required: Sequence[str] = ("mu_s",)) -> list[str]:
@@ -667,33 +364,6 @@ def check_angles(summaries: Sequence[Mapping], min_steady: int) -> None:
                                "no parameter set written")
 
 
-# ----------------------------------------------------------------------------------------
-# files of the workflow
-# ----------------------------------------------------------------------------------------
-BULK_FILES = ("bulk.json", "profiles.csv", "vavg.csv")
-
-
-def write_bulk(out_dir: str | Path, summary: Mapping, profiles, series) -> None:
-    """A calibration case's ``bulk.json``, ``profiles.csv`` and ``vavg.csv``."""
-    import json
-
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "bulk.json").write_text(json.dumps(_plain(summary), indent=1))
-    profiles.to_csv(out_dir / "profiles.csv", index=False)
-    series.to_csv(out_dir / "vavg.csv", index=False)
-
-
-def read_bulk(case_dir: str | Path):
-    """``(summary, profiles)`` written by :func:`write_bulk`."""
-    import json
-
-    import pandas as pd
-
-    case_dir = Path(case_dir)
-    return json.loads((case_dir / "bulk.json").read_text()), pd.read_csv(case_dir / "profiles.csv")
-
-
 def rheology_from_files(case_dirs: Sequence[str | Path], min_steady: int, out_json: str | Path,
                         failure_report: str | Path, shear_dirs: Sequence[str | Path] = (),
                         mu_I_max: float | None = None) -> dict:
@@ -704,8 +374,6 @@ def rheology_from_files(case_dirs: Sequence[str | Path], min_steady: int, out_js
     support the fit, nothing is written to ``out_json``; the reason goes to
     ``failure_report`` (and :class:`CalibrationError` is raised).
     """
-    import json
-
     Path(failure_report).unlink(missing_ok=True)
     try:
         result = calibrate_rheology([read_bulk(d) for d in case_dirs], min_steady,
@@ -718,5 +386,5 @@ def rheology_from_files(case_dirs: Sequence[str | Path], min_steady: int, out_js
     if shear_dirs:
         result["shear"]["dirs"] = [str(d) for d in shear_dirs]
     Path(out_json).parent.mkdir(parents=True, exist_ok=True)
-    Path(out_json).write_text(json.dumps(_plain(result), indent=1))
+    Path(out_json).write_text(json.dumps(plain_json(result), indent=1))
     return result

@@ -1,6 +1,6 @@
 """Plane-shear cells (``kind: shear``, :mod:`lammps_inputs.shear_deck`): what a run measured.
 
-A shear run is binned like a calibration chute (:func:`analysis.calibration.rheology.analyse_calibration_run`:
+A shear run is binned like a calibration chute (:func:`analysis.calibration.bulk.analyse_calibration_run`:
 per-atom contact plus kinetic stress, the same bulk bins, ``I`` on the local volume-weighted
 mean diameter), so its bulk points join the chutes' in one fit of mu(I) and phi(I). Beyond
 that, the top wall's record (``wall.txt``) says what the cell imposed: the wall's speed, the
@@ -23,7 +23,8 @@ import numpy as np
 import pandas as pd
 
 from continuum.closures import inertial_number, mixture_diameter, mu_of_I, phi_of_I
-from .rheology import CalibrationError, Settings, analyse_calibration_run, point_from_blocks, steady_state
+from .bulk import CalibrationError, analyse_calibration_run, point_from_blocks, steady_state, write_bulk
+from .settings import Settings
 from analysis.dem.runs import RunError, RunInfo, check_complete
 
 #: columns of the deck's ``wall.txt`` (LAMMPS fix ave/time) after its TimeStep
@@ -160,8 +161,8 @@ def analyse_lees_edwards_run(run_dirs: Sequence[str | Path], species: Sequence[s
     ``settings.steady_fraction``), ``mu = tau/P``, ``I = gammadot d_mix / sqrt(P/rho_p)`` on
     the whole mixture's volume-weighted mean diameter, ``phi`` the solid volume over the box's,
     with standard errors from ``settings.blocks_per_seed`` time blocks per seed
-    (:func:`analysis.calibration.rheology.point_from_blocks`). Steady as in the chutes
-    (:func:`analysis.calibration.rheology.steady_state`), judged on what the cell responds with: mu
+    (:func:`analysis.calibration.bulk.point_from_blocks`). Steady as in the chutes
+    (:func:`analysis.calibration.bulk.steady_state`), judged on what the cell responds with: mu
     and phi.
 
     Returns
@@ -224,7 +225,7 @@ def analyse_shear_run(run_dirs: Sequence[str | Path], species: Sequence[str], di
     """Steady state, bulk profiles and wall measurements of one shear case (its seeds pooled).
 
     The bulk is binned as a calibration chute's. Steadiness is judged as in the chutes
-    (:func:`analysis.calibration.rheology.steady_state`: the mean over each half of the last
+    (:func:`analysis.calibration.bulk.steady_state`: the mean over each half of the last
     ``settings.steady_fraction`` of the run changes by less than ``settings.tolerance``), but
     on what the cell responds with to what it imposes: the wall friction ``mu_wall`` (the
     stress answering the imposed velocity) and the gap ``y_top`` (the dilation answering the
@@ -238,7 +239,7 @@ def analyse_shear_run(run_dirs: Sequence[str | Path], species: Sequence[str], di
         shear``, ``pressure``, ``velocity``, ``target_I``, the wall means
         (:func:`wall_summary`), ``linearity`` (:func:`velocity_linearity`), ``mu_wall_change``.
     profiles, series : pandas.DataFrame
-        As :func:`analysis.calibration.rheology.analyse_calibration_run`; ``series`` also holds the
+        As :func:`analysis.calibration.bulk.analyse_calibration_run`; ``series`` also holds the
         wall record (``mu_wall``, ``sigma_wall``, ``y_top`` per time, column ``seed``).
     """
     if is_lees_edwards(run_dirs[0]):
@@ -294,8 +295,6 @@ def shear_points(cases: Sequence[tuple[Mapping, pd.DataFrame]]) -> pd.DataFrame:
 
 def write_shear_bulk(out_dir: str | Path, summary: Mapping, profiles: pd.DataFrame, series: pd.DataFrame) -> None:
     """A shear case's ``bulk.json``, ``profiles.csv`` and ``vavg.csv`` (as a calibration chute's)."""
-    from .rheology import write_bulk
-
     write_bulk(out_dir, summary, profiles, series)
     json.loads((Path(out_dir) / "bulk.json").read_text())     # written whole and readable
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from analysis.calibration import rheology as cal
+from analysis.calibration.bulk import read_bulk
 from analysis.calibration.drag import Mixture, fit_drag
 from analysis.figures import save
 from continuum import ModelError, run
@@ -17,7 +17,7 @@ from scene.parameter_sets import write_parameter_set
 sys.stderr = open(snakemake.log[0], "w")
 
 inp, out = snakemake.input, snakemake.output
-mixtures = [Mixture(load_scene(scene_path), pd.read_csv(ts_path), *cal.read_bulk(Path(bulk_path).parent))
+mixtures = [Mixture(load_scene(scene_path), pd.read_csv(ts_path), *read_bulk(Path(bulk_path).parent))
             for scene_path, ts_path, bulk_path in zip(inp.scenes, inp.dem_timeseries, inp.bulk)]
 result = fit_drag(mixtures, json.loads(Path(inp.rheology).read_text()), snakemake.params.settings, inp.bulk,
                   solve=lambda scene, h_min: run(scene, h_min=h_min), model_errors=(ModelError,))

@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 
 from analysis.calibration import rheology as cal
+from analysis.calibration.bulk import CalibrationError, read_bulk
+from analysis.calibration.settings import Settings
 from analysis.calibration import figures as cf
 from analysis.figures import save
 
@@ -19,16 +21,16 @@ out = snakemake.output
 shear_settings = snakemake.params.settings["shear"]
 # with the cells, the chutes give a and a check of the cells' curve: they need fewer angles
 min_steady = (shear_settings["min_steady_angles"] if snakemake.input.shear
-              else cal.Settings.from_config(snakemake.params.settings).min_steady_angles)
+              else Settings.from_config(snakemake.params.settings).min_steady_angles)
 try:
     fit = cal.rheology_from_files(dirs, min_steady, out.fit,
                                   Path(out.fit).parent / "FAILED.txt",
                                   shear_dirs=[Path(p).parent for p in snakemake.input.shear],
                                   mu_I_max=shear_settings["mu_I_max"])
-except cal.CalibrationError as exc:
+except CalibrationError as exc:
     print(f"calibration failed: {exc}", file=sys.stderr)
     raise SystemExit(1)
-cases = [cal.read_bulk(d) for d in dirs]
+cases = [read_bulk(d) for d in dirs]
 save(cf.mu_I_figure(cases, fit["mu_of_I"]), out.mu[:-4], snakemake.config["figure_formats"])
 save(cf.phi_I_figure(cases, fit["phi_of_I"], fit["pressure_ratio"]), out.phi[:-4], snakemake.config["figure_formats"])
 print({k: fit[k]["values"] for k in ("mu_of_I", "phi_of_I", "pressure_ratio")}, file=sys.stderr)

@@ -6,6 +6,7 @@ from pathlib import Path
 import pandas as pd
 
 from analysis.calibration import rheology as cal
+from analysis.calibration.bulk import read_bulk
 from analysis.calibration.figures import joint_rheology_figure
 from analysis.figures import save
 
@@ -14,7 +15,7 @@ sys.stderr = open(snakemake.log[0], "w")
 fit = snakemake.params.fit
 # the fitted points as the fit took them (rheology.json); the mixtures, not fitted, from their bulk files
 points = pd.DataFrame(fit["points"], columns=list(cal.POINT_COLUMNS))
-mixtures = [cal.read_bulk(Path(p).parent) for p in snakemake.input.mixtures]
+mixtures = [read_bulk(Path(p).parent) for p in snakemake.input.mixtures]
 extra = cal.case_points(mixtures, "mixture")
 pd.concat([points, extra], ignore_index=True).to_csv(snakemake.output.points, index=False)
 out = snakemake.output.figure
