@@ -51,12 +51,57 @@ def species_of(table: pd.DataFrame, prefix: str) -> list[str]:
     return [c[len(prefix):] for c in table.columns if c.startswith(prefix) and not c.endswith("_sd")]
 
 
+#: the largest excess of a concentration beyond [0, 1] that is round-off (a model keeps f
+#: within 2.2e-16 of its bounds, and its tables hold 8 significant digits)
+F_ROUNDOFF = 1e-9
+
+
+def require_kind(directory: str | Path, option: str, kinds: Sequence[str]) -> None:
+    """Refuse a folder whose manifest (or marker file, scene.outputs) says it holds another
+    kind of output than ``kinds`` (the first named): a model run given as the DEM, a DEM
+    table folder given as the model. A folder of bare tables passes."""
+    from scene import OUTPUT_KINDS, output_kind
+
+    kind = output_kind(directory)
+    if kind is not None and kind not in kinds:
+        raise CompareError(directory, option, f"holds {OUTPUT_KINDS[kind]}, not {OUTPUT_KINDS[kinds[0]]}")
+
+
+def check_table_values(path: str | Path, table: pd.DataFrame) -> None:
+    """Refuse a damaged table: a value that is not a finite number (except ``f_*`` and ``v``
+    of an empty DEM bin, ``phi = 0``, and a missing seed spread ``*_sd``), or a concentration
+    ``f_*`` outside [0, 1] by more than :data:`F_ROUNDOFF`."""
+    empty = (pd.to_numeric(table["phi"], errors="coerce") == 0).to_numpy() if "phi" in table else None
+    for col in table.columns:
+        values = pd.to_numeric(table[col], errors="coerce").to_numpy(dtype=float)
+        bad = ~np.isfinite(values)
+        if col.endswith("_sd"):
+            bad &= ~np.isnan(values)
+        elif empty is not None and (col == "v" or col.startswith("f_")):
+            bad &= ~(np.isnan(values) & empty)
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise CompareError(path, col, f"not a finite number in row {k + 1} of {len(table)} (t = "
+                               f"{table['t'].iloc[k]}): {table[col].iloc[k]}; the table is damaged")
+        if col.startswith("f_") and not col.endswith("_sd"):
+            outside = np.flatnonzero((values < -F_ROUNDOFF) | (values > 1 + F_ROUNDOFF))
+            if outside.size:
+                k = int(outside[0])
+                raise CompareError(path, col, f"{values[k]:.10g} in row {k + 1} of {len(table)} (t = "
+                                   f"{table['t'].iloc[k]}) lies outside [0, 1] beyond round-off: the table is damaged")
+
+
 def read_tables(directory: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """``timeseries.csv`` and ``profiles.csv`` of an output directory."""
+    """``timeseries.csv`` and ``profiles.csv`` of an output directory, their values checked
+    (:func:`check_table_values`)."""
     directory = Path(directory)
+    if directory.is_file():
+        raise CompareError(directory, "<folder>", "is a file, not a folder of tables")
     out = []
     for name in ("timeseries.csv", "profiles.csv"):
         path = directory / name
+        if path.is_dir():
+            raise CompareError(path, name, "is a folder, not a table")
         if not path.is_file():
             raise CompareError(path, name, "missing (expected the tables of docs/INTERFACES.md)")
         try:
@@ -65,6 +110,7 @@ def read_tables(directory: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
             raise CompareError(path, name, f"not a readable table ({str(exc).strip().splitlines()[0]})") from None
         if "t" not in table or table.empty:
             raise CompareError(path, "t", "no rows" if "t" in table else "missing column")
+        check_table_values(path, table)
         out.append(table)
     return out[0], out[1]
 
@@ -266,7 +312,15 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
 
     Damaged model tables are refused first (:func:`check_model_tables`; ``model_run=False``
     for DEM tables in the model's place, e.g. a shorter DEM variant: compared over the common
-    time range); ``v_arrest`` is passed to :func:`flow_state` (``dem_flow``)."""
+    time range); ``v_arrest`` is passed to :func:`flow_state` (``dem_flow``). Either side is
+    refused when its folder holds the other kind of output (:func:`require_kind`: a model run
+    as the DEM), or when a table is damaged (:func:`check_table_values`: a non-finite value, f
+    outside [0, 1])."""
+    if Path(model_dir).resolve() == Path(dem_dir).resolve():
+        raise CompareError(dem_dir, "--dem", "is the --model folder too: a comparison needs two")
+    # model_run=False compares two tables of one layout (a DEM variant against another)
+    require_kind(model_dir, "--model", ("model",) if model_run else ("dem-analysis", "model"))
+    require_kind(dem_dir, "--dem", ("dem-analysis",) if model_run else ("dem-analysis", "model"))
     model_ts, model_prof = read_tables(model_dir)
     dem_ts, dem_prof = read_tables(dem_dir)
     species = species_of(dem_ts, "y_com_")
@@ -299,13 +353,42 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
 
 
 def summary_table(compare_dirs: Sequence[str | Path]) -> pd.DataFrame:
-    """One row per scene from the ``summary.csv`` of several comparisons."""
-    rows = []
+    """One row per scene from the ``summary.csv`` of several comparisons.
+
+    Refused: a folder of another kind of output (:func:`require_kind`), a ``summary.csv``
+    missing, unreadable or a folder, an infinite or non-numeric error, a scene without a name,
+    and the same scene twice (both folders named)."""
+    rows, seen = [], {}
     for d in compare_dirs:
+        require_kind(d, "COMPARE_DIR", ("compare",))
         path = Path(d) / "summary.csv"
+        if path.is_dir():
+            raise CompareError(path, "summary.csv", "is a folder, not a table")
         if not path.is_file():
             raise CompareError(path, "summary.csv", "missing (run the comparison first)")
-        rows.append(pd.read_csv(path))
+        try:
+            table = pd.read_csv(path)
+        except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+            raise CompareError(path, "summary.csv", f"not a readable table ({str(exc).strip().splitlines()[0]})") from None
+        if "scene" not in table or table.empty:
+            raise CompareError(path, "scene", "missing column" if "scene" not in table else "no rows")
+        for col in table.columns:
+            if col in ("scene", "dem_flow"):
+                continue
+            values = pd.to_numeric(table[col], errors="coerce").to_numpy(dtype=float)
+            # NaN: an error the comparison could not compute (no common time); inf or text: damage
+            bad = np.isinf(values) | (np.isnan(values) & table[col].notna().to_numpy())
+            if bad.any():
+                k = int(np.flatnonzero(bad)[0])
+                raise CompareError(path, col, f"not a number in row {k + 1}: {table[col].iloc[k]}; the table "
+                                   "is damaged")
+        for k, scene in enumerate(table["scene"]):
+            if pd.isna(scene):
+                raise CompareError(path, "scene", f"row {k + 1} names no scene")
+            if scene in seen:
+                raise CompareError(path, "scene", f"'{scene}' is compared in {seen[scene]} too: the same case twice")
+            seen[scene] = path
+        rows.append(table)
     return pd.concat(rows, ignore_index=True)
 
 

@@ -169,9 +169,14 @@ class Scene:
         return scene
 
     def with_changes(self, **fields: Any) -> "Scene":
-        """A copy with top-level fields replaced, re-validated (e.g. ``depth=``, ``init=``)."""
+        """A copy with top-level fields replaced, re-validated (e.g. ``depth=``, ``init=``).
+
+        A shorter ``t_end`` without new ``output`` keeps the profile times it reaches, as a
+        variant does (a derived case: a shorter run of the scene)."""
         data = copy.deepcopy(dict(self.data))
         data.update(fields)
+        if "t_end" in fields and "output" not in fields:
+            data["output"]["profile_times"] = [t for t in data["output"]["profile_times"] if t <= fields["t_end"]]
         return resolve_mapping(data, origin=self.origin, variant=self.variant)
 
     def with_parameter_set(self, name_or_path: str | Path) -> "Scene":

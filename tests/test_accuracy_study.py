@@ -78,7 +78,8 @@ def fake_run(path, seed, box, steps, wall):
 
 def test_dem_differences_of_two_model_resolutions(tmp_path):
     # tables of the DEM layout (the model writes the same columns): a coarse run against a fine one
-    fine, coarse = tern(model={"numerics": {"cells": 48}}), tern(t_end=200, model={"numerics": {"cells": 12}})
+    fine, coarse = tern(model={"numerics": {"cells": 48}}), tern(t_end=200, output={"profile_times": [0, 150], "timeseries_dt": 10},
+                                                                  model={"numerics": {"cells": 12}})
     ref_dir, other_dir = tmp_path / "ref", tmp_path / "other"
     write_outputs(run(fine), fine, ref_dir)
     write_outputs(run(coarse), coarse, other_dir)

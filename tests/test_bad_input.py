@@ -822,6 +822,93 @@ def test_analysis_refuses_bad_input(tmp_path, capsys):
     assert list(model_dir.iterdir()) == []
 
 
+#: (id, the damage: (model dir, DEM dir) -> the compare arguments' change, the refused file
+#: (relative to tmp_path), field, words of the reason)
+COMPARE_CASES = [
+    ("dem-nan", "dem/timeseries.csv", "y_com_L", "not a finite number in row 3 of 11 (t = 20.0): nan"),
+    ("dem-inf-in-profile", "dem/profiles.csv", "v", "not a finite number in row 2 of 72 (t = 0.0): inf"),
+    ("model-f-above-one", "model/profiles.csv", "f_L", "1.000001 in row 1 of 60 (t = 0.0) lies outside [0, 1] beyond "
+     "round-off"),
+    ("dem-f-below-zero", "dem/profiles.csv", "f_S", "-0.001 in row 1 of 72 (t = 0.0) lies outside [0, 1]"),
+    ("model-as-dem", "model", "--dem", "holds a model run (python -m continuum), not DEM tables (python -m analysis dem)"),
+    ("dem-as-model", "dem", "--model", "holds DEM tables (python -m analysis dem), not a model run"),
+    ("same-folder-twice", "model", "--dem", "is the --model folder too"),
+    ("table-is-a-folder", "dem/timeseries.csv", "timeseries.csv", "is a folder, not a table"),
+]
+
+
+def _damaged_compare_inputs(name, tables, tmp_path):
+    """A model run and DEM tables (with their marker files), one of them damaged by ``name``;
+    returns the --model and --dem folders."""
+    model = tables.write(tmp_path / "model", *tables.model())
+    (model / "run.json").write_text("{}")
+    dem = tables.write(tmp_path / "dem", *tables.dem())
+    (dem / "dem_analysis.json").write_text("{}")
+
+    def edit(path, column, row, value):
+        table = pd.read_csv(path)
+        table.loc[row, column] = value
+        table.to_csv(path, index=False)
+
+    if name == "dem-nan":
+        edit(dem / "timeseries.csv", "y_com_L", 2, float("nan"))
+    elif name == "dem-inf-in-profile":
+        edit(dem / "profiles.csv", "v", 1, float("inf"))
+    elif name == "model-f-above-one":
+        edit(model / "profiles.csv", "f_L", 0, 1.000001)
+    elif name == "dem-f-below-zero":
+        edit(dem / "profiles.csv", "f_S", 0, -0.001)
+    elif name == "model-as-dem":
+        dem = model
+        model = tables.write(tmp_path / "model2", *tables.model())
+    elif name == "dem-as-model":
+        model = dem
+        dem = tables.write(tmp_path / "dem2", *tables.dem())
+        (dem / "dem_analysis.json").write_text("{}")
+    elif name == "same-folder-twice":
+        dem = model
+    elif name == "table-is-a-folder":
+        (dem / "timeseries.csv").unlink()
+        (dem / "timeseries.csv").mkdir()
+    return model, dem
+
+
+@pytest.mark.parametrize("name, origin, field, words", COMPARE_CASES, ids=[c[0] for c in COMPARE_CASES])
+def test_compare_refuses_damaged_tables_and_the_wrong_kind(tables, tmp_path, capsys, name, origin, field, words):
+    model, dem = _damaged_compare_inputs(name, tables, tmp_path)
+    out = sentinel_output(tmp_path, "compare", "cmp")
+    before = _snapshot(tmp_path)
+    rc = analysis_main(["compare", "--model", str(model), "--dem", str(dem), "-o", str(out)])
+    assert_refused(rc, capsys, str(tmp_path / origin), field, words)
+    assert_untouched(out)
+    assert _snapshot(tmp_path) == before
+
+
+def test_summary_refuses_the_same_case_twice_a_damaged_row_and_the_wrong_kind(tables, tmp_path, capsys):
+    def compared(name, body):
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / "summary.csv").write_text(body)
+        (folder / "errors.json").write_text("{}")
+        return folder
+
+    a = compared("a", "scene,rms_f_L,dem_flow\ntern,0.05,flowing\n")
+    b = compared("b", "scene,rms_f_L,dem_flow\ntern,0.07,flowing\n")
+    c = compared("c", "scene,rms_f_L,dem_flow\nquat,inf,flowing\n")
+    d = compared("d", "scene,rms_f_L,dem_flow\nbin,lots,flowing\n")
+    model = tables.write(tmp_path / "model", *tables.model())
+    (model / "run.json").write_text("{}")
+    out = sentinel_output(tmp_path, "summary", "sum")
+    for dirs, origin, field, words in (
+            ([a, b], b / "summary.csv", "scene", f"'tern' is compared in {a / 'summary.csv'} too: the same case twice"),
+            ([a, c], c / "summary.csv", "rms_f_L", "not a number in row 1: inf"),
+            ([d], d / "summary.csv", "rms_f_L", "not a number in row 1: lots"),
+            ([a, model], model, "COMPARE_DIR", "holds a model run (python -m continuum), not a comparison")):
+        rc = analysis_main(["summary", *map(str, dirs), "-o", str(out)])
+        assert_refused(rc, capsys, str(origin), field, words)
+        assert_untouched(out)
+
+
 def test_analysis_output_appears_whole(tmp_path, capsys):
     compared = tmp_path / "compare"
     compared.mkdir()
