@@ -967,6 +967,56 @@ def test_snakemake_dry_run_refuses_what_the_command_lines_refuse(tmp_path, capsy
         assert not (path.parent / "cli").exists() and not (path.parent.parent / "results").exists()
 
 
+def test_snakemake_reads_nested_config_values_by_their_types_and_refuses_bad_settings(tmp_path):
+    """Snakemake hands nested --config values over as strings ({'enabled': 'false'}): they
+    are read by the schema's types, so a nested boolean takes effect and a nested number is
+    validated as a number; a scenes_dir that does not exist or holds no scene, and a config
+    file with a key given twice, stop the DAG with one line."""
+    tiny = ROOT / "tests" / "data" / "scenes"
+    (tmp_path / "empty").mkdir()
+    twice = tmp_path / "twice.yaml"
+    twice.write_text((ROOT / "config/config.yaml").read_text() + "dem: true\n")
+    line_of_dem = next(k for k, line in enumerate(twice.read_text().splitlines(), 1) if line.startswith("dem:"))
+    n_lines = len(twice.read_text().splitlines())
+    base = ["scenes_dir=" + str(tiny), "scenes=[tiny-dem]", "accuracy={enabled: false}"]
+    runs = {
+        "calibration-off": ([*base, "calibration={enabled: false}"], None),
+        "calibration-on": ([*base, f"calibration={{enabled: true, scenes_dir: {ROOT / 'config/calibration'}}}"], None),
+        "calibration-nowhere": ([*base, "calibration={enabled: true, scenes_dir: nowhere}"], None),
+        "angles-5": ([*base, f"calibration={{min_steady_angles: 5, scenes_dir: {ROOT / 'config/calibration'}}}"],
+                     None),
+        "angles-3": ([*base, "calibration={min_steady_angles: 3}"], None),
+        "no-scenes-dir": (["scenes_dir=" + str(tmp_path / "nosuchdir")], None),
+        "empty-scenes-dir": (["scenes_dir=" + str(tmp_path / "empty")], None),
+        "key-twice": (base, twice),
+    }
+    procs = {}
+    for name, (config, configfile) in runs.items():
+        work = tmp_path / name
+        work.mkdir()
+        cmd = [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--snakefile", str(ROOT / "Snakefile"),
+               "--configfile", str(configfile or ROOT / "config/config.yaml"), "--directory", str(work),
+               "--config", *config]
+        procs[name] = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                       env={**os.environ, "PYTHONPATH": str(ROOT)})
+    result = {name: (proc.wait(timeout=300), proc.stdout.read() + proc.stderr.read()) for name, proc in procs.items()}
+    rc, text = result["calibration-off"]
+    assert rc == 0 and "dem_run " in text and "calibration_rheology" not in text, text[-3000:]
+    rc, text = result["calibration-on"]
+    assert rc == 0 and "calibration_rheology" in text, text[-3000:]
+    assert result["angles-5"][0] == 0, result["angles-5"][1][-3000:]
+    rc, text = result["angles-3"]                 # the string '3' read as the number 3, then validated
+    assert rc != 0 and "3 is less than the minimum of 4" in text, text[-3000:]
+    for name, words in (("no-scenes-dir", f"error: config: scenes_dir: '{tmp_path / 'nosuchdir'}' does not exist"),
+                        ("empty-scenes-dir", f"error: config: scenes_dir: '{tmp_path / 'empty'}' holds no scene "
+                                             "file (*.yaml)"),
+                        ("calibration-nowhere", "error: config: calibration.scenes_dir: 'nowhere' does not exist"),
+                        ("key-twice", f"error: {twice}: dem: given twice, at lines {line_of_dem} and {n_lines}")):
+        rc, text = result[name]
+        refusals = [line for line in text.splitlines() if line.startswith("error: ")]
+        assert rc == 2 and refusals and refusals[0].startswith(words) and "Traceback" not in text, text[-3000:]
+
+
 # -- real processes: exit code 2, one line, no traceback; an internal error keeps its traceback --
 def test_real_processes_exit_2_with_one_line(tmp_path):
     good = write_scene_file(tmp_path, MODEL, {})

@@ -162,8 +162,10 @@ def verdict_rows_in_chromium(page):
 def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     import pandas as pd
 
-    no_accuracy = tmp_path / "no_accuracy.yaml"       # the accuracy study and suites: tests of their own
-    no_accuracy.write_text("accuracy: {enabled: false}\n")
+    # the accuracy study and suites, the calibration: tests of their own (run here from tmp_path,
+    # config/calibration would not be found, and a calibration without scenes is refused)
+    no_accuracy = tmp_path / "no_accuracy.yaml"
+    no_accuracy.write_text("accuracy: {enabled: false}\ncalibration: {enabled: false}\n")
     common = ("--configfile", str(ROOT / "config/config.yaml"), str(no_accuracy), "--config", f"scenes_dir={TINY}")
     snakemake(*common, "--cores", "2", cwd=tmp_path)
     res = tmp_path / "results"

@@ -211,7 +211,17 @@ def _calibration_table():
         return table
     from lammps_inputs.layout import check_scene
 
-    for path in sorted(Path(config["calibration"]["scenes_dir"]).glob("*.yaml")):
+    folder = Path(config["calibration"]["scenes_dir"])
+    if not folder.is_dir() or not any(folder.glob("*.yaml")):
+        what = "holds no scene file (*.yaml)" if folder.is_dir() else "does not exist"
+        refuse_scene(
+            scenes.SceneError(
+                "config",
+                "calibration.scenes_dir",
+                f"'{folder}' {what} (calibration.enabled: false runs without)",
+            )
+        )
+    for path in sorted(folder.glob("*.yaml")):
         try:
             cases = scenes.read_scene_file(path)
             for sc in cases:
