@@ -249,6 +249,8 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
         table = Path(data["init"]["table"])
         if not table.is_absolute() and base_dir is not None:
             table = base_dir / table
+        if table.is_dir():
+            raise SceneError(origin, "init.table", f"'{table}' is a folder, not a profile table")
         if not table.is_file():
             raise SceneError(origin, "init.table", f"profile table '{table}' does not exist")
         data["init"]["table"] = str(table)

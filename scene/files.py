@@ -122,12 +122,12 @@ def read_scene_document(path: str | Path, overrides: Mapping[str, Any] | None = 
                 raise SceneError(origin, f"cases.{key}.{field}",
                                  "a field of the scene file (it relates the file's cases), not of one case")
     if not cases:
-        scenes = [resolve_mapping(deep_merge(raw, overrides or {}), origin, base_dir=path.parent)]
+        scenes = [resolve_mapping(_with_overrides(raw, overrides), origin, base_dir=path.parent)]
     else:
         scenes = []
         for key, case in cases.items():
-            merged = deep_merge(deep_merge(raw, {**case, "name": f"{raw.get('name', path.stem)}-{key}"}),
-                                overrides or {})
+            merged = _with_overrides(deep_merge(raw, {**case, "name": f"{raw.get('name', path.stem)}-{key}"}),
+                                     overrides)
             try:
                 scenes.append(resolve_mapping(merged, origin, base_dir=path.parent))
             except SceneError as exc:
@@ -140,6 +140,18 @@ def read_scene_document(path: str | Path, overrides: Mapping[str, Any] | None = 
     overlays = _check_overlays(own["overlays"], by_key, prefix, origin)
     _check_compare(own["compare"], scenes, origin)
     return SceneFile(path=path, scenes=tuple(scenes), overlays=overlays, compare=own["compare"])
+
+
+def _with_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any] | None) -> dict[str, Any]:
+    """``data`` with ``overrides`` merged; an override that shortens the run (``t_end``) and
+    gives no profile times keeps the file's that it reaches (a shorter run of the scene, as a
+    variant is), while profile times the overrides give are the user's, checked as given."""
+    merged = deep_merge(data, overrides or {})
+    shortens = "t_end" in (overrides or {}) and "profile_times" not in ((overrides or {}).get("output") or {})
+    times = (merged.get("output") or {}).get("profile_times") if isinstance(merged.get("output"), Mapping) else None
+    if shortens and isinstance(times, list) and isinstance(merged["t_end"], (int, float)):
+        merged["output"]["profile_times"] = [t for t in times if not isinstance(t, (int, float)) or t <= merged["t_end"]]
+    return merged
 
 
 def _check_overlays(items: list, by_key: Mapping[str, Scene], prefix: str, origin: str) -> tuple[Overlay, ...]:

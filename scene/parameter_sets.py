@@ -183,6 +183,10 @@ def load_parameter_set(name_or_path: str, origin: str, base_dir: Path | None = N
             provenance=str(raw.get("provenance", "")).strip(),
             values=parameter_values(raw["values"], str(cand), "values"),
         )
+    folder = next((c for c in (Path(name_or_path), *([Path(base_dir) / name_or_path] if base_dir else []))
+                   if c.is_dir()), None)
+    if folder is not None:
+        raise SceneError(origin, "model.parameter_set", f"'{folder}' is a folder, not a parameter set file")
     raise SceneError(origin, "model.parameter_set", f"no parameter set '{name_or_path}' (looked in {PARAMETER_DIR})")
 
 
