@@ -37,6 +37,19 @@ def _scene(args):
     return sc.at_variant(variant) if variant and sc.has_dem else sc
 
 
+def _refuse_profile_times_beyond_the_run(times, run_dir) -> None:
+    """--profile-times outside the run (0 to its last frame) would give no profile: refused."""
+    from analysis.dem.runs import RunInfo
+    from scene import COMMAND_LINE, SceneError
+
+    info = RunInfo.read(run_dir)
+    t_last = float(info.time(info.end_step))
+    outside = [t for t in times if t < 0 or t > t_last + 0.5 * info.dt]
+    if outside:
+        raise SceneError(COMMAND_LINE, "--profile-times", f"times {outside} lie outside the run (t = 0 to {t_last:g}, "
+                         f"{info.meta_path}): there is no frame to average")
+
+
 def cmd_dem(args) -> int:
     from analysis.dem import tables as dem
     from analysis.dem.spanwise import SpanwiseSpec
@@ -51,6 +64,7 @@ def cmd_dem(args) -> int:
     if args.window:
         changes["window"] = args.window
     if args.profile_times:
+        _refuse_profile_times_beyond_the_run(args.profile_times, args.runs[0])
         changes["profile_times"] = tuple(args.profile_times)
     if changes:
         import dataclasses
@@ -185,6 +199,8 @@ def cmd_alpha_map(args) -> int:
 
 
 def build_parser(parser_class=argparse.ArgumentParser) -> argparse.ArgumentParser:
+    from scene.cli import positive_float, positive_int
+
     p = parser_class(prog="python -m analysis", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -197,10 +213,10 @@ def build_parser(parser_class=argparse.ArgumentParser) -> argparse.ArgumentParse
     q = sub.add_parser("dem", help="DEM run directories (seeds of one case) -> timeseries.csv, profiles.csv")
     q.add_argument("runs", nargs="+", help="run directories (one per seed)")
     scene_args(q)
-    q.add_argument("--bin-width", type=float, help="override dem.sampling.bin_width (d_s)")
-    q.add_argument("--window", type=float, help="override dem.sampling.average_window")
+    q.add_argument("--bin-width", type=positive_float, help="override dem.sampling.bin_width (d_s)")
+    q.add_argument("--window", type=positive_float, help="override dem.sampling.average_window")
     q.add_argument("--profile-times", type=float, nargs="+", help="override the scene's profile times")
-    q.add_argument("--slices", type=int, default=5, help="spanwise slices for slice profiles (default 5)")
+    q.add_argument("--slices", type=positive_int, default=5, help="spanwise slices for slice profiles (default 5)")
     q.add_argument("--no-spanwise", action="store_true", help="skip spanwise fields")
     q.add_argument("--skip-damaged", action="store_true",
                    help="leave out runs that fail the checks (unfinished, frame gaps, lost atoms, another deck) "
@@ -227,14 +243,14 @@ def build_parser(parser_class=argparse.ArgumentParser) -> argparse.ArgumentParse
     q.add_argument("--run", help="a DEM run directory for snapshots")
     q.add_argument("--times", type=float, nargs="+", help="profile times to draw (default: all)")
     q.add_argument("--snapshot-times", type=float, nargs="+", help="default: 0, half, end")
-    q.add_argument("--slice-width", type=float, help="spanwise slice width of slice snapshots (default Lz/5)")
+    q.add_argument("--slice-width", type=positive_float, help="spanwise slice width of slice snapshots (default Lz/5)")
     scene_args(q)
     q.add_argument("-o", "--output", required=True)
     q.set_defaults(func=cmd_figures)
 
     q = sub.add_parser("alpha-map", help="map of alpha_M(f_L, f_S) with its zero contour (model only)")
     scene_args(q, variant=False)
-    q.add_argument("--phi", type=float, help="solids fraction (default: the parameter set's phi_max)")
+    q.add_argument("--phi", type=positive_float, help="solids fraction (default: the parameter set's phi_max)")
     q.add_argument("--species", help="species whose alpha is mapped (default: the medium one)")
     q.add_argument("-o", "--output", required=True)
     q.set_defaults(func=cmd_alpha_map)

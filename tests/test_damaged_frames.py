@@ -142,3 +142,12 @@ def test_a_log_reporting_an_error_damages_the_run_whatever_the_markers_say(tiny_
     line = refusal(run, tmp_path, capsys)
     assert line.startswith(f"error: {run / 'log.lammps'}: line {n_lines}: ERROR: Lost atoms"), line
     assert "LAMMPS reported an error, so the run is damaged whatever dem.json and finished.txt say" in line
+
+
+def test_profile_times_outside_the_run_are_refused_not_dropped(tiny_lammps_run, tmp_path, capsys):
+    out = tmp_path / "tables"
+    rc = analysis_main(["dem", str(tiny_lammps_run.run), "--profile-times", "0", "1", "5", "-o", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and err == (f"error: <command line>: --profile-times: times [5.0] lie outside the run (t = 0 to 2, "
+                               f"{tiny_lammps_run.run / 'dem.json'}): there is no frame to average")
+    assert not out.exists()
