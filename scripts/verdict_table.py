@@ -1,12 +1,16 @@
-"""The verdicts of a run as a Markdown table (what the README and a closing note quote).
+"""The verdicts of a run as Markdown tables (what the README and a closing note quote).
 
-    python scripts/verdict_table.py [results/verdicts.csv] [--cases]
+    python scripts/verdict_table.py [results/verdicts.csv] [--cases] [--mutations [results/mutations.csv]]
 
-Default: one row per case and observable (difference RMS, each budget term, z, verdict and
-the largest term where it deviates). ``--cases``: one row per case with its counts of
-``agrees`` / ``deviates`` / ``inconclusive`` and the worst z. Reads the table the workflow
-writes (``rule verdicts``); a missing file or a table without the verdict columns exits
-with code 2 and one line.
+Default: one row per case and observable: the comparison error E, u_val and its parts (u_D,
+u_input, u_num), the degrees of freedom, the interval for the model error, the smallest error
+detected at the stated power (X, and as a share of the DEM signal) and the verdict; then the
+set-up effects that were measured (signed effect, noise, seeds, status, where it applies).
+``--cases``: one row per case with its counts per verdict and the largest |t|.
+``--mutations``: the mutation table (which verdicts each injected model error flipped, and why
+the others did not). Reads the tables the workflow writes (``rule verdicts``, ``rule
+mutation_table``); a missing file or a table without the expected columns exits with code 2 and
+one line.
 """
 
 from __future__ import annotations
@@ -16,7 +20,9 @@ import math
 import sys
 from pathlib import Path
 
-REQUIRED = ("case", "observable", "difference_rms", "sigma", "z", "verdict")
+REQUIRED = ("case", "kind", "observable", "E", "u_val", "detectable", "verdict")
+MUTATION_REQUIRED = ("case", "perturbation", "observable", "flipped", "why")
+VERDICTS = ("agrees", "deviates", "set-up limited", "inconclusive")
 
 
 def _refuse(where: str, field: str, reason: str) -> None:
@@ -30,8 +36,8 @@ def _number(x) -> str:
     return f"{x:.3g}"
 
 
-def read_verdicts(path: Path):
-    """The verdict table, refused (exit 2) when it is missing or lacks the verdict columns."""
+def read_table(path: Path, required=REQUIRED, what: str = "a verdicts table"):
+    """A table of the run, refused (exit 2) when it is missing or lacks the expected columns."""
     import pandas as pd
 
     if not path.is_file():
@@ -40,39 +46,63 @@ def read_verdicts(path: Path):
         table = pd.read_csv(path)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
         _refuse(str(path), "file", f"not a CSV table ({type(exc).__name__})")
-    missing = [c for c in REQUIRED if c not in table.columns]
+    missing = [c for c in required if c not in table.columns]
     if missing:
-        _refuse(str(path), missing[0], "column missing: not a verdicts table")
+        _refuse(str(path), missing[0], f"column missing: not {what}")
     if table.empty:
-        _refuse(str(path), "rows", "the table has no verdicts")
+        _refuse(str(path), "rows", "the table has no rows")
     return table
 
 
 def observable_rows(table) -> list[str]:
-    """Markdown rows, one per case and observable, with every budget term the table carries."""
-    terms = [c for c in table.columns if c.startswith("sigma_")]
-    head = ["case", "observable", "difference (RMS)"] + [c.removeprefix("sigma_") for c in terms] + ["z", "verdict"]
+    """Markdown rows, one per case and observable, then the measured set-up effects."""
+    head = ["case", "observable", "E", "u_D", "u_input", "u_num", "u_val", "dof", "model error in", "X (power)",
+            "X / signal", "verdict"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for _, r in table.iterrows():
+    for _, r in table[table["kind"] == "verdict"].iterrows():
+        interval = "-" if not math.isfinite(r.get("interval_low", math.nan)) else \
+            f"[{r['interval_low']:.3g}, {r['interval_high']:.3g}]"
         verdict = str(r["verdict"])
-        if verdict == "deviates" and isinstance(r.get("largest_term"), str) and r["largest_term"]:
-            verdict += f" ({r['largest_term']})"
-        cells = [str(r["case"]), str(r["observable"]), _number(r["difference_rms"])]
-        cells += [_number(r[c]) for c in terms] + [_number(r["z"]), verdict]
+        if verdict == "agrees":
+            verdict += f" within +-{r['detectable']:.2g}"
+        elif verdict == "set-up limited" and isinstance(r.get("setup_term"), str):
+            verdict += f" ({r['setup_term']} {r['setup_effect']:+.2g})"
+        cells = [str(r["case"]), str(r["observable"])] + [_number(r.get(c)) for c in
+                                                          ("E", "u_D", "u_input", "u_num", "u_val", "dof")]
+        cells += [interval, _number(r["detectable"]), _number(r.get("detectable_fraction")), verdict]
         lines.append("| " + " | ".join(cells) + " |")
+    setup = table[(table["kind"] == "set-up") & table["verdict"].isin(["resolved", "not resolved"])]
+    if len(setup):
+        lines += ["", "| case | set-up term | observable | effect on model - DEM | noise | seeds a side | status | applies |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for _, r in setup.iterrows():
+            lines.append(f"| {r['case']} | {r['setup_term']} | {r['observable']} | {_number(r['setup_effect'])} | "
+                         f"{_number(r['setup_noise'])} | {int(r['setup_seeds'])} | {r['verdict']} | "
+                         f"{r['setup_applies']} |")
     return lines
 
 
 def case_rows(table) -> list[str]:
-    """Markdown rows, one per case: counts per verdict and the largest z."""
-    lines = ["| case | agrees | deviates | inconclusive | largest z (observable) |", "|---|---|---|---|---|"]
-    for case, group in table.groupby("case", sort=False):
+    """Markdown rows, one per case: counts per verdict and the largest |t|."""
+    lines = ["| case | seeds | " + " | ".join(VERDICTS) + " | largest abs(t) (observable) |",
+             "|" + "---|" * (len(VERDICTS) + 3)]
+    for case, group in table[table["kind"] == "verdict"].groupby("case", sort=False):
         counts = group["verdict"].value_counts()
-        judged = group[group["z"].notna()]
+        judged = group[group["t"].notna()] if "t" in group else group.iloc[:0]
         worst = "-" if judged.empty else \
-            f"{judged['z'].max():.3g} ({judged.loc[judged['z'].idxmax(), 'observable']})"
-        lines.append(f"| {case} | {counts.get('agrees', 0)} | {counts.get('deviates', 0)} | "
-                     f"{counts.get('inconclusive', 0)} | {worst} |")
+            f"{judged['t'].abs().max():.3g} ({judged.loc[judged['t'].abs().idxmax(), 'observable']})"
+        lines.append(f"| {case} | {int(group['n_seeds'].max())} | "
+                     + " | ".join(str(counts.get(v, 0)) for v in VERDICTS) + f" | {worst} |")
+    return lines
+
+
+def mutation_rows(table) -> list[str]:
+    """Markdown rows, one per case and injected error: what flipped to deviates, and why the rest did not."""
+    lines = ["| case | perturbation | flipped to deviates | not flipped (why) |", "|---|---|---|---|"]
+    for (case, name), block in table.groupby(["case", "perturbation"], sort=False):
+        flipped = ", ".join(block.loc[block["flipped"].astype(bool), "observable"]) or "none"
+        kept = "; ".join(f"{r.observable}: {r.why}" for r in block.itertuples() if not bool(r.flipped)) or "-"
+        lines.append(f"| {case} | {name} | {flipped} | {kept} |")
     return lines
 
 
@@ -80,8 +110,13 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("table", nargs="?", default="results/verdicts.csv", type=Path)
     p.add_argument("--cases", action="store_true", help="one row per case: counts per verdict")
+    p.add_argument("--mutations", nargs="?", const=Path("results/mutations.csv"), type=Path,
+                   help="the mutation table (default results/mutations.csv)")
     args = p.parse_args(argv)
-    table = read_verdicts(args.table)
+    if args.mutations is not None:
+        print("\n".join(mutation_rows(read_table(args.mutations, MUTATION_REQUIRED, "a mutation table"))))
+        return 0
+    table = read_table(args.table)
     print("\n".join(case_rows(table) if args.cases else observable_rows(table)))
     return 0
 

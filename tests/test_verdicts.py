@@ -13,10 +13,11 @@ from continuum.closures import mu_of_I
 from scene import load_scene
 
 
-def _dem_table(rng, truth, seed_sd, n_seeds, t):
-    """Seed mean and sample sd of n_seeds noisy realisations of ``truth``, as the DEM tables hold them."""
-    runs = truth[None, :] + rng.normal(0, seed_sd, (n_seeds, t.size))
-    return pd.DataFrame({"t": t, "y_com_L": runs.mean(0), "y_com_L_sd": runs.std(0, ddof=1), "n_seeds": n_seeds})
+def _seed_tables(rng, truth, offset_sd, noise_sd, n_seeds, t, column="y_com_L"):
+    """n_seeds noisy realisations of ``truth`` (a persistent offset each plus white noise), as
+    the DEM's per-seed tables hold them."""
+    return [pd.DataFrame({"t": t, column: truth + rng.normal(0, offset_sd) + rng.normal(0, noise_sd, t.size)})
+            for _ in range(n_seeds)]
 
 
 @pytest.fixture
@@ -25,59 +26,48 @@ def rising_layer():
     return t, 7.0 + 3.0 * (1 - np.exp(-t / 150))          # y_com of a rising species, d_s
 
 
-def test_a_model_equal_to_the_dem_within_its_noise_agrees(rising_layer):
+def test_a_model_equal_to_the_dem_within_its_noise_agrees_within_its_detectable_error(rising_layer):
     t, truth = rising_layer
     rng = np.random.default_rng(4)
-    dem = _dem_table(rng, truth, seed_sd=0.3, n_seeds=4, t=t)
+    seeds = _seed_tables(rng, truth, 0.1, 0.05, 4, t)
     model = pd.DataFrame({"t": t, "y_com_L": truth})
-    row = vd.case_verdicts("synthetic", model, dem).iloc[0]
-    assert row["verdict"] == vd.AGREES
-    # z of pure noise is about 1 (the standard error itself is estimated from 4 seeds)
-    assert 0.5 < row["z"] < 1.6
-    assert row["sigma_dem_seeds"] == pytest.approx(0.3 / 2, rel=0.25)
-    assert np.isnan(row["sigma_calibration"]) and "calibration not measured" in row["note"]
+    row = vd.case_verdicts("synthetic", model, seeds).iloc[0]
+    assert row["verdict"] == vd.AGREES and row["kind"] == vd.VERDICT_ROW and row["n_seeds"] == 4
+    # E is minus the seed mean of the seeds' time-mean offsets; u_D their sd over sqrt(4)
+    offsets = np.array([float(np.mean(s["y_com_L"] - truth)) for s in seeds])
+    assert row["E"] == pytest.approx(-offsets.mean(), rel=1e-9)
+    assert row["u_D"] == pytest.approx(offsets.std(ddof=1) / 2, rel=1e-9)
+    assert row["dof"] == pytest.approx(3) and row["u_val"] == row["u_D"]
+    assert row["detectable"] == pytest.approx(vd.statistic.detectable_error(row["u_D"], 3, 0.05, 0.8), rel=1e-9)
+    assert row["signal"] == pytest.approx(np.sqrt(np.mean((np.mean([s["y_com_L"] for s in seeds], 0)
+                                                           - np.mean([s["y_com_L"].iloc[0] for s in seeds])) ** 2)),
+                                          rel=1e-9)
+    assert f"agrees within +-{row['detectable']:.3g}" in row["note"]
+    assert np.isnan(row["u_input"]) and "calibration not measured" in row["note"]
 
 
-def test_a_model_shifted_by_several_sigma_deviates_and_names_the_largest_term(rising_layer):
+def test_a_model_shifted_by_several_u_val_deviates_with_its_interval(rising_layer):
     t, truth = rising_layer
     rng = np.random.default_rng(5)
-    dem = _dem_table(rng, truth, seed_sd=0.3, n_seeds=4, t=t)
+    seeds = _seed_tables(rng, truth, 0.1, 0.05, 4, t)
     band = pd.DataFrame({"t": t, "y_com_L": np.full(t.size, 0.05)})
-    model = pd.DataFrame({"t": t, "y_com_L": truth + 1.0})           # ~6 standard errors
-    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band, systematic={"small_scale_box": {"y_com_L": 0.02}}).iloc[0]
+    model = pd.DataFrame({"t": t, "y_com_L": truth + 1.0})
+    row = vd.case_verdicts("synthetic", model, seeds, model_band_at=band).iloc[0]
     assert row["verdict"] == vd.DEVIATES
-    assert row["largest_term"] == "dem_seeds"
-    expected_sigma = np.sqrt((0.3 / 2) ** 2 + 0.05 ** 2 + 0.02 ** 2)
-    assert row["z"] == pytest.approx(1.0 / expected_sigma, rel=0.3)
-    assert row["difference_rms"] == pytest.approx(1.0, abs=0.1)
-    # the same shift inside a wide systematic term agrees, and that term is then the largest
-    row = vd.case_verdicts("synthetic", model, dem, model_band_at=band,
-                           systematic={"small_scale_box": {"y_com_L": 0.02}, "small_scale_depth": {"y_com_L": 1.0}}).iloc[0]
-    assert row["verdict"] == vd.AGREES and row["largest_term"] == "small_scale_depth"
-    assert row["sigma_small_scale_box"] == pytest.approx(0.02)
+    assert row["u_input"] == pytest.approx(0.05)
+    assert row["u_val"] == pytest.approx(np.sqrt(row["u_D"] ** 2 + 0.05 ** 2))
+    assert row["interval_low"] < 1.0 < row["interval_high"] and row["interval_low"] > 0
+    assert row["t"] == pytest.approx(row["E"] / row["u_val"])
 
 
-def test_a_flat_dem_signal_is_inconclusive(rising_layer):
-    t, _ = rising_layer
-    rng = np.random.default_rng(6)
-    dem = _dem_table(rng, np.full(t.size, 7.0), seed_sd=0.5, n_seeds=3, t=t)
-    model = pd.DataFrame({"t": t, "y_com_L": np.full(t.size, 9.0)})   # however far the model is
-    row = vd.case_verdicts("synthetic", model, dem).iloc[0]
-    assert row["verdict"] == vd.INCONCLUSIVE
-    assert row["signal"] <= row["signal_sigma"]
-    assert "not above its uncertainty" in row["note"]
-
-
-def test_one_seed_is_inconclusive_and_says_so_whatever_the_other_terms(rising_layer):
+def test_one_seed_is_inconclusive_and_says_so(rising_layer):
     t, truth = rising_layer
-    dem = pd.DataFrame({"t": t, "y_com_L": truth})
     band = pd.DataFrame({"t": t, "y_com_L": np.full(t.size, 0.01)})
     for shift in (0.0, 2.0):          # agreeing or far off: without the DEM's own noise, no verdict
         model = pd.DataFrame({"t": t, "y_com_L": truth + shift})
-        row = vd.case_verdicts("synthetic", model, dem, model_band_at=band).iloc[0]
-        assert row["verdict"] == vd.INCONCLUSIVE
-        assert "one DEM seed" in row["note"] and "no verdict without dem_seeds" in row["note"]
-        assert row["sigma_calibration"] == pytest.approx(0.01) and np.isnan(row["sigma_dem_seeds"])
+        row = vd.case_verdicts("synthetic", model, [pd.DataFrame({"t": t, "y_com_L": truth})], band).iloc[0]
+        assert row["verdict"] == vd.INCONCLUSIVE and "one DEM seed" in row["note"]
+        assert row["E"] == pytest.approx(shift) and np.isnan(row["u_val"]) and row["n_seeds"] == 1
 
 
 def test_base_slip_is_the_first_bin_velocity_over_v_avg_beside_the_no_slip_model():
@@ -102,21 +92,9 @@ def test_base_slip_is_the_first_bin_velocity_over_v_avg_beside_the_no_slip_model
     assert np.isnan(slip_excess(slip.iloc[:0]))
 
 
-def test_the_verdict_threshold_is_the_config_schema_default():
-    """One owner: ``verdicts.z_threshold`` of workflow/schemas/config.schema.yaml; a z just
-    above it deviates, one at it agrees, when the caller gives no threshold."""
-    schema = vd.read_yaml(vd.CONFIG_SCHEMA)["properties"]["verdicts"]["properties"]
-    assert vd.z_threshold() == schema["z_threshold"]["default"] == 2.0
-    assert vd.verdicts_default("base_slip_threshold") == 0.05
-    at = vd.judge("v_avg", [0.2, -0.2], {"dem_seeds": 0.1}, 1.0, 0.1)
-    above = vd.judge("v_avg", [0.201, -0.201], {"dem_seeds": 0.1}, 1.0, 0.1)
-    assert at.z == pytest.approx(2.0) and at.verdict == vd.AGREES
-    assert above.z == pytest.approx(2.01) and above.verdict == vd.DEVIATES
-
-
-def test_judge_refuses_a_non_finite_difference():
+def test_judge_refuses_non_finite_summaries():
     with pytest.raises(ValueError, match="finite"):
-        vd.judge("v_avg", [0.1, np.nan], {"dem_seeds": 0.1}, 1.0, 0.1)
+        vd.judge("v_avg", [0.1, np.nan], 1.0)
 
 
 def test_the_mu_of_I_fit_records_the_correlation_a_refit_ensemble_shows():
@@ -138,7 +116,7 @@ def test_the_mu_of_I_fit_records_the_correlation_a_refit_ensemble_shows():
 @pytest.fixture(scope="module")
 def cheap_case():
     sc = load_scene("config/scenes/tern-1.5.yaml")
-    return sc.with_changes(depth=10, t_end=100, dem=None,
+    return sc.with_changes(depth=10, t_end=100, dem=None, output={**sc.output, "profile_times": [0, 50, 100]},
                            model={**sc.model, "velocity": "steady", "numerics": {"cells": 24}})
 
 
@@ -229,6 +207,9 @@ def test_small_scale_terms_are_the_change_of_the_model_minus_dem_difference(tmp_
     # taken from the baseline's (0.2): sqrt(0.2^2/3 + 0.2^2)
     assert at.loc[("box", "y_com_L"), "noise"] == pytest.approx(np.hypot(0.2 / np.sqrt(3), 0.2), rel=1e-9)
     assert bool(at.loc[("box", "y_com_L"), "resolved"]) is False      # 0.4 < 2 x 0.23
+    # signed: freeing the DEM of the small base moves model minus DEM by +0.4 d_s; one seed against three
+    assert at.loc[("box", "y_com_L"), "effect"] == pytest.approx(0.4, rel=1e-9)
+    assert (at.loc[("box", "y_com_L"), "seeds_variant"], at.loc[("box", "y_com_L"), "seeds_baseline"]) == (1, 3)
     # v_avg: model 10 % above the DEM in both the deep and the small run: no relative change,
     # though the absolute difference grew from 0.2 to 0.3
     assert at.loc[("depth", "v_avg"), "value"] == pytest.approx(0.0, abs=1e-12)
@@ -239,17 +220,27 @@ def test_small_scale_terms_are_the_change_of_the_model_minus_dem_difference(tmp_
     assert "did not flow" in at.loc[("start_shear", "y_com_L"), "note"]
 
 
-def test_small_scale_systematics_carry_each_term_in_the_case_units():
+def test_setup_effects_carry_each_term_in_the_case_units_with_its_sign():
+    from analysis.verdicts.setup import setup_effects
+
     terms = pd.DataFrame([
-        {"term": "box", "observable": "y_com_L", "value": 0.4, "unit": "d_s"},
-        {"term": "depth", "observable": "v_avg", "value": 0.1, "unit": "relative"},
-        {"term": "start_shear", "observable": "v_avg", "value": np.nan, "unit": "relative"},
+        {"term": "box", "observable": "y_com_L", "value": 0.4, "effect": -0.4, "noise": 0.1, "unit": "d_s",
+         "seeds_variant": 3, "seeds_baseline": 3},
+        {"term": "depth", "observable": "v_avg", "value": 0.1, "effect": 0.1, "noise": 0.01, "unit": "relative",
+         "seeds_variant": 3, "seeds_baseline": 3},
+        {"term": "start_shear", "observable": "v_avg", "value": np.nan, "effect": np.nan, "noise": 0.01,
+         "unit": "relative", "seeds_variant": 3, "seeds_baseline": 3, "note": "did not flow"},
     ])
-    dem = pd.DataFrame({"t": [0.0, 1.0], "v_avg": [3.0, 4.0], "y_com_L": [7.0, 8.0]})
-    sys_ = vd.small_scale_systematics(terms, dem, ["y_com_L", "v_avg"])
-    assert sys_["small_scale_box"]["y_com_L"] == pytest.approx(0.4)
-    assert sys_["small_scale_depth"]["v_avg"] == pytest.approx(0.1 * np.sqrt(12.5))
-    assert np.isnan(sys_["small_scale_start_shear"]["v_avg"]) and np.isnan(sys_["small_scale_box"]["v_avg"])
+    level = {"y_com_L": 7.5, "v_avg": np.sqrt(12.5)}
+    effects = {(e.term, e.observable): e for e in setup_effects("c.small", ["y_com_L", "v_avg"], level,
+                                                                scale_terms=terms, scale_case="c.small")}
+    box = effects[("small_scale_box", "y_com_L")]
+    assert box.effect == pytest.approx(-0.4) and box.noise == pytest.approx(0.1) and box.resolved and box.limits
+    depth = effects[("small_scale_depth", "v_avg")]
+    assert depth.effect == pytest.approx(0.1 * np.sqrt(12.5)) and depth.noise == pytest.approx(0.01 * np.sqrt(12.5))
+    shear = effects[("small_scale_start_shear", "v_avg")]
+    assert np.isnan(shear.effect) and not shear.limits and shear.as_row("c.small")["verdict"] == "not measured"
+    assert np.isnan(effects[("small_scale_box", "v_avg")].effect)       # not in the study's table
 
 
 def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
@@ -274,13 +265,19 @@ def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
     assert term.loc["v_avg", "value"] == pytest.approx(abs(own_rel - roughest_rel), rel=1e-9)
     assert term.loc["y_com_L", "value"] == pytest.approx(0.1, rel=1e-9) and term.loc["y_com_L", "unit"] == "d_s"
     assert "0.300 -> 0.020" in term.loc["v_avg", "note"]
-    dem = pd.DataFrame({"t": t, "v_avg": 3.0, "y_com_L": 7.0})
-    carried = vd.small_scale_systematics(term.reset_index(), dem, ["v_avg", "y_com_L"], family="base",
-                                         known=BASE_TERMS)
-    assert carried["base_slip"]["v_avg"] == pytest.approx(3.0 * abs(own_rel - roughest_rel))
-    assert carried["base_slip"]["y_com_L"] == pytest.approx(0.1)
-    with pytest.raises(ValueError, match="unknown systematic term"):
-        vd.small_scale_systematics(term.reset_index(), dem, ["v_avg"])  # a base term is no small-scale one
+    # as the verdicts take it: the no-slip check's case slipping at 0.15 carries half of it
+    from analysis.verdicts.setup import setup_effects
+
+    carried = {e.observable: e for e in setup_effects("own.small", ["v_avg", "y_com_L"], {"v_avg": 3.0, "y_com_L": 7.0},
+                                                      base_terms=term.reset_index(), base_case="own.small",
+                                                      slip_excess=0.15, slip_threshold=0.05)}
+    assert carried["v_avg"].term == "base_slip"
+    assert abs(carried["v_avg"].effect) == pytest.approx(0.5 * 3.0 * abs(own_rel - roughest_rel), rel=1e-9)
+    assert carried["y_com_L"].effect == pytest.approx(0.5 * -0.1, rel=1e-9)       # the roughest base: DEM 0.1 higher
+    assert "x 0.50" in carried["y_com_L"].note
+    free = setup_effects("own.small", ["v_avg"], {"v_avg": 3.0}, base_terms=term.reset_index(), base_case="own.small",
+                         slip_excess=0.02, slip_threshold=0.05)[0]
+    assert free.applies.startswith("free of it") and not free.limits
     assert np.allclose(term["slip_excess"], 0.3)        # the baseline's: a verdict scales by its own over it
     with pytest.raises(ValueError, match="at least two bases"):
         base_roughness_term_of(tables, effects.iloc[:1])
@@ -289,56 +286,62 @@ def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
     assert shuffled.loc["v_avg", "value"] == pytest.approx(term.loc["v_avg", "value"], rel=1e-12)
 
 
-def test_profile_verdicts_judge_the_last_concentration_profile_against_the_seed_error():
-    """A layer segregated by t = 400 (f_L rising with y): the model equal to the seed mean within
-    noise agrees, one with f_L off by 0.2 in every bin deviates, and bins above h are left out."""
+def _profile_seeds(rng, y, truth, n_seeds=3, sd=0.05):
+    """Per-seed profile tables at t = 0 (mixed) and t = 400 (``truth``), white noise per bin."""
+    seeds = []
+    for _ in range(n_seeds):
+        rows = [pd.DataFrame({"t": t, "y": y, "f_L": f + rng.normal(0, sd, y.size)})
+                for t, f in ((0.0, np.full(y.size, 0.5)), (400.0, truth))]
+        seed = pd.concat(rows, ignore_index=True)
+        seed["f_S"] = 1 - seed["f_L"]
+        seeds.append(seed)
+    return seeds
+
+
+def test_profile_verdicts_project_each_seed_on_the_model_s_change():
+    """A layer segregated by t = 400 (f_L rising with y): the model equal to the truth agrees; one
+    that segregates 1.5 times as much deviates, its E half the RMS change (the over-segregation
+    read in RMS units of the model's change: 0.5 of 0.34 over 1.5); bins above h are left out."""
     rng = np.random.default_rng(7)
     y = np.arange(0.25, 16.0, 0.5)
     h = 15.0
     truth = np.clip(0.5 + 0.04 * (y - 7.5), 0, 1)
-    seeds = truth[None, :] + rng.normal(0, 0.05, (3, y.size))
-    rows = []
-    for t, f in ((0.0, np.full((3, y.size), 0.5) + rng.normal(0, 0.05, (3, y.size))), (400.0, seeds)):
-        rows.append(pd.DataFrame({"t": t, "y": y, "f_L": f.mean(0), "f_L_sd": f.std(0, ddof=1),
-                                  "f_S": 1 - f.mean(0), "f_S_sd": f.std(0, ddof=1), "n_seeds": 3}))
-    dem_prof = pd.concat(rows, ignore_index=True)
+    seeds = _profile_seeds(rng, y, truth)
     dem_ts = pd.DataFrame({"t": [0.0, 400.0], "h": [h, h]})
-    for shift, expected in ((0.0, vd.AGREES), (0.2, vd.DEVIATES)):
-        model = dem_prof[["t", "y"]].copy()
-        model["f_L"] = np.where(model["t"] > 0, np.interp(model["y"], y, truth) + shift, 0.5)
+    for factor, expected in ((1.0, vd.AGREES), (1.5, vd.DEVIATES)):
+        model = seeds[0][["t", "y"]].copy()
+        model["f_L"] = np.where(model["t"] > 0, 0.5 + factor * (np.interp(model["y"], y, truth) - 0.5), 0.5)
         model["f_S"] = 1 - model["f_L"]
-        table = vd.profile_verdicts("synthetic", model, dem_prof, dem_ts).set_index("observable")
+        table = vd.profile_verdicts("synthetic", model, seeds, dem_ts).set_index("observable")
         row = table.loc["f_L(y) at t=400"]
         assert row["verdict"] == expected, row
-        assert row["sigma_dem_seeds"] == pytest.approx(0.05 / np.sqrt(3), rel=0.3)
         assert "30 bins" in row["note"] and "calibration not measured" in row["note"]   # no band given
-        if shift:
-            assert row["difference_rms"] == pytest.approx(0.2, abs=0.03)
+        inside = (y > 0) & (y < h)
+        change = (truth - 0.5)[inside]
+        unit = factor * change / np.linalg.norm(factor * change)
+        summaries = [float((model.loc[model["t"] > 0, "f_L"].to_numpy()[inside] - s.loc[s["t"] > 0, "f_L"].to_numpy()
+                            [inside]) @ unit / np.sqrt(inside.sum())) for s in seeds]
+        assert row["E"] == pytest.approx(np.mean(summaries), rel=1e-9)
+        assert row["u_D"] == pytest.approx(np.std(summaries, ddof=1) / np.sqrt(3), rel=1e-9)
+        if factor > 1:
+            assert row["E"] == pytest.approx(0.5 * np.sqrt(np.mean(change ** 2)), rel=0.1)
 
 
 def test_profile_verdicts_carry_the_calibration_band_per_bin():
-    """The same f_L offset of 0.2 that deviates against the seed error alone agrees once the
-    model's calibration band at those bins is 0.15 (combined sigma ~0.15: z ~1.3); the band
-    is taken at the judged time only."""
+    """The band enters u_input as the projection's bound, sum |u_y| s_y / sqrt(bins): 0.15 in
+    every bin gives 0.15 sum |u_y| / sqrt(30); the band at t = 0 does not count."""
     rng = np.random.default_rng(11)
     y = np.arange(0.25, 16.0, 0.5)
     truth = np.clip(0.5 + 0.04 * (y - 7.5), 0, 1)
-    rows = []
-    for t, mean in ((0.0, np.full(y.size, 0.5)), (400.0, truth)):
-        f = mean[None, :] + rng.normal(0, 0.05, (3, y.size))
-        rows.append(pd.DataFrame({"t": t, "y": y, "f_L": f.mean(0), "f_L_sd": f.std(0, ddof=1), "n_seeds": 3}))
-    dem_prof = pd.concat(rows, ignore_index=True)
+    seeds = _profile_seeds(rng, y, truth)
     dem_ts = pd.DataFrame({"t": [0.0, 400.0], "h": [15.0, 15.0]})
-    model = dem_prof[["t", "y"]].copy()
-    model["f_L"] = np.where(model["t"] > 0, np.interp(model["y"], y, truth) + 0.2, 0.5)
-    band = dem_prof[["t", "y"]].copy()
+    model = seeds[0][["t", "y"]].copy()
+    model["f_L"] = np.where(model["t"] > 0, np.interp(model["y"], y, truth), 0.5)
+    band = model[["t", "y"]].copy()
     band["f_L"] = np.where(band["t"] > 0, 0.15, 10.0)     # a huge band at t = 0 must not count
-    without = vd.profile_verdicts("synthetic", model, dem_prof, dem_ts).set_index("observable")
-    with_band = vd.profile_verdicts("synthetic", model, dem_prof, dem_ts, band).set_index("observable")
-    assert without.loc["f_L(y) at t=400", "verdict"] == vd.DEVIATES
-    row = with_band.loc["f_L(y) at t=400"]
-    assert row["sigma_calibration"] == pytest.approx(0.15)
-    assert row["verdict"] == vd.AGREES and 1.0 < row["z"] < 1.6, row
+    row = vd.profile_verdicts("synthetic", model, seeds, dem_ts, band).set_index("observable").loc["f_L(y) at t=400"]
+    unit = (truth - 0.5)[y < 15] / np.linalg.norm((truth - 0.5)[y < 15])
+    assert row["u_input"] == pytest.approx(0.15 * np.abs(unit).sum() / np.sqrt(30), rel=1e-9)
     assert "calibration not measured" not in row["note"]
 
 
@@ -372,18 +375,24 @@ def test_linear_bands_of_a_linear_model_are_exact_for_every_table():
     assert list(bands["profiles"].columns) == ["t", "y", "f_L"] and list(bands["profiles"]["y"]) == [0.5, 1.5]
 
 
-def test_verdict_page_states_the_threshold_it_was_judged_at_and_colours_by_the_worst_verdict():
+def test_verdict_page_states_the_rule_it_was_judged_by_and_colours_by_the_worst_verdict():
     from analysis.verdicts.report import COLOURS, verdict_html
 
-    table = pd.DataFrame([
-        {"case": "a", "n_seeds": 3, "observable": "v_avg", "verdict": "agrees", "z": 1.0, "note": "",
-         "base_slip_fraction": 0.1, "base_slip_excess": 0.05},
-        {"case": "a", "n_seeds": 3, "observable": "f_L(y) at t=400", "verdict": "deviates", "z": 4.2, "note": "",
-         "base_slip_fraction": 0.1, "base_slip_excess": 0.05}])
-    page = verdict_html(table, {"a": []}, threshold=3)
-    assert "z &le; 3," in page and "z &gt; 3 " in page
+    base = {"case": "a", "kind": "verdict", "n_seeds": 3, "note": "", "E": 0.1, "t": 1.0, "u_val": 0.1,
+            "detectable": 0.3, "base_slip_fraction": 0.1, "base_slip_excess": 0.05}
+    table = pd.DataFrame([{**base, "observable": "v_avg", "verdict": "agrees"},
+                          {**base, "observable": "f_L(y) at t=400", "verdict": "deviates", "t": 4.2},
+                          {"case": "a", "kind": "set-up", "observable": "v_avg", "verdict": "resolved",
+                           "setup_term": "base_slip", "setup_effect": -0.5, "setup_noise": 0.1, "setup_seeds": 3,
+                           "setup_applies": "measured on this case", "note": ""}])
+    mutations = pd.DataFrame([{"case": "a", "perturbation": "segregation drag x 1.3", "observable": "y_com_L",
+                               "flipped": True, "why": "flipped", "null_agreement": 0.96}])
+    page = verdict_html(table, {"a": []}, mutations=mutations, alpha=0.01, power_=0.9)
+    assert "level 0.01" in page and "power 0.9" in page and "u_val</b> = sqrt(u_D" in page
     first_row = page.split("<table id='verdicts'>", 1)[1].split("</tr>", 2)[1]
     assert COLOURS["deviates"] in first_row and "f_L(y) at t=400" in page
+    assert "base_slip" in page.split("<table id='setup'>", 1)[1].split("</table>")[0]
+    assert "segregation drag x 1.3" in page.split("<table id='mutations'>", 1)[1] and "96.0 %" in page
 
 
 # --- scripts/verdict_table.py: the table the README and closing notes quote ---------------------------
@@ -396,25 +405,34 @@ def _verdict_table(*args):
     return subprocess.run([sys.executable, str(script), *map(str, args)], capture_output=True, text=True)
 
 
-def test_verdict_table_prints_every_row_and_term_and_counts_per_case(rising_layer, tmp_path):
+def test_verdict_table_prints_every_row_with_its_interval_and_power_and_counts_per_case(rising_layer, tmp_path):
     t, _ = rising_layer
-    se = np.full(t.size, 0.05)
-    rows = [vd.judge("y_com_L", np.full(t.size, 0.01), {"dem_seeds": se}, 1.0, 0.05).as_row(),
-            vd.judge("v_avg", np.full(t.size, 1.0), {"dem_seeds": se, "calibration": 2 * se}, 1.0, 0.05).as_row(),
-            vd.judge("h", np.full(t.size, 0.01), {"dem_seeds": se}, 0.01, 0.05).as_row()]
+    rows = [vd.judge("y_com_L", [0.01, 0.02, 0.03], 1.0, u_input=0.0, u_num=0.0).as_row(),
+            vd.judge("v_avg", [0.99, 1.0, 1.01], 1.0, u_input=0.02, u_num=0.0).as_row(),
+            vd.judge("h", [0.01], 0.01).as_row()]
     table = pd.DataFrame([dict(case="c1", **rows[0]), dict(case="c1", **rows[1]), dict(case="c2", **rows[2])])
     path = tmp_path / "verdicts.csv"
     table.to_csv(path, index=False)
     done = _verdict_table(path)
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
-    assert lines[0] == "| case | observable | difference (RMS) | dem_seeds | calibration | z | verdict |"
+    assert lines[0] == ("| case | observable | E | u_D | u_input | u_num | u_val | dof | model error in | X (power) | "
+                        "X / signal | verdict |")
     assert len(lines) == 2 + 3
-    # z = 1 / sqrt(0.05^2 + 0.1^2) = 8.94: deviates, the calibration term named
-    assert lines[3] == "| c1 | v_avg | 1 | 0.05 | 0.1 | 8.94 | deviates (calibration) |"
-    assert lines[2].endswith("| 0.2 | agrees |") and lines[4].endswith("| - | inconclusive |")
+    # E 0.02 +- 4.30 x 0.00577 (2 dof); X = 5.6535 x 0.00577 = 0.0326
+    assert lines[2] == ("| c1 | y_com_L | 0.02 | 0.00577 | 0 | 0 | 0.00577 | 2 | [-0.00484, 0.0448] | 0.0326 | 0.0326 | "
+                        "agrees within +-0.033 |")
+    assert lines[3].startswith("| c1 | v_avg | 1 |") and lines[3].endswith("| deviates |")
+    assert lines[4].endswith("| - | - | inconclusive |")
     cases = _verdict_table(path, "--cases").stdout.splitlines()
-    assert cases[2:] == ["| c1 | 1 | 1 | 0 | 8.94 (v_avg) |", "| c2 | 0 | 0 | 1 | - |"]
+    assert cases[0] == "| case | seeds | agrees | deviates | set-up limited | inconclusive | largest abs(t) (observable) |"
+    assert cases[2].startswith("| c1 | 3 | 1 | 1 | 0 | 0 |") and cases[3] == "| c2 | 1 | 0 | 0 | 0 | 1 | - |"
+    mutations = tmp_path / "mutations.csv"
+    pd.DataFrame([{"case": "c1", "perturbation": "mu_s + 3 sd", "observable": "v_avg", "flipped": True, "why": "flipped"},
+                  {"case": "c1", "perturbation": "mu_s + 3 sd", "observable": "h", "flipped": False,
+                   "why": "does not respond"}]).to_csv(mutations, index=False)
+    assert _verdict_table("--mutations", mutations).stdout.splitlines()[2] == \
+        "| c1 | mu_s + 3 sd | v_avg | h: does not respond |"
 
 
 def test_verdict_table_refuses_a_missing_or_foreign_table_in_one_line(tmp_path):
@@ -422,7 +440,7 @@ def test_verdict_table_refuses_a_missing_or_foreign_table_in_one_line(tmp_path):
     other = tmp_path / "other.csv"
     pd.DataFrame({"case": ["a"], "observable": ["h"]}).to_csv(other, index=False)
     foreign = _verdict_table(other)
-    for done, field in ((missing, "file"), (foreign, "difference_rms")):
+    for done, field in ((missing, "file"), (foreign, "kind")):
         assert done.returncode == 2
         assert len(done.stderr.strip().splitlines()) == 1 and f": {field}: " in done.stderr
         assert "Traceback" not in done.stderr

@@ -149,7 +149,8 @@ def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
     DataFrame
         One row per term and observable: ``term, variant, baseline, observable, value, unit``
         (``d_s`` for y_com; ``relative`` for the others: the RMS change of the difference over
-        each run's own RMS DEM level), ``noise`` (the RMS seed noise the change itself carries, :func:`_seed_noise`),
+        each run's own RMS DEM level), ``effect`` (the same change's time mean, signed: variant
+        minus baseline), ``seeds_variant``, ``seeds_baseline`` (each side's DEM seeds), ``noise`` (the RMS seed noise the change itself carries, :func:`_seed_noise`),
         ``resolved`` (value above twice that noise), ``t_compared`` (the last common time) and
         ``note``.
     """
@@ -180,18 +181,21 @@ def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[
                    "unit": "d_s" if obs.startswith("y_com_") else "relative",
                    "t_compared": float(times.max()) if len(times) else float("nan"), "note": ""}
             if not len(times):
-                rows.append({**row, "value": np.nan, "noise": np.nan, "resolved": False, "note": "no common times"})
+                rows.append({**row, "value": np.nan, "effect": np.nan, "noise": np.nan, "resolved": False,
+                             "note": "no common times"})
                 continue
             # relative observables: each run's difference over its own DEM level (a deeper layer
             # flows faster; what matters is the model's relative error)
             scales = [rms(t.loc[times, f"dem_{obs}"].to_numpy(dtype=float)) if row["unit"] == "relative" else 1.0
                       for t in (var, base)]
-            value = rms((var.loc[times, obs] / scales[0] - base.loc[times, obs] / scales[1]).to_numpy(dtype=float))
+            change = (var.loc[times, obs] / scales[0] - base.loc[times, obs] / scales[1]).to_numpy(dtype=float)
+            value, effect = rms(change), float(np.mean(change))      # effect: signed, what the verdicts use
             noise = rms(_seed_noise(var, base, obs, times, fallback)) / scales[1]
             if not flowing:
-                value = np.nan
+                value = effect = np.nan
                 row["note"] = f"{label}: the layer did not flow (v_avg < {flowing_v_avg:g} sqrt(g d_s))"
-            rows.append({**row, "value": float(value), "noise": float(noise),
+            rows.append({**row, "value": float(value), "effect": float(effect), "noise": float(noise),
+                         "seeds_variant": int(var["n_seeds"].min()), "seeds_baseline": int(base["n_seeds"].min()),
                          "resolved": bool(np.isfinite(value) and np.isfinite(noise) and value > 2 * noise)})
     return pd.DataFrame(rows)
 

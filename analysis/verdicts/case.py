@@ -1,5 +1,5 @@
-"""The verdicts of one DEM case: its tables in, the verdict table, the base slip and the band
-figure out (the workflow's ``verdicts_case`` rule writes them)."""
+"""The verdicts of one DEM case: its tables in, the verdict table (verdict and set-up rows), the
+base slip and the band figure out (the workflow's ``verdicts_case`` rule writes them)."""
 
 from __future__ import annotations
 
@@ -10,38 +10,50 @@ import numpy as np
 import pandas as pd
 
 from analysis.accuracy.terms import base_slip, slip_excess
+from analysis.compare import rms
 
 from . import rules
 from .report import band_figure
+from .setup import SETUP_COLUMNS, setup_effects
+
+#: every column of a case's verdict table, verdict rows and set-up rows alike
+TABLE_COLUMNS = (*rules.VERDICT_COLUMNS, *SETUP_COLUMNS, "base_slip_fraction", "base_slip_excess")
 
 
 @dataclasses.dataclass
 class CaseVerdicts:
-    """What :func:`judge_case` gives: ``table`` (a row per observable, then per profile),
-    ``slip`` (:func:`analysis.accuracy.terms.base_slip` of the case) and ``figure`` (the
-    band figure, :func:`analysis.verdicts.report.band_figure`)."""
+    """What :func:`judge_case` gives: ``table`` (a row per observable, then per profile, then
+    the set-up rows), ``slip`` (:func:`analysis.accuracy.terms.base_slip` of the case) and
+    ``figure`` (the band figure, :func:`analysis.verdicts.report.band_figure`)."""
 
     table: pd.DataFrame
     slip: pd.DataFrame
     figure: Any
 
 
-def _band_at(band: pd.DataFrame, times: pd.Series) -> pd.DataFrame:
-    """The model's calibration band interpolated to ``times``."""
+def _at_times(band: pd.DataFrame | None, times: pd.Series) -> pd.DataFrame | None:
+    """A model-side one-sigma table (band, numerical error) interpolated to ``times``."""
+    if band is None:
+        return None
     return pd.DataFrame({"t": times, **{c: np.interp(times, band["t"], band[c]) for c in band.columns if c != "t"}})
 
 
 def _with_note(notes: Sequence[str], extra: str) -> list[str]:
-    return ["; ".join(filter(None, [n, extra])) for n in notes]
+    return ["; ".join(filter(None, [n if isinstance(n, str) else "", extra])) for n in notes]
 
 
 def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
                model_ts: pd.DataFrame, band: pd.DataFrame, band_prof: pd.DataFrame, band_note: str,
                dem_ts: pd.DataFrame, dem_prof: pd.DataFrame,
                model_at_dem_ts: pd.DataFrame, model_at_dem_prof: pd.DataFrame,
-               scale_terms: pd.DataFrame | None = None, base_terms: pd.DataFrame | None = None,
-               threshold: float | None = None, slip_threshold: float | None = None) -> CaseVerdicts:
-    """Verdicts of one DEM case per observable and on its last profiles.
+               dem_seed_ts: Sequence[pd.DataFrame] | None = None,
+               dem_seed_prof: Sequence[pd.DataFrame] | None = None,
+               numerical: pd.DataFrame | None = None, numerical_prof: pd.DataFrame | None = None,
+               scale_terms: pd.DataFrame | None = None, scale_case: str | None = None,
+               base_terms: pd.DataFrame | None = None, base_case: str | None = None,
+               alpha: float | None = None, power_: float | None = None,
+               slip_threshold: float | None = None, figure: bool = True) -> CaseVerdicts:
+    """Verdicts of one DEM case per observable and on its last profiles, and its set-up rows.
 
     Parameters
     ----------
@@ -55,44 +67,58 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     model_at_dem_ts, model_at_dem_prof
         The model at the DEM's times and bins as the comparison computed it
         (:func:`analysis.compare.model_at_dem`).
-    scale_terms : DataFrame, optional
-        The DEM scale study's small-scale terms (:func:`analysis.accuracy.study.small_scale_terms`);
-        None: not measured for this case (the terms are NaN).
-    base_terms : DataFrame, optional
-        The no-slip check's base term (:func:`analysis.accuracy.study.base_roughness_term_of`),
-        carried where the case's own slip excess is above ``slip_threshold``.
-    threshold, slip_threshold : float, optional
-        Config ``verdicts.z_threshold`` and ``verdicts.base_slip_threshold`` (default: the
-        config schema's).
+    dem_seed_ts, dem_seed_prof : sequence of DataFrame
+        Each DEM seed's tables (``dem/seeds/<seed>/``); None: one seed, ``dem_ts`` and
+        ``dem_prof`` themselves (refused when those hold several).
+    numerical, numerical_prof : DataFrame, optional
+        The model's numerical error at its grid (time series; profiles at the DEM's bins);
+        None: not measured.
+    scale_terms, scale_case
+        The DEM scale study's table (:func:`analysis.accuracy.study.small_scale_terms`) and the
+        case it was measured on; None: not measured.
+    base_terms, base_case
+        The no-slip check's base table (:func:`analysis.accuracy.study.base_roughness_term_of`)
+        and its case.
+    alpha, power_, slip_threshold : float, optional
+        Config ``verdicts.significance``, ``verdicts.power`` and ``verdicts.base_slip_threshold``
+        (default: the config schema's).
+    figure : bool
+        Draw the band figure (False: ``figure`` None, e.g. for the mutation reruns).
     """
+    alpha = rules.significance() if alpha is None else alpha
+    power_ = rules.power() if power_ is None else power_
     if slip_threshold is None:
         slip_threshold = float(rules.verdicts_default("base_slip_threshold"))
+    if dem_seed_ts is None or dem_seed_prof is None:
+        if "n_seeds" in dem_ts and dem_ts["n_seeds"].max() > 1:
+            raise ValueError(f"{case}: the DEM ran {int(dem_ts['n_seeds'].max())} seeds: the verdicts need each "
+                             "seed's tables (dem/seeds/<seed>/)")
+        dem_seed_ts, dem_seed_prof = [dem_ts], [dem_prof]
     at_dem, prof_at = model_at_dem_ts, model_at_dem_prof
-    dem_ts = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
-    observables = rules.compared_observables(at_dem, dem_ts)
-    # the small-scale terms, each measured once (the DEM scale study) and carried separately; all
-    # NaN (not measured) where the study does not cover this case
-    no_terms = pd.DataFrame(columns=["observable", "value", "unit", "term"])
-    systematic = rules.small_scale_systematics(no_terms if scale_terms is None else scale_terms, dem_ts, observables)
-    # the model's no-slip base against the DEM's, per case; where the excess is above the
-    # threshold, the no-slip check's measured base term joins the budget
+    dem_mean = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
+    observables = rules.compared_observables(at_dem, dem_mean)
+    # the model's no-slip base against the DEM's: whether the base effect applies, and how much
     slip = base_slip(dem_prof, dem_ts, prof_at)
     excess = slip_excess(slip)
-    base_note = ""
-    if base_terms is not None:
-        carried, base_note = rules.base_slip_systematics(base_terms, dem_ts, observables, excess, slip_threshold)
-        systematic.update(carried)
-    table = rules.case_verdicts(case, at_dem, dem_ts, _band_at(band, at_dem["t"]), systematic, observables,
-                                threshold=threshold)
-    if base_note:
-        table["note"] = _with_note(table["note"], base_note)
+    level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
+    effects = setup_effects(case, observables, level, scale_terms=scale_terms, scale_case=scale_case,
+                            base_terms=base_terms, base_case=base_case, slip_excess=excess,
+                            slip_threshold=slip_threshold, alpha=alpha)
+    series = rules.case_verdicts(case, at_dem, dem_seed_ts, _at_times(band, at_dem["t"]),
+                                 _at_times(numerical, at_dem["t"]), effects, observables, alpha=alpha, power_=power_)
     # the concentration profiles at the last profile time (the steady profiles of a long run)
-    table = pd.concat([table, rules.profile_verdicts(case, prof_at, dem_prof, dem_ts, band_prof, threshold=threshold)],
-                      ignore_index=True)
+    profiles = rules.profile_verdicts(case, prof_at, dem_seed_prof, dem_ts, band_prof, numerical_prof, alpha=alpha,
+                                      power_=power_)
+    verdicts = pd.concat([series, profiles], ignore_index=True)
+    if band_note:
+        verdicts["note"] = _with_note(verdicts["note"], f"calibration band: {band_note}")
+    setup_rows = pd.DataFrame([e.as_row(case) for e in effects])
+    table = pd.concat([verdicts, setup_rows], ignore_index=True).reindex(columns=list(TABLE_COLUMNS))
+    table["n_seeds"] = len(dem_seed_ts)
     table["base_slip_fraction"] = float(np.nanmax(slip["slip_fraction"])) if len(slip) else float("nan")
     table["base_slip_excess"] = excess
-    if band_note:
-        table["note"] = _with_note(table["note"], f"calibration band: {band_note}")
-    figure = band_figure(species, diameters, dem_ts, model_ts, band, title=case,
-                         dem_prof=dem_prof, model_prof_at=prof_at, band_prof=band_prof)
-    return CaseVerdicts(table=table, slip=slip, figure=figure)
+    fig = None
+    if figure:
+        fig = band_figure(species, diameters, dem_ts, model_ts, band, title=case,
+                          dem_prof=dem_prof, model_prof_at=prof_at, band_prof=band_prof)
+    return CaseVerdicts(table=table, slip=slip, figure=fig)

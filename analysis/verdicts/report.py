@@ -18,9 +18,9 @@ import numpy as np
 import pandas as pd
 
 from analysis import figures as fg
-from .rules import AGREES, DEVIATES, INCONCLUSIVE, z_threshold
+from .rules import AGREES, DEVIATES, INCONCLUSIVE, SETUP_LIMITED, VERDICT_ROW, power, significance
 
-COLOURS = {AGREES: "#c8e6c9", DEVIATES: "#ffcdd2", INCONCLUSIVE: "#fff3c4"}
+COLOURS = {AGREES: "#c8e6c9", DEVIATES: "#ffcdd2", INCONCLUSIVE: "#fff3c4", SETUP_LIMITED: "#e1d5f0"}
 
 
 def band_figure(species: Sequence[str], diameters: Sequence[float], dem: pd.DataFrame, model: pd.DataFrame,
@@ -93,8 +93,9 @@ def _profile_panel(ax, species, colours, dem_ts, dem_prof, model_prof_at, band_p
 
 
 def worst_verdict(verdicts: Sequence[str]) -> str:
-    """``deviates`` if any observable deviates, else ``inconclusive`` if any is, else ``agrees``."""
-    for v in (DEVIATES, INCONCLUSIVE):
+    """``deviates`` if any observable deviates, else ``set-up limited``, else ``inconclusive`` if
+    any is, else ``agrees``."""
+    for v in (DEVIATES, SETUP_LIMITED, INCONCLUSIVE):
         if v in verdicts:
             return v
     return AGREES
@@ -106,33 +107,83 @@ def _fmt(x) -> str:
     return html.escape(str(x))
 
 
+def rule_text(alpha: float, power_: float) -> str:
+    """The rule in one paragraph (HTML), as the page and the report state it."""
+    return (
+        "<p><b>The rule</b> (ASME V&amp;V 20; docs/verdicts.md). Each DEM seed's whole curve is one "
+        "summary against the model (a time series: the time mean of model minus seed; a profile: the "
+        "difference projected on the model's own change since t = 0). Comparison error <b>E</b> = model "
+        "minus DEM, the seed mean of the summaries. Validation uncertainty <b>u_val</b> = "
+        "sqrt(u_D<sup>2</sup> + u_input<sup>2</sup> + u_num<sup>2</sup>): the DEM seed standard error "
+        "(n - 1 degrees of freedom), the calibration band, the solver's error at its grid; nothing else "
+        "(set-up differences are rows of their own). t = E / u_val, Welch-Satterthwaite degrees of "
+        f"freedom; the model error lies in E &plusmn; k u_val, k = t<sub>{1 - alpha / 2:g}</sub> "
+        f"(level {alpha:g}). X: the smallest model error detected with power {power_:g} at that level. "
+        "<b>deviates</b> where |t| &gt; k; <b>set-up limited</b> where a resolved set-up effect the DEM "
+        "cannot be freed of applies (the effect beside it); <b>inconclusive</b> with one seed or where X "
+        "is above half the DEM signal (y_com, f_i: their change since t = 0; v_avg, phi_avg, h: their "
+        "level); else <b>agrees within &plusmn;X</b>.</p>")
+
+
+def _mutation_section(mutations: pd.DataFrame | None) -> str:
+    if mutations is None or not len(mutations):
+        return "<h2>Injected model errors</h2><p>No case with several seeds: no mutation table.</p>"
+    head = ["case", "perturbation", "flipped to deviates", "not flipped (why)", "unperturbed agrees on synthetic DEM"]
+    rows = []
+    for (case, name), block in mutations.groupby(["case", "perturbation"], sort=False):
+        flipped = ", ".join(block.loc[block["flipped"].astype(bool), "observable"]) or "none"
+        kept = "; ".join(f"{r.observable}: {r.why}" for r in block.itertuples() if not bool(r.flipped))
+        null = ""
+        if "null_agreement" in block and block["null_agreement"].notna().any():
+            null = ", ".join(f"{r.observable} {100 * r.null_agreement:.1f} %" for r in block.itertuples()
+                             if np.isfinite(r.null_agreement))
+        rows.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in (case, name, flipped, kept, null))
+                    + "</tr>")
+    return ("<h2>Injected model errors</h2><p>The matched model rerun with a known error, judged against the "
+            "same DEM (results/mutations.csv): a verdict that can fail flips where the observable responds "
+            "by more than the error it can detect.</p><table id='mutations'><tr>"
+            + "".join(f"<th>{h}</th>" for h in head) + "</tr>" + "".join(rows) + "</table>")
+
+
 def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]], title: str = "Verdicts",
-                 threshold: float | None = None) -> str:
-    """A self-contained HTML page: a row per case (observables, verdict each, coloured by the
-    worst), linking to the case's figures embedded (base64 PNG) below, then the full table.
-    ``threshold`` is the z the verdicts were judged at (config ``verdicts.z_threshold``;
-    default the config schema's, :func:`analysis.verdicts.rules.z_threshold`)."""
-    threshold = z_threshold() if threshold is None else threshold
+                 mutations: pd.DataFrame | None = None, alpha: float | None = None,
+                 power_: float | None = None) -> str:
+    """A self-contained HTML page: the rule, a row per case (each observable's verdict with its
+    E and +-X, coloured by the worst), linking to the case's figures embedded (base64 PNG)
+    below, the set-up effects, the mutation table, then every column. ``alpha`` and ``power_``
+    are the level and power the verdicts were judged at (config ``verdicts.significance``,
+    ``verdicts.power``; default the config schema's)."""
+    alpha = significance() if alpha is None else alpha
+    power_ = power() if power_ is None else power_
+    verdicts = table[table["kind"] == VERDICT_ROW] if "kind" in table else table
+    setup = table[table["kind"] != VERDICT_ROW] if "kind" in table else table.iloc[:0]
     rows, sections = [], []
-    for case, block in table.groupby("case", sort=True):
+    for case, block in verdicts.groupby("case", sort=True):
         worst = worst_verdict(list(block["verdict"]))
         cells = " ".join(
-            f'<span style="background:{COLOURS[r.verdict]};padding:1px 4px;border-radius:3px" '
+            f'<span style="background:{COLOURS.get(r.verdict, "white")};padding:1px 4px;border-radius:3px" '
             f'title="{html.escape(str(r.note))}">{html.escape(r.observable)}: {r.verdict}'
-            f'{"" if not np.isfinite(r.z) else f" (z {r.z:.2g})"}</span>'
-            for r in block.itertuples())
+            + ("" if not np.isfinite(r.u_val) else f" (E {r.E:.2g}, t {r.t:.2g}, X {r.detectable:.2g})")
+            + "</span>" for r in block.itertuples())
         anchor = "case-" + "".join(ch if ch.isalnum() else "-" for ch in case)
         seeds = int(block["n_seeds"].max()) if "n_seeds" in block else 1
         slip = ""
         if "base_slip_fraction" in block and np.isfinite(block["base_slip_fraction"].iloc[0]):
             slip = (f'{100 * block["base_slip_fraction"].iloc[0]:.0f} % '
                     f'(+{100 * block["base_slip_excess"].iloc[0]:.0f} % over no slip)')
-        rows.append(f'<tr style="background:{COLOURS[worst]}"><td><a href="#{anchor}">{html.escape(case)}</a></td>'
-                    f"<td>{seeds}</td><td><b>{worst}</b></td><td>{cells}</td><td>{slip}</td></tr>")
+        rows.append(f'<tr style="background:{COLOURS.get(worst, "white")}"><td><a href="#{anchor}">'
+                    f"{html.escape(case)}</a></td><td>{seeds}</td><td><b>{worst}</b></td><td>{cells}</td>"
+                    f"<td>{slip}</td></tr>")
         images = "".join(
             f'<img style="max-width:100%" src="data:image/png;base64,{base64.b64encode(Path(p).read_bytes()).decode()}">'
             for p in figures.get(case, []))
         sections.append(f'<h3 id="{anchor}">{html.escape(case)}</h3>{images}')
+    setup_rows = "".join(
+        "<tr>" + "".join(f"<td>{_fmt(r[c])}</td>" for c in ("case", "setup_term", "observable", "setup_effect",
+                                                             "setup_noise", "setup_seeds", "verdict", "setup_applies",
+                                                             "note")) + "</tr>"
+        for _, r in setup.iterrows() if isinstance(r.get("setup_applies"), str)
+        and not r["setup_applies"].startswith("not measured"))
     columns = list(table.columns)
     full = "".join(
         f'<tr style="background:{COLOURS.get(r["verdict"], "white")}">' + "".join(f"<td>{_fmt(r[c])}</td>" for c in columns)
@@ -140,16 +191,17 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
             "<style>body{font-family:sans-serif;font-size:13px} table{border-collapse:collapse}"
             " td,th{border:1px solid #bbb;padding:2px 6px;vertical-align:top}</style></head><body>"
-            f"<h2>{html.escape(title)}</h2>"
-            "<p>Model minus DEM against the combined one-sigma budget (DEM seed standard error, "
-            "calibration band, small-scale terms of box, depth and start-up shear, and where the DEM "
-            "slips at its base the change a rougher base makes): "
-            f"<b>agrees</b> z &le; {threshold:g}, <b>deviates</b> z &gt; {threshold:g} "
-            "(largest term named), <b>inconclusive</b> where the DEM signal is not above twice its "
-            "uncertainty or no uncertainty was measured. Hover a cell for its note.</p>"
+            f"<h2>{html.escape(title)}</h2>" + rule_text(alpha, power_)
+            + "<p>Hover a cell for its note (the interval, the detectable error as a share of the signal).</p>"
             "<table id='verdicts'><tr><th>case</th><th>DEM seeds</th><th>verdict</th><th>observables</th>"
             "<th>base slip: DEM v next to the base / v_avg (max over t)</th></tr>"
             + "".join(rows) + "</table>"
+            + "<h2>Set-up effects</h2><p>What freeing the DEM of a set-up difference changes in model minus DEM "
+              "(measured with the model matched to every run); resolved: above its noise at the level with at "
+              f"least 3 seeds a side.</p><table id='setup'><tr>"
+            + "".join(f"<th>{h}</th>" for h in ("case", "term", "observable", "effect", "noise", "seeds", "status",
+                                                 "applies", "note")) + "</tr>" + setup_rows + "</table>"
+            + _mutation_section(mutations)
             + "<h2>Figures</h2>" + "".join(sections)
-            + "<h2>Every term</h2><table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in columns) + "</tr>"
+            + "<h2>Every column</h2><table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in columns) + "</tr>"
             + full + "</table></body></html>")

@@ -1,10 +1,32 @@
-# Verdicts: every DEM-vs-model comparison read against its error budget (analysis.verdicts.rules).
+# Verdicts: every DEM-vs-model comparison as a validation comparison (ASME V&V 20) that can
+# fail, with its power (analysis.verdicts.rules; the rule in docs/verdicts.md).
 #
 # Per DEM case: the model's one-sigma calibration band (linear sensitivities to the fitted
-# parameters, continuum.uncertainty; one extra solve per parameter), then the verdict per
-# observable against the DEM seed standard error, that band and the small-scale systematic
-# measured by the DEM scale study. Over all cases: results/verdicts.csv and its page in the
-# report (category "1. Verdicts", first).
+# parameters, continuum.uncertainty; one extra solve per parameter) and its numerical error at
+# its grid (one solve at twice the cells), then the verdict per observable from each DEM seed's
+# summary against the model, and the set-up effects the DEM scale study and the no-slip check
+# measured as rows of their own; the mutation table reruns the matched model with injected
+# errors (analysis.verdicts.mutations: model solves only, seconds). Over all cases:
+# results/verdicts.csv, results/mutations.csv and their page in the report (category
+# "1. Verdicts", first). `snakemake mutations` builds the mutation table alone.
+
+#: the cases the mutation table reruns: those with a seed spread (a verdict can flip only there)
+MUTATION_CASES = [c for c in DEM_CASES if len(CASES[c]["seeds"]) >= 2]
+#: the cases the set-up effects were measured on (they apply there; elsewhere once a second scene agrees)
+SETUP_CASES = {
+    "scale_case": (
+        f"{ACCURACY['dem_scale']['scene']}.{VARIANT}" if DEM_SCALE_CASES else None
+    ),
+    "base_case": (
+        f"{ACCURACY['base_roughness']['scene']}.{VARIANT}" if ROUGHNESS_CASES else None
+    ),
+}
+VERDICT_PARAMS = {
+    "significance": config["verdicts"]["significance"],
+    "power": config["verdicts"]["power"],
+    "slip_threshold": config["verdicts"]["base_slip_threshold"],
+    **SETUP_CASES,
+}
 
 
 rule model_band:
@@ -33,6 +55,31 @@ rule model_band:
         "../scripts/model_band.py"
 
 
+rule model_numerical_error:
+    """The matched model's numerical error at its grid: the verdicts' u_num."""
+    input:
+        unpack(model_inputs),
+        dem_profiles="results/{case}/dem/profiles.csv",
+    output:
+        series="results/{case}/model/numerical.csv",
+        profiles="results/{case}/model/numerical_profiles.csv",
+        facts="results/{case}/model/numerical.json",
+    log:
+        "logs/{case}/model_numerical_error.log",
+    benchmark:
+        "results/benchmarks/{case}/model_numerical_error.tsv"
+    wildcard_constraints:
+        case=case_pattern(DEM_CASES),
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    script:
+        "../scripts/verdicts_numerical.py"
+
+
 rule verdicts_case:
     input:
         unpack(systematic_inputs),
@@ -43,6 +90,9 @@ rule verdicts_case:
         band="results/{case}/model/band.csv",
         band_profiles="results/{case}/model/band_profiles.csv",
         band_facts="results/{case}/model/band.json",
+        numerical="results/{case}/model/numerical.csv",
+        numerical_profiles="results/{case}/model/numerical_profiles.csv",
+        # the seed means; each seed's tables beside them (dem/seeds/<seed>/, dem_bin writes both)
         dem_timeseries="results/{case}/dem/timeseries.csv",
         dem_profiles="results/{case}/dem/profiles.csv",
     output:
@@ -61,16 +111,72 @@ rule verdicts_case:
     resources:
         runtime=5,
     params:
-        threshold=config["verdicts"]["z_threshold"],
-        slip_threshold=config["verdicts"]["base_slip_threshold"],
+        **VERDICT_PARAMS,
     script:
         "../scripts/verdicts_case.py"
+
+
+rule verdicts_mutations:
+    """The matched model of one case rerun with injected errors, judged against the same DEM."""
+    input:
+        unpack(systematic_inputs),
+        scene=model_scene,
+        parameter_set=parameter_set_of_model,
+        band="results/{case}/model/band.csv",
+        band_profiles="results/{case}/model/band_profiles.csv",
+        numerical="results/{case}/model/numerical.csv",
+        numerical_profiles="results/{case}/model/numerical_profiles.csv",
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+        dem_profiles="results/{case}/dem/profiles.csv",
+    output:
+        table="results/{case}/compare/mutations.csv",
+    log:
+        "logs/{case}/mutations.log",
+    benchmark:
+        "results/benchmarks/{case}/mutations.tsv"
+    wildcard_constraints:
+        case=case_pattern(DEM_CASES),
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    params:
+        **VERDICT_PARAMS,
+    script:
+        "../scripts/verdicts_mutations.py"
+
+
+rule mutation_table:
+    input:
+        expand("results/{case}/compare/mutations.csv", case=MUTATION_CASES),
+    output:
+        "results/mutations.csv",
+    log:
+        "logs/mutation_table.log",
+    benchmark:
+        "results/benchmarks/mutation_table.tsv"
+    conda:
+        "../envs/segbench.yaml"
+    threads: 1
+    resources:
+        runtime=2,
+    script:
+        "../scripts/verdicts_mutation_table.py"
+
+
+rule mutations:
+    """Target: the mutation table alone (it is also part of the verdicts' page)."""
+    input:
+        "results/mutations.csv",
 
 
 rule verdicts:
     input:
         tables=expand("results/{case}/compare/verdicts.csv", case=DEM_CASES),
         figures=expand("results/{case}/compare/verdict_bands.png", case=DEM_CASES),
+        mutations="results/mutations.csv",
     output:
         table=report(
             "results/verdicts.csv",
@@ -93,6 +199,7 @@ rule verdicts:
         runtime=5,
     params:
         cases=DEM_CASES,
-        threshold=config["verdicts"]["z_threshold"],
+        significance=config["verdicts"]["significance"],
+        power=config["verdicts"]["power"],
     script:
         "../scripts/verdicts.py"

@@ -137,15 +137,16 @@ properties:
     additionalProperties: false
     description: "verdicts of the DEM comparisons against their error budget (workflow/rules/verdicts.smk)"
     properties:
-      z_threshold: {type: number, exclusiveMinimum: 0, default: 2.0, description: "z up to which a model agrees (2: within 2 sigma)"}
+      significance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5, default: 0.05, description: "level of the two-sided t test of each verdict (model error zero): deviates where |E| > k u_val, k = t_{1 - significance/2} (docs/verdicts.md)"}
+      power: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.8, description: "power at which each verdict states the smallest model error it detects (agrees within +-X; inconclusive where X is above half the DEM signal)"}
       small_scale_covers:
         type: array
         items: {type: string}
         default: []
-        description: "scenes (figure ids) the DEM scale study's terms (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/small_scale.csv) are carried for as small-scale systematics; empty: every DEM case"
+        description: "scenes (figure ids) whose verdicts show the DEM scale study's set-up rows (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/small_scale.csv); empty: every DEM case. An effect applies (set-up limited) only to the case it was measured on until a second scene agrees with it"
       base_slip_threshold:
         type: number
         minimum: 0
         default: 0.05
-        description: "DEM velocity next to the base, in excess of the no-slip model's, as a fraction of v_avg above which a case carries the no-slip check's base term (results/accuracy/base_roughness/base_term.csv: what the least-slipping rougher base changes in the model-minus-DEM difference)"
+        description: "DEM velocity next to the base, in excess of the no-slip model's, as a fraction of v_avg above which a case's DEM is not free of the base set-up effect (results/accuracy/base_roughness/base_term.csv: what the least-slipping rougher base changes in the model-minus-DEM difference)"
 required: [scenes_dir, variant]

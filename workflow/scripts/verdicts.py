@@ -1,4 +1,5 @@
-"""All verdicts in one table (results/verdicts.csv) and one page (results/verdicts.html)."""
+"""All verdicts in one table (results/verdicts.csv) and one page (results/verdicts.html), with
+the mutation table (results/mutations.csv)."""
 
 import sys
 
@@ -8,9 +9,11 @@ from analysis.verdicts.report import verdict_html
 
 sys.stderr = open(snakemake.log[0], "w")
 
-inp, out = snakemake.input, snakemake.output
+inp, out, params = snakemake.input, snakemake.output, snakemake.params
 table = pd.concat([pd.read_csv(p) for p in inp.tables], ignore_index=True)
 table.to_csv(out.table, index=False, float_format="%.6g")
-figures = {case: [fig] for case, fig in zip(snakemake.params.cases, inp.figures)}
-open(out.page, "w").write(verdict_html(table, figures, threshold=snakemake.params.threshold))
-print(table.groupby("verdict").size().to_string(), file=sys.stderr)
+figures = {case: [fig] for case, fig in zip(params.cases, inp.figures)}
+mutations = pd.read_csv(inp.mutations)
+open(out.page, "w").write(verdict_html(table, figures, mutations=mutations, alpha=params.significance,
+                                       power_=params.power))
+print(table.groupby(["kind", "verdict"]).size().to_string(), file=sys.stderr)
