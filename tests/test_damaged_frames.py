@@ -151,3 +151,15 @@ def test_profile_times_outside_the_run_are_refused_not_dropped(tiny_lammps_run, 
     assert rc == 2 and err == (f"error: <command line>: --profile-times: times [5.0] lie outside the run (t = 0 to 2, "
                                f"{tiny_lammps_run.run / 'dem.json'}): there is no frame to average")
     assert not out.exists()
+
+
+def test_snapshots_refuse_a_damaged_frame_too(tiny_lammps_run, tmp_path):
+    from analysis.dem.runs import RunError
+    from analysis.dem.tables import frames_near
+
+    run = copy_run(tiny_lammps_run, tmp_path)
+    step, path = middle_frame(run)
+    assert [f.timestep for f in frames_near(run, [0.0, 1.0, 2.0])][1] == step
+    rewrite_frame(path, lambda atoms: damage("one-sphere-far-above", atoms)[0])
+    with pytest.raises(RunError, match=rf"flow\.{step}\.gz: timestep {step}, atom \d+: above the bed: y = 1e\+12"):
+        frames_near(run, [0.0, 1.0, 2.0])

@@ -369,11 +369,19 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
 def frames_near(run_dir: str | Path, times: Sequence[float],
                 columns: Sequence[str] = ("type", "radius", "x", "y", "z")) -> list:
     """The frame nearest each of ``times`` (for snapshots) of a run that passes the checks of
-    :mod:`analysis.dem.runs`; reads only the files it needs."""
+    :mod:`analysis.dem.runs`, each picked frame through the frame checks (in step order: the
+    first picked is the frozen base's reference); reads only the files it needs."""
     info = RunInfo.read(run_dir)
     check_complete(info)
     files = checked_dump_files(info)
     file_times = info.time(np.array([dump_step(p) for p in files]))
     picks = [files[int(np.argmin(np.abs(file_times - t)))] for t in times]
-    cache = {p: next(iter_run_frames([p], columns)) for p in set(picks)}
+    needed = sorted(set(picks), key=dump_step)
+    check_frame = FrameChecker(info, needed)
+    read = (*FRAME_CHECK_COLUMNS, *(c for c in columns if c not in FRAME_CHECK_COLUMNS))
+    cache = {}
+    for path in needed:
+        frame = next(iter_run_frames([path], read))
+        check_frame(frame)
+        cache[path] = frame
     return [cache[p] for p in picks]
