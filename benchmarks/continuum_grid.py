@@ -3,18 +3,18 @@
 For the first case of a scene file (or ``--case``): a reference at ``--ref-cells`` cells, rtol
 1e-7, atol 1e-10 (the scene's other numerics, e.g. its ``face_order``, unless ``--ref-face-order`` or
 ``--ref-refinement``),
-then each ``CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]]`` point (refinement default 2, rtol
-default 1e-4, atol = rtol x 1e-3 as the scene defaults, NEWTON the Newton iterations per step, ORDER the
+then each ``CELLS[:REFINEMENT[:RTOL[:ORDER[:JACOBIAN]]]]`` point (refinement default 2, rtol
+default 1e-4, atol = rtol x 1e-3 as the scene defaults, ORDER the
 face order (2 or 4) and JACOBIAN the dilatancy Jacobian (frozen or exact), default the scene's; an
 empty field keeps the scene's; ``default``: the scene's own numerics): CPU time (minimum of ``--repeats``),
 RHS evaluations, Jacobians and the largest |y_com - reference| over time and species. This is
 how a scene's own ``model.numerics`` is chosen (e.g. tern-3's 288 cells).
 
     python3 benchmarks/continuum_grid.py config/scenes/tern-3.yaml 224 288 352:1.5 [--ref-cells 576]
-    python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4:4 352:2:1e-4:8
+    python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4 288:4:1e-4:4:frozen
     python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 224 --set model.parameter_set=OLD.yaml
-    python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default 288:1:1e-4:4:2 --ref-cells 1152
-    python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4:8::frozen 352:4:1e-4:4::exact
+    python3 benchmarks/continuum_grid.py config/scenes/tern-2-lnb.yaml default 288:1:1e-4:2 --ref-cells 1152
+    python3 benchmarks/continuum_grid.py config/scenes/tern-1.5-30.yaml 352:2:1e-4::frozen 352:4:1e-4::exact
 
 ``--set KEY=VALUE`` overrides a scene field for the reference and every point alike (as
 ``python -m continuum --set``), e.g. another parameter set, to see what a change of the
@@ -44,25 +44,23 @@ REF_RTOL, REF_ATOL = 1e-7, 1e-10
 
 
 def point(text: str) -> dict:
-    """``CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]]`` -> model.numerics overrides; ``default``: none
-    (the scene's own); an empty NEWTON, ORDER or JACOBIAN keeps the scene's."""
+    """``CELLS[:REFINEMENT[:RTOL[:ORDER[:JACOBIAN]]]]`` -> model.numerics overrides; ``default``: none
+    (the scene's own); an empty ORDER or JACOBIAN keeps the scene's."""
     if text == "default":
         return {}
     parts = text.split(":")
     try:
-        if len(parts) > 6:
+        if len(parts) > 5:
             raise ValueError
         rtol = float(parts[2]) if len(parts) > 2 else 1e-4
         numerics = {"cells": int(parts[0]), "surface_refinement": float(parts[1]) if len(parts) > 1 else 2.0,
                     "rtol": rtol, "atol": rtol * ATOL_PER_RTOL}
         if len(parts) > 3 and parts[3]:
-            numerics["newton_iterations"] = int(parts[3])
+            numerics["face_order"] = int(parts[3])
         if len(parts) > 4 and parts[4]:
-            numerics["face_order"] = int(parts[4])
-        if len(parts) > 5 and parts[5]:
-            numerics["dilatancy_jacobian"] = parts[5]
+            numerics["dilatancy_jacobian"] = parts[4]
     except ValueError:
-        raise ValueError(f"point {text!r}: expected CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]] or default") from None
+        raise ValueError(f"point {text!r}: expected CELLS[:REFINEMENT[:RTOL[:ORDER[:JACOBIAN]]]] or default") from None
     return numerics
 
 
@@ -75,7 +73,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("scene", type=Path)
     p.add_argument("points", nargs="+",
-                   help="CELLS[:REFINEMENT[:RTOL[:NEWTON[:ORDER[:JACOBIAN]]]]] (an empty field: the scene's), "
+                   help="CELLS[:REFINEMENT[:RTOL[:ORDER[:JACOBIAN]]]] (an empty field: the scene's), "
                         "or default (the scene's numerics)")
     p.add_argument("--case", default=None)
     p.add_argument("--ref-cells", type=int, default=576)
@@ -134,7 +132,7 @@ def measure(args, rec) -> int:
         err, at = float(gap.max()), float(result.t[int(np.argmax(gap))])
         num, s = sc.model["numerics"], result.stats
         print(f"  {num['cells']:4d} cells, refinement {num['surface_refinement']:g}, rtol {num['rtol']:g}, "
-              f"face order {num['face_order']}, {num['newton_iterations']} Newton iterations, "
+              f"face order {num['face_order']}, "
               f"{num['dilatancy_jacobian']} dilatancy Jacobian{max_step_text(num)}: "
               f"CPU {min(cpus):.3f} s, {s['rhs_evaluations']} RHS, {s['jacobian_evaluations']} Jacobians, "
               f"max |y_com - ref| {err:.2e} d_s (at t = {at:g})", flush=True)

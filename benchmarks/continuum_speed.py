@@ -15,7 +15,7 @@ The baseline integrates the *same* semi-discrete system (``System.rhs``: same gr
 finite volumes, same closures), called one state at a time, so its error equals ours by
 construction (the script prints it to show this); what differs is only how the Jacobian is
 formed and factorised: ``n`` RHS calls and a dense LU per Jacobian, against one batched RHS
-call over ``3 n_vars`` coloured perturbations and a band LU (LAPACK ``dgbtrf``). Times are the
+call over ``3 n_vars`` coloured perturbations and scipy's sparse LU. Times are the
 median (and minimum) of several repeats after a warm-up, wall clock and the process's CPU
 time; each covers the whole ``continuum.run`` call (set-up and output assembly included).
 Pin to one core for the target: ``taskset -c 0 python3 ...``; on a shared machine the CPU time
@@ -176,7 +176,6 @@ def main(argv=None) -> int:
     p.add_argument("--cells", type=int, default=None, help="override model.numerics.cells")
     p.add_argument("--rtol", type=float, default=None, help="override model.numerics.rtol")
     p.add_argument("--refinement", type=float, default=None, help="override model.numerics.surface_refinement")
-    p.add_argument("--newton", type=int, default=None, help="override model.numerics.newton_iterations")
     p.add_argument("--face-order", type=int, choices=(2, 4), default=None, help="override model.numerics.face_order")
     p.add_argument("--dilatancy-jacobian", choices=("frozen", "exact"), default=None,
                    help="override model.numerics.dilatancy_jacobian")
@@ -196,7 +195,7 @@ def measure(args, rec) -> int:
     repeats = 1 if args.quick else max(1, args.repeats)
     numerics = {k: v for k, v in (("cells", args.cells), ("rtol", args.rtol),
                                   ("surface_refinement", args.refinement),
-                                  ("newton_iterations", args.newton), ("face_order", args.face_order),
+                                  ("face_order", args.face_order),
                                   ("dilatancy_jacobian", args.dilatancy_jacobian))
                 if v is not None}
     if args.rtol is not None:

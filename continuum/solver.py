@@ -1,14 +1,15 @@
 """Time integration of the 1D model and its output tables.
 
 The semi-discrete system (:mod:`continuum.system`) is integrated by an integration strategy
-passed to :func:`run`: by default (:class:`BandedBDF`) variable-order BDF (scipy's method,
-:mod:`continuum.bdf`) with a banded Jacobian that one batched right-hand side evaluation
-provides; :class:`SparseBDF` is scipy's own BDF with the same Jacobian, :class:`DenseBDF` the
-pdepe-style baseline (scipy's BDF with its dense difference Jacobian). The observables of the tables come
-from :mod:`scene.observables`, the implementation the DEM analysis uses too. Outputs:
-``timeseries.csv`` (t, h, v_avg, phi_avg, y_com_<species>) and ``profiles.csv``
-(t, y, phi, v, f_<species>), the layout the DEM analysis writes too, and ``run.json``
-(wall time, steps, conservation error, bounds).
+passed to :func:`run`: by default (:class:`SparseBDF`) scipy's variable-order BDF through
+``solve_ivp`` with the banded Jacobian that one batched right-hand side evaluation provides
+(a csc matrix, scipy's sparse LU); where a scene asks for the exact dilatancy Jacobian
+(:class:`ExactDilatancyBDF`) the same BDF with the bordered Newton matrix of
+:mod:`continuum.newton`; :class:`DenseBDF` is the pdepe-style baseline (scipy's BDF with its
+dense difference Jacobian). The observables of the tables come from :mod:`scene.observables`,
+the implementation the DEM analysis uses too. Outputs: ``timeseries.csv`` (t, h, v_avg,
+phi_avg, y_com_<species>) and ``profiles.csv`` (t, y, phi, v, f_<species>), the layout the DEM
+analysis writes too, and ``run.json`` (wall time, steps, conservation error, bounds).
 """
 
 from __future__ import annotations
@@ -20,15 +21,17 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.integrate import solve_ivp
 
 from scene import bulk_band
 from scene import observables
 from scene.flow import flow_window_refusal
 from scene.solids import solid_depth_at_rest
 
-from . import bdf, closures
+from . import closures
 from .grid import Grid
 from .initial import initial_fractions
+from .newton import BorderedBDF
 from .system import System, build_system
 
 
@@ -118,35 +121,27 @@ def output_times(scene, t0: float = 0.0) -> np.ndarray:
 
 
 @dataclasses.dataclass(frozen=True)
-class BandedBDF:
-    """Integration strategy (the default): variable-order BDF (scipy's method, :func:`continuum.bdf.integrate`)
-    with the system's banded Jacobian, coloured columns from one batched RHS
-    (:class:`continuum.system.ColouredJacobian`), and a LAPACK band LU of the Newton matrix."""
+class SparseBDF:
+    """Integration strategy (the default): scipy's BDF with the banded coloured Jacobian
+    (:class:`continuum.system.ColouredJacobian`, h and P of the state frozen) and scipy's sparse LU."""
 
-    name = "BDF, banded coloured Jacobian, band LU"
-    #: Newton iterations per step before BDF cuts it (scene ``model.numerics.newton_iterations``)
-    newton_iterations: int = bdf.NEWTON_ITERATIONS
-    #: with an exact Jacobian (``model.numerics.dilatancy_jacobian: exact``): a Newton correction
-    #: below the tolerance does not end the iteration (:func:`continuum.bdf.integrate`)
-    persist_below_tolerance: bool = False
+    name = "BDF, banded coloured Jacobian, sparse LU"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
-        return bdf.integrate(fun, jac, t_span, y0, t_eval, rtol, atol, max_step,
-                             newton_iterations=self.newton_iterations,
-                             persist_below_tolerance=self.persist_below_tolerance)
+        return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
+                         max_step=max_step)
 
 
 @dataclasses.dataclass(frozen=True)
-class SparseBDF:
-    """scipy's BDF class with the same banded coloured Jacobian and its general sparse LU (SuperLU):
-    the strategy before the band LU, kept as the reference :mod:`continuum.bdf` is held to."""
+class ExactDilatancyBDF:
+    """Integration strategy of a scene with ``model.numerics.dilatancy_jacobian: exact``: scipy's BDF
+    (:class:`continuum.newton.BorderedBDF`) whose Newton matrix holds the dilatancy's depth and
+    pressure coupling (:meth:`continuum.system.ColouredJacobian.bordered`)."""
 
-    name = "BDF, banded coloured Jacobian, SuperLU"
+    name = "BDF, bordered exact dilatancy Jacobian, band LU"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
-        from scipy.integrate import solve_ivp   # here: scipy.integrate costs every model job's start 0.15 s
-
-        return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
+        return solve_ivp(fun, t_span, y0, method=BorderedBDF, t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
                          max_step=max_step)
 
 
@@ -158,8 +153,6 @@ class DenseBDF:
     name = "BDF, dense finite-difference Jacobian"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
-        from scipy.integrate import solve_ivp
-
         return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step)
 
 
@@ -180,8 +173,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     integrator : callable, optional
         Integration strategy ``(fun, jac, t_span, y0, t_eval, rtol, atol, max_step) -> OdeResult``
         (a result with ``t, y, status, message, nfev, njev, nlu``, as scipy's ``solve_ivp``); default
-        :class:`BandedBDF` with the scene's ``newton_iterations``, :class:`DenseBDF` is the
-        pdepe-style baseline.
+        :class:`SparseBDF`, or :class:`ExactDilatancyBDF` where the scene asks for the exact
+        dilatancy Jacobian; :class:`DenseBDF` is the pdepe-style baseline.
     """
     check_flow_window(scene)
     system = build_system(scene, grid=grid, h_min=h_min)
@@ -200,8 +193,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     # phi at the latest evaluation at each time the integration stepped to (the last Newton
     # iterate, within a correction of the accepted state): where the output states' sweeps start
     step_phi = {"t": [], "phi_c": []}
-    integrator = integrator or BandedBDF(newton_iterations=num["newton_iterations"],
-                                         persist_below_tolerance=system.bordered_jacobian)
+    integrator = integrator or (ExactDilatancyBDF() if system.bordered_jacobian else SparseBDF())
 
     def fun(t, y):
         counter["rhs"] += 1
@@ -222,9 +214,9 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
                 step_phi["phi_c"][-1] = fl["phi_c"]
         return out
 
-    # the bordered (exact dilatancy) Jacobian needs continuum.bdf's iteration matrix; scipy's
-    # classes (SparseBDF) take the banded frozen one
-    jacobian = system.jacobian if isinstance(integrator, BandedBDF) else system.colouring.matrix
+    # the bordered (exact dilatancy) Jacobian needs continuum.newton's BDF; the others take the
+    # banded frozen one
+    jacobian = system.jacobian if isinstance(integrator, ExactDilatancyBDF) else system.colouring.matrix
 
     def jac(t, y):
         return jacobian(y, start=last["phi_c"])

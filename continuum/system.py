@@ -77,7 +77,7 @@ from scipy import sparse
 from scene.solids import solid_depth_at_rest
 
 from . import closures
-from .bdf import BorderedLinearisation
+from .newton import BorderedLinearisation
 from .grid import Grid
 
 
@@ -652,7 +652,7 @@ class System:
 
     def jacobian(self, y: np.ndarray, start=None):
         """Banded finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` as for :meth:`rhs`):
-        a csc matrix, or with :attr:`bordered_jacobian` a :class:`continuum.bdf.BorderedLinearisation`."""
+        a csc matrix, or with :attr:`bordered_jacobian` a :class:`continuum.newton.BorderedLinearisation`."""
         if self.bordered_jacobian:
             return self.colouring.bordered(y, start)
         return self.colouring.matrix(y, start)
@@ -780,7 +780,7 @@ class ColouredJacobian:
 
     def bordered(self, y: np.ndarray, start=None):
         """The Jacobian with the dilatancy's pressure and depth coupling, as a
-        :class:`continuum.bdf.BorderedLinearisation`.
+        :class:`continuum.newton.BorderedLinearisation`.
 
         :meth:`values` freezes h and P; here the fields' dependence on them is linearised too:
         with the overburden ``S_k = int_xi_k^1 phi`` at the faces as auxiliary unknowns (one

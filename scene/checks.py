@@ -93,9 +93,6 @@ def check_physics(data: dict, origin: str) -> None:
         raise SceneError(origin, "model.numerics.rtol", f"must lie in (0, 1), got {num['rtol']}")
     if not num["atol"] > 0:
         raise SceneError(origin, "model.numerics.atol", f"must be positive, got {num['atol']}")
-    if not 2 <= num["newton_iterations"] <= 20:
-        raise SceneError(origin, "model.numerics.newton_iterations",
-                         f"must lie in 2..20 (scipy's BDF takes 4), got {num['newton_iterations']}")
     if num["max_step"] < 0:
         raise SceneError(origin, "model.numerics.max_step", f"must be >= 0 (0: no limit), got {num['max_step']}")
     if not model["shear_rate_regularisation"] > 0:
@@ -132,7 +129,6 @@ def _whole_numbers(data: dict) -> None:
     accepts as an integer) become ints, as the solver and the deck need."""
     num = data["model"]["numerics"]
     num["cells"] = int(num["cells"])
-    num["newton_iterations"] = int(num["newton_iterations"])
     num["face_order"] = int(num["face_order"])
     if data["dem"] is not None:
         dem = data["dem"]

@@ -160,10 +160,9 @@ SCENE_CASES = [
     ("rtol-two", MODEL, {"model": {"numerics": {"rtol": 2}}}, [], "model.numerics.rtol", "must lie in (0, 1)"),
     ("atol-zero", MODEL, {"model": {"numerics": {"atol": 0}}}, [], "model.numerics.atol", "must be positive"),
     ("max-step-negative", MODEL, {"model": {"numerics": {"max_step": -1}}}, [], "model.numerics.max_step", "must be >= 0"),
-    ("newton-zero", MODEL, {"model": {"numerics": {"newton_iterations": 0}}}, [], "model.numerics.newton_iterations",
-     "must lie in 2..20"),
-    ("newton-fractional", MODEL, {"model": {"numerics": {"newton_iterations": 2.5}}}, [],
-     "model.numerics.newton_iterations", "not of type 'integer'"),
+    # scipy's BDF takes its own 4 Newton iterations per step: the option went with continuum/bdf.py
+    ("newton-iterations-gone", MODEL, {"model": {"numerics": {"newton_iterations": 8}}}, [],
+     "model.numerics.newton_iterations", "unknown field"),
     ("face-order-three", MODEL, {"model": {"numerics": {"face_order": 3}}}, [], "model.numerics.face_order",
      "3 is not one of [2, 4]"),
     ("dilatancy-jacobian-dense", MODEL, {"model": {"numerics": {"dilatancy_jacobian": "dense"}}}, [],

@@ -1,6 +1,6 @@
 """The Newton matrix with the dilatancy's coupling (``model.numerics.dilatancy_jacobian: exact``):
-the bordered linear algebra, its equality with the dense exact Jacobian, the same solution as the
-frozen matrix, and the Newton rule that goes with it (``persist_below_tolerance``)."""
+the bordered linear algebra, its equality with the dense exact Jacobian, scipy's BDF taking it
+(:class:`continuum.newton.BorderedBDF`), and the same solution as the frozen matrix."""
 
 from pathlib import Path
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy import sparse
 
-from continuum import bdf, run
-from continuum.solver import SparseBDF
+from continuum import IntegrationError, newton, run
+from continuum.solver import ExactDilatancyBDF, SparseBDF
 from continuum.system import build_system
 from scene import read_scene_file
 
@@ -53,9 +53,9 @@ def test_the_bordered_solve_is_the_schur_complement_of_a_dense_one():
     pattern = sparse.csc_matrix(band(np.ones((m, m))))
     rows, cols = pattern.nonzero()
     order = np.lexsort((rows, cols))
-    lin = bdf.BorderedLinearisation(pattern=pattern, a0=A0[rows[order], cols[order]], a1=A1[rows[order], cols[order]],
+    lin = newton.BorderedLinearisation(pattern=pattern, a0=A0[rows[order], cols[order]], a1=A1[rows[order], cols[order]],
                                     u0=u0, u1=u1, border_index=5, border_value=0.7, state_index=state)
-    matrix = bdf.BorderedIterationMatrix(lin)
+    matrix = newton.BorderedIterationMatrix(lin)
     b = rng.standard_normal(state.size)
     for c in (0.01, 1.0, 30.0):
         full = np.zeros((m + 1, m + 1))
@@ -65,7 +65,7 @@ def test_the_bordered_solve_is_the_schur_complement_of_a_dense_one():
         rhs = np.zeros(m + 1)
         rhs[state] = b
         expected = np.linalg.solve(full, rhs)[state]
-        np.testing.assert_allclose(matrix.solve(matrix.factor_newton(c, lin), b), expected, rtol=1e-11, atol=1e-12)
+        np.testing.assert_allclose(matrix.solve(matrix.factor(c * lin), b), expected, rtol=1e-11, atol=1e-12)
 
 
 @pytest.mark.parametrize("model, numerics", [({}, {}), ({"evolve": ["L", "S"]}, {"face_order": 2}),
@@ -81,13 +81,13 @@ def test_the_bordered_newton_matrix_is_the_dense_exact_one(model, numerics):
     exact = dense_jacobian(system, y)
     frozen = system.colouring.matrix(y).toarray()
     lin = system.colouring.bordered(y)
-    matrix = bdf.BorderedIterationMatrix(lin)
+    matrix = newton.BorderedIterationMatrix(lin)
     n = y.size
     b = np.random.default_rng(0).standard_normal(n)
     for c in (0.3, 10.0, 300.0):
         expected = np.linalg.solve(np.eye(n) - c * exact, b)
         scale = np.abs(expected).max()
-        bordered = matrix.solve(matrix.factor_newton(c, lin), b)
+        bordered = matrix.solve(matrix.factor(c * lin), b)
         frozen_solve = np.linalg.solve(np.eye(n) - c * frozen, b)
         # difference noise only (the dense columns carry the sweeps' tolerance, 1e-9, over steps of 1e-7)
         assert np.abs(bordered - expected).max() < 1e-3 * scale
@@ -107,10 +107,19 @@ def test_the_exact_newton_matrix_changes_the_convergence_not_the_solution():
         assert min(result.stats["f_min"]) >= 0.0
 
 
-def test_scipys_bdf_takes_the_frozen_jacobian_of_an_exact_scene():
+def test_an_exact_scene_takes_scipys_bdf_with_the_bordered_matrix_and_the_same_solution():
     sc = fast_scene(cells=24, t_end=100.0, dilatancy_jacobian="exact", face_order=2)
-    ours, scipys = run(sc), run(sc, integrator=SparseBDF())
-    assert np.abs(ours.y_com() - scipys.y_com()).max() < 1e-4        # the same solution (3.5e-6 apart)
+    exact, frozen = run(sc), run(sc, integrator=SparseBDF())
+    again = run(sc, integrator=ExactDilatancyBDF())
+    assert exact.stats["rhs_evaluations"] == again.stats["rhs_evaluations"]      # the default for this scene
+    assert exact.stats["lu_decompositions"] > 0
+    assert np.abs(exact.y_com() - frozen.y_com()).max() < 1e-4        # the same solution (3.5e-6 apart)
+
+
+def test_the_bordered_bdf_refuses_a_plain_jacobian():
+    sc = fast_scene(cells=16, t_end=10.0)                             # frozen: jacobian() is a csc matrix
+    with pytest.raises(IntegrationError, match="BorderedLinearisation"):
+        run(sc, integrator=ExactDilatancyBDF())
 
 
 def test_exact_newton_matrix_is_built_only_for_a_dilatant_layer():
@@ -119,37 +128,3 @@ def test_exact_newton_matrix_is_built_only_for_a_dilatant_layer():
     system = build_system(fixed)
     y = system.pack(np.full((3, 16), 1 / 3), np.linspace(0.0, 1.0, 16))
     assert sparse.issparse(system.jacobian(y))                    # h and P fixed: the banded one is exact
-
-
-def kinked_newton_problem(y_predict=0.002):
-    """``G(y) = 1.2 y`` below 0, ``3 y`` above, solved by the chord with slope 1 from ``y_predict``:
-    the second correction (0.0048) exceeds the first (0.004), both below the tolerance 0.01, and
-    the third contracts (the left branch's rate 0.2)."""
-
-    class Identity:
-        def solve(self, factors, b):
-            return b
-
-    def fun(t, y):      # c fun - psi - d = -G(y) with c = 1, psi = 0, d = y - y_predict
-        return (y - y_predict) - np.where(y < 0.0, 1.2 * y, 3.0 * y)
-
-    return dict(fun=fun, t_new=0.0, y_predict=np.array([y_predict]), c=1.0, psi=np.zeros(1), factors=None,
-                band=Identity(), scale=np.ones(1), tol=0.01, iterations=4)
-
-
-def test_scipys_newton_rule_abandons_a_kinked_iteration_below_the_tolerance():
-    converged, iterations, y, _ = bdf.newton_solve(**kinked_newton_problem())
-    assert not converged and iterations == 2
-
-
-def test_persisting_below_the_tolerance_converges_through_the_kink():
-    converged, iterations, y, _ = bdf.newton_solve(**kinked_newton_problem(), persist_below_tolerance=True)
-    assert converged and iterations == 3
-    assert abs(y[0]) < 0.01 * 0.2                       # the root, within the tolerance times the rate
-
-
-@pytest.mark.parametrize("persist", [False, True])
-def test_the_newton_rule_leaves_a_contracting_iteration_alone(persist):
-    problem = kinked_newton_problem(y_predict=-0.002)   # on the left branch: rate 0.2 from the start
-    converged, iterations, y, _ = bdf.newton_solve(**problem, persist_below_tolerance=persist)
-    assert converged and iterations == 2

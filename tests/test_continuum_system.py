@@ -2,8 +2,10 @@
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from continuum import closures, run
+from continuum.initial import initial_fractions
 from continuum.solver import DenseBDF
 from continuum.system import Dilatant, FixedPhi, PrescribedVelocity, build_system
 from scene import load_scene
@@ -243,48 +245,18 @@ def test_coloured_jacobian_is_the_column_by_column_difference_jacobian(model):
     np.testing.assert_allclose(J, dense, rtol=0, atol=1e-9 * np.abs(dense).max())
 
 
-def test_band_lu_of_the_newton_matrix_equals_a_dense_solve():
-    from scipy import sparse
-
-    from continuum.bdf import BandedIterationMatrix
-
-    system = build_system(scene(cells=16))
-    f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0 * xi, 0.4 - 0.2 * (xi - 0.5)]))
-    J = system.jacobian(system.pack(f, v))
-    band = BandedIterationMatrix(J)
-    assert (band.kl, band.ku) == (2 * system.n_vars - 1, 2 * system.n_vars - 1)   # block-tridiagonal
-    rng = np.random.default_rng(3)
-    b = rng.normal(size=J.shape[0])
-    for c in (0.01, 3.0):
-        A = np.eye(J.shape[0]) - c * J.toarray()
-        x = band.solve(band.factor(band.newton_matrix(c, band.band_values(J))), b)
-        np.testing.assert_allclose(A @ x, b, rtol=0, atol=1e-10 * np.abs(b).max() * np.linalg.cond(A))
-        # a matrix of another pattern (here: entries dropped) goes through the general scatter
-        other = sparse.csc_matrix(J.multiply(sparse.csc_matrix(np.abs(J.toarray()) > 1e-3)))
-        x = band.solve(band.factor(band.newton_matrix(c, band.band_values(other))), b)
-        np.testing.assert_allclose((np.eye(J.shape[0]) - c * other.toarray()) @ x, b, rtol=0, atol=1e-8)
-
-
-def test_band_bdf_equals_sparse_lu_bdf_and_conserves():
-    from continuum.solver import BandedBDF, SparseBDF
-
+def test_the_default_integration_is_scipys_bdf_and_conserves():
+    """run() integrates with scipy's BDF and the banded frozen Jacobian: scipy's own call on the
+    same system gives the same states (run() warm-starts the dilatancy sweeps, which moves them
+    within the sweeps' tolerance only)."""
     sc = scene(cells=40, t_end=200)
-    a, b = run(sc, integrator=BandedBDF()), run(sc, integrator=SparseBDF())
-    # the same method (continuum.bdf is scipy's BDF written out), only the LU differs
-    for count in ("steps", "rhs_evaluations", "jacobian_evaluations", "lu_decompositions"):
-        assert a.stats[count] == b.stats[count], count
-    assert np.max(np.abs(a.y_com() - b.y_com())) < 1e-9
+    a = run(sc)
+    system = build_system(sc)
+    f0, _ = initial_fractions(sc.init, system.grid, system.diameters, sc.fractions, sc.species_names)
+    b = solve_ivp(lambda t, y: system.rhs(y), (0.0, 200.0), system.pack(f0, sc.start_shear * system.grid.centres),
+                  method="BDF", t_eval=a.t, jac=lambda t, y: system.colouring.matrix(y),
+                  rtol=sc.model["numerics"]["rtol"], atol=sc.model["numerics"]["atol"])
+    f, _ = system.unpack(b.y.T)
+    assert np.max(np.abs(a.f - f)) < 1e-6
     assert a.stats["sum_f_error"] < 1e-13 and a.stats["inventory_drift"] < 1e-13
     assert min(a.stats["f_min"]) >= 0.0 and max(a.stats["f_max"]) <= 1.0
-
-
-def test_newton_iterations_reach_bdf():
-    """``model.numerics.newton_iterations`` is the cap BDF's Newton loop runs to: with two
-    iterations (the fewest that can converge: the test needs a rate, the ratio of two
-    corrections) more steps are cut, and the step-size safety factor is smaller, so the run
-    takes more steps than at scipy's 4 (and the same answer within the tolerance)."""
-    default = run(scene(cells=40, t_end=200))
-    two = run(scene(cells=40, t_end=200, numerics={"cells": 40, "newton_iterations": 2}))
-    assert two.stats["steps"] > default.stats["steps"]
-    assert np.max(np.abs(two.y_com() - default.y_com())) < 2e-2
-    assert two.stats["sum_f_error"] < 1e-13 and two.stats["inventory_drift"] < 1e-13

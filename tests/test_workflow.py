@@ -190,16 +190,31 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     assert not (res / "tiny-model.small").exists()          # a model-only scene has no DEM case
     # verdicts: both seeds in the DEM mean, every observable judged against a measured budget
     assert dem_ts["n_seeds"].eq(2).all()
-    verdicts = pd.read_csv(res / "verdicts.csv")
+    table = pd.read_csv(res / "verdicts.csv")
+    verdicts = table[table["kind"] == "verdict"]
+    assert set(table["kind"]) == {"verdict"}          # no set-up study ran: no set-up rows
     assert set(verdicts["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h",
                                            "f_L(y) at t=4", "f_S(y) at t=4"}     # the last profiles too
     assert set(verdicts["verdict"]) <= {"agrees", "deviates", "inconclusive"}
-    assert (verdicts["sigma_dem_seeds"] > 0).all()
-    series = verdicts[~verdicts["observable"].str.startswith("f_")]
-    assert (series["sigma_calibration"] > 0).all()
-    judged = verdicts[verdicts["verdict"] != "inconclusive"]
-    assert (judged["z"] == judged["difference_rms"] / judged["sigma"]).all() or \
-        ((judged["z"] - judged["difference_rms"] / judged["sigma"]).abs() < 1e-4 * judged["z"]).all()
+    # the validation comparison: each part of u_val measured, nothing else in it, the power beside it
+    assert (verdicts["u_D"] > 0).all() and (verdicts["u_input"] > 0).all() and (verdicts["u_num"] > 0).all()
+    assert ((verdicts["u_val"] ** 2 - verdicts["u_D"] ** 2 - verdicts["u_input"] ** 2 - verdicts["u_num"] ** 2).abs()
+            < 1e-4 * verdicts["u_val"] ** 2).all()
+    assert ((verdicts["t"] - verdicts["E"] / verdicts["u_val"]).abs() < 1e-4 * verdicts["t"].abs() + 1e-9).all()
+    assert (verdicts["dof"] >= 1).all() and (verdicts["detectable"] > verdicts["k"] * verdicts["u_val"]).all()
+    assert ((verdicts["interval_high"] - verdicts["interval_low"]) / 2 - verdicts["k"] * verdicts["u_val"]).abs().max() \
+        < 1e-4 * verdicts["u_val"].max()
+    agrees = verdicts[verdicts["verdict"] == "agrees"]
+    assert (agrees["detectable"] <= 0.5 * agrees["signal"].abs()).all()
+    assert agrees["note"].str.contains("agrees within").all()
+    numerical = pd.read_json(res / "tiny-dem.small/model/numerical.json", typ="series")
+    assert numerical["refined_cells"] == 2 * numerical["cells"]
+    # the mutation table: every injected error judged on every observable, with a reason where none flipped
+    mutations = pd.read_csv(res / "mutations.csv")
+    assert set(mutations["perturbation"]) == {"segregation drag x 1.3", "segregation drag / 1.3", "mu_s + 3 sd"}
+    assert len(mutations) == 3 * len(verdicts) and mutations["why"].notna().all()
+    series = mutations[~mutations["observable"].str.startswith("f_")]
+    assert ((series["null_agreement"] > 0.9) & (series["null_agreement"] <= 1)).all()
     slip = pd.read_csv(res / "tiny-dem.small/compare/base_slip.csv")
     assert (slip["t"] > 0).all() and (slip["v_first_dem"] >= 0).all()
     assert verdicts["base_slip_fraction"].iloc[0] == pytest.approx(slip["slip_fraction"].max())
@@ -277,13 +292,24 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         dem_ts = pd.read_csv(res / case / "dem/timeseries.csv")
         model_ts = pd.read_csv(res / case / "model/timeseries.csv")
         assert model_ts["h"].iloc[0] == pytest.approx(dem_ts["h"].iloc[0], rel=0.15) and model_ts["h"].iloc[0] > 6
-    verdicts = pd.read_csv(res / "verdicts.csv").set_index("observable")
+    table = pd.read_csv(res / "verdicts.csv")
+    # the set-up effects are rows of their own, never in u_val; measured on this case, so they apply here
+    setup = table[table["kind"] == "set-up"].set_index(["setup_term", "observable"])
+    assert {"small_scale_box", "small_scale_depth", "small_scale_start_shear", "base_slip"} == \
+        set(setup.index.get_level_values(0))
     box = terms[terms["term"] == "box"].set_index("observable")
-    assert verdicts.loc["y_com_L", "sigma_small_scale_box"] == pytest.approx(box.loc["y_com_L", "value"], rel=1e-5)
+    assert setup.loc[("small_scale_box", "y_com_L"), "setup_effect"] == pytest.approx(box.loc["y_com_L", "effect"],
+                                                                                       rel=1e-5)
+    assert setup.loc[("small_scale_box", "y_com_L"), "setup_applies"] == "measured on this case"
+    # one-seed variants: not resolved, however large (3 seeds a side are needed)
+    assert not setup["setup_resolved"].astype(bool).any()
     dem_ts = pd.read_csv(res / "tiny-scale.small/dem/timeseries.csv")
     level = np.sqrt(np.mean(dem_ts["v_avg"] ** 2))
-    if np.isfinite(box.loc["v_avg", "value"]):
-        assert verdicts.loc["v_avg", "sigma_small_scale_box"] == pytest.approx(box.loc["v_avg", "value"] * level, rel=0.05)
+    if np.isfinite(box.loc["v_avg", "effect"]):
+        assert setup.loc[("small_scale_box", "v_avg"), "setup_effect"] == pytest.approx(
+            box.loc["v_avg", "effect"] * level, rel=0.05)
+    verdicts = table[table["kind"] == "verdict"].set_index("observable")
+    assert (verdicts["verdict"] != "set-up limited").all()
     # the no-slip check's base term: carried where this case's DEM slips beyond the threshold, else 0
     base = pd.read_csv(res / "accuracy/base_roughness/base_term.csv").set_index("observable")
     least, most = (rough.loc[rough["slip_excess"].idxmin(), "label"], rough.loc[rough["slip_excess"].idxmax(), "label"])
@@ -292,9 +318,10 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     excess = float(verdicts["base_slip_excess"].iloc[0])
     if excess > 0.05:
         scale = min(1.0, excess / float(base["slip_excess"].iloc[0]))
-        assert verdicts.loc["y_com_L", "sigma_base_slip"] == pytest.approx(scale * base.loc["y_com_L", "value"], rel=1e-4)
+        assert setup.loc[("base_slip", "y_com_L"), "setup_effect"] == pytest.approx(
+            scale * base.loc["y_com_L", "effect"], rel=1e-4)
     else:
-        assert verdicts.loc["y_com_L", "sigma_base_slip"] == 0 and "no base term" in verdicts.loc["y_com_L", "note"]
+        assert setup.loc[("base_slip", "y_com_L"), "setup_applies"].startswith("free of it")
 
 
 def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
@@ -466,17 +493,16 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
                                str(ROOT / "config" / "scenes" / "tern-1.5.yaml"), *args, "--repeats", "1",
                                "--no-record"], capture_output=True, text=True, cwd=tmp_path)
 
-    done = grid("12", "48:2:1e-7", "default", "12:2:1e-4::4", "12:2:1e-4:::exact", "--ref-cells", "48",
+    done = grid("12", "48:2:1e-7", "default", "12:2:1e-4:4", "12:2:1e-4::exact", "--ref-cells", "48",
                 "--set", "t_end=40")
     assert done.returncode == 0, done.stderr
     errors = [float(e) for e in re.findall(r"max \|y_com - ref\| ([\d.e+-]+) d_s", done.stdout)]
     assert len(errors) == 5 and 1e-6 < errors[0] < 1.0
     # "default": the scene file's own numerics (tern-1.5 names none: the schema's 224 cells)
     assert re.findall(r"^ +(\d+) cells", done.stdout, re.M) == ["12", "48", "224", "12", "12"]
-    # the fifth field is the face order (the empty fourth keeps the scene's Newton iterations), the
-    # sixth the dilatancy Jacobian (which changes the convergence, not the solution)
-    assert re.findall(r"face order (\d), (\d+) Newton iterations, (\w+)", done.stdout)[3:] == [
-        ("4", "4", "frozen"), ("2", "4", "exact")]
+    # the fourth field is the face order, the fifth the dilatancy Jacobian (which changes the
+    # convergence, not the solution)
+    assert re.findall(r"face order (\d), (\w+) dilatancy", done.stdout)[3:] == [("4", "frozen"), ("2", "exact")]
     assert 0 < errors[3] < 1.0 and errors[3] != errors[0]
     assert abs(errors[4] - errors[0]) < 1e-3 * errors[0]
     # the point with the reference's own grid and tolerances is the reference (atol differs only)
@@ -490,7 +516,7 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
     assert rhs[-1] > max(200, 2 * rhs[0])
     for args, field in ((("12", "--set", "model.nonsense=3"), "model.nonsense"), (("12", "--set", "theta=5"), "theta"),
                         (("12:0.8",), "surface_refinement"), (("12x3",), "point '12x3'"),
-                        (("12:2:1e-4:4:3",), "face_order"), (("12:2:1e-4:4:2:dense",), "dilatancy_jacobian")):
+                        (("12:2:1e-4:3",), "face_order"), (("12:2:1e-4:2:dense",), "dilatancy_jacobian")):
         refused = grid(*args)
         assert refused.returncode == 2 and len(refused.stderr.strip().splitlines()) == 1, refused.stderr
         assert field in refused.stderr and "Traceback" not in refused.stderr

@@ -15,9 +15,9 @@ init: mixed
 depth: 28
 t_end: 5000
 # 288 cells at surface refinement 4, fourth-order face exchanges and the exact dilatancy Jacobian
-# (the depth and the pressure's coupling to phi in BDF's Newton matrix, with 4 Newton iterations):
-# the whole layer crosses phi's floor near t = 2050, where the frozen-h-and-P Jacobian's iterations
-# fail. Steps of at most 50 time units: BDF's error estimate (an RMS over the layer) let single
+# (the depth and the pressure's coupling to phi in BDF's Newton matrix, continuum.newton): the
+# whole layer crosses phi's floor near t = 2050, where the frozen-h-and-P Jacobian's iterations
+# fail (7025 RHS evaluations against 1441, 5100 of them in t = 2000-2250). Steps of at most 50 time units: BDF's error estimate (an RMS over the layer) let single
 # steps of 60-400 units run across that crossing and the later slow segregation, 2.7e-4 d_s of
 # time error in y_com; capped, the error is the surface cells' (docs/accuracy.md, "What decides the
 # error", against 1152 cells)
