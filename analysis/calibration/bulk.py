@@ -19,10 +19,11 @@ import numpy as np
 import pandas as pd
 
 from analysis.dem import observables as obs
+from analysis.dem.runs import RunInfo, check_same_deck
 from continuum.closures import inertial_number, mixture_diameter
 
 from .settings import Settings
-from .stress import StressFrame
+from .stress import StressFrame, stress_frames
 
 
 class CalibrationError(ValueError):
@@ -155,9 +156,6 @@ def analyse_calibration_run(run_dirs: Sequence[str | Path], theta_deg: float, sp
     series : pandas.DataFrame
         ``t, v_avg`` of every seed (column ``seed``).
     """
-    from analysis.dem.runs import RunInfo, check_same_deck
-    from .stress import stress_frames
-
     infos = [RunInfo.read(r) for r in run_dirs]
     for other in infos[1:]:
         check_same_deck(infos[0], other)
