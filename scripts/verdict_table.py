@@ -4,7 +4,8 @@
 
 Default: one row per case and observable: the comparison error E, u_val and its parts (u_D,
 u_input, u_num), the degrees of freedom, the interval for the model error, the smallest error
-detected at the stated power (X, and as a share of the DEM signal) and the verdict; then the
+detected at the stated power (X, and as a share of the DEM signal), the seeds that would bring X
+to half the signal (from the measured seed spread; "-": none would, or one seed) and the verdict; then the
 set-up effects that were measured (signed effect, noise, seeds, status, where it applies).
 ``--cases``: one row per case with its counts per verdict and the largest |t|.
 ``--mutations``: the mutation table (which verdicts each injected model error flipped, and why
@@ -57,7 +58,7 @@ def read_table(path: Path, required=REQUIRED, what: str = "a verdicts table"):
 def observable_rows(table) -> list[str]:
     """Markdown rows, one per case and observable, then the measured set-up effects."""
     head = ["case", "observable", "E", "u_D", "u_input", "u_num", "u_val", "dof", "model error in", "X (power)",
-            "X / signal", "verdict"]
+            "X / signal", "seeds for X = signal / 2", "verdict"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in table[table["kind"] == "verdict"].iterrows():
         interval = "-" if not math.isfinite(r.get("interval_low", math.nan)) else \
@@ -69,7 +70,9 @@ def observable_rows(table) -> list[str]:
             verdict += f" ({r['setup_term']} {r['setup_effect']:+.2g})"
         cells = [str(r["case"]), str(r["observable"])] + [_number(r.get(c)) for c in
                                                           ("E", "u_D", "u_input", "u_num", "u_val", "dof")]
-        cells += [interval, _number(r["detectable"]), _number(r.get("detectable_fraction")), verdict]
+        seeds = r.get("seeds_needed", math.nan)
+        cells += [interval, _number(r["detectable"]), _number(r.get("detectable_fraction")),
+                  "-" if not math.isfinite(seeds) else str(int(seeds)), verdict]
         lines.append("| " + " | ".join(cells) + " |")
     setup = table[(table["kind"] == "set-up") & table["verdict"].isin(["resolved", "not resolved"])]
     if len(setup):

@@ -160,6 +160,13 @@ def test_detectable_seeds_for_a_stated_error():
     assert st.seeds_for_detectable(0.45, 0.258, alpha=ALPHA, power=POWER, u_model=0.0817) == 6
     assert st.seeds_for_detectable(0.19, 0.26, alpha=ALPHA, power=POWER, u_model=0.045) == 28
     assert st.seeds_for_detectable(0.19, 0.26, alpha=ALPHA, power=POWER, u_model=0.1) is None
+    # a row says how many seeds would make it conclusive: X to half the signal. Seed sd 0.01,
+    # signal 0.06: 3 seeds give X = 0.0326 > 0.03, 4 give 4.30 x 0.005 = 0.0215
+    weak = rules.judge("y_com_L", [0.01, 0.02, 0.03], signal=0.06, u_input=0.0, u_num=0.0)
+    assert weak.verdict == rules.INCONCLUSIVE and weak.as_row()["seeds_needed"] == 4
+    assert st.detectable_error(0.005, 3, ALPHA, POWER) == pytest.approx(0.0215, abs=5e-4)
+    # a calibration band of 0.012 alone gives X >= 2.8 x 0.012 > 0.03: no number of seeds
+    assert math.isnan(rules.judge("y_com_L", [0.01, 0.02, 0.03], signal=0.06, u_input=0.012).as_row()["seeds_needed"])
 
 
 # --- nothing but statistical terms in u_val --------------------------------------------------------------

@@ -417,13 +417,13 @@ def test_verdict_table_prints_every_row_with_its_interval_and_power_and_counts_p
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert lines[0] == ("| case | observable | E | u_D | u_input | u_num | u_val | dof | model error in | X (power) | "
-                        "X / signal | verdict |")
+                        "X / signal | seeds for X = signal / 2 | verdict |")
     assert len(lines) == 2 + 3
     # E 0.02 +- 4.30 x 0.00577 (2 dof); X = 5.6535 x 0.00577 = 0.0326
     assert lines[2] == ("| c1 | y_com_L | 0.02 | 0.00577 | 0 | 0 | 0.00577 | 2 | [-0.00484, 0.0448] | 0.0326 | 0.0326 | "
-                        "agrees within +-0.033 |")
+                        "2 | agrees within +-0.033 |")
     assert lines[3].startswith("| c1 | v_avg | 1 |") and lines[3].endswith("| deviates |")
-    assert lines[4].endswith("| - | - | inconclusive |")
+    assert lines[4].endswith("| - | - | - | inconclusive |")
     cases = _verdict_table(path, "--cases").stdout.splitlines()
     assert cases[0] == "| case | seeds | agrees | deviates | set-up limited | inconclusive | largest abs(t) (observable) |"
     assert cases[2].startswith("| c1 | 3 | 1 | 1 | 0 | 0 |") and cases[3] == "| c2 | 1 | 0 | 0 | 0 | 1 | - |"

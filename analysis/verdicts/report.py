@@ -182,8 +182,9 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
         "<tr>" + "".join(f"<td>{_fmt(r[c])}</td>" for c in ("case", "setup_term", "observable", "setup_effect",
                                                              "setup_noise", "setup_seeds", "verdict", "setup_applies",
                                                              "note")) + "</tr>"
-        for _, r in setup.iterrows() if isinstance(r.get("setup_applies"), str)
-        and not r["setup_applies"].startswith("not measured"))
+        # the effects measured here or carried here, and the cases free of them; not the rows
+        # that only say an effect was measured elsewhere
+        for _, r in setup.iterrows() if np.isfinite(r.get("setup_effect", np.nan)))
     columns = list(table.columns)
     full = "".join(
         f'<tr style="background:{COLOURS.get(r["verdict"], "white")}">' + "".join(f"<td>{_fmt(r[c])}</td>" for c in columns)

@@ -85,6 +85,18 @@ class Verdict:
     setup: tuple[SetupEffect, ...] = ()          # the resolved set-up effects that limit it
     diagnostics: Mapping[str, float] = dataclasses.field(default_factory=dict)
 
+    def seeds_needed(self) -> float:
+        """The seeds that would bring the detectable error to half the DEM signal (the bound of an
+        "agrees"), from this comparison's seed spread and model-side terms; NaN without a seed
+        spread or where no number of seeds would (the model-side terms alone too large)."""
+        c = self.comparison
+        if c is None or not abs(self.signal) > 0:
+            return float("nan")
+        n = statistic.seeds_for_detectable(SIGNAL_FRACTION * abs(self.signal), c.u_D * math.sqrt(c.n_seeds),
+                                           alpha=c.alpha, power=c.power,
+                                           u_model=math.hypot(np.nan_to_num(c.u_input), np.nan_to_num(c.u_num)))
+        return float("nan") if n is None else float(n)
+
     def as_row(self) -> dict:
         """The row of ``verdicts.csv`` (:data:`VERDICT_COLUMNS`)."""
         c = self.comparison
@@ -97,7 +109,7 @@ class Verdict:
                "t": c.t if c else nan, "p_value": c.p_value if c else nan, "k": c.k if c else nan,
                "interval_low": low, "interval_high": high, "detectable": detectable,
                "detectable_fraction": detectable / abs(self.signal) if self.signal else nan,
-               "signal": self.signal, "difference_rms": self.difference_rms,
+               "seeds_needed": self.seeds_needed(), "signal": self.signal, "difference_rms": self.difference_rms,
                "correlation_time": self.diagnostics.get("correlation_time", nan),
                "n_blocks": self.diagnostics.get("n_blocks", nan),
                "seed_offset_share": self.diagnostics.get("seed_offset_share", nan),
@@ -110,7 +122,7 @@ class Verdict:
 
 #: the columns of a verdict row, in order (set-up rows add theirs: analysis.verdicts.setup)
 VERDICT_COLUMNS = ("case", "kind", "n_seeds", "observable", "E", "u_D", "u_input", "u_num", "u_val", "dof", "t",
-                   "p_value", "k", "interval_low", "interval_high", "detectable", "detectable_fraction", "signal",
+                   "p_value", "k", "interval_low", "interval_high", "detectable", "detectable_fraction", "seeds_needed", "signal",
                    "difference_rms", "correlation_time", "n_blocks", "seed_offset_share", "verdict", "setup_term",
                    "setup_effect", "note")
 

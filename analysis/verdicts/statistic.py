@@ -213,15 +213,27 @@ def seed_offset_share(seeds: np.ndarray, correlation: float, dt: float) -> float
 
 
 def seeds_for_detectable(error: float, seed_sd: float, *, alpha: float, power: float, u_model: float = 0.0,
-                         n_max: int = 1000) -> int | None:
+                         n_max: int = 10000) -> int | None:
     """The fewest seeds (at least 2) whose comparison detects a model error of ``error`` with
     ``power`` at ``alpha``: the smallest ``n`` with ``detectable_error(u_val(n)) <= error``,
     ``u_val(n)^2 = seed_sd^2 / n + u_model^2``, ``seed_sd`` the measured seed-to-seed sd of the
     summaries, ``u_model`` the model-side terms (calibration, numerics) that seeds do not
-    reduce. None when ``u_model`` alone is too large (no number of seeds up to ``n_max``)."""
-    for n in range(2, n_max + 1):
+    reduce. None when no number of seeds up to ``n_max`` does (``u_model`` alone too large:
+    the detectable error never falls below ``z_{1-alpha/2} + z_power`` times it)."""
+    if not (error > 0 and seed_sd >= 0 and math.isfinite(seed_sd)):
+        return None
+
+    def detects(n: int) -> bool:
         u_D = seed_sd / math.sqrt(n)
         u_val = math.hypot(u_D, u_model)
-        if detectable_error(u_val, welch_satterthwaite(u_D, n, u_model), alpha, power) <= error:
-            return n
-    return None
+        return detectable_error(u_val, welch_satterthwaite(u_D, n, u_model), alpha, power) <= error
+
+    if not detects(n_max):
+        return None
+    low, high = 1, 2           # detects(low) False by convention, find the first True (monotone in n)
+    while not detects(high):
+        low, high = high, min(2 * high, n_max)
+    while high - low > 1:
+        mid = (low + high) // 2
+        low, high = (low, mid) if detects(mid) else (mid, high)
+    return high
