@@ -152,7 +152,11 @@ rule mutation_table:
     input:
         expand("results/{case}/compare/mutations.csv", case=MUTATION_CASES),
     output:
-        "results/mutations.csv",
+        report(
+            "results/mutations.csv",
+            caption="../report/verdicts_mutations.rst",
+            category="1. Verdicts",
+        ),
     log:
         "logs/mutation_table.log",
     benchmark:
