@@ -1,15 +1,15 @@
 """Time integration of the 1D model and its output tables.
 
 The semi-discrete system (:mod:`continuum.system`) is integrated by an integration strategy
-passed to :func:`run`: by default (:class:`SparseBDF`) scipy's variable-order BDF through
-``solve_ivp`` with the banded Jacobian that one batched right-hand side evaluation provides
-(a csc matrix, scipy's sparse LU); where a scene asks for the exact dilatancy Jacobian
-(:class:`ExactDilatancyBDF`) the same BDF with the bordered Newton matrix of
-:mod:`continuum.newton`; :class:`DenseBDF` is the pdepe-style baseline (scipy's BDF with its
-dense difference Jacobian). The observables of the tables come from :mod:`scene.observables`,
-the implementation the DEM analysis uses too. Outputs: ``timeseries.csv`` (t, h, v_avg,
-phi_avg, y_com_<species>) and ``profiles.csv`` (t, y, phi, v, f_<species>), the layout the DEM
-analysis writes too, and ``run.json`` (wall time, steps, conservation error, bounds).
+passed to :func:`run`: by default (:class:`BandedBDF`) scipy's variable-order BDF through
+``solve_ivp`` with the banded Jacobian that one batched right-hand side evaluation provides and
+a band LU of its Newton matrix (:mod:`continuum.newton`; with the exact dilatancy Jacobian, its
+bordered form); :class:`SparseBDF` is scipy's BDF with the same Jacobian and its own sparse LU,
+:class:`DenseBDF` the pdepe-style baseline (scipy's BDF with its dense difference Jacobian).
+The observables of the tables come from :mod:`scene.observables`, the implementation the DEM
+analysis uses too. Outputs: ``timeseries.csv`` (t, h, v_avg, phi_avg, y_com_<species>) and
+``profiles.csv`` (t, y, phi, v, f_<species>), the layout the DEM analysis writes too, and
+``run.json`` (wall time, steps, conservation error, bounds).
 """
 
 from __future__ import annotations
@@ -28,10 +28,9 @@ from scene import observables
 from scene.flow import flow_window_refusal
 from scene.solids import solid_depth_at_rest
 
-from . import closures
+from . import closures, newton
 from .grid import Grid
 from .initial import initial_fractions
-from .newton import BorderedBDF
 from .system import System, build_system
 
 
@@ -121,27 +120,26 @@ def output_times(scene, t0: float = 0.0) -> np.ndarray:
 
 
 @dataclasses.dataclass(frozen=True)
-class SparseBDF:
-    """Integration strategy (the default): scipy's BDF with the banded coloured Jacobian
-    (:class:`continuum.system.ColouredJacobian`, h and P of the state frozen) and scipy's sparse LU."""
+class BandedBDF:
+    """Integration strategy (the default): scipy's BDF through ``solve_ivp`` with the system's banded
+    coloured Jacobian (:class:`continuum.system.ColouredJacobian`; with ``model.numerics.dilatancy_jacobian:
+    exact`` its bordered form) and a LAPACK band LU of the Newton matrix (:class:`continuum.newton.BandedBDF`)."""
 
-    name = "BDF, banded coloured Jacobian, sparse LU"
+    name = "BDF, banded coloured Jacobian, band LU"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
-        return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
+        return solve_ivp(fun, t_span, y0, method=newton.BandedBDF, t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
                          max_step=max_step)
 
 
 @dataclasses.dataclass(frozen=True)
-class ExactDilatancyBDF:
-    """Integration strategy of a scene with ``model.numerics.dilatancy_jacobian: exact``: scipy's BDF
-    (:class:`continuum.newton.BorderedBDF`) whose Newton matrix holds the dilatancy's depth and
-    pressure coupling (:meth:`continuum.system.ColouredJacobian.bordered`)."""
+class SparseBDF:
+    """scipy's BDF untouched: the banded coloured Jacobian (h and P frozen) and scipy's sparse LU (SuperLU)."""
 
-    name = "BDF, bordered exact dilatancy Jacobian, band LU"
+    name = "BDF, banded coloured Jacobian, SuperLU"
 
     def __call__(self, fun, jac, t_span, y0, t_eval, rtol, atol, max_step):
-        return solve_ivp(fun, t_span, y0, method=BorderedBDF, t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
+        return solve_ivp(fun, t_span, y0, method="BDF", t_eval=t_eval, jac=jac, rtol=rtol, atol=atol,
                          max_step=max_step)
 
 
@@ -173,8 +171,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     integrator : callable, optional
         Integration strategy ``(fun, jac, t_span, y0, t_eval, rtol, atol, max_step) -> OdeResult``
         (a result with ``t, y, status, message, nfev, njev, nlu``, as scipy's ``solve_ivp``); default
-        :class:`SparseBDF`, or :class:`ExactDilatancyBDF` where the scene asks for the exact
-        dilatancy Jacobian; :class:`DenseBDF` is the pdepe-style baseline.
+        :class:`BandedBDF`; :class:`SparseBDF` is scipy's BDF untouched, :class:`DenseBDF` the
+        pdepe-style baseline.
     """
     check_flow_window(scene)
     system = build_system(scene, grid=grid, h_min=h_min)
@@ -193,7 +191,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     # phi at the latest evaluation at each time the integration stepped to (the last Newton
     # iterate, within a correction of the accepted state): where the output states' sweeps start
     step_phi = {"t": [], "phi_c": []}
-    integrator = integrator or (ExactDilatancyBDF() if system.bordered_jacobian else SparseBDF())
+    integrator = integrator or BandedBDF()
 
     def fun(t, y):
         counter["rhs"] += 1
@@ -214,9 +212,9 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
                 step_phi["phi_c"][-1] = fl["phi_c"]
         return out
 
-    # the bordered (exact dilatancy) Jacobian needs continuum.newton's BDF; the others take the
-    # banded frozen one
-    jacobian = system.jacobian if isinstance(integrator, ExactDilatancyBDF) else system.colouring.matrix
+    # the bordered (exact dilatancy) Jacobian needs continuum.newton's BDF; scipy's own classes
+    # (SparseBDF) take the banded frozen one
+    jacobian = system.jacobian if isinstance(integrator, BandedBDF) else system.colouring.matrix
 
     def jac(t, y):
         return jacobian(y, start=last["phi_c"])
@@ -253,6 +251,46 @@ def output_fields(system: System, f, v, start) -> dict:
     return {key: np.concatenate([b[key] for b in blocks]) for key in ("phi_c", "h", "gd")}
 
 
+def bounded_fractions(f: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """Output states of the N-1 formulation moved into [0, 1], each species' inventory kept to round-off.
+
+    With one species eliminated (``model.evolve``), the state holds the evolved fractions and
+    BDF controls their error relative to their size: next to 1 (the top cells of solveL, where
+    f_L -> 1) that is ``rtol`` absolute, so the eliminated ``1 - f_L``, whose own value there is
+    ~1e-11, comes out at +-1e-5 (binary-r2-fL0.95-solveL: -2.7e-5 before). No limiter of the
+    fluxes can bound an implicit integrator's states (clipping the fractions in the exchanges
+    takes away the pull back into [0, 1] and leaves 1e-2), so each output state that leaves
+    [0, 1] is projected: negative fractions to 0, the cell renormalised to ``sum_i f_i = 1``, then
+    the inventory each species gained or lost moved back between species in proportion to what
+    each cell holds of the one that gained (never beyond what it holds: every f stays in [0, 1]).
+    States within [0, 1] are returned unchanged.
+
+    Parameters
+    ----------
+    f : array (T, N, nc)
+        Fractions of every species (evolved and eliminated), ``sum_i f_i = 1`` per cell.
+    widths : array (nc,)
+        Cell widths (in xi), the weights of the inventories.
+    """
+    f = np.array(f, dtype=float)
+    for k in np.flatnonzero((f < 0.0).any(axis=(1, 2))):
+        state = f[k]
+        inventory = state @ widths                                    # (N,)
+        g = np.maximum(state, 0.0)
+        g /= g.sum(axis=0, keepdims=True)
+        gained = g @ widths - inventory                               # sums to 0 over species
+        donors, takers = np.flatnonzero(gained > 0.0), np.flatnonzero(gained < 0.0)
+        total = gained[donors].sum()
+        for i in donors:
+            share = g[i] / (g[i] @ widths)                            # per unit inventory of i
+            for j in takers:
+                moved = gained[i] * (-gained[j] / total) * share
+                g[i] -= moved
+                g[j] += moved
+        f[k] = g
+    return f
+
+
 def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: dict | None = None) -> Result:
     """The output states' fields and the run's statistics as a :class:`Result`.
 
@@ -262,6 +300,8 @@ def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: d
     """
     Y = sol.y.T                                   # (T, n)
     f, v = system.unpack(Y)
+    if system.left_out is not None:
+        f = bounded_fractions(f, system.grid.widths)
     start = None
     if step_phi and len(step_phi["t"]) > 1:
         # linear in time between the recorded states that bracket each output time

@@ -1,6 +1,6 @@
 """The Newton matrix with the dilatancy's coupling (``model.numerics.dilatancy_jacobian: exact``):
 the bordered linear algebra, its equality with the dense exact Jacobian, scipy's BDF taking it
-(:class:`continuum.newton.BorderedBDF`), and the same solution as the frozen matrix."""
+(:class:`continuum.newton.BandedBDF`), and the same solution as the frozen matrix."""
 
 from pathlib import Path
 
@@ -9,7 +9,7 @@ import pytest
 from scipy import sparse
 
 from continuum import IntegrationError, newton, run
-from continuum.solver import ExactDilatancyBDF, SparseBDF
+from continuum.solver import BandedBDF, SparseBDF
 from continuum.system import build_system
 from scene import read_scene_file
 
@@ -110,16 +110,10 @@ def test_the_exact_newton_matrix_changes_the_convergence_not_the_solution():
 def test_an_exact_scene_takes_scipys_bdf_with_the_bordered_matrix_and_the_same_solution():
     sc = fast_scene(cells=24, t_end=100.0, dilatancy_jacobian="exact", face_order=2)
     exact, frozen = run(sc), run(sc, integrator=SparseBDF())
-    again = run(sc, integrator=ExactDilatancyBDF())
+    again = run(sc, integrator=BandedBDF())
     assert exact.stats["rhs_evaluations"] == again.stats["rhs_evaluations"]      # the default for this scene
     assert exact.stats["lu_decompositions"] > 0
     assert np.abs(exact.y_com() - frozen.y_com()).max() < 1e-4        # the same solution (3.5e-6 apart)
-
-
-def test_the_bordered_bdf_refuses_a_plain_jacobian():
-    sc = fast_scene(cells=16, t_end=10.0)                             # frozen: jacobian() is a csc matrix
-    with pytest.raises(IntegrationError, match="BorderedLinearisation"):
-        run(sc, integrator=ExactDilatancyBDF())
 
 
 def test_exact_newton_matrix_is_built_only_for_a_dilatant_layer():

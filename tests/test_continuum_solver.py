@@ -362,3 +362,42 @@ def test_output_states_fields_in_blocks_from_interpolated_starts_are_the_cold_fi
                                                                                                        result.v)
     np.testing.assert_allclose(result.phi, cold["phi_c"], rtol=0, atol=10 * model.sweep_tolerance)
     np.testing.assert_allclose(result.h, cold["h"], rtol=10 * model.sweep_tolerance, atol=0)
+
+
+@pytest.mark.parametrize("fraction_large", [0.05, 0.95])
+def test_n_minus_one_formulation_stays_bounded_and_conserves(fraction_large, monkeypatch):
+    """binary-r2's solveL cases (only L evolved, S = 1 - f_L): every species within [0, 1] to
+    round-off in every output state, the inventories kept; the integration's own states (BDF's
+    error next to f_L = 1, rtol absolute) leave it by far more, and the projection moves y_com
+    by less than their own distance from the N-species form."""
+    from continuum import solver
+
+    name = f"binary-r2-fL{fraction_large:.2f}-solveL"
+    case = next(sc for sc in read_scene_file(ROOT / "config" / "scenes" / "binary-r2.yaml") if sc.name == name)
+    result = run(case)
+    assert result.f.min() >= -1e-14 and result.f.max() <= 1.0 + 1e-14
+    assert result.stats["inventory_drift"] < 1e-13 and result.stats["sum_f_error"] < 1e-13
+    assert result.stats["inventory_error"] < 1e-13
+    monkeypatch.setattr(solver, "bounded_fractions", lambda f, widths: f)
+    raw = run(case)
+    assert raw.f.min() < -1e-6 and raw.f.max() > 1.0 + 1e-6          # what the projection takes out
+    assert np.abs(result.y_com() - raw.y_com()).max() < 1e-4
+
+
+def test_bounded_fractions_projects_only_states_outside_and_keeps_inventories():
+    from continuum.solver import bounded_fractions
+
+    widths = np.array([0.1, 0.2, 0.3, 0.4])
+    inside = np.array([[[0.2, 0.5, 0.9, 1.0], [0.8, 0.5, 0.1, 0.0]]])
+    outside = np.array([[[0.2, 0.5, 1.0 + 3e-5, 1.0 - 1e-6], [0.8, 0.5, -3e-5, 1e-6]]])
+    f = bounded_fractions(np.concatenate([inside, outside]), widths)
+    assert np.array_equal(f[0], inside[0])                                 # untouched
+    assert f[1].min() >= 0.0 and f[1].max() <= 1.0
+    np.testing.assert_allclose(f[1] @ widths, outside[0] @ widths, rtol=0, atol=4e-16)
+    np.testing.assert_allclose(f[1].sum(axis=0), 1.0, rtol=0, atol=1e-15)
+    assert np.abs(f[1] - outside[0]).max() < 1e-4                          # moved by about the excursion
+    # three species, two of them negative in one cell
+    three = np.array([[[0.5, 1.0 + 2e-6, 0.3], [0.5, -1e-6, 0.3], [0.0, -1e-6, 0.4]]])
+    g = bounded_fractions(three, widths[:3])
+    assert g.min() >= 0.0 and g.max() <= 1.0
+    np.testing.assert_allclose(g[0] @ widths[:3], three[0] @ widths[:3], rtol=0, atol=4e-16)

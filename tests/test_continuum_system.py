@@ -245,18 +245,42 @@ def test_coloured_jacobian_is_the_column_by_column_difference_jacobian(model):
     np.testing.assert_allclose(J, dense, rtol=0, atol=1e-9 * np.abs(dense).max())
 
 
-def test_the_default_integration_is_scipys_bdf_and_conserves():
-    """run() integrates with scipy's BDF and the banded frozen Jacobian: scipy's own call on the
-    same system gives the same states (run() warm-starts the dilatancy sweeps, which moves them
-    within the sweeps' tolerance only)."""
+def test_the_band_lu_of_the_newton_matrix_equals_a_dense_solve():
+    from continuum.newton import BandedIterationMatrix
+
+    system = build_system(scene(cells=16))
+    f, v = state(system, lambda xi: np.stack([0.3 + 0.2 * (xi - 0.5), 0.3 + 0 * xi, 0.4 - 0.2 * (xi - 0.5)]))
+    J = system.jacobian(system.pack(f, v))
+    matrix = BandedIterationMatrix(J)
+    assert (matrix.band.kl, matrix.band.ku) == (2 * system.n_vars - 1, 2 * system.n_vars - 1)   # block-tridiagonal
+    b = np.random.default_rng(3).normal(size=J.shape[0])
+    for c in (0.01, 3.0):
+        A = np.eye(J.shape[0]) - c * J.toarray()
+        x = matrix.solve(matrix.factor(c * J), b)
+        np.testing.assert_allclose(A @ x, b, rtol=0, atol=1e-10 * np.abs(b).max() * np.linalg.cond(A))
+        # a matrix of another pattern (here: entries dropped) is scattered into the first one's band
+        other = J.multiply(np.abs(J.toarray()) > 1e-3).tocsc()
+        x = matrix.solve(matrix.factor(c * other), b)
+        np.testing.assert_allclose((np.eye(J.shape[0]) - c * other.toarray()) @ x, b, rtol=0, atol=1e-8)
+
+
+def test_the_default_integration_is_scipys_bdf_with_a_band_lu_and_conserves():
+    """run() integrates with scipy's BDF (only its LU is the band one): scipy's own BDF on the same
+    system takes the same steps and gives the same states."""
+    from continuum.solver import SparseBDF
+
     sc = scene(cells=40, t_end=200)
-    a = run(sc)
+    a, b = run(sc), run(sc, integrator=SparseBDF())
+    for count in ("steps", "rhs_evaluations", "jacobian_evaluations", "lu_decompositions"):
+        assert a.stats[count] == b.stats[count], count
+    assert np.max(np.abs(a.y_com() - b.y_com())) < 1e-9
     system = build_system(sc)
     f0, _ = initial_fractions(sc.init, system.grid, system.diameters, sc.fractions, sc.species_names)
-    b = solve_ivp(lambda t, y: system.rhs(y), (0.0, 200.0), system.pack(f0, sc.start_shear * system.grid.centres),
-                  method="BDF", t_eval=a.t, jac=lambda t, y: system.colouring.matrix(y),
-                  rtol=sc.model["numerics"]["rtol"], atol=sc.model["numerics"]["atol"])
-    f, _ = system.unpack(b.y.T)
+    plain = solve_ivp(lambda t, y: system.rhs(y), (0.0, 200.0), system.pack(f0, sc.start_shear * system.grid.centres),
+                      method="BDF", t_eval=a.t, jac=lambda t, y: system.colouring.matrix(y),
+                      rtol=sc.model["numerics"]["rtol"], atol=sc.model["numerics"]["atol"])
+    f, _ = system.unpack(plain.y.T)
+    # scipy's own call (the dilatancy sweeps not warm-started: the states move within their tolerance)
     assert np.max(np.abs(a.f - f)) < 1e-6
     assert a.stats["sum_f_error"] < 1e-13 and a.stats["inventory_drift"] < 1e-13
     assert min(a.stats["f_min"]) >= 0.0 and max(a.stats["f_max"]) <= 1.0
