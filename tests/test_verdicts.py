@@ -249,7 +249,7 @@ def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
     term is taken against the roughest (the lowest slip excess): the change of the relative
     v_avg difference, and of the y_com difference (0.4 -> 0.3 d_s: 0.1 d_s); it is carried as
     ``base_slip``, in the case's units."""
-    from analysis.accuracy.study import BASE_TERMS, base_roughness_term_of
+    from analysis.accuracy.study import base_roughness_term_of
     from analysis.compare import read_tables
 
     t = np.linspace(0, 150, 31)

@@ -103,28 +103,27 @@ class Verdict:
         nan = float("nan")
         low, high = c.interval if c is not None else (nan, nan)
         detectable = c.detectable if c is not None else nan
-        row = {"kind": VERDICT_ROW, "n_seeds": c.n_seeds if c is not None else 1, "observable": self.observable,
-               "E": self.E, "u_D": c.u_D if c else nan, "u_input": c.u_input if c else nan,
-               "u_num": c.u_num if c else nan, "u_val": c.u_val if c else nan, "dof": c.dof if c else nan,
-               "t": c.t if c else nan, "p_value": c.p_value if c else nan, "k": c.k if c else nan,
-               "interval_low": low, "interval_high": high, "detectable": detectable,
-               "detectable_fraction": detectable / abs(self.signal) if self.signal else nan,
-               "seeds_needed": self.seeds_needed(), "signal": self.signal, "difference_rms": self.difference_rms,
-               "correlation_time": self.diagnostics.get("correlation_time", nan),
-               "n_blocks": self.diagnostics.get("n_blocks", nan),
-               "seed_offset_share": self.diagnostics.get("seed_offset_share", nan),
-               "verdict": self.verdict,
-               "setup_term": ", ".join(s.term for s in self.setup),
-               "setup_effect": sum(s.effect for s in self.setup) if self.setup else nan,
-               "note": self.note}
-        return row
+        return {"kind": VERDICT_ROW, "n_seeds": c.n_seeds if c is not None else 1, "observable": self.observable,
+                "E": self.E, "u_D": c.u_D if c else nan, "u_input": c.u_input if c else nan,
+                "u_num": c.u_num if c else nan, "u_val": c.u_val if c else nan, "dof": c.dof if c else nan,
+                "t": c.t if c else nan, "p_value": c.p_value if c else nan, "k": c.k if c else nan,
+                "interval_low": low, "interval_high": high, "detectable": detectable,
+                "detectable_fraction": detectable / abs(self.signal) if self.signal else nan,
+                "seeds_needed": self.seeds_needed(), "signal": self.signal, "difference_rms": self.difference_rms,
+                "correlation_time": self.diagnostics.get("correlation_time", nan),
+                "n_blocks": self.diagnostics.get("n_blocks", nan),
+                "seed_offset_share": self.diagnostics.get("seed_offset_share", nan),
+                "verdict": self.verdict,
+                "setup_term": ", ".join(s.term for s in self.setup),
+                "setup_effect": sum(s.effect for s in self.setup) if self.setup else nan,
+                "note": self.note}
 
 
 #: the columns of a verdict row, in order (set-up rows add theirs: analysis.verdicts.setup)
 VERDICT_COLUMNS = ("case", "kind", "n_seeds", "observable", "E", "u_D", "u_input", "u_num", "u_val", "dof", "t",
-                   "p_value", "k", "interval_low", "interval_high", "detectable", "detectable_fraction", "seeds_needed", "signal",
-                   "difference_rms", "correlation_time", "n_blocks", "seed_offset_share", "verdict", "setup_term",
-                   "setup_effect", "note")
+                   "p_value", "k", "interval_low", "interval_high", "detectable", "detectable_fraction",
+                   "seeds_needed", "signal", "difference_rms", "correlation_time", "n_blocks", "seed_offset_share",
+                   "verdict", "setup_term", "setup_effect", "note")
 
 
 def judge(observable: str, summaries: Sequence[float], signal: float, *, u_input: float = float("nan"),

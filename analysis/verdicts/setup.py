@@ -161,9 +161,7 @@ def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str,
                     # in proportion to the slip (a stated assumption), at most the check's own
                     scale = min(1.0, slip_excess / float(table["slip_excess"].iloc[0]))
                 effect, noise = effect * scale, noise * scale
-                taken, taken_noise, how = carry({measured_on: (effect, noise)} if measured_on else {}, case, alpha)
-                if how != MEASURED and not how.startswith(CARRIED):
-                    effect, noise = taken, taken_noise
+                effect, noise, how = carry({measured_on: (effect, noise)} if measured_on else {}, case, alpha)
                 if family == "base" and scale < 1:
                     note = "; ".join(filter(None, [note, f"x {scale:.2f} (slip excess {slip_excess:.3f})"]))
                 out.append(SetupEffect(name, obs, effect, noise, seeds, is_resolved(effect, noise, seeds, alpha),
