@@ -444,3 +444,38 @@ def test_verdict_table_refuses_a_missing_or_foreign_table_in_one_line(tmp_path):
         assert done.returncode == 2
         assert len(done.stderr.strip().splitlines()) == 1 and f": {field}: " in done.stderr
         assert "Traceback" not in done.stderr
+
+
+def test_each_seed_s_tables_are_read_from_beside_the_seed_means(tmp_path):
+    import json
+
+    from analysis.verdicts.seeds import read_seed_tables
+
+    (tmp_path / "dem_analysis.json").write_text(json.dumps({"seeds": [1]}))
+    assert read_seed_tables(tmp_path) == (None, None)                  # one seed: the means are it
+    (tmp_path / "dem_analysis.json").write_text(json.dumps({"seeds": [1, 3]}))
+    for seed, value in ((1, 7.0), (3, 7.5)):
+        folder = tmp_path / "seeds" / str(seed)
+        folder.mkdir(parents=True)
+        pd.DataFrame({"t": [0.0], "y_com_L": [value]}).to_csv(folder / "timeseries.csv", index=False)
+        if seed == 1:
+            pd.DataFrame({"t": [0.0], "y": [0.5], "f_L": [0.5]}).to_csv(folder / "profiles.csv", index=False)
+    with pytest.raises(FileNotFoundError, match="per-seed tables missing"):
+        read_seed_tables(tmp_path)
+    pd.DataFrame({"t": [0.0], "y": [0.5], "f_L": [0.4]}).to_csv(tmp_path / "seeds/3/profiles.csv", index=False)
+    series, profiles = read_seed_tables(tmp_path)
+    assert [s["y_com_L"].iloc[0] for s in series] == [7.0, 7.5] and profiles[1]["f_L"].iloc[0] == 0.4
+
+
+def test_numerical_error_is_the_richardson_estimate_of_the_coarse_run(cheap_case):
+    from analysis.verdicts.numerical import numerical_error, refined
+
+    fine = refined(cheap_case)
+    assert fine.model["numerics"]["cells"] == 48
+    assert fine.model["numerics"]["rtol"] == pytest.approx(cheap_case.model["numerics"]["rtol"] / 10)
+    coarse = pd.DataFrame({"t": [0.0, 1.0, 2.0], "y_com_L": [5.0, 5.2, 5.5]})
+    finer = pd.DataFrame({"t": [2.0, 1.0, 0.0], "y_com_L": [5.47, 5.2, 5.0]})      # any row order
+    error = numerical_error(coarse, finer, ("t",))
+    # second order: the coarse run's error is 4/3 of its distance from the finer one
+    np.testing.assert_allclose(error["y_com_L"], [0.0, 0.0, 0.04], atol=1e-12)
+    assert error["t"].tolist() == [0.0, 1.0, 2.0]
