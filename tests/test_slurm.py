@@ -50,7 +50,8 @@ def write_scene(directory: Path, **small) -> Path:
 
 def snakemake(workdir: Path, scenes: Path, *args, slurm: bool):
     """Snakemake on the workflow from ``workdir``; with ``slurm``, through the repo's profile."""
-    (workdir / "no_accuracy.yaml").write_text("accuracy: {enabled: false}\n")
+    # no accuracy study, no calibration (config/calibration is not found from workdir: refused)
+    (workdir / "no_accuracy.yaml").write_text("accuracy: {enabled: false}\ncalibration: {enabled: false}\n")
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
            "--configfile", str(ROOT / "config/config.yaml"), "no_accuracy.yaml", "--config", f"scenes_dir={scenes}"]
     env = dict(os.environ)
