@@ -1037,6 +1037,9 @@ def test_real_processes_exit_2_with_one_line(tmp_path):
         (["lammps_inputs", str(dem_scene), "-o", str(tmp_path / "o4"), "--lmp", "/nonexistent/lmp"],
          "--lmp: no LAMMPS executable"),
         (["analysis", "summary", str(tmp_path), "-o", str(good)], "-o: "),
+        # the issue's: a model run into the folder of the user's DEM scene, a deck over the model's scene
+        (["continuum", str(good), "-o", str(dem)], f"-o: '{dem}' holds scene.yaml and no manifest.json"),
+        (["lammps_inputs", str(dem_scene), "-o", str(tmp_path)], f"-o: '{tmp_path}' is the current directory"),
     ]
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     procs = [(subprocess.Popen([sys.executable, "-m", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
