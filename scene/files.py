@@ -260,8 +260,7 @@ def overrides_named(overrides: Mapping[str, Any]) -> Iterator[None]:
         key = _set_key_of(exc.field, overrides) if exc.origin != COMMAND_LINE else None
         if key is None:
             raise
-        field = f"--set {exc.field}"
-        raise SceneError(COMMAND_LINE, field, exc.reason) from None
+        raise SceneError(COMMAND_LINE, f"--set {exc.field}", exc.reason) from None
 
 
 def check_overrides_applied(scene: Scene, overrides: Mapping[str, Any]) -> None:
