@@ -13,6 +13,7 @@ from scene import (atomic_output_dir, check_model_run, check_output_dir, check_o
                    overrides_named, parameter_set_file, parse_overrides, write_scene)
 from scene.cli import ArgumentParser, guarded, positive_float, refuse
 
+from .ranges import check_numerical_range
 from .solver import IntegrationError, ModelError, run, write_outputs
 
 #: what the command writes into its output folder
@@ -57,6 +58,7 @@ def _main(argv) -> int:
             scene = load_case(args.scene, scene.name, args.variant, overrides)
         check_overrides_applied(scene, overrides)
         check_model_run(scene, h_min=args.h_min)
+        check_numerical_range(scene)           # an extreme value the numerics cannot take
     # the scene file, and its init table and parameter set when it names files, are inputs
     out = check_output_dir(args.out, OUTPUTS, kind=OUTPUT_KIND, inputs=[args.scene, *scene_inputs(scene)])
     for note in scene.notes:

@@ -31,6 +31,7 @@ from scene.solids import solid_depth_at_rest
 from . import closures, newton
 from .grid import Grid
 from .initial import initial_fractions
+from .ranges import check_numerical_range
 from .system import System, build_system
 
 
@@ -183,6 +184,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
         # from rest, or sheared as the DEM layer it is matched to (scene.start_shear)
         v0 = scene.start_shear * system.grid.centres
     y0 = system.pack(f0, v0)
+    check_numerical_range(scene, system, y0)
     times = output_times(scene, t0) if t_eval is None else np.asarray(t_eval, dtype=float)
     num = scene.model["numerics"]
     counter = {"rhs": 0, "t": t0, "steps": 0}
@@ -227,7 +229,8 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
         raise IntegrationError(counter["t"], f"{type(exc).__name__}: {exc}") from exc
     wall = time.perf_counter() - start
     if sol.status != 0:
-        t_reached = float(sol.t[-1]) if sol.t.size else t0
+        reached = np.asarray(sol.t, dtype=float)          # a list when no output time was reached
+        t_reached = float(reached[-1]) if reached.size else t0
         raise IntegrationError(t_reached, sol.message)
     if not np.all(np.isfinite(sol.y)):
         bad = int(np.argmax(~np.all(np.isfinite(sol.y), axis=0)))

@@ -401,3 +401,55 @@ def test_bounded_fractions_projects_only_states_outside_and_keeps_inventories():
     g = bounded_fractions(three, widths[:3])
     assert g.min() >= 0.0 and g.max() <= 1.0
     np.testing.assert_allclose(g[0] @ widths[:3], three[0] @ widths[:3], rtol=0, atol=4e-16)
+
+
+EXTREME_VALUES = [
+    # a coefficient whose segregation velocity, force or diffusivity overflows
+    (["model.c=1e-300"], "--set model.c"),
+    (["model.lambda1=1e300"], "--set model.lambda1"),
+    (["model.b=1e300"], "--set model.b"),
+    (["model.b=1e12"], "--set model.b"),                      # ran to t = 2060, then BDF's step underflowed
+    (["model.mu_m=1e300"], "--set model.mu_m"),
+    (["model.phi_composition=true", "model.chi_phi=1e300"], "--set model.chi_phi"),
+    (["model.lift={enabled: true, A: 1e300, B: 1}"], "--set model.lift"),
+    # numerics the integration cannot take
+    (["model.numerics.atol=1e-300"], "--set model.numerics.atol"),
+    (["model.numerics.rtol=1e-300"], "--set model.numerics.rtol"),
+    (["model.numerics.max_step=1e-300"], "--set model.numerics.max_step"),
+    (["model.numerics.surface_refinement=1e300"], "--set model.numerics.surface_refinement"),
+    (["model.shear_rate_regularisation=1e-300"], "--set model.shear_rate_regularisation"),
+    (["model.shear_rate_regularisation=1e300"], "--set model.shear_rate_regularisation"),
+    (["t_end=1e300"], "--set t_end"),
+    (["depth=1e300"], "--set depth"),
+]
+
+
+@pytest.mark.parametrize("sets, field", EXTREME_VALUES, ids=[s[0].split("=")[0] + "=" + s[-1].split("=")[-1]
+                                                               for s, _ in EXTREME_VALUES])
+def test_an_extreme_value_is_refused_in_one_line_naming_it(tmp_path, sets, field):
+    out = tmp_path / "out"
+    done = subprocess.run([sys.executable, "-m", "continuum", str(ROOT / "config" / "scenes" / "tern-1.5.yaml"),
+                           "-o", str(out), *[a for s in sets for a in ("--set", s)]],
+                          capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert lines[0].startswith(f"error: <command line>: {field}"), lines[0]
+    assert "out of the range the numerics take" in lines[0], lines[0]
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("override", [{"c": 1e-12}, {"b": 1e6}, {"b": 1e-12}, {"shear_rate_regularisation": 1e-7}])
+def test_values_at_the_numerical_range_bounds_run(override):
+    result = run(scene(t_end=100, cells=32, **override))
+    assert result.stats["t_end"] == 100 and np.all(np.isfinite(result.y_com()))
+    assert result.stats["inventory_drift"] < 1e-10            # 7e-12 at c = 1e-12 (rates 1e12 times the usual)
+
+
+def test_a_start_faster_than_the_integration_takes_names_the_farthest_coefficient(monkeypatch):
+    from continuum import ranges
+
+    sc = scene(c=3e-5)                                        # in range; its rates are the fastest here
+    ranges.check_numerical_range(sc)
+    monkeypatch.setattr(ranges, "RATE_LIMIT", 1e3)            # the default scenes' start: ~4e8
+    with pytest.raises(SceneError, match=r"model\.c: 3e-05 makes the model's fastest rate at the start"):
+        ranges.check_numerical_range(sc)
