@@ -238,20 +238,10 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     return assemble(scene, system, sol, wall, counter, step_phi)
 
 
-#: output states per :meth:`System.fields` call in :func:`assemble`: blocks of ~64 x cells stay
-#: in cache and each block's sweeps stop when it has converged (tern-1.5 at 136 cells, 501
-#: output states, timed by hand inside runs: 5-6 ms against ~10 ms as one batch)
-OUTPUT_BLOCK = 64
-
-
 def output_fields(system: System, f, v, start) -> dict:
-    """``phi_c``, ``h`` and ``gd`` of the output states ``(T, ...)``, in blocks of :data:`OUTPUT_BLOCK` states."""
-    blocks = []
-    for i in range(0, f.shape[0], OUTPUT_BLOCK):
-        part = slice(i, i + OUTPUT_BLOCK)
-        fl = system.fields(f[part], None if v is None else v[part], start=None if start is None else start[part])
-        blocks.append({"phi_c": fl["phi_c"], "h": np.broadcast_to(fl["h"], fl["phi_c"].shape[:1]), "gd": fl["gd"]})
-    return {key: np.concatenate([b[key] for b in blocks]) for key in ("phi_c", "h", "gd")}
+    """``phi_c``, ``h`` and ``gd`` of the output states ``(T, ...)`` (``start``: phi where their sweeps begin)."""
+    fl = system.fields(f, v, start=start)
+    return {"phi_c": fl["phi_c"], "h": np.broadcast_to(fl["h"], fl["phi_c"].shape[:1]), "gd": fl["gd"]}
 
 
 def bounded_fractions(f: np.ndarray, widths: np.ndarray) -> np.ndarray:
@@ -346,25 +336,8 @@ def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: d
 
 
 def write_table(frame: pd.DataFrame, path) -> None:
-    """Write a model table as CSV, numbers with 8 significant digits.
-
-    The text is that of ``frame.to_csv(path, index=False, float_format="%.8g")``; a table of
-    finite floats (every model table) is formatted a row at a time, about 4x faster than
-    pandas's call per value. Anything else (a NaN, which pandas writes as an empty field)
-    goes through pandas.
-    """
-    values = frame.to_numpy()
-    names = [str(c) for c in frame.columns]
-    plain = (values.dtype.kind == "f" and bool(np.isfinite(values).all())
-             and not any(ch in name for name in names for ch in ',"\n\r'))
-    if not plain:
-        frame.to_csv(path, index=False, float_format="%.8g")
-        return
-    row = ",".join(["%.8g"] * values.shape[1])
-    with open(path, "w") as out:
-        out.write(",".join(names) + "\n")
-        for r in values.tolist():
-            out.write(row % tuple(r) + "\n")
+    """Write a model table as CSV, numbers with 8 significant digits (a NaN as an empty field)."""
+    frame.to_csv(path, index=False, float_format="%.8g")
 
 
 def write_outputs(result: Result, scene, outdir, tables: tuple[pd.DataFrame, pd.DataFrame] | None = None

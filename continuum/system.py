@@ -77,8 +77,8 @@ from scipy import sparse
 from scene.solids import solid_depth_at_rest
 
 from . import closures
+from .grid import Grid, face_reconstruction, stretched_grid
 from .newton import BorderedLinearisation
-from .grid import Grid
 
 
 #: ``r = F_a,k F_b,k+1 F_a,k+1 F_b,k`` of a face at which the fourth-order correction has half
@@ -533,8 +533,6 @@ class SpeciesTransport:
     def reconstruction(self) -> np.ndarray:
         """Face-value and (times the centre spacing) face-gradient weights of faces 2..nc-2, ``(4, 2, 1, nc-3)``
         (:func:`blend_fourth_order`)."""
-        from .grid import face_reconstruction
-
         value_weights, gradient_weights = face_reconstruction(self.geometry.grid)
         gradient_weights = gradient_weights * self.geometry.spacing_interior[1:-1, None]     # faces 2..nc-2
         return np.ascontiguousarray(np.stack([value_weights.T, gradient_weights.T], axis=1)[:, :, None, :])
@@ -856,8 +854,6 @@ def sweep_tolerance(rtol: float) -> float:
 
 def build_system(scene, grid: Grid | None = None, h_min: float | None = None) -> System:
     """Turn a resolved :class:`scene.Scene` into a :class:`System`; the field model is chosen here."""
-    from .grid import stretched_grid
-
     model = scene.model
     num = model["numerics"]
     grid = grid or stretched_grid(num["cells"], num["surface_refinement"])

@@ -325,38 +325,15 @@ def test_cli_overrides_win_over_the_variant(tmp_path):
         "config/scenes/tern-1.5.yaml").depth
 
 
-def test_model_tables_are_written_as_pandas_writes_them(tmp_path):
-    """write_table's row formatting gives the text of ``to_csv(float_format="%.8g")``, byte for
-    byte, for the values a model table holds (signed zeros, tiny and huge magnitudes, 9th-digit
-    rounding), and a table with a NaN goes through pandas (an empty field, not 'nan')."""
-    from continuum.solver import write_table
-
-    rng = np.random.default_rng(3)
-    values = rng.standard_normal((40, 5)) * np.logspace(-300, 300, 5)
-    values[0] = [0.0, -0.0, 1.234567885, 2.0 ** 60, -1e-320]
-    frame = pd.DataFrame(values, columns=["t", "h", "y_com_L", "f_M+S", "v"])
-    write_table(frame, tmp_path / "ours.csv")
-    frame.to_csv(tmp_path / "pandas.csv", index=False, float_format="%.8g")
-    assert (tmp_path / "ours.csv").read_text() == (tmp_path / "pandas.csv").read_text()
-    frame.iloc[3, 2] = np.nan
-    write_table(frame, tmp_path / "ours_nan.csv")
-    text = (tmp_path / "ours_nan.csv").read_text()
-    assert text.splitlines()[4].split(",")[2] == "" and "nan" not in text
-
-
-def test_output_states_fields_in_blocks_from_interpolated_starts_are_the_cold_fields(monkeypatch):
-    """phi and h of the output states, solved in blocks (a partial one last) from phi
-    interpolated in time between the states the integration evaluated, are the fixed point of
-    cold sweeps over all output states at once, to the sweeps' tolerance."""
+def test_output_states_fields_from_interpolated_starts_are_the_cold_fields():
+    """phi and h of the output states, solved from phi interpolated in time between the states
+    the integration evaluated, are the fixed point of cold sweeps, to the sweeps' tolerance."""
     import dataclasses
 
-    from continuum import solver as solver_module
-
-    monkeypatch.setattr(solver_module, "OUTPUT_BLOCK", 7)
     sc = load_scene({"name": "t", "species": TERN15, "theta": 25, "depth": 12, "t_end": 300,
                      "output": {"timeseries_dt": 10}, "model": {"parameter_set": "default", "numerics": {"cells": 24}}})
     result = run(sc)
-    assert result.t.size == 31                                     # blocks of 7: four full, one of 3
+    assert result.t.size == 31
     model = build_system(sc).field_model
     cold = dataclasses.replace(model, sweep_tolerance=1e-14, max_sweeps=200, acceleration=False).fields(result.f,
                                                                                                        result.v)
