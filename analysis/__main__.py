@@ -28,13 +28,18 @@ import pandas as pd
 
 
 def _scene(args):
-    if not getattr(args, "scene", None):
-        return None
-    from scene import load_scene
+    from scene import COMMAND_LINE, SceneError, load_scene
 
-    sc = load_scene(args.scene, case=args.case)
     variant = getattr(args, "variant", None)
-    return sc.at_variant(variant) if variant and sc.has_dem else sc
+    if not getattr(args, "scene", None):
+        for option, value in (("--case", getattr(args, "case", None)), ("--variant", variant)):
+            if value:
+                raise SceneError(COMMAND_LINE, option, "picks a case of --scene, and no --scene is given: it would "
+                                 "have no effect")
+        return None
+    sc = load_scene(args.scene, case=args.case)
+    # a variant of a model-only scene is refused (scene.Scene.at_variant), not ignored
+    return sc.at_variant(variant) if variant else sc
 
 
 def _refuse_profile_times_beyond_the_run(times, run_dir) -> None:
