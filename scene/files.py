@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import copy
 import dataclasses
+import re
 from pathlib import Path
 from typing import Any, Iterable, Iterator, Mapping
 
@@ -257,10 +258,15 @@ def overrides_named(overrides: Mapping[str, Any]) -> Iterator[None]:
     try:
         yield
     except SceneError as exc:
-        key = _set_key_of(exc.field, overrides) if exc.origin != COMMAND_LINE else None
-        if key is None:
+        if exc.origin == COMMAND_LINE:
             raise
-        raise SceneError(COMMAND_LINE, f"--set {exc.field}", exc.reason) from None
+        if _set_key_of(exc.field, overrides) is not None:
+            raise SceneError(COMMAND_LINE, f"--set {exc.field}", exc.reason) from None
+        # a file's field refused against a value the command line set: say where that came from
+        named = [key for key, _ in _leaves(overrides) if re.search(rf"(?<![\w.]){re.escape(key)}(?![\w.])", exc.reason)]
+        if not named:
+            raise
+        raise SceneError(exc.origin, exc.field, f"{exc.reason} ({', '.join(named)}: <command line> --set)") from None
 
 
 def check_overrides_applied(scene: Scene, overrides: Mapping[str, Any]) -> None:

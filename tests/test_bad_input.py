@@ -564,6 +564,8 @@ LAMMPS_CASES = [
      "--set output.profile_times", "times [30] lie beyond t_end = 20: the run cannot write them"),
     ("set-small-t_end-bad", DEM, {}, ["--set", "dem.small.t_end=-8"], "<command line>", "--set dem.small.t_end",
      "must be positive"),
+    ("set-small-t_end-short", DEM, {}, ["--set", "dem.small.t_end=8"], "SCENE", "dem.sampling.restart_interval",
+     "10 exceeds dem.small.t_end = 8 (no frame after the tilt) (dem.small.t_end: <command line> --set)"),
     # -- the contact stiffness is named when its collision time sets the step
     ("kn-soft", DEM, {"dem": {"sampling": {"dump_interval": 0.5}}}, ["--set", "dem.contact.kn=1e-3"], "<command line>",
      "--set dem.contact.kn",
