@@ -100,6 +100,22 @@ def test_tiny_shear_cell_imposes_its_velocity_and_pressure(tmp_path):
     # a row per thermo interval (0.1) to the end of the run: each the mean of its samples
     assert 0 <= sc.t_end - rec["t"].iloc[-1] < 2 * 0.1 + 1e-9
     assert len(rec) == pytest.approx(sc.t_end / 0.1, abs=2)
+    # the moving top wall passes the frame checks as one rigid slab; one of its spheres out of
+    # the slab (0.5 d_s in y, a damaged frame) is refused naming that sphere
+    from analysis.dem.runs import RunError
+    from scene.dump import dump_files
+    from tests.test_damaged_frames import rewrite_frame
+
+    first, last = meta["shear"]["top_ids"]
+    _, last_frame = dump_files(tmp_path)[-1]
+
+    def lift_one(atoms):
+        atoms.loc[atoms["id"] == first + 3, "y"] += 0.5
+        return atoms
+
+    rewrite_frame(last_frame, lift_one)
+    with pytest.raises(RunError, match=f"atom {first + 3}: frozen base: moved 0.5"):
+        analyse_shear_run([tmp_path], ["S"], [1.0], sc.t_end, settings)
 
 
 def test_mixture_layout_has_no_overlap_and_sits_between_the_walls():

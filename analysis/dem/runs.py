@@ -290,7 +290,8 @@ class FrameChecker:
     Per frame (read with at least :data:`FRAME_CHECK_COLUMNS`): one frame per file and the
     file's step; finite values; atom types of the deck, and its count per type; every atom id
     once, the same ids as the first frame checked; radii equal to their type's d/2; frozen
-    base spheres where they lay in the first frame (within :data:`BASE_TOLERANCE`), inside the
+    base spheres where they lay in the first frame (within :data:`BASE_TOLERANCE`; a shear cell's
+    top wall, which moves as one rigid slab, keeps its spheres' relative places), inside the
     base (below its surface by construction); flowing spheres inside the periodic box (within
     :data:`BOX_MARGIN`) and at most :data:`ABOVE_BED_HEIGHTS` deck heights above the base
     surface. A refusal (:class:`RunError`) names the file, the frame's time step, the atom and
@@ -318,6 +319,9 @@ class FrameChecker:
         self.base_ids: np.ndarray | None = None
         self.base_xyz: np.ndarray | None = None
         self.first_step: int | None = None
+        # a shear cell's top wall (base type too) moves as one rigid slab: checked as rigid
+        top = (info.raw.get("shear") or {}).get("top_ids")
+        self.top_wall_ids = (int(top[0]), int(top[1])) if top else None
 
     def __call__(self, frame: Frame) -> None:
         """Raise :class:`RunError` naming the frame's file, time step and atom when the frame is
@@ -394,16 +398,24 @@ class FrameChecker:
         base = typ == info.base_type
         order = np.argsort(ids[base], kind="stable")
         base_ids, base_xyz = ids[base][order], xyz[base][order]
+        on_top_wall = (np.zeros(base_ids.size, bool) if self.top_wall_ids is None else
+                       (base_ids >= self.top_wall_ids[0]) & (base_ids <= self.top_wall_ids[1]))
         if self.base_xyz is None:
             top = float(info.raw.get("base_d", 1.0)) * 0.5 + info.base_surface_y
-            high = np.flatnonzero(base_xyz[:, 1] > top + BASE_TOLERANCE)
+            high = np.flatnonzero((base_xyz[:, 1] > top + BASE_TOLERANCE) & ~on_top_wall)
             if high.size:
                 k = int(high[0])
                 refuse(int(base_ids[k]), "frozen base", f"y = {base_xyz[k, 1]:g}, above the base (surface "
                        f"{info.base_surface_y:g} + half a base diameter): a damaged frame")
             self.base_ids, self.base_xyz = base_ids, base_xyz
         else:
-            moved = np.linalg.norm(base_xyz - self.base_xyz, axis=1)
+            shift = base_xyz - self.base_xyz
+            if on_top_wall.any():
+                # the top wall's spheres all move by the wall's displacement (x modulo the box)
+                wall = shift[on_top_wall]
+                wall[:, 0] -= self.lengths[0] * np.round((wall[:, 0] - wall[0, 0]) / self.lengths[0])
+                shift[on_top_wall] = wall - np.median(wall, axis=0)
+            moved = np.linalg.norm(shift, axis=1)
             far = np.flatnonzero(moved > BASE_TOLERANCE)
             if far.size:
                 k = int(far[np.argmax(moved[far])])
