@@ -245,9 +245,11 @@ def output_fields(system: System, f, v, start) -> dict:
 
 
 def bounded_fractions(f: np.ndarray, widths: np.ndarray) -> np.ndarray:
-    """Output states of the N-1 formulation moved into [0, 1], each species' inventory kept to round-off.
+    """Output states moved into [0, 1], each species' inventory kept to round-off (every formulation).
 
-    With one species eliminated (``model.evolve``), the state holds the evolved fractions and
+    The N-species form's flux limiter keeps its states within [0, 1] to BDF's tolerance, not to
+    round-off (a trace species at 1e-9 below 0: tern-2-comp-b -4.7e-9). With one species
+    eliminated (``model.evolve``), the state holds the evolved fractions and
     BDF controls their error relative to their size: next to 1 (the top cells of solveL, where
     f_L -> 1) that is ``rtol`` absolute, so the eliminated ``1 - f_L``, whose own value there is
     ~1e-11, comes out at +-1e-5 (binary-r2-fL0.95-solveL: -2.7e-5 before). No limiter of the
@@ -293,8 +295,7 @@ def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: d
     """
     Y = sol.y.T                                   # (T, n)
     f, v = system.unpack(Y)
-    if system.left_out is not None:
-        f = bounded_fractions(f, system.grid.widths)
+    f = bounded_fractions(f, system.grid.widths)
     start = None
     if step_phi and len(step_phi["t"]) > 1:
         # linear in time between the recorded states that bracket each output time

@@ -361,6 +361,16 @@ def test_n_minus_one_formulation_stays_bounded_and_conserves(fraction_large, mon
     assert np.abs(result.y_com() - raw.y_com()).max() < 1e-4
 
 
+def test_n_species_formulation_stays_bounded_to_round_off():
+    """tern-2-comp-b (every species evolved): its trace-level states dip below 0 by BDF's
+    tolerance (about -5e-9); the output states are within [0, 1] to round-off, inventories kept."""
+    case = next(sc for sc in read_scene_file(ROOT / "config" / "scenes" / "tern-2-comp.yaml")
+                if sc.name == "tern-2-comp-b")
+    result = run(case)
+    assert result.f.min() >= -1e-14 and result.f.max() <= 1.0 + 1e-14
+    assert result.stats["inventory_error"] < 1e-13 and result.stats["sum_f_error"] < 1e-13
+
+
 def test_bounded_fractions_projects_only_states_outside_and_keeps_inventories():
     from continuum.solver import bounded_fractions
 
