@@ -25,6 +25,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
+import record
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -117,9 +119,10 @@ def main(argv=None) -> int:
     p.add_argument("--against", required=True, help="the commit to compare HEAD with (e.g. the one before a change)")
     p.add_argument("--cores", type=int, default=2)
     p.add_argument("--keep", type=Path, default=None, help="keep the worktrees under this folder")
+    record.add_arguments(p)
     args = p.parse_args(argv)
 
-    with tempfile.TemporaryDirectory(prefix="same-behaviour-") as tmp:
+    with record.Recorder("same_behaviour", args) as rec, tempfile.TemporaryDirectory(prefix="same-behaviour-") as tmp:
         where = args.keep or Path(tmp)
         trees = [worktree("HEAD", where), worktree(args.against, where)]
         try:
@@ -128,10 +131,14 @@ def main(argv=None) -> int:
             print(table.to_string(index=False, float_format=lambda x: f"{x:.2e}"))
             print(f"largest |delta y_com| over {len(table)} cases: {table['max_dy_com'].max():.2e} d_s; "
                   f"largest |delta f|: {table['max_df'].max():.2e}")
+            rec.figures.update(against=args.against, cases=len(table),
+                               max_dy_com=float(table["max_dy_com"].max()), max_df=float(table["max_df"].max()),
+                               worst_case=str(table.loc[table["max_dy_com"].idxmax(), "case"]))
             decks = [write_decks(t, Path(tmp) / f"decks-{t.name}") for t in trees]
             differ = deck_differences(*decks)
             print("decks: all identical" if not differ else "decks that differ:\n  " + "\n  ".join(differ),
                   f"({len(decks[0])} DEM cases)")
+            rec.figures.update(dem_cases=len(decks[0]), decks_that_differ=differ)
         finally:
             if args.keep is None:
                 for t in trees:
