@@ -4,7 +4,8 @@ of HEAD against another commit.
 Runs ``snakemake continuum`` in a git worktree of each commit (its own packages first on
 PYTHONPATH) and prints, per model case, the largest difference of the centres of mass
 ``y_com_*`` (in d_s) and of the concentrations ``f_*`` of the profiles; then writes the DEM deck
-of every DEM case of every scene file (small variant, seed 1) with each commit and compares the
+of every DEM case of every scene file (small variant, or the paper's where a scene has no
+small one; seed 1) with each commit and compares the
 LAMMPS inputs (``in.*``, ``data.init``) byte for byte. A restructuring must print
 ``decks: all identical`` and differences at the solver's tolerance.
 
@@ -92,6 +93,9 @@ def write_decks(tree: Path, where: Path) -> dict[str, Path]:
         cmd = [sys.executable, "-m", "lammps_inputs", f"config/scenes/{scene_file}", "--seed", "1", "-o", str(out)]
         cmd += ["--case", case] if case else []
         done = subprocess.run(cmd, cwd=tree, env=environment(tree), capture_output=True, text=True)
+        if done.returncode != 0 and "dem.small.skip" in done.stderr:       # no small variant: the paper's
+            done = subprocess.run(cmd + ["--variant", "paper"], cwd=tree, env=environment(tree),
+                                  capture_output=True, text=True)
         if done.returncode != 0:
             sys.exit(f"{tree.name}: {' '.join(cmd[2:])}: {done.stderr.strip()}")
         decks[name] = out
