@@ -71,7 +71,9 @@ def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: in
         # through a temporary sibling: a failed draw leaves no half-written figure
         tmp = path.with_name(f".{path.name}.tmp")
         try:
-            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight" if crop else None)
+            # zlib level 1: a quarter less CPU per figure than Pillow's default 6, files ~30 % larger
+            options = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}
+            fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight" if crop else None, **options)
             tmp.replace(path)
         finally:
             tmp.unlink(missing_ok=True)
