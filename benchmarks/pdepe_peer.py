@@ -1,6 +1,6 @@
 """The pdepe-style peer side by side: our model against pde1dm under Octave on the peer problem.
 
-The peer problem (``pde1dm_tern.m`` in the peer folder, ``--peer-dir``):
+The peer problem (``benchmarks/pdepe_peer_problem/pde1dm_tern.m``, part of the repository):
 ternary 1.5:1.25:1, 1/3 each, 25 deg, h = 25 fixed, phi = 0.6 fixed (no dilatancy),
 placeholder rheology (``parameter_set: default``), well mixed from rest, t = 0..3000.
 pde1dm (a MATLAB-pdepe-compatible solver, what a user of the paper's method would run) solves
@@ -20,8 +20,7 @@ Set-up (Octave from Debian; this script does it with ``--install-octave``)::
 Without Octave the script says so and stops (exit code 0, nothing measured).
 
 The peer folder (``--peer-dir``, default ``benchmarks/peers/pdepe-peer``, not part of the
-repository) holds ``pde1dm_tern.m``, the peer problem in pdepe form (from the workbench
-developers' anchors), and ``pde1dm/``, the solver itself
+repository) holds ``pde1dm/``, the solver itself
 (``git clone https://github.com/wgreene310/pde1dm``, GPL-3.0; measured with its commit 97a21aa).
 Without it the script says so and stops (exit code 0, nothing measured).
 
@@ -54,8 +53,10 @@ from continuum import run  # noqa: E402
 from continuum.studies import ATOL_PER_RTOL  # noqa: E402
 from scene import load_scene  # noqa: E402
 
-#: the default peer folder (--peer-dir): pde1dm_tern.m and pde1dm/ (docstring); not in the repository
+#: the default peer folder (--peer-dir): pde1dm/ (docstring); not in the repository
 PEER_DIR = ROOT / "benchmarks" / "peers" / "pdepe-peer"
+#: the peer problem in pdepe form (in the repository)
+PROBLEM_DIR = ROOT / "benchmarks" / "pdepe_peer_problem"
 INSTALL = ["apt-get", "install", "-y", "--no-install-recommends", "octave"]
 TIMES = (1000.0, 2000.0, 3000.0)
 
@@ -80,8 +81,9 @@ def peer(points: int, reltol: float | None, workdir: Path, peer_dir: Path = PEER
     """One pde1dm solve under Octave; its own printed solve time and its JSON result."""
     out = workdir / "peer.json"
     tol = "[]" if reltol is None else repr(reltol)
-    cmd = ["octave", "--no-gui", "-q", "--eval", f"addpath('pde1dm'); pde1dm_tern({points}, {tol}, '{out}')"]
-    proc = subprocess.run(cmd, cwd=peer_dir, capture_output=True, text=True)
+    paths = f"addpath('{PROBLEM_DIR}'); addpath('{peer_dir / 'pde1dm'}');"
+    cmd = ["octave", "--no-gui", "-q", "--eval", f"{paths} pde1dm_tern({points}, {tol}, '{out}')"]
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True)
     if proc.returncode != 0 or not out.exists():
         raise RuntimeError(f"pde1dm failed (exit {proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
     printed = re.search(r"wall=([0-9.]+) s", proc.stdout)
@@ -103,8 +105,7 @@ def main(argv=None) -> int:
     p.add_argument("--reference-cells", type=int, default=576, help="cells of the tight reference (rtol 1e-8)")
     p.add_argument("--install-octave", action="store_true", help=f"run `{' '.join(INSTALL)}` first (root)")
     p.add_argument("--peer-dir", type=Path, default=PEER_DIR,
-                   help="folder holding pde1dm_tern.m (the peer problem, from the workbench developers' anchors) "
-                        "and pde1dm/ (git clone https://github.com/wgreene310/pde1dm); default "
+                   help="folder holding pde1dm/ (git clone https://github.com/wgreene310/pde1dm); default "
                         "benchmarks/peers/pdepe-peer")
     record.add_arguments(p)
     args = p.parse_args(argv)
@@ -122,8 +123,9 @@ def measure(args, rec) -> int:
         print("Octave is not installed: the peer (pde1dm) cannot run, nothing measured. Install it with\n    "
               + " ".join(INSTALL) + "\nor run this script with --install-octave.")
         return 0
-    if not (args.peer_dir / "pde1dm_tern.m").exists():
-        print(f"the peer problem is not at {args.peer_dir} (pde1dm_tern.m and pde1dm/; --peer-dir): nothing measured")
+    if not (args.peer_dir / "pde1dm").is_dir():
+        print(f"pde1dm is not at {args.peer_dir / 'pde1dm'} (git clone https://github.com/wgreene310/pde1dm; "
+              "--peer-dir): nothing measured")
         return 0
 
     start = time.perf_counter()
