@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 import record
+from record import load_average
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -91,7 +92,7 @@ def alternate(ref: str, numerics: dict, rounds: int, same_numerics: bool = False
     import subprocess
     import tempfile
 
-    from continuum_target import worktree
+    from worktrees import worktree
 
     try:
         with tempfile.TemporaryDirectory() as tmp:
@@ -137,11 +138,6 @@ def timed(fn, repeats: int):
         walls.append(time.perf_counter() - start)
         cpus.append(time.process_time() - cpu)
     return {"wall": float(np.median(walls)), "wall_min": float(min(walls)), "cpu": float(np.median(cpus))}, result
-
-
-def load_average() -> str:
-    """The 1-, 5- and 15-minute load averages (``uptime``'s), for the record of a shared machine."""
-    return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def dense_fd_run(sc):

@@ -22,7 +22,6 @@ The result (every run's wall time and CPU split, the medians) is written to
 from __future__ import annotations
 
 import argparse
-import os
 import re
 import shutil
 import statistics
@@ -33,23 +32,10 @@ import time
 from pathlib import Path
 
 import record
+from record import load_average
+from worktrees import environment, remove, worktree
 
-ROOT = Path(__file__).resolve().parents[1]
 SPLIT = re.compile(r"CPU: imports ([\d.]+) s, cases ([\d.]+) s, figures ([\d.]+) s")
-
-
-def load_average() -> str:
-    return " ".join(f"{x:.2f}" for x in os.getloadavg())
-
-
-def worktree(ref: str, where: Path) -> Path:
-    """A detached worktree of ``ref`` (a commit, branch or HEAD) under ``where``."""
-    sha = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", ref], check=True, capture_output=True,
-                         text=True).stdout.strip()
-    path = where / sha
-    if not path.exists():
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(path), sha], check=True)
-    return path
 
 
 def cpu_split(tree: Path) -> tuple[float, float, float]:
@@ -65,10 +51,9 @@ def cpu_split(tree: Path) -> tuple[float, float, float]:
 def one_run(tree: Path, cores: int) -> dict:
     for name in ("results", "logs", ".snakemake"):
         shutil.rmtree(tree / name, ignore_errors=True)
-    env = dict(os.environ, PYTHONPATH=str(tree), MPLBACKEND="Agg")
     load = load_average()
     start = time.perf_counter()
-    done = subprocess.run(["snakemake", "continuum", "--cores", str(cores)], cwd=tree, env=env,
+    done = subprocess.run(["snakemake", "continuum", "--cores", str(cores)], cwd=tree, env=environment(tree),
                           capture_output=True, text=True)
     wall = time.perf_counter() - start
     if done.returncode != 0:
@@ -112,9 +97,7 @@ def measure(args, rec) -> int:
                           f"imports {imports:.1f} s, cases {cases:.1f} s, figures {figures:.1f} s; "
                           f"load before {r['load']}", flush=True)
         finally:
-            for tree in trees.values():
-                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
-                               capture_output=True)
+            remove(trees.values())
     rec.figures["runs"] = runs
     rec.figures["median_wall_s"] = {}
     for ref in refs:

@@ -71,6 +71,11 @@ def git_commit() -> dict:
     return {"commit": head.stdout.strip(), "dirty": dirty}
 
 
+def load_average() -> str:
+    """The 1-, 5- and 15-minute load averages (``uptime``'s), for the record of a shared machine."""
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
 def machine() -> dict:
     """What is known of the machine without measuring: host, cores, load average."""
     try:

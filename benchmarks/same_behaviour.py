@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import filecmp
-import os
 import subprocess
 import sys
 import tempfile
@@ -27,21 +26,7 @@ import pandas as pd
 import yaml
 
 import record
-
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def worktree(ref: str, where: Path) -> Path:
-    """A detached worktree of ``ref`` under ``where`` (named by its short hash)."""
-    sha = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", ref], check=True, capture_output=True,
-                         text=True).stdout.strip()
-    path = where / sha
-    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(path), sha], check=True)
-    return path
-
-
-def environment(tree: Path) -> dict:
-    return dict(os.environ, PYTHONPATH=str(tree), MPLBACKEND="Agg")
+from worktrees import environment, remove, worktree
 
 
 def model_outputs(tree: Path, cores: int) -> dict[str, tuple[pd.DataFrame, pd.DataFrame]]:
@@ -145,9 +130,7 @@ def main(argv=None) -> int:
             rec.figures.update(dem_cases=len(decks[0]), decks_that_differ=differ)
         finally:
             if args.keep is None:
-                for t in trees:
-                    subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(t)],
-                                   capture_output=True)
+                remove(trees)
     return 0
 
 
