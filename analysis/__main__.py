@@ -165,9 +165,7 @@ def cmd_figures(args) -> int:
         from analysis.dem.tables import RunInfo, frames_near
 
         info = RunInfo.read(args.run)
-        colours = fg.species_colours(list(info.species), list(info.diameters))
-        type_colours = {t: colours[n] for n, t in zip(info.species, info.types)}
-        type_colours[info.base_type] = fg.BASE
+        type_colours = fg.run_type_colours(info)
         snap_t = args.snapshot_times or [0.0, None, None]
         if snap_t == [0.0, None, None]:
             last = dem_ts["t"].max() if dem_ts is not None else (sc.t_end if sc is not None else 0.0)

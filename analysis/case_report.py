@@ -11,7 +11,7 @@ from typing import Any, Mapping, Sequence
 import pandas as pd
 
 from analysis import figures as fg
-from analysis.compare import compare, read_tables
+from analysis.compare import compare_with_tables
 from analysis.dem.tables import RunInfo, frames_near
 from scene import Scene
 
@@ -52,12 +52,9 @@ def case_facts(scene: Scene, case: str, dem_runs: Sequence[Mapping], model_run: 
 def snapshots(scene: Scene, run_dir: str | Path):
     """Side views of a DEM run at the start, half-way and the end, one colour per species."""
     info = RunInfo.read(run_dir)
-    colours = fg.species_colours(list(info.species), list(info.diameters))
-    type_colours = {t: colours[n] for n, t in zip(info.species, info.types)}
-    type_colours[info.base_type] = fg.BASE
     frames = frames_near(run_dir, [0.0, 0.5 * scene.t_end, scene.t_end])
     titles = [f"t = {info.time(f.timestep):g}" for f in frames]
-    return fg.snapshots_figure(frames, titles, type_colours, info.base_surface_y)
+    return fg.snapshots_figure(frames, titles, fg.run_type_colours(info), info.base_surface_y)
 
 
 def compare_case(scene: Scene, case: str, model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path,
@@ -70,11 +67,11 @@ def compare_case(scene: Scene, case: str, model_dir: str | Path, dem_dir: str | 
     ``model_run_file``: the model's ``run.json``; ``restart_timeseries``: the model restarted
     from the DEM, drawn with the y_com figure when given.
     """
-    summary = compare(model_dir, dem_dir, out_dir, name=case, v_arrest=v_arrest)
+    summary, (dem_ts, dem_prof), (mod_ts, mod_prof) = compare_with_tables(model_dir, dem_dir, out_dir, name=case,
+                                                                           v_arrest=v_arrest)
     runs = [json.loads(Path(p).read_text()) for p in dem_run_files]
     facts = case_facts(scene, case, runs, json.loads(Path(model_run_file).read_text()), summary)
     names, d = scene.species_names, scene.diameters
-    (dem_ts, dem_prof), (mod_ts, mod_prof) = read_tables(dem_dir), read_tables(model_dir)
     figures = {
         "ycom": fg.ycom_figure(names, d, dem_ts, mod_ts, restart_timeseries, title=case),
         "profiles": fg.profiles_figure(names, d, dem_prof, mod_prof),

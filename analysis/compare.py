@@ -316,6 +316,13 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
     refused when its folder holds the other kind of output (:func:`require_kind`: a model run
     as the DEM), or when a table is damaged (:func:`check_table_values`: a non-finite value, f
     outside [0, 1])."""
+    return compare_with_tables(model_dir, dem_dir, out_dir, name, v_arrest, model_run)[0]
+
+
+def compare_with_tables(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, name: str | None = None,
+                        v_arrest: float | None = None, model_run: bool = True):
+    """:func:`compare`, also giving the tables it read (for figures, without reading them
+    again): ``(summary, (dem_ts, dem_prof), (model_ts, model_prof))``."""
     if Path(model_dir).resolve() == Path(dem_dir).resolve():
         raise CompareError(dem_dir, "--dem", "is the --model folder too: a comparison needs two")
     # model_run=False compares two tables of one layout (a DEM variant against another)
@@ -349,7 +356,7 @@ def compare(model_dir: str | Path, dem_dir: str | Path, out_dir: str | Path, nam
     with open(out_dir / "errors.json", "w") as fh:
         json.dump({"summary": summary, "profiles": perr.to_dict(orient="records"),
                    "model": str(model_dir), "dem": str(dem_dir)}, fh, indent=2)
-    return summary
+    return summary, (dem_ts, dem_prof), (model_ts, model_prof)
 
 
 def summary_table(compare_dirs: Sequence[str | Path]) -> pd.DataFrame:

@@ -54,6 +54,15 @@ def species_colours(species: Sequence[str], diameters: Sequence[float]) -> dict[
     return out
 
 
+def run_type_colours(info) -> dict[int, str]:
+    """Colour of each atom type of a DEM run (``analysis.dem.runs.RunInfo``): its species'
+    colour (:func:`species_colours`), the base's :data:`BASE`."""
+    colours = species_colours(list(info.species), list(info.diameters))
+    out = {t: colours[n] for n, t in zip(info.species, info.types)}
+    out[info.base_type] = BASE
+    return out
+
+
 def save(fig, stem: str | Path, formats: Sequence[str] = ("png", "pdf"), dpi: int = 200,
          crop: bool = True) -> list[Path]:
     """Save ``fig`` as ``stem.png`` and ``stem.pdf``; close it; return the paths.
