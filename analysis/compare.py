@@ -91,6 +91,19 @@ def check_table_values(path: str | Path, table: pd.DataFrame) -> None:
                                    f"{table['t'].iloc[k]}) lies outside [0, 1] beyond round-off: the table is damaged")
 
 
+def _read_csv(path: Path, missing: str) -> pd.DataFrame:
+    """The table at ``path``; :class:`CompareError` (field: its file name) when it is a folder,
+    absent (``missing``: the reason) or unreadable."""
+    if path.is_dir():
+        raise CompareError(path, path.name, "is a folder, not a table")
+    if not path.is_file():
+        raise CompareError(path, path.name, missing)
+    try:
+        return pd.read_csv(path)
+    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise CompareError(path, path.name, f"not a readable table ({str(exc).strip().splitlines()[0]})") from None
+
+
 def read_tables(directory: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """``timeseries.csv`` and ``profiles.csv`` of an output directory, their values checked
     (:func:`check_table_values`)."""
@@ -100,14 +113,7 @@ def read_tables(directory: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     out = []
     for name in ("timeseries.csv", "profiles.csv"):
         path = directory / name
-        if path.is_dir():
-            raise CompareError(path, name, "is a folder, not a table")
-        if not path.is_file():
-            raise CompareError(path, name, "missing (expected the tables of docs/INTERFACES.md)")
-        try:
-            table = pd.read_csv(path)
-        except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
-            raise CompareError(path, name, f"not a readable table ({str(exc).strip().splitlines()[0]})") from None
+        table = _read_csv(path, "missing (expected the tables of docs/INTERFACES.md)")
         if "t" not in table or table.empty:
             raise CompareError(path, "t", "no rows" if "t" in table else "missing column")
         check_table_values(path, table)
@@ -369,14 +375,7 @@ def summary_table(compare_dirs: Sequence[str | Path]) -> pd.DataFrame:
     for d in compare_dirs:
         require_kind(d, "COMPARE_DIR", ("compare",))
         path = Path(d) / "summary.csv"
-        if path.is_dir():
-            raise CompareError(path, "summary.csv", "is a folder, not a table")
-        if not path.is_file():
-            raise CompareError(path, "summary.csv", "missing (run the comparison first)")
-        try:
-            table = pd.read_csv(path)
-        except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as exc:
-            raise CompareError(path, "summary.csv", f"not a readable table ({str(exc).strip().splitlines()[0]})") from None
+        table = _read_csv(path, "missing (run the comparison first)")
         if "scene" not in table or table.empty:
             raise CompareError(path, "scene", "missing column" if "scene" not in table else "no rows")
         for col in table.columns:

@@ -14,7 +14,7 @@ reason), when
   2026-12 stop before the tilt instead, :func:`check_settled`);
 - its frame sequence has a gap or a duplicate: a missing or zero-byte dump, a plain and a
   gzipped dump of one step, a file whose name and frame disagree, a frame off the dump
-  interval or beyond the last step (:func:`checked_dump_files`, :func:`check_frame`);
+  interval or beyond the last step (:func:`checked_dump_files`, :class:`FrameChecker`);
 - a frame is impossible (:class:`FrameChecker`, per frame): a non-finite value, an atom id
   missing or repeated, atoms per type against ``dem.json``'s species counts and base count (a
   lost flowing atom), a radius other than its type's, a frozen base sphere that moved, a
