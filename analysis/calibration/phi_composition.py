@@ -10,7 +10,7 @@ from typing import Any
 
 import pandas as pd
 
-from analysis.compare import compare, gap_change, read_tables
+from analysis.compare import compare_with_tables, gap_change
 from scene import Scene
 
 from . import figures as cf
@@ -32,15 +32,15 @@ class PhiCompositionComparison:
 def compare_phi_composition(scene: Scene, case: str, paper_model_dir: str | Path, composition_model_dir: str | Path,
                             dem_dir: str | Path, out_dir: str | Path) -> PhiCompositionComparison:
     """Compare both models with the DEM (each comparison's tables under ``out_dir/<model dir name>``)."""
-    rows = []
-    for label, model_dir in zip((m[0] for m in MODELS), (Path(paper_model_dir), Path(composition_model_dir))):
-        summary = compare(model_dir, dem_dir, Path(out_dir) / model_dir.name, name=case)
+    rows, tables = [], {}
+    for (label, figure_label), model_dir in zip(MODELS, (Path(paper_model_dir), Path(composition_model_dir))):
+        # the tables compare read are drawn too (not read again)
+        summary, dem_tables, tables[figure_label] = compare_with_tables(model_dir, dem_dir,
+                                                                        Path(out_dir) / model_dir.name, name=case)
         rows.append({"model": label, **{k: v for k, v in summary.items() if k != "scene"}})
     table = pd.DataFrame(rows)
     table.insert(1, "chi_phi", scene.params["chi_phi"])
     # does phi_max(f) narrow the model-DEM gap? each error of the paper's model against the option's
     gap = gap_change(rows[0], rows[1])
-    tables = {label: read_tables(d) for label, d in zip((m[1] for m in MODELS),
-                                                          (paper_model_dir, composition_model_dir))}
-    figure = cf.phi_composition_figure(scene.species_names, scene.diameters, read_tables(dem_dir), tables, scene.t_end)
+    figure = cf.phi_composition_figure(scene.species_names, scene.diameters, dem_tables, tables, scene.t_end)
     return PhiCompositionComparison(table=table, gap=gap, figure=figure)
