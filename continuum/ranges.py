@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from scene import ALL_PARAMETERS, SceneError
+from scene.defaults import schema_default
 
 from .initial import initial_fractions
 from .system import build_system
@@ -29,8 +30,6 @@ PARAMETER_BOUNDS = {"b": (1e-12, 1e6)}
 #: largest entry of the banded Jacobian at the start, per sqrt(d_s/g) (the default scenes: ~4e8,
 #: from the yield regularisation of the stress)
 RATE_LIMIT = 1e20
-#: the schema's default of model.shear_rate_regularisation (its usual size)
-DEFAULT_REGULARISATION = 1e-5
 #: most BDF steps a step cap may ask for (t_end / max_step)
 MAX_CAPPED_STEPS = 2e4
 NUMERICS_RANGES = {
@@ -104,7 +103,8 @@ def check_numerical_range(scene, system=None, y0=None) -> None:
         # the likely cause: the value farthest (in decades) from its usual size, order one for the
         # coefficients, the schema's default for the regularisation
         usual = [(field, value, 1.0) for field, value in coefficients]
-        usual.append(("model.shear_rate_regularisation", scene.model["shear_rate_regularisation"], DEFAULT_REGULARISATION))
+        usual.append(("model.shear_rate_regularisation", scene.model["shear_rate_regularisation"],
+                      float(schema_default("model.shear_rate_regularisation"))))
         field, value, _ = max(usual, key=lambda fvu: abs(math.log10(abs(fvu[1]) / fvu[2])) if fvu[1] else 0.0)
         raise SceneError(scene.origin, field, f"{value:g} makes the model's fastest rate at the start "
                          f"{largest:.3g} per sqrt(d_s/g), out of the range the numerics take (at most {RATE_LIMIT:g})")

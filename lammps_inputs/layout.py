@@ -132,13 +132,13 @@ def check_scene(scene: Scene) -> None:
     pairs = ct.pair_table(d, float(rough["d"]), contact)
     dt = ct.time_step(pairs, contact["collision_steps"])
     collision = min(p.collision_time for p in pairs)
-    # an interval no shorter than one collision of the default contact is a sensible one: then
-    # the stiffness made the step long (a soft contact), and the refusal names it
-    default_kn = float(schema_default("dem.contact.kn"))
-    default_collision = min(p.collision_time for p in ct.pair_table(d, float(rough["d"]),
-                                                                    {**contact, "kn": default_kn}))
     for key in ("dump_interval", "restart_interval", "thermo_interval"):
         if sampling[key] < dt:
+            # an interval no shorter than one collision of the default contact is a sensible one: then
+            # the stiffness made the step long (a soft contact), and the refusal names it
+            default_kn = float(schema_default("dem.contact.kn"))
+            default_collision = min(p.collision_time for p in ct.pair_table(d, float(rough["d"]),
+                                                                            {**contact, "kn": default_kn}))
             if sampling[key] >= default_collision:
                 raise SceneError(origin, "dem.contact.kn",
                                  f"{contact['kn']:g} sets the shortest collision time {collision:.4g} and the time "

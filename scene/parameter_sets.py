@@ -156,7 +156,6 @@ class ParameterSet:
         return f"parameter set '{self.name}' ({state}){extra}"
 
 
-
 def parameter_set_file(name_or_path: str, base_dir: Path | None = None) -> Path | None:
     """The file of a parameter set named (``scene/parameters/NAME.yaml``) or given by path
     (as is, or relative to ``base_dir``); None if there is none."""
