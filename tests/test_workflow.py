@@ -34,13 +34,28 @@ def test_rule_files_are_snakefmt_formatted():
 
 @pytest.mark.parametrize("variant", ["small", "paper"])
 def test_whole_dag_dry_run(variant):
-    out = snakemake("-n", "--config", f"variant={variant}")
+    out = snakemake("-n", "all", "one_seed", "--config", f"variant={variant}")
     text = out.stdout + out.stderr
-    for rule in ("dem_run", "dem_bin", "model_tern_2_comp", "model_binary_r2", "model_matched", "compare", "summary",
+    for rule in ("dem_run", "dem_bin", "model_tern_2_comp", "model_binary_r2", "model_matched", "compare",
                  "alpha_map"):
         assert f"\n{rule} " in text or f"{rule}  " in text, rule
     # the paper variant runs the 100 d boxes with the scene's MPI ranks
     assert f"tern-3-lnb.{variant}" in text and (f"tern-3.{variant}" in text) == (variant == "paper")
+    # summary and verdicts gather the cases with a seed spread: none at the paper variant
+    assert ("\nsummary " in text or "summary  " in text) == (variant == "small")
+
+
+def test_default_run_leaves_one_seed_cases_to_their_target():
+    """A DEM case with one seed has no DEM uncertainty, so no verdict: the default run leaves it
+    out (its seeds go to the core set's power), the one_seed target runs it."""
+    default = snakemake("-n").stdout
+    one_seed = snakemake("-n", "one_seed").stdout
+    for case in ("tern-3-lnb.small", "quat-2.small", "tern-2-comp-b.small"):
+        assert f"results/{case}/dem/seed1/complete.json" not in default, case
+        assert f"results/{case}/dem/seed1/complete.json" in one_seed, case
+    for seed in range(1, 7):
+        assert f"results/tern-1.5.small/dem/seed{seed}/complete.json" in default
+    assert "rule verdicts_case:" not in one_seed and "rule verdicts:" in default
 
 
 def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():
@@ -49,7 +64,7 @@ def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():
     (the second longest) back to the end of the default run (2026-12-18)."""
     import re
 
-    text = snakemake("-n", "--forceall").stdout          # every job, whatever results exist
+    text = snakemake("-n", "--forceall", "all", "one_seed").stdout   # every job, whatever results exist
     jobs = {}
     for block in re.split(r"\n(?=\[\w{3} \w{3})", text):
         rule, case = re.search(r"rule (\w+):", block), re.search(r"wildcards: case=(\S+?)(?:,|\n)", block)

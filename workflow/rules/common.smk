@@ -326,6 +326,11 @@ CHUTE_CASES = sorted(
 )
 MAP_CASES = sorted(c for c, f in CASES.items() if f["kind"] == "alpha_map")
 DEM_CASES = sorted(c for c, f in CASES.items() if f["dem"])
+#: the DEM cases of the default run: those with a seed spread, so that each gets a verdict (a
+#: single seed has no DEM uncertainty: its comparison is a figure without a verdict row)
+VERDICT_CASES = [c for c in DEM_CASES if len(CASES[c]["seeds"]) >= 2]
+#: DEM cases with one seed at this variant: left to the one_seed target (figures only)
+ONE_SEED_CASES = [c for c in DEM_CASES if len(CASES[c]["seeds"]) < 2]
 RESTART_CASES = sorted(c for c in DEM_CASES if CASES[c]["restart"] is not None)
 
 
@@ -506,9 +511,18 @@ def continuum_targets():
 
 
 def dem_targets():
-    return expand("results/{case}/compare/ycom.png", case=DEM_CASES) + (
-        ["results/summary.csv", "results/verdicts.csv"] if DEM_CASES else []
+    return expand("results/{case}/compare/ycom.png", case=VERDICT_CASES) + (
+        ["results/summary.csv", "results/verdicts.csv"] if VERDICT_CASES else []
     )
+
+
+def one_seed_targets():
+    """The comparison figures of the one-seed DEM cases (no verdict: target one_seed)."""
+    return expand("results/{case}/compare/ycom.png", case=ONE_SEED_CASES) + [
+        f"results/{case}/compare_phicomp/phi_composition.png"
+        for case in ONE_SEED_CASES
+        if case in PHI_COMPOSITION_CASES and CALIBRATION_CASES
+    ]
 
 
 def calibration_mixture_runs():
@@ -545,7 +559,8 @@ def phi_composition_targets():
     if not CALIBRATION_CASES:
         return []
     return expand(
-        "results/{case}/compare_phicomp/phi_composition.png", case=PHI_COMPOSITION_CASES
+        "results/{case}/compare_phicomp/phi_composition.png",
+        case=[c for c in PHI_COMPOSITION_CASES if c in VERDICT_CASES],
     )
 
 

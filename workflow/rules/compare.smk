@@ -64,7 +64,7 @@ rule compare:
 
 rule summary:
     input:
-        expand("results/{case}/compare/summary.csv", case=DEM_CASES),
+        expand("results/{case}/compare/summary.csv", case=VERDICT_CASES),
     output:
         table=report(
             "results/summary.csv",
@@ -83,3 +83,10 @@ rule summary:
         runtime=2,
     script:
         "../scripts/summary.py"
+
+
+rule one_seed:
+    """Target: the comparison figures of the DEM cases with one seed at this variant. They are
+    not in the default run: one seed has no DEM uncertainty, so they get no verdict row."""
+    input:
+        one_seed_targets(),

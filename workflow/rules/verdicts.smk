@@ -10,8 +10,8 @@
 # results/verdicts.csv, results/mutations.csv and their page in the report (category
 # "1. Verdicts", first). `snakemake mutations` builds the mutation table alone.
 
-#: the cases the mutation table reruns: those with a seed spread (a verdict can flip only there)
-MUTATION_CASES = [c for c in DEM_CASES if len(CASES[c]["seeds"]) >= 2]
+#: the cases the mutation table reruns: those with a verdict (a seed spread)
+MUTATION_CASES = VERDICT_CASES
 #: the cases the set-up effects were measured on (they apply there; elsewhere once a second scene agrees)
 SETUP_CASES = {
     "scale_case": (
@@ -178,8 +178,8 @@ rule mutations:
 
 rule verdicts:
     input:
-        tables=expand("results/{case}/compare/verdicts.csv", case=DEM_CASES),
-        figures=expand("results/{case}/compare/verdict_bands.png", case=DEM_CASES),
+        tables=expand("results/{case}/compare/verdicts.csv", case=VERDICT_CASES),
+        figures=expand("results/{case}/compare/verdict_bands.png", case=VERDICT_CASES),
         mutations="results/mutations.csv",
     output:
         table=report(
@@ -202,7 +202,7 @@ rule verdicts:
     resources:
         runtime=5,
     params:
-        cases=DEM_CASES,
+        cases=VERDICT_CASES,
         significance=config["verdicts"]["significance"],
         power=config["verdicts"]["power"],
     script:

@@ -1,6 +1,6 @@
 # Paper-size scenes on a SLURM cluster (snakemake-executor-plugin-slurm):
 #   export SEGBENCH_SLURM_ACCOUNT=myproject SEGBENCH_SLURM_PARTITION=compute
-#   snakemake --workflow-profile workflow/profiles/slurm --config variant=paper
+#   snakemake all one_seed --workflow-profile workflow/profiles/slurm --config variant=paper
 # (README, "The cluster path"). Each rule states its own runtime (minutes) and memory; a DEM run asks
 # for twice its cost estimated from the scene's size and ranks (rule dem_run), at most a day.
 # To change it: --set-resources dem_run:runtime=MINUTES "dem_run:mpi='srun' if threads > 1 else ''"
