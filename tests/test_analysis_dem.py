@@ -92,6 +92,23 @@ def test_seeds_give_mean_and_spread(tmp_path):
     assert meta["seeds"] == [1, 2] and meta["frames"] == 11 and meta["base_area"] == LX * LZ   # from dem.json and the dumps
 
 
+def test_kinematic_flow_table_is_every_frame_s_window_mean_over_seeds(tmp_path):
+    """flow.csv, what the model driven by the DEM's flow reads: each frame's window-averaged
+    phi and v per bin, the layer height, the seed mean (known answers of the lattice runs)."""
+    runs = [make_run(tmp_path / f"s{k}", seed=k, v0=v0) for k, v0 in ((1, 0.0), (2, 1.0))]
+    dem.analyse_runs(runs, dem.Settings(bin_width=0.5, window=20.0, profile_times=(50.0,)), tmp_path / "out")
+    flow = pd.read_csv(tmp_path / "out" / "flow.csv")
+    assert list(flow.columns) == [*dem.FLOW_COLUMNS, "n_seeds"] and (flow["n_seeds"] == 2).all()
+    np.testing.assert_allclose(sorted(flow["t"].unique()), np.arange(11) * 10.0)   # every frame after the tilt
+    np.testing.assert_allclose(flow["h"], DEPTH)
+    np.testing.assert_allclose(flow["phi"], np.pi / 6, rtol=1e-12)
+    # the window (20) around an inner frame holds it and its two neighbours: their mean is its own
+    # time's 0.1 t; the seeds' v0 average to 0.5; bins see the lattice plane's 0.2 (floor(y) + 0.5)
+    inner = flow[(flow["t"] > 0) & (flow["t"] < 100)]
+    np.testing.assert_allclose(inner["v"], 0.1 * inner["t"] + 0.5 + 0.2 * (np.floor(inner["y"]) + 0.5), rtol=1e-12)
+    assert len(flow) == 11 * DEPTH / 0.5
+
+
 def test_spanwise_bands(tmp_path):
     make_run(tmp_path / "run", split="z", gz=False)
     settings = dem.Settings(profile_times=(0.0, 50.0), spanwise=SpanwiseSpec(n_slices=2, map_dz=1.0, map_dy=1.0))

@@ -206,6 +206,25 @@ def profiles_table(run: RunBins, times: Sequence[float], window: float) -> pd.Da
     return pd.concat(out, ignore_index=True)
 
 
+#: the columns of a flow table (:func:`flow_table`): what the kinematic model reads
+FLOW_COLUMNS = ("t", "y", "phi", "v", "h")
+
+
+def flow_table(run: RunBins, window: float) -> pd.DataFrame:
+    """The flow at every frame: ``t, y, phi, v, h``, the profiles averaged over ``window``
+    around each frame (:func:`profiles_table`) and ``h`` the layer height of that averaged phi
+    (:func:`analysis.dem.observables.layer_height`). The model driven by the DEM's own flow
+    (``model.velocity: given``) reads it."""
+    prof = profiles_table(run, run.times, window)
+    if prof.empty:
+        return pd.DataFrame(columns=list(FLOW_COLUMNS))
+    blocks = []
+    for t, block in prof.groupby("t", sort=True):
+        h = obs.layer_height(block["y"].to_numpy(), block["phi"].to_numpy(), run.diameters, dy=run.bins.width)
+        blocks.append(block[["t", "y", "phi", "v"]].assign(h=h))
+    return pd.concat(blocks, ignore_index=True)
+
+
 def combine_seeds(tables: Sequence[pd.DataFrame], keys: Sequence[str]) -> pd.DataFrame:
     """Mean over seeds under the plain column names, sample sd as ``<col>_sd``, and ``n_seeds``.
 
@@ -301,7 +320,8 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
 
     Every run is checked and binned before anything is written (a refused case leaves
     ``out_dir`` as it was). Writes ``timeseries.csv`` and ``profiles.csv`` (means, and
-    ``_sd`` columns when there are several seeds), per seed
+    ``_sd`` columns when there are several seeds), ``flow.csv`` (the seed mean of each frame's
+    window-averaged ``phi``, ``v`` and ``h``: :func:`flow_table`), per seed
     ``seeds/<seed>/{timeseries,profiles}.csv`` (several seeds only), spanwise tables per seed
     (see :mod:`analysis.dem.spanwise`) and ``dem_analysis.json`` describing what was done
     (``skipped_runs``: runs left out by ``settings.skip_damaged``, with the reason). Returns
@@ -329,8 +349,9 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     several = len(analysed) > 1
-    series, profiles, seeds = [], [], []
+    series, profiles, seeds, flows = [], [], [], []
     for run, ts, prof in analysed:
+        flows.append(flow_table(run, settings.window))
         seeds.append(run.info.seed)
         target = out_dir / "seeds" / str(run.info.seed) if several else out_dir
         target.mkdir(parents=True, exist_ok=True)
@@ -343,6 +364,11 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
         profiles.append(prof)
     combine_seeds(series, ["t"]).to_csv(out_dir / "timeseries.csv", index=False)
     combine_seeds(profiles, ["t", "y"]).to_csv(out_dir / "profiles.csv", index=False)
+    # h per time as the seed mean of each seed's h (a top bin only some seeds fill must not change it)
+    flow = combine_seeds([f.drop(columns="h") for f in flows], ["t", "y"])
+    heights = combine_seeds([f.groupby("t", as_index=False)["h"].first() for f in flows], ["t"])
+    flow = flow.merge(heights[["t", "h"]], on="t", how="left")
+    flow[[*FLOW_COLUMNS, "n_seeds"]].to_csv(out_dir / "flow.csv", index=False)
     run = analysed[0][0]
     meta = {
         "label": settings.label,

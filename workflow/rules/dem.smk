@@ -86,6 +86,8 @@ rule dem_bin:
     output:
         timeseries="results/{case}/dem/timeseries.csv",
         profiles="results/{case}/dem/profiles.csv",
+        # every frame's seed-mean phi, v and h: the flow the kinematic model is driven by
+        flow="results/{case}/dem/flow.csv",
     log:
         "logs/{case}/dem_bin.log",
     benchmark:
