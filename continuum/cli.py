@@ -23,10 +23,12 @@ OUTPUT_KIND = "model"
 
 
 def scene_inputs(scene) -> list[Path]:
-    """Files a scene reads beside its own: an init table, a parameter set given as a file."""
+    """Files a scene reads beside its own: an init table, a given flow table, a parameter set given as a file."""
     found = []
     if isinstance(scene.init, dict) and scene.init.get("table"):
         found.append(Path(scene.init["table"]))
+    if scene.model.get("given_flow"):
+        found.append(Path(scene.model["given_flow"]))
     pset = parameter_set_file(str(scene.model.get("parameter_set", "")), Path(str(scene.origin)).parent)
     return found + ([pset] if pset is not None else [])
 
@@ -59,7 +61,7 @@ def _main(argv) -> int:
         check_overrides_applied(scene, overrides)
         check_model_run(scene, h_min=args.h_min)
         check_numerical_range(scene)           # an extreme value the numerics cannot take
-    # the scene file, and its init table and parameter set when it names files, are inputs
+    # the scene file, and its init table, given flow and parameter set when it names files, are inputs
     out = check_output_dir(args.out, OUTPUTS, kind=OUTPUT_KIND, inputs=[args.scene, *scene_inputs(scene)])
     for note in scene.notes:
         print(f"{scene.name}: {note}", file=sys.stderr)

@@ -17,6 +17,7 @@ import numpy as np
 
 from scene import ALL_PARAMETERS, SceneError
 from scene.defaults import schema_default
+from scene.given_flow import run_start
 
 from .initial import initial_fractions
 from .system import build_system
@@ -95,9 +96,11 @@ def check_numerical_range(scene, system=None, y0=None) -> None:
         system = build_system(scene)
         f0, v0 = initial_fractions(scene.init, system.grid, system.diameters, scene.fractions, scene.species_names)
         y0 = system.pack(f0, scene.start_shear * system.grid.centres if v0 is None else v0)
+    # the start's time: a given flow's fields depend on it
+    t0 = run_start(scene.data)
     with np.errstate(all="ignore"):
-        rates = system.rhs(y0)
-        entries = system.colouring.values(y0)
+        rates = system.rhs(y0, **system.time_keywords(t0))
+        entries = system.colouring.values(y0, t=t0)
     largest = float(np.max(np.abs(entries))) if np.all(np.isfinite(entries)) and np.all(np.isfinite(rates)) else math.inf
     if largest > RATE_LIMIT:
         # the likely cause: the value farthest (in decades) from its usual size, order one for the

@@ -203,7 +203,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
             # step stay below it); about the accepted steps, exact when none is rejected
             counter["steps"] += 1
             counter["t"] = t
-        out, fl = system.rhs(y, return_fields=True, start=last["phi_c"])
+        out, fl = system.rhs(y, return_fields=True, start=last["phi_c"], **system.time_keywords(t))
         last["phi_c"] = fl["phi_c"]
         if system.field_model.nonlocal_fields:
             # the last time recorded is the furthest reached, counter["t"]
@@ -219,7 +219,7 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     jacobian = system.jacobian if isinstance(integrator, BandedBDF) else system.colouring.matrix
 
     def jac(t, y):
-        return jacobian(y, start=last["phi_c"])
+        return jacobian(y, start=last["phi_c"], t=t)
 
     start = time.perf_counter()
     try:
@@ -238,10 +238,14 @@ def run(scene, grid: Grid | None = None, h_min: float | None = None, t_eval=None
     return assemble(scene, system, sol, wall, counter, step_phi)
 
 
-def output_fields(system: System, f, v, start) -> dict:
-    """``phi_c``, ``h`` and ``gd`` of the output states ``(T, ...)`` (``start``: phi where their sweeps begin)."""
-    fl = system.fields(f, v, start=start)
-    return {"phi_c": fl["phi_c"], "h": np.broadcast_to(fl["h"], fl["phi_c"].shape[:1]), "gd": fl["gd"]}
+def output_fields(system: System, f, v, start, t=None) -> dict:
+    """``phi_c``, ``h`` and ``gd`` of the output states ``(T, ...)`` at their times ``t`` (``start``: phi
+    where their sweeps begin); with a given flow also ``v_c``, its velocity at the cells."""
+    fl = system.fields(f, v, start=start, t=t)
+    out = {"phi_c": fl["phi_c"], "h": np.broadcast_to(fl["h"], fl["phi_c"].shape[:1]), "gd": fl["gd"]}
+    if "v_c" in fl:
+        out["v_c"] = fl["v_c"]
+    return out
 
 
 def bounded_fractions(f: np.ndarray, widths: np.ndarray) -> np.ndarray:
@@ -303,8 +307,11 @@ def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: d
         k = np.clip(np.searchsorted(t_rec, sol.t, side="right") - 1, 0, t_rec.size - 2)
         w = np.clip((sol.t - t_rec[k]) / (t_rec[k + 1] - t_rec[k]), 0.0, 1.0)[:, None]
         start = (1.0 - w) * phi_rec[k] + w * phi_rec[k + 1]
-    fl = output_fields(system, f, v, start)
-    if v is None:
+    fl = output_fields(system, f, v, start, t=sol.t)
+    if v is None and "v_c" in fl:
+        # a given flow: its own velocity at the cells, at the output times
+        v = np.array(fl["v_c"])
+    elif v is None:
         # prescribed velocity: integrate the face shear rates from the no-slip base
         y_f = fl["h"][:, None] * system.grid.faces[None, :]
         gd = fl["gd"]
@@ -332,7 +339,7 @@ def assemble(scene, system: System, sol, wall: float, counter: dict, step_phi: d
         "t_end": float(sol.t[-1]),
     }
     return Result(names=list(scene.species_names), diameters=system.diameters, t=sol.t, xi=system.grid.centres,
-                  widths=w, f=f, v=v, phi=fl["phi_c"], h=np.broadcast_to(fl["h"], sol.t.shape).copy(),
+                  widths=w, f=f, v=v, phi=np.array(fl["phi_c"]), h=np.broadcast_to(fl["h"], sol.t.shape).copy(),
                   stats=stats)
 
 

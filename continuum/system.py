@@ -10,9 +10,9 @@ Every physical quantity comes from :mod:`continuum.closures` (segregation pairs 
 force, prefactor, diffusivity, mixture diameter, inertial number, mu(I), phi(I), pressure,
 shear stress); this module only places them on faces and cells. It is split by concern:
 
-- a **field model** (:class:`PrescribedVelocity`, :class:`FixedPhi`, :class:`Dilatant`), chosen
-  once by :func:`build_system`, turns a state into the algebraic fields (phi, P, h, shear
-  rates, I, mu) on faces and cells;
+- a **field model** (:class:`PrescribedVelocity`, :class:`FixedPhi`, :class:`Dilatant`,
+  :class:`GivenFlow`), chosen once by :func:`build_system`, turns a state (and, for the given
+  flow, the time) into the algebraic fields (phi, P, h, shear rates, I, mu) on faces and cells;
 - :class:`SpeciesTransport`: the face fluxes of the species and their rates of change;
 - :func:`momentum_rate`: the velocity's rate of change;
 - :class:`ColouredJacobian`: the banded finite-difference Jacobian (columns coloured by cell mod 3,
@@ -66,6 +66,7 @@ first-order error in h that dominated the y_com error (0.012 d at 80 cells on te
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import functools
 import math
@@ -74,6 +75,7 @@ from typing import Mapping
 import numpy as np
 from scipy import sparse
 
+from scene.given_flow import GivenFlowTable, read_given_flow, run_start
 from scene.solids import solid_depth_at_rest
 
 from . import closures
@@ -226,10 +228,12 @@ def _velocity_gradient(v, geometry: Geometry):
 class FieldModel:
     """Common part of the field models; see :meth:`fields` for what they return.
 
-    ``fields(f, v, frozen)`` returns a dict with ``phi_c`` (cells), ``phi_f``, ``P_f``, ``gd``
+    ``fields(f, v, frozen, start, t)`` returns a dict with ``phi_c`` (cells), ``phi_f``, ``P_f``, ``gd``
     (all nc+1 faces, base first, surface last), ``h``, ``dmix_c``, ``dmix_f`` (faces; ends
     copy the end cells), and ``rate``, ``I``, ``mu`` (regularised shear rate, inertial
     number and friction on faces 0..nc-1; the surface face, P = 0, is left out).
+    ``t`` (sqrt(d_s/g)) is the time of the state: only :class:`GivenFlow`'s fields depend on it
+    (and it adds ``v_c``, the given velocity at the cells); the other models ignore it.
     """
 
     geometry: Geometry
@@ -244,6 +248,8 @@ class FieldModel:
     #: True when the fields of one cell depend on the whole state (h, P): the Jacobian
     #: then freezes them (:meth:`freeze`)
     nonlocal_fields = False
+    #: True when the fields depend on the time beside the state (:class:`GivenFlow`)
+    time_dependent = False
 
     @functools.cached_property
     def solid_depth(self) -> float:
@@ -308,7 +314,7 @@ class PrescribedVelocity(FieldModel):
             return float(closures.phi_of_I(self.steady_inertial_number, p["phi_max"], p["beta"], self.phi_min))
         return self.phi_fixed
 
-    def fields(self, f, v=None, frozen=None, start=None):
+    def fields(self, f, v=None, frozen=None, start=None, t=None):
         return self.uniform_fields(f, v)
 
     def face_shear_rates(self, v, dmix_f, P_f, h):
@@ -326,7 +332,7 @@ class FixedPhi(FieldModel):
     def uniform_phi(self) -> float:
         return self.phi_fixed
 
-    def fields(self, f, v, frozen=None, start=None):
+    def fields(self, f, v, frozen=None, start=None, t=None):
         return self.uniform_fields(f, v)
 
     def face_shear_rates(self, v, dmix_f, P_f, h):
@@ -369,7 +375,7 @@ class Dilatant(FieldModel):
         return float(closures.phi_of_I(closures.steady_inertial_number(self.theta, p), p["phi_max"], p["beta"],
                                        self.phi_min))
 
-    def fields(self, f, v, frozen=None, start=None):
+    def fields(self, f, v, frozen=None, start=None, t=None):
         p = self.params
         geo = self.geometry
         nc = geo.grid.cells
@@ -453,6 +459,102 @@ class Dilatant(FieldModel):
         phi_f[..., -1] = phi_lo[..., -1]
         return {"phi_c": phi_c, "phi_f": phi_f, "P_f": P_f, "gd": gd, "h": h, "dmix_c": dmix_c, "dmix_f": dmix_f,
                 "rate": rate, "I": I, "mu": self.friction(I)}
+
+
+@dataclasses.dataclass(frozen=True)
+class GivenFlow(FieldModel):
+    """``model.velocity: given``: the flow (h, v and phi in time) read from a table, no momentum.
+
+    At time ``t``: ``h(t)`` linear in time between the two table times that bracket ``t``; v at
+    the cell centres ``y_c = h(t) xi_c`` and phi at the centres and at faces 0..nc-1, each linear
+    in y within both bracketing times (above the table's highest bin its top value; below the
+    lowest bin phi takes the lowest bin's value, v runs linearly to ``v = 0`` at ``y = 0``), then
+    linear in time between them. The table's times are validated to span the run
+    (:func:`scene.given_flow.read_given_flow`); a ``t`` outside them takes the nearest end.
+
+    From these the recipe of the coupled model (:class:`Dilatant`): ``gd = (dv/dxi)/h`` at faces
+    0..nc-1 from the cells' v (:func:`_velocity_gradient`, v = 0 at the base), the surface face
+    copying the one below; ``P = G h int_xi^1 phi_c dxi`` at the faces; ``phi_f`` the table's phi
+    at faces 0..nc-1 (the surface face copying the one below, as Dilatant's), not the mean of the
+    neighbouring cells (Dilatant's faces are where its phi is made, the cells their means); the
+    regularised rate, I and mu(I) from the closures with the state's mixture diameter. Only the
+    mixture diameter (so I, mu) depends on the state.
+    """
+
+    flow: GivenFlowTable | None = None
+
+    solves_momentum = False
+    time_dependent = True
+
+    @functools.cached_property
+    def tabulated(self) -> dict:
+        """The table as arrays, once: times (a list, for the binary search), heights, and per time
+        the (y, v) nodes with the no-slip base ``(0, 0)`` in front of the lowest bin, and (y, phi)."""
+        flow = self.flow
+        yv, vv = [], []
+        for y, v in zip(flow.y, flow.v):
+            if y[0] > 0.0:
+                y, v = np.concatenate([[0.0], y]), np.concatenate([[0.0], v])
+            yv.append(np.ascontiguousarray(y))
+            vv.append(np.ascontiguousarray(v))
+        grid = self.geometry.grid
+        return {"t": [float(x) for x in flow.t], "h": np.asarray(flow.h, dtype=float), "y_v": yv, "v": vv,
+                "y_phi": [np.ascontiguousarray(y) for y in flow.y], "phi": [np.ascontiguousarray(p) for p in flow.phi],
+                # where phi is wanted: the cell centres, then faces 0..nc-1
+                "xi_phi": np.concatenate([grid.centres, grid.faces[:-1]])}
+
+    def flow_at(self, t: float):
+        """``(h, v_c, phi_c, phi_lo)`` of the given flow at one time: the layer height (d_s), v at
+        the cells, phi at the cells and at faces 0..nc-1."""
+        tab = self.tabulated
+        times = tab["t"]
+        k = min(max(bisect.bisect_right(times, t) - 1, 0), len(times) - 2)
+        w = min(max((t - times[k]) / (times[k + 1] - times[k]), 0.0), 1.0)
+        h = (1.0 - w) * tab["h"][k] + w * tab["h"][k + 1]
+        nc = self.geometry.grid.cells
+        y_phi = h * tab["xi_phi"]
+        y_c = y_phi[:nc]
+        v = (1.0 - w) * np.interp(y_c, tab["y_v"][k], tab["v"][k])
+        v += w * np.interp(y_c, tab["y_v"][k + 1], tab["v"][k + 1])
+        phi = (1.0 - w) * np.interp(y_phi, tab["y_phi"][k], tab["phi"][k])
+        phi += w * np.interp(y_phi, tab["y_phi"][k + 1], tab["phi"][k + 1])
+        return h, v, phi[:nc], phi[nc:]
+
+    def fields(self, f, v=None, frozen=None, start=None, t=None):
+        """The fields at time ``t``: a number, or an array of the batch's shape (one time per state)."""
+        if t is None:
+            raise ValueError("the given flow's fields depend on the time: pass t")
+        geo = self.geometry
+        nc = geo.grid.cells
+        batch = f.shape[:-2]
+        times = np.asarray(t, dtype=float)
+        if times.ndim == 0:
+            h, v_c, phi_c, phi_lo = self.flow_at(float(times))
+            h = np.asarray(h)
+        else:
+            at = [self.flow_at(float(x)) for x in times.ravel()]
+            h = np.array([a[0] for a in at]).reshape(times.shape)
+            v_c, phi_c, phi_lo = (np.stack([a[i] for a in at]).reshape(times.shape + (nc,)) for i in (1, 2, 3))
+        shape = h.shape
+        gd = np.empty(shape + (nc + 1,))
+        np.multiply(_velocity_gradient(v_c, geo), 1.0 / h[..., None], out=gd[..., :-1])
+        gd[..., -1] = gd[..., -2]
+        # int_xi^1 phi dxi at faces 0..nc-1, as Dilatant's sweeps take it
+        S = np.add.accumulate(phi_c[..., ::-1] * geo.widths_reversed, axis=-1)[..., ::-1]
+        P_f = np.zeros(shape + (nc + 1,))
+        P_f[..., :-1] = closures.pressure(self.theta, self.params["a"], h[..., None] * S)
+        phi_f = np.empty(shape + (nc + 1,))
+        phi_f[..., :-1] = phi_lo
+        phi_f[..., -1] = phi_lo[..., -1]
+        dmix_c, dmix_f = self.mixture_diameters(f)
+        rate = closures.regularised_shear_rate(gd[..., :-1], self.eps)
+        I = closures.inertial_number(rate, dmix_f[..., :-1], P_f[..., :-1])
+        cells, faces = batch + (nc,), batch + (nc + 1,)
+        return {"phi_c": np.broadcast_to(phi_c, cells), "phi_f": np.broadcast_to(phi_f, faces),
+                "P_f": np.broadcast_to(P_f, faces), "gd": np.broadcast_to(gd, faces),
+                "h": np.array(np.broadcast_to(h, batch)), "dmix_c": dmix_c, "dmix_f": dmix_f,
+                "rate": np.broadcast_to(rate, cells), "I": I, "mu": self.friction(I),
+                "v_c": np.broadcast_to(v_c, cells)}
 
 
 # --------------------------------------------------------------------------------------
@@ -585,6 +687,11 @@ class System:
     def solve_momentum(self) -> bool:
         return self.field_model.solves_momentum
 
+    def time_keywords(self, t) -> dict:
+        """``{"t": t}`` for a field model whose fields depend on the time, else ``{}``: what
+        :meth:`rhs` is called with, so that the time-independent models' calls stay as they were."""
+        return {"t": t} if self.field_model.time_dependent else {}
+
     @property
     def n_vars(self) -> int:
         return self.evolved.size + (1 if self.solve_momentum else 0)
@@ -619,20 +726,22 @@ class System:
         v = Y[..., ne, :] if self.solve_momentum else None
         return f, v
 
-    def fields(self, f, v, frozen=None, start=None):
-        """The algebraic fields of a state (see :class:`FieldModel`); ``start``: phi of a nearby state."""
-        return self.field_model.fields(f, v, frozen, start)
+    def fields(self, f, v, frozen=None, start=None, t=None):
+        """The algebraic fields of a state (see :class:`FieldModel`); ``start``: phi of a nearby state;
+        ``t``: its time (sqrt(d_s/g); needed by :class:`GivenFlow` only)."""
+        return self.field_model.fields(f, v, frozen, start, t=t)
 
     # -- right-hand side --------------------------------------------------------------
-    def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False, start=None):
+    def rhs(self, y: np.ndarray, frozen=None, return_fields: bool = False, start=None, t=None):
         """Time derivative of the state (any leading batch shape).
 
         ``start``: cell phi of a nearby state (the previous call's ``fields["phi_c"]``), where
         the dilatancy sweeps begin (:class:`Dilatant`); the result does not depend on it
-        beyond the sweeps' tolerance.
+        beyond the sweeps' tolerance. ``t``: the time of the state (sqrt(d_s/g)), on which
+        only a :class:`GivenFlow`'s fields depend.
         """
         f, v = self.unpack(y)
-        fl = self.fields(f, v, frozen, start)
+        fl = self.fields(f, v, frozen, start, t=t)
         dfdt = self.transport.rates(f, fl)
         out = np.empty(y.shape[:-1] + (self.grid.cells, self.n_vars))
         ne = self.evolved.size
@@ -648,12 +757,13 @@ class System:
         h and P follow the state (a dilatant one)."""
         return self.exact_dilatancy and self.field_model.nonlocal_fields
 
-    def jacobian(self, y: np.ndarray, start=None):
-        """Banded finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` as for :meth:`rhs`):
-        a csc matrix, or with :attr:`bordered_jacobian` a :class:`continuum.newton.BorderedLinearisation`."""
+    def jacobian(self, y: np.ndarray, start=None, t=None):
+        """Banded finite-difference Jacobian (see :class:`ColouredJacobian`; ``start`` and ``t`` as for
+        :meth:`rhs`): a csc matrix, or with :attr:`bordered_jacobian` a
+        :class:`continuum.newton.BorderedLinearisation`."""
         if self.bordered_jacobian:
-            return self.colouring.bordered(y, start)
-        return self.colouring.matrix(y, start)
+            return self.colouring.bordered(y, start, t=t)
+        return self.colouring.matrix(y, start, t=t)
 
     @functools.cached_property
     def colouring(self) -> "ColouredJacobian":
@@ -698,27 +808,29 @@ class ColouredJacobian:
         self.indices = self.rows.astype(np.int32)
         self.indptr = np.concatenate([[0], np.cumsum(np.bincount(self.cols, minlength=n))]).astype(np.int32)
 
-    def values(self, y: np.ndarray, start=None) -> np.ndarray:
-        """Entries on the pattern ``(rows, cols)``."""
+    def values(self, y: np.ndarray, start=None, t=None) -> np.ndarray:
+        """Entries on the pattern ``(rows, cols)`` (``t``: the state's time, as for :meth:`System.rhs`)."""
         system = self.system
         model = system.field_model
         frozen = None
         if model.nonlocal_fields:
             f, v = system.unpack(y)
-            frozen = model.freeze(system.fields(f, v, start=start), self.colors + 1)
-        D, step, _ = self._differences(y, frozen, self.colors + 1)
+            frozen = model.freeze(system.fields(f, v, start=start, t=t), self.colors + 1)
+        D, step, _ = self._differences(y, frozen, self.colors + 1, t=t)
         return D[self.row_color, self.rows] / step[self.cols]
 
-    def _differences(self, y, frozen, copies: int, return_fields: bool = False):
+    def _differences(self, y, frozen, copies: int, return_fields: bool = False, t=None):
         """RHS differences of ``copies - 1`` states against the last (``y``), the first
         :attr:`colors` of them with the state's columns perturbed by colour; ``frozen`` (fields
-        held per copy, or None) may perturb the others. Returns ``(D, step, fields or None)``."""
+        held per copy, or None) may perturb the others; ``t`` the time of every copy. Returns
+        ``(D, step, fields or None)``."""
         system = self.system
         step = 1e-7 * np.maximum(1e-3, np.abs(y))
         Y = np.repeat(y[None, :], copies, axis=0)
         Y[self.column_color, np.arange(system.size)] += step
-        F, fields = system.rhs(Y, frozen=frozen, return_fields=True) if return_fields else (
-            system.rhs(Y, frozen=frozen), None)
+        at = system.time_keywords(t)
+        F, fields = system.rhs(Y, frozen=frozen, return_fields=True, **at) if return_fields else (
+            system.rhs(Y, frozen=frozen, **at), None)
         D = F[:-1] - F[-1]
         if system.all_evolved and system.n_species > 1:
             # every column's species rows sum to zero exactly (sum_i df_i/dt = 0 for any state,
@@ -730,8 +842,8 @@ class ColouredJacobian:
             cells[..., ns - 1] = -cells[..., : ns - 1].sum(axis=-1)
         return D, step, fields
 
-    def matrix(self, y: np.ndarray, start=None) -> sparse.csc_matrix:
-        return sparse.csc_matrix((self.values(y, start), self.indices, self.indptr), shape=self.shape)
+    def matrix(self, y: np.ndarray, start=None, t=None) -> sparse.csc_matrix:
+        return sparse.csc_matrix((self.values(y, start, t=t), self.indices, self.indptr), shape=self.shape)
 
     # -- the dilatancy's coupling, linearised exactly (model.numerics.dilatancy_jacobian: exact) -----
     #: cells on either side of face k whose rates the pressure at face k reaches (at most cells
@@ -776,7 +888,7 @@ class ColouredJacobian:
         return {"pattern": pattern, "slots": slots, "state_z": state_z, "face_z": face_z,
                 "phi_y": phi_y, "p_rows": p_rows, "p_phi": p_phi, "m": m}
 
-    def bordered(self, y: np.ndarray, start=None):
+    def bordered(self, y: np.ndarray, start=None, t=None):
         """The Jacobian with the dilatancy's pressure and depth coupling, as a
         :class:`continuum.newton.BorderedLinearisation`.
 
@@ -794,7 +906,7 @@ class ColouredJacobian:
         nc, n = system.grid.cells, system.size
         pat = self._bordered_pattern
         f, v = system.unpack(y)
-        fl = system.fields(f, v, start=start)
+        fl = system.fields(f, v, start=start, t=t)
         h = float(fl["h"])
         P = np.array(fl["P_f"][:nc], dtype=float)
         G = closures.pressure_factor(system.theta, p["a"])
@@ -809,7 +921,7 @@ class ColouredJacobian:
         frozen["P_f"][self.colors + faces % p_colours, faces] += p_step
         h_step = 1e-7 * h
         frozen["h"][-2] += h_step
-        D, step, fields = self._differences(y, frozen, copies, return_fields=True)
+        D, step, fields = self._differences(y, frozen, copies, return_fields=True, t=t)
         dphi = fields["phi_c"][:-1] - fields["phi_c"][-1]
         c0, c1 = self.colors, self.colors + p_colours
         rate_state = D[self.row_color, self.rows] / step[self.cols]
@@ -875,7 +987,10 @@ def build_system(scene, grid: Grid | None = None, h_min: float | None = None) ->
     h_min = float(h_min if h_min is not None else scene.depth)
     common = dict(geometry=geometry, diameters=d, theta=scene.theta, params=params, h_min=h_min,
                   phi_min=float(model["phi_min"]), eps=float(model["shear_rate_regularisation"]))
-    if model["velocity"] != "solve":
+    if model["velocity"] == "given":
+        field_model = GivenFlow(**common, flow=read_given_flow(model["given_flow"], str(scene.origin),
+                                                               run_start(scene.data), scene.t_end))
+    elif model["velocity"] != "solve":
         field_model = PrescribedVelocity(**common, dilatancy=bool(model["dilatancy"]), phi_fixed=phi_fixed)
     elif not model["dilatancy"]:
         field_model = FixedPhi(**common, phi_fixed=phi_fixed)

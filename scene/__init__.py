@@ -31,6 +31,7 @@ from .parameter_sets import (
 )
 from .schema import FILE_FIELDS, default_parameter_set
 from .flow import check_model_run, flow_window_refusal, steady_flow_window, stress_ratio
+from .given_flow import GivenFlowTable, read_given_flow
 from .init_table import InitTable, read_init_table
 from .outputs import (COMMAND_LINE, MANIFEST, OUTPUT_KINDS, atomic_output_dir, atomic_output_file, check_output_dir,
                       output_kind, read_manifest, write_manifest)
@@ -42,7 +43,7 @@ __all__ = [
     "Overlay", "SceneFile", "read_scene_document",
     "resolve_mapping", "write_scene",
     "check_model_run", "flow_window_refusal", "steady_flow_window", "stress_ratio",
-    "InitTable", "read_init_table", "atomic_output_dir", "atomic_output_file", "check_output_dir",
+    "GivenFlowTable", "read_given_flow", "InitTable", "read_init_table", "atomic_output_dir", "atomic_output_file", "check_output_dir",
     "COMMAND_LINE", "MANIFEST", "OUTPUT_KINDS", "output_kind", "read_manifest", "write_manifest",
     "YamlError", "parse_yaml", "read_yaml",
 ]

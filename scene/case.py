@@ -19,6 +19,7 @@ from typing import Any, Mapping
 
 from .checks import check_dem_geometry, check_dem_run, check_parameters, check_physics
 from .errors import SceneError
+from .given_flow import check_given_flow
 from .init_table import check_init_table
 from .parameter_sets import ALL_PARAMETERS, ParameterSet, load_parameter_set, parameter_values
 from .schema import FILE_FIELDS, default_parameter_set, validate_with_defaults
@@ -213,7 +214,8 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
 
     The one validation path of every entry point: the schema (defaults filled), the physical
     checks a schema cannot express (:func:`scene.checks.check_physics`), the parameter set and its values,
-    an initial table's columns, bounds, time and inventory, and the DEM geometry of both
+    an initial table's columns, bounds, time and inventory, a given flow table's columns, values and
+    times (:func:`scene.given_flow.check_given_flow`), and the DEM geometry of both
     variants. Raises :class:`SceneError` naming the innermost field.
     """
     if not isinstance(mapping, Mapping):
@@ -257,6 +259,9 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
         _, note = check_init_table(data, origin)
         if note:
             notes.append(note)
+    # a given flow's table (model.velocity: given), resolved as an init table is
+    if data["kind"] != "shear":
+        check_given_flow(data, origin, base_dir)
     scene = Scene(data=data, parameters=pset, origin=origin, variant=variant, notes=tuple(notes))
     if scene.kind == "shear":
         return scene

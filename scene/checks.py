@@ -70,6 +70,11 @@ def check_physics(data: dict, origin: str) -> None:
             if lift[key] is None:
                 raise SceneError(origin, f"model.lift.{key}",
                                  "lift is enabled but has no value (the paper gives none; supply A and B)")
+    if (model["velocity"] == "given") != (model["given_flow"] is not None):
+        raise SceneError(origin, "model.given_flow",
+                         "velocity: given needs a flow table (a CSV with t, y, phi, v, h)" if model["velocity"] == "given"
+                         else f"a flow table is read only with velocity: given (this scene's velocity is "
+                              f"{model['velocity']}): set velocity: given or leave given_flow out")
     if model["phi_composition"] and not (model["dilatancy"] and model["velocity"] == "solve"):
         raise SceneError(origin, "model.phi_composition",
                          "the composition-dependent phi_max needs dilatancy: true and velocity: solve")

@@ -216,9 +216,13 @@ properties:
         description: "solids fraction when dilatancy is off (null: phi_max)"
       velocity:
         type: string
-        enum: [solve, steady]
+        enum: [solve, steady, given]
         default: solve
-        description: "solve: momentum balance from rest; steady: prescribed quasi-steady mu(I) profile, no momentum solve"
+        description: "solve: momentum balance from rest; steady: prescribed quasi-steady mu(I) profile, no momentum solve; given: the flow (v, phi, h in time) read from model.given_flow, no momentum solve (segregation given a flow, e.g. the DEM's)"
+      given_flow:
+        type: [string, "null"]
+        default: null
+        description: "with velocity: given (and only then), a CSV path (relative to the scene file) with columns t, y, phi, v, h: one block of rows per time, y the bin centres in d_s, h the layer height of that time; rows with an empty phi or v are left out; its times must span [init.time, t_end] (the layout of results/<case>/dem/flow.csv; scene/given_flow.py)"
       lift:
         type: object
         default: {}
