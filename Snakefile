@@ -21,6 +21,7 @@ include: "workflow/rules/shear.smk"
 include: "workflow/rules/calibration.smk"
 include: "workflow/rules/compare.smk"
 include: "workflow/rules/verdicts.smk"
+include: "workflow/rules/kinematic.smk"
 include: "workflow/rules/accuracy.smk"
 include: "workflow/rules/report.smk"
 

@@ -6,7 +6,9 @@ Default: one row per case and observable: the comparison error E, u_val and its 
 u_input, u_num), the degrees of freedom, the interval for the model error, the smallest error
 detected at the stated power (X, and as a share of the DEM signal), the seeds that would bring X
 to half the signal (from the measured seed spread; "-": none would, or one seed) and the verdict; then the
-set-up effects that were measured (signed effect, noise, seeds, status, where it applies).
+set-up effects that were measured (signed effect, noise, seeds, status, where it applies) and
+the slip limit's findings; where the segregation was also judged on the DEM's own flow, those
+rows beside the coupled model's and what each pair says (analysis.verdicts.kinematic).
 ``--cases``: one row per case with its counts per verdict and the largest |t|.
 ``--mutations``: the mutation table (which verdicts each injected model error flipped, and why
 the others did not). Reads the tables the workflow writes (``rule verdicts``, ``rule
@@ -20,6 +22,12 @@ import argparse
 import math
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from analysis.verdicts.kinematic import attribution  # noqa: E402
+from analysis.verdicts.rules import COUPLED, KINEMATIC  # noqa: E402
+from analysis.verdicts.setup import OVER_LIMIT, WITHIN_LIMIT  # noqa: E402
 
 REQUIRED = ("case", "kind", "observable", "E", "u_val", "detectable", "verdict")
 MUTATION_REQUIRED = ("case", "perturbation", "observable", "flipped", "why")
@@ -61,6 +69,7 @@ def observable_rows(table) -> list[str]:
             "X / signal", "seeds for X = signal / 2", "verdict"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in table[table["kind"] == "verdict"].iterrows():
+        model = r.get("model", COUPLED)
         interval = "-" if not math.isfinite(r.get("interval_low", math.nan)) else \
             f"[{r['interval_low']:.3g}, {r['interval_high']:.3g}]"
         verdict = str(r["verdict"])
@@ -68,13 +77,16 @@ def observable_rows(table) -> list[str]:
             verdict += f" within +-{r['detectable']:.2g}"
         elif verdict == "set-up limited" and isinstance(r.get("setup_term"), str):
             verdict += f" ({r['setup_term']} {r['setup_effect']:+.2g})"
-        cells = [str(r["case"]), str(r["observable"])] + [_number(r.get(c)) for c in
+        observable = str(r["observable"]) if not isinstance(model, str) or model == COUPLED else \
+            f"{r['observable']} ({model})"
+        cells = [str(r["case"]), observable] + [_number(r.get(c)) for c in
                                                           ("E", "u_D", "u_input", "u_num", "u_val", "dof")]
         seeds = r.get("seeds_needed", math.nan)
         cells += [interval, _number(r["detectable"]), _number(r.get("detectable_fraction")),
                   "-" if not math.isfinite(seeds) else str(int(seeds)), verdict]
         lines.append("| " + " | ".join(cells) + " |")
-    setup = table[(table["kind"] == "set-up") & table["verdict"].isin(["resolved", "not resolved"])]
+    setup = table[(table["kind"] == "set-up")
+                  & table["verdict"].isin(["resolved", "not resolved", OVER_LIMIT, WITHIN_LIMIT])]
     if len(setup):
         lines += ["", "| case | set-up term | observable | effect on model - DEM | noise | seeds a side | status | applies |",
                   "|---|---|---|---|---|---|---|---|"]
@@ -82,6 +94,11 @@ def observable_rows(table) -> list[str]:
             lines.append(f"| {r['case']} | {r['setup_term']} | {r['observable']} | {_number(r['setup_effect'])} | "
                          f"{_number(r['setup_noise'])} | {int(r['setup_seeds'])} | {r['verdict']} | "
                          f"{r['setup_applies']} |")
+    found = attribution(table)
+    if len(found):
+        lines += ["", f"| case | observable | coupled | {KINEMATIC} | finding |", "|---|---|---|---|---|"]
+        lines += [f"| {r.case} | {r.observable} | {r.coupled} | {r.kinematic} | {r.finding} |"
+                  for r in found.itertuples()]
     return lines
 
 
@@ -89,7 +106,9 @@ def case_rows(table) -> list[str]:
     """Markdown rows, one per case: counts per verdict and the largest |t|."""
     lines = ["| case | seeds | " + " | ".join(VERDICTS) + " | largest abs(t) (observable) |",
              "|" + "---|" * (len(VERDICTS) + 3)]
-    for case, group in table[table["kind"] == "verdict"].groupby("case", sort=False):
+    keys = ["case", "model"] if "model" in table else ["case"]
+    for key, group in table[table["kind"] == "verdict"].groupby(keys, sort=False):
+        case = key[0] if len(keys) == 1 or key[1] == COUPLED else f"{key[0]} ({key[1]})"
         counts = group["verdict"].value_counts()
         judged = group[group["t"].notna()] if "t" in group else group.iloc[:0]
         worst = "-" if judged.empty else \

@@ -2,6 +2,7 @@
 captions and its five figures, from known tables and a synthetic run."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -88,3 +89,43 @@ def test_compare_phi_composition_tables_both_models_and_the_gap(tables, run_scen
     assert gap.loc["ycom_rms_L", "ratio"] == pytest.approx(0.5)
     assert (tmp_path / "out" / "model" / "errors.json").is_file()
     assert (tmp_path / "out" / "model_phicomp" / "errors.json").is_file()
+
+
+def test_dem_state_restart_keeps_the_inventory_and_starts_from_the_binned_dem_state(tmp_path):
+    """The model restarted from a DEM state (rule restart_scene, as tern-2-lnb's): the binned
+    seed-mean state at the nearest profile time becomes the initial table, rescaled to the scene's
+    fractions; the run starts at that time from that state and keeps the inventory to round-off."""
+    import pandas as pd
+
+    from analysis.compare import restart_state
+    from continuum import run
+    from scene import write_scene
+
+    y = np.arange(0.25, 6.5, 0.5)                    # bins above the layer's 6 d_s too (empty)
+    h = 6.0
+    rows = []
+    for t in (0.0, 150.0, 200.0):
+        f_L = np.where(y < 2.0, 0.9, 0.3) if t > 0 else np.full(y.size, 0.5)   # large near the base
+        rows.append(pd.DataFrame({"t": t, "y": y, "phi": np.where(y < h, 0.58, np.nan), "v": 0.3 * y,
+                                  "f_L": np.where(y < h, f_L, np.nan), "f_S": np.where(y < h, 1 - f_L, np.nan)}))
+    dem_prof = pd.concat(rows, ignore_index=True).dropna()
+    dem_ts = pd.DataFrame({"t": [0.0, 150.0, 200.0], "h": [h, h + 0.1, h + 0.2]})
+    state, t_near = restart_state(dem_ts, dem_prof, 190.0)
+    assert t_near == 200.0 and set(state["h"]) == {h + 0.2}
+    table = tmp_path / "initial_state.csv"
+    state.to_csv(table, index=False)
+    sc = load_scene(Path(__file__).parent / "data" / "scenes" / "tiny-model.yaml")
+    sc = sc.with_changes(species=[{"name": "L", "d": 1.5, "fraction": 0.5}, {"name": "S", "d": 1.0, "fraction": 0.5}],
+                         theta=27, depth=5, t_end=220.0, output={"profile_times": [200.0, 220.0]},
+                         init={"table": str(table), "time": t_near, "inventory": "renormalise"})
+    assert any("renormalis" in n or "rescal" in n for n in sc.notes)     # the run says it rescaled
+    write_scene(sc, tmp_path / "scene.yaml")                  # as restart_scene writes it, and reloads
+    sc = load_scene(tmp_path / "scene.yaml")
+    result = run(sc)
+    assert result.t[0] == pytest.approx(200.0)
+    # the inventory is the scene's, to round-off, from the restart on
+    assert result.stats["inventory_error"] < 1e-10 and result.stats["sum_f_error"] < 1e-12
+    # the start is the DEM's state: large near the base, rescaled towards the 0.5 inventory
+    y_cells = result.xi * result.h[0]
+    f_L0 = result.f[0, 0]
+    assert f_L0[y_cells < 1.5].min() > 0.75 and f_L0[y_cells > 3.0].max() < 0.45

@@ -70,26 +70,62 @@ def test_one_seed_is_inconclusive_and_says_so(rising_layer):
         assert row["E"] == pytest.approx(shift) and np.isnan(row["u_val"]) and row["n_seeds"] == 1
 
 
-def test_base_slip_is_the_first_bin_velocity_over_v_avg_beside_the_no_slip_model():
-    y = np.arange(0.25, 10, 0.5)
+def test_slip_limit_measure_is_the_first_bin_over_the_surface_velocity_beyond_the_no_slip_model():
+    """Known answers: a Bagnold profile of surface velocity 2 sliding at 0.3 on its base; the model
+    the same shape without the slide. Each side's fraction is of its own surface velocity (the
+    largest bin velocity below the DEM's layer height), so a model twice as fast in the same
+    shape has the same fraction: the measure is of the base, not of the rheology."""
+    y = np.arange(0.25, 12, 0.5)                               # bins above the layer (y > h) too
     h = 10.0
-    v_model = 2.0 * (1 - (1 - y / h) ** 1.5)                 # Bagnold shape, no slip
-    v_dem = 0.3 + v_model                                    # the same, sliding at 0.3
+    shape = np.where(y < h, 1 - (1 - np.minimum(y, h) / h) ** 1.5, np.nan)
+    v_model = 2.0 * shape
+    v_dem = 0.3 + 2.0 * shape                                  # the same, sliding at 0.3
     prof = pd.concat([pd.DataFrame({"t": t, "y": y, "v": v_dem}) for t in (0.0, 50.0, 100.0)])
     model = pd.concat([pd.DataFrame({"t": t, "y": y, "v": v_model}) for t in (50.0, 100.0)])
-    v_avg = float(np.mean(v_dem))
-    ts = pd.DataFrame({"t": [0.0, 100.0], "v_avg": [v_avg, v_avg]})
+    ts = pd.DataFrame({"t": [0.0, 100.0], "h": [h, h], "v_avg": [1.5, 1.5]})
     slip = base_slip(prof, ts, model)
     assert slip["t"].tolist() == [50.0, 100.0]                # t = 0 (the start) left out
     assert slip["y_first"].iloc[0] == 0.25
-    expected_model = 2.0 * (1 - (1 - 0.025) ** 1.5) / v_avg
-    np.testing.assert_allclose(slip["model_fraction"], expected_model, rtol=1e-12)
-    np.testing.assert_allclose(slip["slip_fraction"] - slip["model_fraction"], 0.3 / v_avg, rtol=1e-12)
+    top = 1 - (1 - 9.75 / h) ** 1.5                           # the top bin below h
+    np.testing.assert_allclose(slip["v_surface_dem"], 0.3 + 2.0 * top, rtol=1e-12)
+    np.testing.assert_allclose(slip["v_surface_model"], 2.0 * top, rtol=1e-12)
+    first = 1 - (1 - 0.025) ** 1.5
+    np.testing.assert_allclose(slip["model_fraction"], first / top, rtol=1e-12)
+    np.testing.assert_allclose(slip["slip_fraction"], (0.3 + 2.0 * first) / (0.3 + 2.0 * top), rtol=1e-12)
+    expected = (0.3 + 2.0 * first) / (0.3 + 2.0 * top) - first / top
     # the run's excess: the largest over the profile times (one definition, verdicts and study)
-    slower = pd.concat([model[model["t"] == 50.0], model[model["t"] == 100.0].assign(v=v_model + 0.1)])
-    assert slip_excess(slip) == pytest.approx(0.3 / v_avg, rel=1e-12)
-    assert slip_excess(base_slip(prof, ts, slower)) == pytest.approx(0.3 / v_avg, rel=1e-12)
-    assert np.isnan(slip_excess(slip.iloc[:0]))
+    assert slip_excess(slip) == pytest.approx(expected, rel=1e-12)
+    faster = model.assign(v=2.0 * model["v"])                  # another speed, the same shape: no slip change
+    assert slip_excess(base_slip(prof, ts, faster)) == pytest.approx(expected, rel=1e-12)
+    no_slide = prof.assign(v=np.where(np.isfinite(prof["v"]), prof["v"] - 0.3, np.nan))
+    assert slip_excess(base_slip(no_slide, ts, model)) == pytest.approx(0.0, abs=1e-12)
+    assert np.isnan(slip_excess(slip.iloc[:0])) and np.isnan(slip_excess(base_slip(prof, ts)))
+
+
+def test_slip_limit_turns_the_flow_verdicts_into_a_set_up_finding_and_leaves_the_segregation():
+    """Above verdicts.slip_limit the flow (v_avg, h) is set-up limited however well the model
+    agrees; y_com keeps its verdict; within the limit nothing changes."""
+    from analysis.verdicts.setup import OVER_LIMIT, SLIP_TERM, WITHIN_LIMIT, slip_limit_effects
+
+    obs = ["y_com_L", "v_avg", "h"]
+    over = slip_limit_effects(obs, 0.08, 0.01, 3, 0.03)
+    assert [e.observable for e in over] == ["v_avg", "h"] and all(e.limits for e in over)
+    assert {e.as_row("c")["verdict"] for e in over} == {OVER_LIMIT} and over[0].term == SLIP_TERM
+    within = slip_limit_effects(obs, 0.02, 0.01, 3, 0.03)
+    assert not any(e.limits for e in within) and {e.as_row("c")["verdict"] for e in within} == {WITHIN_LIMIT}
+    assert not any(e.limits for e in slip_limit_effects(obs, float("nan"), float("nan"), 1, 0.03))
+    # through the verdict: a model that agrees with the DEM on v_avg reads set-up limited above the limit
+    rng = np.random.default_rng(3)
+    t = np.linspace(0, 300, 61)
+    seeds = [pd.DataFrame({"t": t, "v_avg": 2.0 + rng.normal(0, 0.02) + rng.normal(0, 0.01, t.size)})
+             for _ in range(4)]
+    model = pd.DataFrame({"t": t, "v_avg": np.full(t.size, 2.0)})
+    band = pd.DataFrame({"t": t, "v_avg": np.full(t.size, 0.01)})
+    free = vd.case_verdicts("c", model, seeds, band, setup=within, observables=["v_avg"]).iloc[0]
+    limited = vd.case_verdicts("c", model, seeds, band, setup=over, observables=["v_avg"]).iloc[0]
+    assert free["verdict"] == vd.AGREES
+    assert limited["verdict"] == vd.SETUP_LIMITED and "slips 0.080 of the surface velocity" in limited["note"]
+    assert limited["setup_term"] == SLIP_TERM
 
 
 def test_judge_refuses_non_finite_summaries():
@@ -265,19 +301,17 @@ def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
     assert term.loc["v_avg", "value"] == pytest.approx(abs(own_rel - roughest_rel), rel=1e-9)
     assert term.loc["y_com_L", "value"] == pytest.approx(0.1, rel=1e-9) and term.loc["y_com_L", "unit"] == "d_s"
     assert "0.300 -> 0.020" in term.loc["v_avg", "note"]
-    # as the verdicts take it: the no-slip check's case slipping at 0.15 carries half of it
+    # as the verdicts take it: on the case it was measured on, in the case's units; nowhere else
     from analysis.verdicts.setup import setup_effects
 
-    carried = {e.observable: e for e in setup_effects("own.small", ["v_avg", "y_com_L"], {"v_avg": 3.0, "y_com_L": 7.0},
-                                                      base_terms=term.reset_index(), base_case="own.small",
-                                                      slip_excess=0.15, slip_threshold=0.05)}
-    assert carried["v_avg"].term == "base_slip"
-    assert abs(carried["v_avg"].effect) == pytest.approx(0.5 * 3.0 * abs(own_rel - roughest_rel), rel=1e-9)
-    assert carried["y_com_L"].effect == pytest.approx(0.5 * -0.1, rel=1e-9)       # the roughest base: DEM 0.1 higher
-    assert "x 0.50" in carried["y_com_L"].note
-    free = setup_effects("own.small", ["v_avg"], {"v_avg": 3.0}, base_terms=term.reset_index(), base_case="own.small",
-                         slip_excess=0.02, slip_threshold=0.05)[0]
-    assert free.applies.startswith("free of it") and not free.limits
+    own = {e.observable: e for e in setup_effects("own.small", ["v_avg", "y_com_L"], {"v_avg": 3.0, "y_com_L": 7.0},
+                                                  base_terms=term.reset_index(), base_case="own.small")}
+    assert own["v_avg"].term == "base_slip" and own["v_avg"].applies.startswith("measured on this case")
+    assert abs(own["v_avg"].effect) == pytest.approx(3.0 * abs(own_rel - roughest_rel), rel=1e-9)
+    assert own["y_com_L"].effect == pytest.approx(-0.1, rel=1e-9)       # the roughest base: DEM 0.1 higher
+    other = setup_effects("other.small", ["v_avg"], {"v_avg": 3.0}, base_terms=term.reset_index(),
+                          base_case="own.small")[0]
+    assert other.applies.startswith("not carried") and not other.limits
     assert np.allclose(term["slip_excess"], 0.3)        # the baseline's: a verdict scales by its own over it
     with pytest.raises(ValueError, match="at least two bases"):
         base_roughness_term_of(tables, effects.iloc[:1])
@@ -479,3 +513,64 @@ def test_numerical_error_is_the_richardson_estimate_of_the_coarse_run(cheap_case
     # second order: the coarse run's error is 4/3 of its distance from the finer one
     np.testing.assert_allclose(error["y_com_L"], [0.0, 0.0, 0.04], atol=1e-12)
     assert error["t"].tolist() == [0.0, 1.0, 2.0]
+
+
+def _judge_inputs(rng, shift_ycom_L=0.0, n_seeds=4):
+    """Tables of one synthetic DEM case (a rising L layer, 4 seeds) and a model that matches it
+    (``shift_ycom_L``: the model's y_com_L off by that much), for ``judge_case``."""
+    t = np.arange(0.0, 301.0, 5.0)
+    y = np.arange(0.25, 10.0, 0.5)
+    h = 10.0
+    ycom_L, ycom_S = 5.0 + 1.0 * (1 - np.exp(-t / 100)), 5.0 - 1.0 * (1 - np.exp(-t / 100))
+    shape = 1 - (1 - y / h) ** 1.5
+
+    def series(offset):
+        return pd.DataFrame({"t": t, "y_com_L": ycom_L + offset, "y_com_S": ycom_S - offset, "v_avg": 2.0 + offset,
+                             "phi_avg": 0.58, "h": h})
+
+    def profiles(offset, v):
+        rows = []
+        for when, f_L in ((0.0, np.full(y.size, 0.5)), (300.0, 0.5 + 0.3 * (y / h - 0.5))):
+            rows.append(pd.DataFrame({"t": when, "y": y, "phi": 0.58, "v": v, "f_L": f_L + offset,
+                                      "f_S": 1 - f_L - offset}))
+        return pd.concat(rows, ignore_index=True)
+
+    seed_ts = [series(rng.normal(0, 0.03)) for _ in range(n_seeds)]
+    seed_prof = [profiles(rng.normal(0, 0.005), 2.4 * shape) for _ in range(n_seeds)]
+    dem_ts = pd.concat(seed_ts).groupby("t", as_index=False).mean()
+    dem_prof = pd.concat(seed_prof).groupby(["t", "y"], as_index=False).mean()
+    model_ts = series(0.0).assign(y_com_L=ycom_L + shift_ycom_L)
+    model_prof = profiles(0.0, 2.4 * shape)
+    band = pd.DataFrame({"t": t, **{c: 0.005 for c in ("y_com_L", "y_com_S", "v_avg", "phi_avg", "h")}})
+    band_prof = model_prof[["t", "y"]].assign(f_L=0.002, f_S=0.002, v=0.01, phi=0.001)
+    return dict(model_ts=model_ts, band=band, band_prof=band_prof, band_note="", dem_ts=dem_ts, dem_prof=dem_prof,
+                model_at_dem_ts=model_ts, model_at_dem_prof=model_prof, dem_seed_ts=seed_ts, dem_seed_prof=seed_prof,
+                figure=False)
+
+
+def test_kinematic_rows_judge_the_segregation_alone_and_attribution_names_the_part_at_fault():
+    """The transport driven by the DEM's flow gets verdicts on y_com and f_i only (its flow is the
+    DEM's), marked by the model column; the pair of verdicts says which part of the model misses."""
+    from analysis.verdicts.case import judge_case
+    from analysis.verdicts.kinematic import FINDINGS, attribution
+    from analysis.verdicts.rules import COUPLED, KINEMATIC
+
+    rng = np.random.default_rng(11)
+    coupled = judge_case("c.small", ["L", "S"], [1.5, 1.0], **_judge_inputs(rng), model=COUPLED).table
+    # the kinematic model over-segregates L by 0.5 d_s: far beyond the seeds' noise
+    kinematic = judge_case("c.small", ["L", "S"], [1.5, 1.0], **_judge_inputs(rng, shift_ycom_L=0.5),
+                           model=KINEMATIC).table
+    assert set(coupled["model"]) == {COUPLED} and set(kinematic["model"]) == {KINEMATIC}
+    assert {"v_avg", "h"} <= set(coupled["observable"]) and "base_slip_limit" in set(coupled["setup_term"].dropna())
+    assert set(kinematic["kind"]) == {"verdict"}
+    assert set(kinematic["observable"]) == {"y_com_L", "y_com_S", "f_L(y) at t=300", "f_S(y) at t=300"}
+    verdict = kinematic.set_index("observable")["verdict"]
+    assert verdict["y_com_L"] == vd.DEVIATES
+    assert coupled.set_index("observable").loc["y_com_L", "verdict"] == vd.AGREES
+    found = attribution(pd.concat([coupled, kinematic], ignore_index=True)).set_index("observable")
+    assert found.loc["y_com_L", "finding"] == FINDINGS[(vd.AGREES, vd.DEVIATES)]
+    assert set(found.index) == {"y_com_L", "y_com_S", "f_L(y) at t=300", "f_S(y) at t=300"}
+    # swapped: the coupled model misses where the DEM's own flow gives the right segregation
+    swapped = pd.concat([coupled.assign(model=KINEMATIC), kinematic.assign(model=COUPLED)], ignore_index=True)
+    assert attribution(swapped).set_index("observable").loc["y_com_L", "finding"].startswith("the rheology or the coupling")
+    assert attribution(coupled).empty

@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -206,11 +207,25 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     # verdicts: both seeds in the DEM mean, every observable judged against a measured budget
     assert dem_ts["n_seeds"].eq(2).all()
     table = pd.read_csv(res / "verdicts.csv")
-    verdicts = table[table["kind"] == "verdict"]
-    assert set(table["kind"]) == {"verdict"}          # no set-up study ran: no set-up rows
+    # no set-up study ran: the only set-up rows are the slip limit's, on the flow
+    setup = table[table["kind"] == "set-up"]
+    assert set(setup["setup_term"]) == {"base_slip_limit"} and set(setup["observable"]) == {"v_avg", "h"}
+    verdicts = table[(table["kind"] == "verdict") & (table["model"] == "coupled")]
     assert set(verdicts["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h",
                                            "f_L(y) at t=4", "f_S(y) at t=4"}     # the last profiles too
-    assert set(verdicts["verdict"]) <= {"agrees", "deviates", "inconclusive"}
+    limited = set(verdicts.loc[verdicts["verdict"] == "set-up limited", "observable"])
+    assert limited == ({"v_avg", "h"} if verdicts["base_slip_excess"].iloc[0] > 0.03 else set())
+    assert set(verdicts["verdict"]) <= {"agrees", "deviates", "inconclusive", "set-up limited"}
+    # the segregation judged on the DEM's own flow too: its y_com and f_i, not its (the DEM's) flow
+    kinematic_rows = table[table["model"] == "segregation given the DEM flow"]
+    assert set(kinematic_rows["observable"]) == {"y_com_L", "y_com_S", "f_L(y) at t=4", "f_S(y) at t=4"}
+    assert (kinematic_rows["u_D"] > 0).all() and (kinematic_rows["u_input"] > 0).all()
+    kinematic_ts = pd.read_csv(res / "tiny-dem.small/kinematic/timeseries.csv")
+    flow = pd.read_csv(res / "tiny-dem.small/dem/flow.csv").groupby("t")["h"].first()
+    # its layer is the DEM's: h(t) interpolated in time between the DEM frames
+    np.testing.assert_allclose(kinematic_ts["h"], np.interp(kinematic_ts["t"], flow.index, flow.to_numpy()),
+                               rtol=1e-9)
+    assert (res / "tiny-dem.small/compare/kinematic_ycom.png").stat().st_size > 10_000
     # the validation comparison: each part of u_val measured, nothing else in it, the power beside it
     assert (verdicts["u_D"] > 0).all() and (verdicts["u_input"] > 0).all() and (verdicts["u_num"] > 0).all()
     assert ((verdicts["u_val"] ** 2 - verdicts["u_D"] ** 2 - verdicts["u_input"] ** 2 - verdicts["u_num"] ** 2).abs()
@@ -310,7 +325,7 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     table = pd.read_csv(res / "verdicts.csv")
     # the set-up effects are rows of their own, never in u_val; measured on this case, so they apply here
     setup = table[table["kind"] == "set-up"].set_index(["setup_term", "observable"])
-    assert {"small_scale_box", "small_scale_depth", "small_scale_start_shear", "base_slip"} == \
+    assert {"small_scale_box", "small_scale_depth", "small_scale_start_shear", "base_slip", "base_slip_limit"} == \
         set(setup.index.get_level_values(0))
     box = terms[terms["term"] == "box"].set_index("observable")
     assert setup.loc[("small_scale_box", "y_com_L"), "setup_effect"] == pytest.approx(box.loc["y_com_L", "effect"],
@@ -324,19 +339,21 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         assert setup.loc[("small_scale_box", "v_avg"), "setup_effect"] == pytest.approx(
             box.loc["v_avg", "effect"] * level, rel=0.05)
     verdicts = table[table["kind"] == "verdict"].set_index("observable")
-    assert (verdicts["verdict"] != "set-up limited").all()
-    # the no-slip check's base term: carried where this case's DEM slips beyond the threshold, else 0
+    # the slip limit: the flow (v_avg, h) set-up limited where this run's base slips beyond 0.03 of
+    # its surface velocity, the segregation judged whatever the base does
+    excess = float(verdicts["base_slip_excess"].iloc[0])
+    assert np.isfinite(excess)
+    for obs in ("v_avg", "h"):
+        assert setup.loc[("base_slip_limit", obs), "verdict"] == ("over the limit" if excess > 0.03 else "within the limit")
+        assert (verdicts.loc[obs, "verdict"] == "set-up limited") == (excess > 0.03)
+    assert (verdicts.drop(index=["v_avg", "h"])["verdict"] != "set-up limited").all()
+    # the no-slip check's base term: on the case it was measured on, this one
     base = pd.read_csv(res / "accuracy/base_roughness/base_term.csv").set_index("observable")
     least, most = (rough.loc[rough["slip_excess"].idxmin(), "label"], rough.loc[rough["slip_excess"].idxmax(), "label"])
     assert float(base["slip_excess"].iloc[0]) == pytest.approx(rough["slip_excess"].max(), rel=1e-5)
     assert set(base["term"]) == {"slip"} and set(base["variant"]) == {least} and set(base["baseline"]) == {most}
-    excess = float(verdicts["base_slip_excess"].iloc[0])
-    if excess > 0.05:
-        scale = min(1.0, excess / float(base["slip_excess"].iloc[0]))
-        assert setup.loc[("base_slip", "y_com_L"), "setup_effect"] == pytest.approx(
-            scale * base.loc["y_com_L", "effect"], rel=1e-4)
-    else:
-        assert setup.loc[("base_slip", "y_com_L"), "setup_applies"].startswith("free of it")
+    assert setup.loc[("base_slip", "y_com_L"), "setup_applies"] == "measured on this case"
+    assert setup.loc[("base_slip", "y_com_L"), "setup_effect"] == pytest.approx(base.loc["y_com_L", "effect"], rel=1e-4)
 
 
 def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):

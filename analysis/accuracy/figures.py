@@ -119,8 +119,8 @@ def small_scale_figure(species: Sequence[str], diameters: Sequence[float],
 
 
 def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
-    """Slip at the base (left: DEM first-bin velocity over v_avg, symbols; the no-slip model at
-    that bin, line) and v_avg(t) (right: DEM symbols, model line), one colour per base.
+    """Slip at the base (left: DEM first-bin velocity over its surface velocity, symbols; the
+    no-slip model's at that bin over its own, line) and v_avg(t) (right: DEM symbols, model line), one colour per base.
 
     ``runs`` maps a label to ``((dem_ts, dem_prof), (model_ts, model_prof))``; times up to ``t_max``.
     """
@@ -133,7 +133,7 @@ def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
         ax_s.plot(slip["t"], slip["model_fraction"], "-", color=c, label=f"model (no slip), {label}")
         ax_v.plot(dem_ts["t"], dem_ts["v_avg"], "o", color=c, ms=3, label=f"DEM, {label}")
         ax_v.plot(at["t"], at["v_avg"], "-", color=c, label=f"model, {label}")
-    ax_s.set(xlabel=LABEL_T, ylabel=r"$v(y_1)/v_{avg}$ (first bin above the base)")
+    ax_s.set(xlabel=LABEL_T, ylabel=r"$v(y_1)/v_{surface}$ (first bin above the base)")
     ax_v.set(xlabel=LABEL_T, ylabel=LABEL_V)
     ax_s.legend(fontsize=6)
     ax_v.legend(fontsize=6)

@@ -216,9 +216,9 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
     -------
     DataFrame
         ``label, base_d, base_layers, t_compared``; ``slip_fraction_mean``/``_max`` (the DEM
-        velocity of the first bin above the base over its ``v_avg``, over the profile times
+        velocity of the first bin above the base over its surface velocity, over the profile times
         after t = 0, :func:`analysis.accuracy.terms.base_slip`), ``model_fraction_mean`` (the no-slip
-        model at that bin: what shear alone gives there), ``slip_excess`` (the largest excess of
+        model's at that bin over its own surface velocity: what shear alone gives there), ``slip_excess`` (the largest excess of
         the DEM's fraction over the model's, :func:`analysis.accuracy.terms.slip_excess`, as the
         verdicts take it);
         the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
@@ -291,7 +291,7 @@ def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t
     out = small_scale_terms_of(differences, [("slip", least["label"], most["label"])], t_min, known=BASE_TERMS)
     out["slip_excess"] = float(most["slip_excess"])
     out["note"] = ["; ".join(filter(None, [n, f"slip excess {most['slip_excess']:.3f} -> "
-                                              f"{least['slip_excess']:.3f} of v_avg"])) for n in out["note"]]
+                                              f"{least['slip_excess']:.3f} of the surface velocity"])) for n in out["note"]]
     return out
 
 

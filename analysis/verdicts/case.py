@@ -14,10 +14,13 @@ from analysis.compare import rms
 
 from . import rules
 from .report import band_figure
-from .setup import SETUP_COLUMNS, setup_effects
+from .kinematic import is_segregation_observable
+from .rules import COUPLED, KINEMATIC, RESTARTED
+from .setup import SETUP_COLUMNS, setup_effects, slip_limit_effects
 
 #: every column of a case's verdict table, verdict rows and set-up rows alike
-TABLE_COLUMNS = (*rules.VERDICT_COLUMNS, *SETUP_COLUMNS, "base_slip_fraction", "base_slip_excess")
+TABLE_COLUMNS = ("case", "model", *rules.VERDICT_COLUMNS[1:], *SETUP_COLUMNS, "base_slip_fraction",
+                 "base_slip_excess")
 
 
 @dataclasses.dataclass
@@ -52,7 +55,7 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
                scale_terms: pd.DataFrame | None = None, scale_case: str | None = None,
                base_terms: pd.DataFrame | None = None, base_case: str | None = None,
                alpha: float | None = None, power_: float | None = None,
-               slip_threshold: float | None = None, figure: bool = True) -> CaseVerdicts:
+               slip_limit: float | None = None, figure: bool = True, model: str = COUPLED) -> CaseVerdicts:
     """Verdicts of one DEM case per observable and on its last profiles, and its set-up rows.
 
     Parameters
@@ -79,16 +82,22 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     base_terms, base_case
         The no-slip check's base table (:func:`analysis.accuracy.study.base_roughness_term_of`)
         and its case.
-    alpha, power_, slip_threshold : float, optional
-        Config ``verdicts.significance``, ``verdicts.power`` and ``verdicts.base_slip_threshold``
+    alpha, power_, slip_limit : float, optional
+        Config ``verdicts.significance``, ``verdicts.power`` and ``verdicts.slip_limit``
         (default: the config schema's).
     figure : bool
         Draw the band figure (False: ``figure`` None, e.g. for the mutation reruns).
+    model : str
+        The ``model`` column (:data:`analysis.verdicts.rules.COUPLED`: every observable and the
+        set-up rows); :data:`~analysis.verdicts.rules.RESTARTED`, the coupled model restarted from
+        the DEM's state: every observable, no set-up rows (the coupled model's stand for it);
+        :data:`~analysis.verdicts.rules.KINEMATIC`, the transport driven by the DEM's own flow: its
+        segregation observables only (its flow is the DEM's), no set-up rows.
     """
     alpha = rules.significance() if alpha is None else alpha
     power_ = rules.power() if power_ is None else power_
-    if slip_threshold is None:
-        slip_threshold = float(rules.verdicts_default("base_slip_threshold"))
+    if slip_limit is None:
+        slip_limit = float(rules.verdicts_default("slip_limit"))
     if dem_seed_ts is None or dem_seed_prof is None:
         if "n_seeds" in dem_ts and dem_ts["n_seeds"].max() > 1:
             raise ValueError(f"{case}: the DEM ran {int(dem_ts['n_seeds'].max())} seeds: the verdicts need each "
@@ -97,13 +106,21 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     at_dem, prof_at = model_at_dem_ts, model_at_dem_prof
     dem_mean = dem_ts.set_index(dem_ts["t"].round(9)).loc[at_dem["t"].round(9)].reset_index(drop=True)
     observables = rules.compared_observables(at_dem, dem_mean)
-    # the model's no-slip base against the DEM's: whether the base effect applies, and how much
+    kinematic = model == KINEMATIC
+    if kinematic:
+        observables = [obs for obs in observables if is_segregation_observable(obs)]
+    # the model's no-slip base against the DEM's (the slip limit), its seed noise from each seed's
     slip = base_slip(dem_prof, dem_ts, prof_at)
     excess = slip_excess(slip)
+    per_seed = [slip_excess(base_slip(p, t, prof_at)) for p, t in zip(dem_seed_prof, dem_seed_ts)]
+    excess_noise = (float(np.std(per_seed, ddof=1) / np.sqrt(len(per_seed)))
+                    if len(per_seed) > 1 and np.all(np.isfinite(per_seed)) else float("nan"))
     level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
     effects = setup_effects(case, observables, level, scale_terms=scale_terms, scale_case=scale_case,
-                            base_terms=base_terms, base_case=base_case, slip_excess=excess,
-                            slip_threshold=slip_threshold, alpha=alpha)
+                            base_terms=base_terms, base_case=base_case, alpha=alpha)
+    effects += slip_limit_effects(observables, excess, excess_noise, len(dem_seed_ts), slip_limit)
+    if model != COUPLED:
+        effects = []
     series = rules.case_verdicts(case, at_dem, dem_seed_ts, _at_times(band, at_dem["t"]),
                                  _at_times(numerical, at_dem["t"]), effects, observables, alpha=alpha, power_=power_)
     # the concentration profiles at the last profile time (the steady profiles of a long run)
@@ -114,6 +131,7 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
         verdicts["note"] = _with_note(verdicts["note"], f"calibration band: {band_note}")
     setup_rows = pd.DataFrame([e.as_row(case) for e in effects])
     table = pd.concat([verdicts, setup_rows], ignore_index=True).reindex(columns=list(TABLE_COLUMNS))
+    table["model"] = model
     table["n_seeds"] = len(dem_seed_ts)
     table["base_slip_fraction"] = float(np.nanmax(slip["slip_fraction"])) if len(slip) else float("nan")
     table["base_slip_excess"] = excess

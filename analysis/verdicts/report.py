@@ -18,7 +18,8 @@ import numpy as np
 import pandas as pd
 
 from analysis import figures as fg
-from .rules import AGREES, DEVIATES, INCONCLUSIVE, SETUP_LIMITED, VERDICT_ROW, power, significance
+from .kinematic import attribution
+from .rules import AGREES, COUPLED, DEVIATES, INCONCLUSIVE, KINEMATIC, SETUP_LIMITED, VERDICT_ROW, power, significance
 
 COLOURS = {AGREES: "#c8e6c9", DEVIATES: "#ffcdd2", INCONCLUSIVE: "#fff3c4", SETUP_LIMITED: "#e1d5f0"}
 
@@ -125,6 +126,25 @@ def rule_text(alpha: float, power_: float) -> str:
         "level); else <b>agrees within &plusmn;X</b>.</p>")
 
 
+def _label(row) -> str:
+    """A verdict's observable, with the model it judges where that is not the coupled one."""
+    model = getattr(row, "model", COUPLED)
+    return row.observable if not isinstance(model, str) or model == COUPLED else f"{row.observable} ({model})"
+
+
+def _attribution_section(table: pd.DataFrame) -> str:
+    found = attribution(table)
+    if not len(found):
+        return ""
+    rows = "".join("<tr>" + "".join(f"<td>{html.escape(str(v))}</td>" for v in r) + "</tr>"
+                   for r in found.itertuples(index=False))
+    return ("<h2>Which part is at fault</h2><p>The segregation judged twice: the coupled model, and the same "
+            f"transport driven by the DEM's own flow ({KINEMATIC}: its measured v, phi and h). Their pair of "
+            "verdicts on each segregation observable says where a miss comes from.</p><table id='attribution'><tr>"
+            + "".join(f"<th>{h}</th>" for h in ("case", "observable", "coupled", KINEMATIC, "finding")) + "</tr>"
+            + rows + "</table>")
+
+
 def _mutation_section(mutations: pd.DataFrame | None) -> str:
     if mutations is None or not len(mutations):
         return "<h2>Injected model errors</h2><p>No case with several seeds: no mutation table.</p>"
@@ -162,7 +182,7 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
         worst = worst_verdict(list(block["verdict"]))
         cells = " ".join(
             f'<span style="background:{COLOURS.get(r.verdict, "white")};padding:1px 4px;border-radius:3px" '
-            f'title="{html.escape(str(r.note))}">{html.escape(r.observable)}: {r.verdict}'
+            f'title="{html.escape(str(r.note))}">{html.escape(_label(r))}: {r.verdict}'
             + ("" if not np.isfinite(r.u_val) else f" (E {r.E:.2g}, t {r.t:.2g}, X {r.detectable:.2g})")
             + "</span>" for r in block.itertuples())
         anchor = "case-" + "".join(ch if ch.isalnum() else "-" for ch in case)
@@ -170,7 +190,7 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
         slip = ""
         if "base_slip_fraction" in block and np.isfinite(block["base_slip_fraction"].iloc[0]):
             slip = (f'{100 * block["base_slip_fraction"].iloc[0]:.0f} % '
-                    f'(+{100 * block["base_slip_excess"].iloc[0]:.0f} % over no slip)')
+                    f'({100 * block["base_slip_excess"].iloc[0]:+.1f} % beyond the no-slip model)')
         rows.append(f'<tr style="background:{COLOURS.get(worst, "white")}"><td><a href="#{anchor}">'
                     f"{html.escape(case)}</a></td><td>{seeds}</td><td><b>{worst}</b></td><td>{cells}</td>"
                     f"<td>{slip}</td></tr>")
@@ -195,13 +215,14 @@ def verdict_html(table: pd.DataFrame, figures: Mapping[str, Sequence[str | Path]
             f"<h2>{html.escape(title)}</h2>" + rule_text(alpha, power_)
             + "<p>Hover a cell for its note (the interval, the detectable error as a share of the signal).</p>"
             "<table id='verdicts'><tr><th>case</th><th>DEM seeds</th><th>verdict</th><th>observables</th>"
-            "<th>base slip: DEM v next to the base / v_avg (max over t)</th></tr>"
+            "<th>base slip: DEM v next to the base / surface velocity (max over t)</th></tr>"
             + "".join(rows) + "</table>"
             + "<h2>Set-up effects</h2><p>What freeing the DEM of a set-up difference changes in model minus DEM "
               "(measured with the model matched to every run); resolved: above its noise at the level with at "
               f"least 3 seeds a side.</p><table id='setup'><tr>"
             + "".join(f"<th>{h}</th>" for h in ("case", "term", "observable", "effect", "noise", "seeds", "status",
                                                  "applies", "note")) + "</tr>" + setup_rows + "</table>"
+            + _attribution_section(verdicts)
             + _mutation_section(mutations)
             + "<h2>Figures</h2>" + "".join(sections)
             + "<h2>Every column</h2><table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in columns) + "</tr>"

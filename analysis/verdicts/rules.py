@@ -44,6 +44,10 @@ from . import statistic
 from .setup import SetupEffect, limiting
 
 AGREES, DEVIATES, INCONCLUSIVE, SETUP_LIMITED = "agrees", "deviates", "inconclusive", "set-up limited"
+#: the ``model`` column of a verdict row: the coupled model from the scene's start, the same
+#: restarted from the DEM's state (``dem.restart_model_at``), or the species transport driven by
+#: the DEM's own flow (:mod:`analysis.verdicts.kinematic`)
+COUPLED, RESTARTED, KINEMATIC = "coupled", "restarted from the DEM state", "segregation given the DEM flow"
 #: the row kinds of a verdict table: a verdict on an observable, or a set-up effect beside it
 VERDICT_ROW, SETUP_ROW = "verdict", "set-up"
 #: the only terms of u_val (one-sigma, in the observable's units): DEM seeds, calibration, numerics
@@ -57,7 +61,7 @@ CONFIG_SCHEMA = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "
 @functools.lru_cache(maxsize=None)
 def verdicts_default(key: str) -> Any:
     """Default of the config's ``verdicts.<key>`` (``significance``, ``power``,
-    ``base_slip_threshold``), read from the config schema, its one owner."""
+    ``slip_limit``), read from the config schema, its one owner."""
     return read_yaml(CONFIG_SCHEMA)["properties"]["verdicts"]["properties"][key]["default"]
 
 
@@ -168,7 +172,8 @@ def judge(observable: str, summaries: Sequence[float], signal: float, *, u_input
     low, high = c.interval
     if setup:
         verdict = SETUP_LIMITED
-        effects = ", ".join(f"{s.term} {s.effect:+.3g} +- {s.noise:.2g}" for s in setup)
+        # a study's effect in the observable's units; the slip limit's finding says itself
+        effects = ", ".join(s.applies if s.status else f"{s.term} {s.effect:+.3g} +- {s.noise:.2g}" for s in setup)
         notes.insert(0, f"resolved set-up effect on model minus DEM: {effects}; by the statistic alone "
                         + (f"deviates (t {c.t:.2f})" if c.significant else f"within +-{c.detectable:.3g}"))
     elif c.significant:

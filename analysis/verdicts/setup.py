@@ -11,9 +11,13 @@ relative values times the case's RMS DEM level), its own seed noise and whether 
 An effect measured on one case applies to that case (its DEM, the small variant, cannot be
 freed of it); it is carried to another only once a second scene agrees with it within noise
 (:func:`carry`). A resolved effect that applies makes its observable's verdict ``set-up
-limited`` (:mod:`analysis.verdicts.rules`). The base effect applies where the case's DEM slips
-beyond ``verdicts.base_slip_threshold``, scaled by that slip excess over the check's (at most 1);
-a case below it is free of it.
+limited`` (:mod:`analysis.verdicts.rules`).
+
+The slip limit (:func:`slip_limit_effects`): every case's own DEM is checked for slip at its
+base (:func:`analysis.accuracy.terms.slip_excess`: the first bin's velocity over the surface
+velocity, beyond the no-slip model's). Above ``verdicts.slip_limit`` the flow observables
+(:data:`SLIP_OBSERVABLES`) get the set-up finding ``base_slip_limit`` instead of a verdict; the
+segregation observables are judged as before.
 """
 
 from __future__ import annotations
@@ -33,6 +37,10 @@ from analysis.accuracy.terms import BASE_TERMS, SMALL_SCALE_TERMS
 MIN_SEEDS = 3
 MEASURED, CARRIED, NOT_CARRIED, FREE, NOT_MEASURED = ("measured on this case", "carried", "not carried",
                                                       "free of it", "not measured")
+#: the slip limit's term, and the observables a slipping base changes: the flow's speed and depth
+SLIP_TERM = "base_slip_limit"
+SLIP_OBSERVABLES = ("v_avg", "h")
+OVER_LIMIT, WITHIN_LIMIT = "over the limit", "within the limit"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,6 +55,7 @@ class SetupEffect:
     resolved: bool
     applies: str           # MEASURED, CARRIED, NOT_CARRIED, FREE or NOT_MEASURED (with a reason)
     note: str = ""
+    status: str = ""       # the row's verdict column where not resolved/not resolved (the slip limit's)
 
     @property
     def limits(self) -> bool:
@@ -55,7 +64,9 @@ class SetupEffect:
 
     def as_row(self, case: str) -> dict:
         """A ``set-up`` row of ``verdicts.csv`` (:data:`SETUP_COLUMNS` beside the verdict columns)."""
-        if self.applies.startswith(NOT_CARRIED):
+        if self.status:
+            status = self.status
+        elif self.applies.startswith(NOT_CARRIED):
             status = NOT_CARRIED
         elif not math.isfinite(self.effect):
             status = NOT_MEASURED
@@ -121,7 +132,6 @@ def _study_rows(table: pd.DataFrame, term: str, obs: str, level: float) -> tuple
 def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str, float], *,
                   scale_terms: pd.DataFrame | None = None, scale_case: str | None = None,
                   base_terms: pd.DataFrame | None = None, base_case: str | None = None,
-                  slip_excess: float = float("nan"), slip_threshold: float = 0.05,
                   alpha: float = 0.05) -> list[SetupEffect]:
     """The set-up effects of one case, every term and observable (module doc).
 
@@ -137,8 +147,6 @@ def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str,
     base_terms, base_case
         The no-slip check's base table (:func:`analysis.accuracy.study.base_roughness_term_of`)
         and the case it was measured on.
-    slip_excess, slip_threshold
-        This case's slip excess over the no-slip model and ``verdicts.base_slip_threshold``.
     alpha
         The level (resolution and agreement between scenes at ``z_{1 - alpha/2}``).
     """
@@ -151,22 +159,36 @@ def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str,
             name = f"{family}_{term}"
             for obs in observables:
                 effect, noise, seeds, note = _study_rows(table, term, obs, dem_level.get(obs, float("nan")))
-                scale = 1.0
-                if family == "base":
-                    if not slip_excess > slip_threshold:
-                        out.append(SetupEffect(name, obs, effect, noise, seeds, is_resolved(effect, noise, seeds, alpha),
-                                               f"{FREE}: slip excess {slip_excess:.3f} of v_avg <= {slip_threshold:g}",
-                                               note))
-                        continue
-                    # in proportion to the slip (a stated assumption), at most the check's own
-                    scale = min(1.0, slip_excess / float(table["slip_excess"].iloc[0]))
-                effect, noise = effect * scale, noise * scale
                 effect, noise, how = carry({measured_on: (effect, noise)} if measured_on else {}, case, alpha)
-                if family == "base" and scale < 1:
-                    note = "; ".join(filter(None, [note, f"x {scale:.2f} (slip excess {slip_excess:.3f})"]))
                 out.append(SetupEffect(name, obs, effect, noise, seeds, is_resolved(effect, noise, seeds, alpha),
                                        how, note))
     return out
+
+
+def slip_limit_effects(observables: Sequence[str], slip: float, slip_noise: float, seeds: int,
+                       slip_limit: float) -> list[SetupEffect]:
+    """The slip limit's rows: one per flow observable (:data:`SLIP_OBSERVABLES`) of the case.
+
+    Parameters
+    ----------
+    observables
+        The case's time-series observables.
+    slip, slip_noise
+        The case's slip excess (:func:`analysis.accuracy.terms.slip_excess` of its seed mean, a
+        fraction of the surface velocity) and its seed standard error (NaN with one seed).
+    seeds
+        The DEM seeds it was measured on.
+    slip_limit
+        ``verdicts.slip_limit``: above it the flow observables are set-up limited (the row is
+        resolved and applies), whatever the statistic says; a NaN slip (not measured) limits nothing.
+    """
+    over = bool(slip > slip_limit)
+    how = (f"{MEASURED}: its DEM's base slips {slip:.3f} of the surface velocity > {slip_limit:g}" if over else
+           f"{FREE}: slip {slip:.3f} <= {slip_limit:g}" if math.isfinite(slip) else f"{NOT_MEASURED}: no slip measured")
+    note = "setup_effect: the slip excess, a fraction of the surface velocity (not the observable's units)"
+    return [SetupEffect(SLIP_TERM, obs, slip, slip_noise, seeds, over, how, note,
+                        status=OVER_LIMIT if over else WITHIN_LIMIT if math.isfinite(slip) else NOT_MEASURED)
+            for obs in observables if obs in SLIP_OBSERVABLES]
 
 
 def limiting(effects: Sequence[SetupEffect], observable: str) -> tuple[SetupEffect, ...]:

@@ -516,6 +516,38 @@ def dem_targets():
     )
 
 
+#: the cases whose segregation is also judged on the DEM's flow: every case with a verdict
+KINEMATIC_CASES = VERDICT_CASES if config["verdicts"]["kinematic"] else []
+#: the cases whose model restarted from the DEM's state is judged too (dem.restart_model_at)
+RESTART_VERDICT_CASES = [c for c in VERDICT_CASES if c in RESTART_CASES]
+
+
+def _model_tables(case, folder, prefix):
+    """A judged model's tables (solution, calibration band, numerical error) under ``folder``."""
+    files = {
+        "timeseries": "timeseries.csv",
+        "profiles": "profiles.csv",
+        "band": "band.csv",
+        "band_profiles": "band_profiles.csv",
+        "band_facts": "band.json",
+        "numerical": "numerical.csv",
+        "numerical_profiles": "numerical_profiles.csv",
+    }
+    return {f"{prefix}_{k}": f"results/{case}/{folder}/{v}" for k, v in files.items()}
+
+
+def judged_model_inputs(wildcards):
+    """The other models a case's verdicts judge beside the coupled one: the transport given the
+    DEM's flow (kinematic.smk) and the model restarted from the DEM's state, where they run.
+    """
+    case, inputs = wildcards.case, {}
+    if case in KINEMATIC_CASES:
+        inputs.update(_model_tables(case, "kinematic", "kinematic"))
+    if case in RESTART_VERDICT_CASES:
+        inputs.update(_model_tables(case, "model_restart", "restart"))
+    return inputs
+
+
 def one_seed_targets():
     """The comparison figures of the one-seed DEM cases (no verdict: target one_seed)."""
     return expand("results/{case}/compare/ycom.png", case=ONE_SEED_CASES) + [

@@ -87,6 +87,7 @@ rule summary:
 
 rule one_seed:
     """Target: the comparison figures of the DEM cases with one seed at this variant. They are
-    not in the default run: one seed has no DEM uncertainty, so they get no verdict row."""
+    not in the default run: one seed has no DEM uncertainty, so they get no verdict row.
+    """
     input:
         one_seed_targets(),

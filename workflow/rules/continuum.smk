@@ -158,30 +158,46 @@ rule model_matched:
         "../scripts/run_continuum.py"
 
 
-rule model_restart:
+rule restart_scene:
+    """The matched model's scene restarted from the DEM's seed-mean state at dem.restart_model_at."""
     input:
         scene=model_scene,
         dem_timeseries="results/{case}/dem/timeseries.csv",
         dem_profiles="results/{case}/dem/profiles.csv",
     output:
-        timeseries="results/{case}/model_restart/timeseries.csv",
-        profiles="results/{case}/model_restart/profiles.csv",
-        run="results/{case}/model_restart/run.json",
+        scene="results/{case}/model_restart/scene.yaml",
         init="results/{case}/model_restart/initial_state.csv",
     log:
-        "logs/{case}/continuum_restart.log",
+        "logs/{case}/restart_scene.log",
     benchmark:
-        "results/benchmarks/{case}/continuum_restart.tsv"
+        "results/benchmarks/{case}/restart_scene.tsv"
+    wildcard_constraints:
+        case=case_pattern(RESTART_CASES),
     conda:
         "../envs/segbench.yaml"
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=20,
+        runtime=2,
     params:
         restart_time=lambda wc: CASES[wc.case]["restart"],
     script:
-        "../scripts/run_continuum.py"
+        "../scripts/restart_scene.py"
+
+
+use rule model_matched as model_restart with:
+    input:
+        scene="results/{case}/model_restart/scene.yaml",
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+    output:
+        timeseries="results/{case}/model_restart/timeseries.csv",
+        profiles="results/{case}/model_restart/profiles.csv",
+        run="results/{case}/model_restart/run.json",
+    log:
+        "logs/{case}/continuum_restart.log",
+    benchmark:
+        "results/benchmarks/{case}/continuum_restart.tsv"
+    wildcard_constraints:
+        case=case_pattern(RESTART_CASES),
 
 
 rule alpha_map:

@@ -24,7 +24,7 @@ SETUP_CASES = {
 VERDICT_PARAMS = {
     "significance": config["verdicts"]["significance"],
     "power": config["verdicts"]["power"],
-    "slip_threshold": config["verdicts"]["base_slip_threshold"],
+    "slip_limit": config["verdicts"]["slip_limit"],
     **SETUP_CASES,
 }
 
@@ -83,6 +83,8 @@ rule model_numerical_error:
 rule verdicts_case:
     input:
         unpack(systematic_inputs),
+        # the transport driven by the DEM's own flow, the model restarted from the DEM's state
+        unpack(judged_model_inputs),
         scene=model_scene,
         model_timeseries="results/{case}/model/timeseries.csv",
         model_at_dem_timeseries="results/{case}/compare/model_at_dem_timeseries.csv",
@@ -99,6 +101,16 @@ rule verdicts_case:
         table="results/{case}/compare/verdicts.csv",
         slip="results/{case}/compare/base_slip.csv",
         figure="results/{case}/compare/verdict_bands.png",
+        models_figure=report(
+            "results/{case}/compare/kinematic_ycom.png",
+            caption="../report/kinematic_ycom.rst",
+            category="1. Verdicts",
+            subcategory="{case}",
+            labels={
+                "case": "{case}",
+                "figure": "y_com: coupled and given the DEM flow",
+            },
+        ),
     log:
         "logs/{case}/verdicts.log",
     benchmark:
@@ -180,6 +192,9 @@ rule verdicts:
     input:
         tables=expand("results/{case}/compare/verdicts.csv", case=VERDICT_CASES),
         figures=expand("results/{case}/compare/verdict_bands.png", case=VERDICT_CASES),
+        kinematic_figures=expand(
+            "results/{case}/compare/kinematic_ycom.png", case=VERDICT_CASES
+        ),
         mutations="results/mutations.csv",
     output:
         table=report(
@@ -207,3 +222,38 @@ rule verdicts:
         power=config["verdicts"]["power"],
     script:
         "../scripts/verdicts.py"
+
+
+use rule model_band as restart_band with:
+    input:
+        scene="results/{case}/model_restart/scene.yaml",
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+        parameter_set=parameter_set_of_model,
+        dem_profiles="results/{case}/dem/profiles.csv",
+    output:
+        band="results/{case}/model_restart/band.csv",
+        profiles="results/{case}/model_restart/band_profiles.csv",
+        facts="results/{case}/model_restart/band.json",
+    log:
+        "logs/{case}/restart_band.log",
+    benchmark:
+        "results/benchmarks/{case}/restart_band.tsv"
+    wildcard_constraints:
+        case=case_pattern(RESTART_VERDICT_CASES),
+
+
+use rule model_numerical_error as restart_numerical_error with:
+    input:
+        scene="results/{case}/model_restart/scene.yaml",
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+        dem_profiles="results/{case}/dem/profiles.csv",
+    output:
+        series="results/{case}/model_restart/numerical.csv",
+        profiles="results/{case}/model_restart/numerical_profiles.csv",
+        facts="results/{case}/model_restart/numerical.json",
+    log:
+        "logs/{case}/restart_numerical_error.log",
+    benchmark:
+        "results/benchmarks/{case}/restart_numerical_error.tsv"
+    wildcard_constraints:
+        case=case_pattern(RESTART_VERDICT_CASES),

@@ -144,9 +144,13 @@ properties:
         items: {type: string}
         default: []
         description: "scenes (figure ids) whose verdicts show the DEM scale study's set-up rows (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/small_scale.csv); empty: every DEM case. An effect applies (set-up limited) only to the case it was measured on until a second scene agrees with it"
-      base_slip_threshold:
+      kinematic:
+        type: boolean
+        default: true
+        description: "also judge the segregation on the DEM's own flow: the same species transport driven by the DEM seed mean's v(y, t), phi(y, t) and h(t) (results/<case>/dem/flow.csv; model.velocity: given), its y_com and f_i rows (model 'segregation given the DEM flow') beside the coupled model's and what the pair says (workflow/rules/kinematic.smk)"
+      slip_limit:
         type: number
         minimum: 0
-        default: 0.05
-        description: "DEM velocity next to the base, in excess of the no-slip model's, as a fraction of v_avg above which a case's DEM is not free of the base set-up effect (results/accuracy/base_roughness/base_term.csv: what the least-slipping rougher base changes in the model-minus-DEM difference)"
+        default: 0.03
+        description: "largest slip of a case's DEM at its base for which its flow (v_avg, h) gets a verdict: the DEM velocity of the first bin above the base over its surface velocity, beyond the no-slip model's, the largest over the profile times; above it those rows are set-up limited (a base_slip_limit finding) and the segregation is judged alone"
 required: [scenes_dir, variant]

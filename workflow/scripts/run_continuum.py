@@ -1,4 +1,5 @@
-"""Run the continuum model of a DEM case: matched to its DEM layer, restarted from DEM, or with a model option."""
+"""Run the continuum model of a DEM case: matched to its DEM layer (its scene may restart from the
+DEM's state or be driven by the DEM's flow), or with a model option."""
 
 import sys
 
@@ -6,7 +7,7 @@ import pandas as pd
 
 from continuum import run, write_outputs
 from scene import load_scene
-from analysis.compare import matched_h_min, restart_state
+from analysis.compare import matched_h_min
 
 sys.stderr = open(snakemake.log[0], "w")
 
@@ -19,15 +20,8 @@ if "dem_timeseries" in snakemake.input.keys():
     # same material as the DEM layer: its flowing solid volume per base area over phi_max
     dem_ts = pd.read_csv(snakemake.input.dem_timeseries)
     h_min = matched_h_min(dem_ts, sc.params["phi_max"])
-if "dem_profiles" in snakemake.input.keys():
-    state, t_near = restart_state(dem_ts, pd.read_csv(snakemake.input.dem_profiles),
-                                  float(snakemake.params.restart_time))
-    state.to_csv(snakemake.output.init, index=False)
-    # the binned DEM state holds the scene's material, not exactly its fractions in the model's
-    # measure (int f dxi): rescaled to them, and the log says so (scene.read_init_table)
-    sc = sc.with_changes(init={"table": snakemake.output.init, "time": t_near, "inventory": "renormalise"})
-    for note in sc.notes:
-        print(f"{sc.name}: {note}", file=sys.stderr)
+for note in sc.notes:
+    print(f"{sc.name}: {note}", file=sys.stderr)
 result = run(sc, h_min=h_min)
 write_outputs(result, sc, snakemake.output.run.rsplit("/", 1)[0])
 s = result.stats

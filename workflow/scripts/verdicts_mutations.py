@@ -35,7 +35,7 @@ common = dict(band=tables["band"], band_prof=tables["band_profiles"], band_note=
               numerical_prof=tables["numerical_profiles"],
               scale_terms=pd.read_csv(inp.scale) if "scale" in inp.keys() else None, scale_case=params.scale_case,
               base_terms=pd.read_csv(inp.base) if "base" in inp.keys() else None, base_case=params.base_case,
-              alpha=params.significance, power_=params.power, slip_threshold=params.slip_threshold, figure=False)
+              alpha=params.significance, power_=params.power, slip_limit=params.slip_limit, figure=False)
 
 
 def verdicts_of(values):
