@@ -59,6 +59,18 @@ def test_default_run_leaves_one_seed_cases_to_their_target():
     assert "rule verdicts_case:" not in one_seed and "rule verdicts:" in default
 
 
+def test_verify_config_gives_the_set_up_studies_three_seeds_a_side():
+    """config/verify.yaml: each changed run of the scale study and the no-slip check with the
+    reference's first three seeds, so that an effect can be resolved; the default: one."""
+    verify = snakemake("-n", "--configfile", "config/config.yaml", "config/verify.yaml").stdout
+    default = snakemake("-n").stdout
+    for case in ("tern-1.5.small-box16x16", "tern-1.5.small-depth28", "tern-1.5.small-depth28-noshear",
+                 "tern-2-lnb.small-base1x1"):
+        for seed in (1, 2, 3):
+            assert f"results/{case}/dem/seed{seed}/complete.json" in verify, (case, seed)
+            assert (f"results/{case}/dem/seed{seed}/complete.json" in default) == (seed == 1), (case, seed)
+
+
 def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():
     """Scene, bed and deck jobs take the priority of the case's longest DEM run: at priority 0 a
     0.3-s resolve_scene job waited behind every cell and chute and held tern-3-lnb's 13-min run
@@ -222,9 +234,9 @@ def test_tiny_end_to_end_through_comparison_and_report(tmp_path):
     assert (kinematic_rows["u_D"] > 0).all() and (kinematic_rows["u_input"] > 0).all()
     kinematic_ts = pd.read_csv(res / "tiny-dem.small/kinematic/timeseries.csv")
     flow = pd.read_csv(res / "tiny-dem.small/dem/flow.csv").groupby("t")["h"].first()
-    # its layer is the DEM's: h(t) interpolated in time between the DEM frames
+    # its layer is the DEM's: h(t) interpolated in time between the DEM frames (to the 8 digits written)
     np.testing.assert_allclose(kinematic_ts["h"], np.interp(kinematic_ts["t"], flow.index, flow.to_numpy()),
-                               rtol=1e-9)
+                               rtol=2e-8)
     assert (res / "tiny-dem.small/compare/kinematic_ycom.png").stat().st_size > 10_000
     # the validation comparison: each part of u_val measured, nothing else in it, the power beside it
     assert (verdicts["u_D"] > 0).all() and (verdicts["u_input"] > 0).all() and (verdicts["u_num"] > 0).all()

@@ -38,6 +38,16 @@ def _checked_derived_cases(table):
     return table
 
 
+def _study_seeds(reference_seeds, count):
+    """The seeds of a study's variant run: the reference's first ``count`` (more than it has: the
+    next integers), so that each side of a change has as many where the reference has them.
+    """
+    seeds = list(reference_seeds[:count])
+    while len(seeds) < count:
+        seeds.append(max(seeds) + 1)
+    return seeds
+
+
 def _accuracy_cases():
     """DEM cases of the DEM suite and of the DEM scale study, added to the case table.
 
@@ -94,7 +104,10 @@ def _accuracy_cases():
             )
         # the terms of the verdicts' budget: each run with the model matched to it (the
         # model carries what the change does to the physics; analysis.accuracy.study.small_scale_terms)
-        matched = dict(base, seeds=[facts["seeds"][0]], matched_model=True)
+        # each variant run with the reference's first seeds (accuracy.dem_scale.seeds; the
+        # reference's own seeds are the other side of each change)
+        variant_seeds = _study_seeds(facts["seeds"], scale["seeds"])
+        matched = dict(base, seeds=variant_seeds, matched_model=True)
         table[f"{reference}-box{box[0]:g}x{box[1]:g}"] = dict(
             matched,
             label=f"larger box ({box[0]:g} x {box[1]:g} d_s)",
@@ -145,7 +158,7 @@ def _accuracy_cases():
                 "roughness": True,
                 "reference": reference,
                 "matched_model": True,
-                "seeds": [facts["seeds"][0]],
+                "seeds": _study_seeds(facts["seeds"], rough["seeds"]),
                 "label": f"base d = {d:g} d_s, {layers:g} layer(s)",
                 "base": {"d": d, "layers": layers},
                 "changes": {

@@ -107,6 +107,7 @@ properties:
           t_end: {type: number, default: 150, description: "duration of the extra runs (compared over the times both cover)"}
           t_min: {type: number, default: 0, minimum: 0, description: "the small-scale terms compare the model-minus-DEM differences from this time on"}
           larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16], description: "[Lx, Lz] (d_s) of the larger-box run: the box term of the verdicts"}
+          seeds: {type: integer, minimum: 1, default: 1, description: "DEM seeds of each changed run (the reference's first ones; its own seeds are the other side): an effect is resolved only with 3 a side (config/verify.yaml)"}
           second_seed: {type: integer, default: 2, description: "a run of the reference with this seed, unless the reference runs it itself (its own seeds then give the seed spread)"}
           paper_depth: {type: boolean, default: true, description: "a run at the scene's paper depth (small base, start-up shear kept): the depth term of the verdicts"}
           no_start_shear: {type: boolean, default: true, description: "the paper-depth run again without start-up shear (the start-shear term, where that layer flows without it); needs paper_depth"}
@@ -118,6 +119,7 @@ properties:
         properties:
           enabled: {type: boolean, default: true, description: "false: no no-slip check (the verdicts then carry no base-slip term)"}
           scene: {type: string, default: tern-2-lnb, description: "DEM scene (case name) whose large spheres lie on the base (the largest slip); it runs on its own base (tern-2-lnb: two layers of its largest spheres)"}
+          seeds: {type: integer, minimum: 1, default: 1, description: "DEM seeds of each other-base run (the reference's first ones): an effect is resolved only with 3 a side (config/verify.yaml)"}
           t_end: {type: number, default: 150, description: "duration of the other-base runs (compared with the scene's own run over the times both cover)"}
           bases:
             type: array
