@@ -133,8 +133,9 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     table = pd.concat([verdicts, setup_rows], ignore_index=True).reindex(columns=list(TABLE_COLUMNS))
     table["model"] = model
     table["n_seeds"] = len(dem_seed_ts)
+    # the base slip is the DEM's against the coupled model's shape (the kinematic model's flow is the DEM's)
     table["base_slip_fraction"] = float(np.nanmax(slip["slip_fraction"])) if len(slip) else float("nan")
-    table["base_slip_excess"] = excess
+    table["base_slip_excess"] = excess if not kinematic else float("nan")
     fig = None
     if figure:
         fig = band_figure(species, diameters, dem_ts, model_ts, band, title=case,
