@@ -121,9 +121,13 @@ def rule_text(alpha: float, power_: float) -> str:
         f"freedom; the model error lies in E &plusmn; k u_val, k = t<sub>{1 - alpha / 2:g}</sub> "
         f"(level {alpha:g}). X: the smallest model error detected with power {power_:g} at that level. "
         "<b>deviates</b> where |t| &gt; k; <b>set-up limited</b> where a resolved set-up effect the DEM "
-        "cannot be freed of applies (the effect beside it); <b>inconclusive</b> with one seed or where X "
-        "is above half the DEM signal (y_com, f_i: their change since t = 0; v_avg, phi_avg, h: their "
-        "level); else <b>agrees within &plusmn;X</b>.</p>")
+        "cannot be freed of applies (the effect beside it), and for v_avg and h where the run's base slips "
+        "beyond the slip limit (its first bin over the surface velocity, beyond the no-slip model's); "
+        "<b>inconclusive</b> with one seed or where X is above half the DEM signal (y_com, f_i: their "
+        "change since t = 0; v_avg, phi_avg, h: their level); else <b>agrees within &plusmn;X</b>. "
+        "The segregation is judged a second time with the same transport driven by the DEM's own flow "
+        "(its measured v, phi and h): the pair of verdicts says whether the segregation closure or the "
+        "rheology and coupling miss.</p>")
 
 
 def _label(row) -> str:
