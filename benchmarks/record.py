@@ -49,6 +49,8 @@ def add_arguments(parser) -> None:
                         help="do not write the result to benchmarks/results/ (tests)")
     parser.add_argument("--record-dir", default=None, metavar="DIR",
                         help=f"write the result file here instead of benchmarks/results/ (also: ${ENV})")
+    parser.add_argument("--note", default="", metavar="TEXT",
+                        help="how the measurement was made, kept in the record (e.g. what else the machine ran)")
 
 
 def results_dir(explicit: str | os.PathLike | None = None) -> Path:
@@ -143,6 +145,7 @@ class Recorder:
         self.name = name
         self.enabled = not getattr(args, "no_record", False)
         self.folder = results_dir(getattr(args, "record_dir", None))
+        self.note = getattr(args, "note", "") or ""
         self.argv = list(sys.argv if argv is None else argv)
         self.figures: dict = {}
         self.machine: dict = {}
@@ -172,7 +175,7 @@ class Recorder:
         return {"benchmark": self.name, "date": self.started.isoformat(timespec="seconds"),
                 "command": "python3 " + shlex.join(argv), **git_commit(),
                 "machine": {**self._machine_before, **self.machine}, "figures": self.figures,
-                "printed": printed, "source": "measured"}
+                "printed": printed, "source": "measured", **({"note": self.note} if self.note else {})}
 
     @staticmethod
     def _shown(path: Path) -> str:
