@@ -12,7 +12,7 @@ import pandas as pd
 from analysis.compare import model_at_dem
 from analysis.compare import matched_h_min
 from continuum import uncertainty
-from continuum.solver import output_times, run
+from continuum.solver import run
 from scene import load_scene
 from scene.parameter_sets import read_parameter_set_file
 
@@ -28,7 +28,7 @@ cov = uncertainty.fitted_covariance(sc, fit)
 start = time.perf_counter()
 
 def tables(scene, **run_kwargs):
-    result = run(scene, t_eval=output_times(scene), **run_kwargs)
+    result = run(scene, **run_kwargs)       # its output times from its own start (a restart: the DEM time)
     timeseries = result.timeseries()
     profiles_at_dem = model_at_dem(timeseries, result.profiles(scene.profile_times()), dem_ts, dem_prof)[1]
     return {"timeseries": timeseries, "profiles": profiles_at_dem}

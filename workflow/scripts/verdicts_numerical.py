@@ -10,7 +10,7 @@ import pandas as pd
 
 from analysis.compare import matched_h_min, model_at_dem
 from analysis.verdicts.numerical import numerical_error, refined
-from continuum.solver import output_times, run
+from continuum.solver import run
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
@@ -22,7 +22,7 @@ h_min = matched_h_min(dem_ts, sc.params["phi_max"])      # the same material as 
 
 
 def tables(scene):
-    result = run(scene, t_eval=output_times(scene), h_min=h_min)
+    result = run(scene, h_min=h_min)       # its output times from its own start (a restart: the DEM time)
     timeseries = result.timeseries()
     return timeseries, model_at_dem(timeseries, result.profiles(scene.profile_times()), dem_ts, dem_prof)[1]
 
