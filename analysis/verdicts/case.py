@@ -112,15 +112,15 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     # the model's no-slip base against the DEM's (the slip limit), its seed noise from each seed's
     slip = base_slip(dem_prof, dem_ts, prof_at)
     excess = slip_excess(slip)
-    per_seed = [slip_excess(base_slip(p, t, prof_at)) for p, t in zip(dem_seed_prof, dem_seed_ts)]
-    excess_noise = (float(np.std(per_seed, ddof=1) / np.sqrt(len(per_seed)))
-                    if len(per_seed) > 1 and np.all(np.isfinite(per_seed)) else float("nan"))
-    level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
-    effects = setup_effects(case, observables, level, scale_terms=scale_terms, scale_case=scale_case,
-                            base_terms=base_terms, base_case=base_case, alpha=alpha)
-    effects += slip_limit_effects(observables, excess, excess_noise, len(dem_seed_ts), slip_limit)
-    if model != COUPLED:
-        effects = []
+    effects = []
+    if model == COUPLED:        # the set-up rows are the coupled model's; the other models' stand beside
+        per_seed = [slip_excess(base_slip(p, t, prof_at)) for p, t in zip(dem_seed_prof, dem_seed_ts)]
+        excess_noise = (float(np.std(per_seed, ddof=1) / np.sqrt(len(per_seed)))
+                        if len(per_seed) > 1 and np.all(np.isfinite(per_seed)) else float("nan"))
+        level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
+        effects = setup_effects(case, observables, level, scale_terms=scale_terms, scale_case=scale_case,
+                                base_terms=base_terms, base_case=base_case, alpha=alpha)
+        effects += slip_limit_effects(observables, excess, excess_noise, len(dem_seed_ts), slip_limit)
     series = rules.case_verdicts(case, at_dem, dem_seed_ts, _at_times(band, at_dem["t"]),
                                  _at_times(numerical, at_dem["t"]), effects, observables, alpha=alpha, power_=power_)
     # the concentration profiles at the last profile time (the steady profiles of a long run)
