@@ -233,6 +233,9 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
         raise SceneError(origin, "variant", f"unknown variant {variant!r}, use one of {VARIANTS}")
     recorded = data.pop("parameters", None)
     validate_with_defaults(data, origin)
+    base = (data.get("dem") or {}).get("base_roughness") or {}
+    if base.get("d") == "largest":     # the default: the largest species' diameter
+        base["d"] = float(max(s["d"] for s in data["species"]))
     check_physics(data, origin)
     if recorded is not None:
         if not isinstance(recorded, dict) or not isinstance(recorded.get("values"), dict):

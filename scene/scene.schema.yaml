@@ -336,8 +336,11 @@ properties:
             default: {}
             additionalProperties: false
             properties:
-              d: {type: number, default: 1.0, description: "diameter of the frozen base particles, d_s"}
-              layers: {type: number, default: 1.0, description: "thickness of the kept base layer in base diameters"}
+              d:
+                oneOf: [{type: number}, {const: largest}]
+                default: largest
+                description: "diameter of the frozen base particles, d_s, or 'largest': the largest species' (the default: with two layers it keeps every core scene's slip within 3 % of the surface velocity, docs/dem.md)"
+              layers: {type: number, default: 2.0, description: "thickness of the kept base layer in base diameters"}
           sampling:
             type: object
             default: {}

@@ -210,8 +210,10 @@ def test_plan_holds_the_deck_numbers_and_writes_nothing(tmp_path, monkeypatch):
     assert plan.steps.dump == round(2.5 / plan.dt) and plan.steps.end == round(400 / plan.dt)
     assert plan.outputs.columns[-4:] == ("c_satom[1]", "c_satom[2]", "c_satom[3]", "c_satom[4]")
     assert plan.base_type == 4 and plan.flow_types == "1 2 3" and len(plan.pairs) == 10
-    # the wall sees a base sphere alone (frozen wall): its own mass, the law's restitution damping
-    assert plan.wall.m_eff == pytest.approx(1.0) and plan.wall.damping == pytest.approx(li.pair_damping(2e5, 1.0, 0.88))
+    # the wall sees a base sphere alone (frozen wall): its own mass (the default base sphere is the
+    # largest species', d = 1.5: 1.5^3 m_s), the law's restitution damping
+    assert plan.wall.m_eff == pytest.approx(1.5 ** 3)
+    assert plan.wall.damping == pytest.approx(li.pair_damping(2e5, 1.5 ** 3, 0.88))
 
 
 def test_comment_lines_are_no_wider_than_the_deck(tmp_path):

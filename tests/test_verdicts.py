@@ -1,6 +1,8 @@
 """Verdicts and the calibration band: synthetic DEM with known noise, and the linear propagation
 of the parameter covariance against a brute-force ensemble."""
 
+import json
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -279,45 +281,60 @@ def test_setup_effects_carry_each_term_in_the_case_units_with_its_sign():
     assert np.isnan(effects[("small_scale_box", "v_avg")].effect)       # not in the study's table
 
 
-def test_the_base_term_is_what_the_least_slipping_base_changes(tmp_path):
-    """Own base: the DEM slides, v_avg 30 % above the no-slip model's; a rough base that still
-    slips: 20 %; the roughest: the model within 5 % (the DEM slowed, the model unchanged). The
-    term is taken against the roughest (the lowest slip excess): the change of the relative
-    v_avg difference, and of the y_com difference (0.4 -> 0.3 d_s: 0.1 d_s); it is carried as
-    ``base_slip``, in the case's units."""
-    from analysis.accuracy.study import base_roughness_term_of
+def _bagnold_run(folder, slide, surface, v_model_surface, t_end=100.0, wall_s=50.0, base_spheres=40):
+    """A DEM run (one seed with its complete.json) sliding at ``slide`` on its base, Bagnold shape of
+    surface velocity ``surface`` above it, and its no-slip model (surface ``v_model_surface``)."""
+    y = np.arange(0.25, 10, 0.5)                               # bins inside the layer
+    h = 10.0
+    shape = 1 - (1 - y / h) ** 1.5
+    t = np.array([0.0, 50.0, 100.0])
+    for kind, v, v_avg in (("dem", slide + surface * shape, slide + 0.6 * surface),
+                           ("model", v_model_surface * shape, 0.6 * v_model_surface)):
+        d = folder / kind
+        d.mkdir(parents=True)
+        pd.DataFrame({"t": t, "h": h, "v_avg": v_avg, "phi_avg": 0.58, "y_com_L": 5.0}).to_csv(
+            d / "timeseries.csv", index=False)
+        pd.concat([pd.DataFrame({"t": ti, "y": y, "v": v, "phi": 0.58, "f_L": 1.0}) for ti in t]).to_csv(
+            d / "profiles.csv", index=False)
+    (folder / "dem/seed1").mkdir()
+    (folder / "dem/seed1/complete.json").write_text(json.dumps(
+        {"t_end": t_end, "wall_time_s_this_attempt": wall_s, "n_atoms": {"flowing": 500, "base": base_spheres}}))
+    return folder / "dem", folder / "model"
+
+
+def test_slip_limit_base_study_rows_per_scene_with_known_slip_speed_and_cost(tmp_path):
+    """The base study on synthetic Bagnold runs: scene A on its own base without slip and on a
+    smoother one sliding at 0.3 (surface velocity 2); scene B on its own base sliding at 0.05. Each
+    row's slip excess is the Bagnold answer of the slip-limit test, the limit splits them, the
+    DEM's speed change is against the scene's own base and the cost is wall time per unit time."""
+    from analysis.accuracy.study import base_study
     from analysis.compare import read_tables
 
-    t = np.linspace(0, 150, 31)
-    rise = 3.0 * t / 150
-    runs = {"own": _run_tables(tmp_path / "own", t, 7 + rise, 7.4 + rise, 2.6, 2.0, sd=0.1, n_seeds=3),
-            "rough": _run_tables(tmp_path / "rough", t, 7.1 + rise, 7.4 + rise, 2.4, 2.0),
-            "roughest": _run_tables(tmp_path / "roughest", t, 7.1 + rise, 7.4 + rise, 2.0 / 0.95, 2.0)}
-    tables = {label: (read_tables(d), read_tables(m)) for label, (d, m) in runs.items()}
-    effects = pd.DataFrame({"label": ["own", "rough", "roughest"], "slip_excess": [0.3, 0.12, 0.02]})
-    term = base_roughness_term_of(tables, effects).set_index("observable")
-    assert set(term["term"]) == {"slip"} and set(term["variant"]) == {"roughest"}
-    own_rel, roughest_rel = (2.0 - 2.6) / 2.6, (2.0 - 2.0 / 0.95) / (2.0 / 0.95)
-    assert term.loc["v_avg", "value"] == pytest.approx(abs(own_rel - roughest_rel), rel=1e-9)
-    assert term.loc["y_com_L", "value"] == pytest.approx(0.1, rel=1e-9) and term.loc["y_com_L", "unit"] == "d_s"
-    assert "0.300 -> 0.020" in term.loc["v_avg", "note"]
-    # as the verdicts take it: on the case it was measured on, in the case's units; nowhere else
-    from analysis.verdicts.setup import setup_effects
+    runs = {"A": {"own": _bagnold_run(tmp_path / "a0", 0.0, 2.0, 2.0),
+                  "smooth": _bagnold_run(tmp_path / "a1", 0.3, 2.0, 2.0, wall_s=30.0, base_spheres=20)},
+            "B": {"own": _bagnold_run(tmp_path / "b0", 0.05, 2.0, 2.0)}}
+    tables = {sc: {lab: (read_tables(d), read_tables(m)) for lab, (d, m) in r.items()} for sc, r in runs.items()}
+    bases = {"A": {"own": {"d": 2.0, "layers": 2.0}, "smooth": {"d": 1.0, "layers": 1.0}},
+             "B": {"own": {"d": 2.0, "layers": 2.0}}}
+    costs = {sc: {lab: [d / "seed1/complete.json"] for lab, (d, _) in r.items()} for sc, r in runs.items()}
+    table = base_study(tables, bases, costs, slip_limit=0.03).set_index(["scene", "label"])
+    first, top = 1 - (1 - 0.025) ** 1.5, 1 - (1 - 0.975) ** 1.5
 
-    own = {e.observable: e for e in setup_effects("own.small", ["v_avg", "y_com_L"], {"v_avg": 3.0, "y_com_L": 7.0},
-                                                  base_terms=term.reset_index(), base_case="own.small")}
-    assert own["v_avg"].term == "base_slip" and own["v_avg"].applies.startswith("measured on this case")
-    assert abs(own["v_avg"].effect) == pytest.approx(3.0 * abs(own_rel - roughest_rel), rel=1e-9)
-    assert own["y_com_L"].effect == pytest.approx(-0.1, rel=1e-9)       # the roughest base: DEM 0.1 higher
-    other = setup_effects("other.small", ["v_avg"], {"v_avg": 3.0}, base_terms=term.reset_index(),
-                          base_case="own.small")[0]
-    assert other.applies.startswith("not carried") and not other.limits
-    assert np.allclose(term["slip_excess"], 0.3)        # the baseline's: a verdict scales by its own over it
-    with pytest.raises(ValueError, match="at least two bases"):
-        base_roughness_term_of(tables, effects.iloc[:1])
-    # the order of the runs does not matter: the most- against the least-slipping base
-    shuffled = base_roughness_term_of(tables, effects.iloc[[2, 0, 1]].reset_index(drop=True)).set_index("observable")
-    assert shuffled.loc["v_avg", "value"] == pytest.approx(term.loc["v_avg", "value"], rel=1e-12)
+    def excess(slide):
+        return (slide + 2.0 * first) / (slide + 2.0 * top) - first / top
+
+    assert table.loc[("A", "own"), "slip_excess"] == pytest.approx(0.0, abs=1e-12)
+    assert table.loc[("A", "smooth"), "slip_excess"] == pytest.approx(excess(0.3), rel=1e-12)
+    assert table.loc[("B", "own"), "slip_excess"] == pytest.approx(excess(0.05), rel=1e-12)
+    assert table["within_limit"].tolist() == [True, False, excess(0.05) <= 0.03]
+    assert table["own_base"].tolist() == [True, False, True]
+    # the smoother base: the DEM 0.3 faster on a v_avg of 1.2, the model unchanged
+    assert table.loc[("A", "smooth"), "v_avg_dem_change"] == pytest.approx(0.3 / 1.2, rel=1e-12)
+    assert table.loc[("A", "smooth"), "v_avg_rel"] == pytest.approx(0.3 / 1.5, rel=1e-12)
+    assert table.loc[("A", "own"), "v_avg_rel"] == pytest.approx(0.0, abs=1e-12)
+    assert table.loc[("A", "smooth"), "dem_s_per_time"] == pytest.approx(0.3) and \
+        table.loc[("A", "smooth"), "base_spheres"] == 20
+    assert (table["base_d"].tolist(), table["seeds"].tolist()) == ([2.0, 1.0, 2.0], [1, 1, 1])
 
 
 def _profile_seeds(rng, y, truth, n_seeds=3, sd=0.05):

@@ -310,14 +310,18 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         "scenes": ["tiny-scale"], "calibration": {"enabled": False},
         "accuracy": {"enabled": True, "scenes": [],
                      "dem_scale": {"scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8], "second_seed": 3},
-                     "base_roughness": {"scene": "tiny-scale", "t_end": 2, "bases": [{"d": "largest", "layers": 1}]}}}))
+                     "base_roughness": {"scenes": ["tiny-scale"], "t_end": 2, "bases": [{"d": "largest", "layers": 1}]}}}))
     snakemake("--configfile", str(ROOT / "config/config.yaml"), str(config), "--config", f"scenes_dir={scenes_dir}",
               "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/small_scale.csv",
               "results/accuracy/base_roughness/roughness.png", cwd=tmp_path)
     res = tmp_path / "results"
-    # the rougher base (spheres as large as the largest species) beside the scene's own
+    # the base study: the scene's own base and the other (spheres as large as the largest species)
     rough = pd.read_csv(res / "accuracy/base_roughness/roughness.csv")
     assert rough["base_d"].tolist() == [1.0, 1.5] and np.allclose(rough["t_compared"], 2.0)
+    assert rough["scene"].tolist() == ["tiny-scale.small"] * 2 and rough["own_base"].tolist() == [True, False]
+    assert rough["within_limit"].tolist() == (rough["slip_excess"] <= 0.03).tolist()
+    assert rough["v_avg_dem_change"].iloc[0] == 0.0 and (rough["dem_s_per_time"] > 0).all()
+    assert rough["seeds"].tolist() == [2, 1]
     # the table is written at 6 significant digits
     # the slip excess is the verdicts' (the largest over the profile times): at least the mean one
     assert (rough["slip_excess"] >= rough["slip_fraction_mean"] - rough["model_fraction_mean"] - 2e-6).all()
@@ -337,7 +341,7 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     table = pd.read_csv(res / "verdicts.csv")
     # the set-up effects are rows of their own, never in u_val; measured on this case, so they apply here
     setup = table[table["kind"] == "set-up"].set_index(["setup_term", "observable"])
-    assert {"small_scale_box", "small_scale_depth", "small_scale_start_shear", "base_slip", "base_slip_limit"} == \
+    assert {"small_scale_box", "small_scale_depth", "small_scale_start_shear", "base_slip_limit"} == \
         set(setup.index.get_level_values(0))
     box = terms[terms["term"] == "box"].set_index("observable")
     assert setup.loc[("small_scale_box", "y_com_L"), "setup_effect"] == pytest.approx(box.loc["y_com_L", "effect"],
@@ -359,13 +363,9 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         assert setup.loc[("base_slip_limit", obs), "verdict"] == ("over the limit" if excess > 0.03 else "within the limit")
         assert (verdicts.loc[obs, "verdict"] == "set-up limited") == (excess > 0.03)
     assert (verdicts.drop(index=["v_avg", "h"])["verdict"] != "set-up limited").all()
-    # the no-slip check's base term: on the case it was measured on, this one
-    base = pd.read_csv(res / "accuracy/base_roughness/base_term.csv").set_index("observable")
-    least, most = (rough.loc[rough["slip_excess"].idxmin(), "label"], rough.loc[rough["slip_excess"].idxmax(), "label"])
-    assert float(base["slip_excess"].iloc[0]) == pytest.approx(rough["slip_excess"].max(), rel=1e-5)
-    assert set(base["term"]) == {"slip"} and set(base["variant"]) == {least} and set(base["baseline"]) == {most}
-    assert setup.loc[("base_slip", "y_com_L"), "setup_applies"] == "measured on this case"
-    assert setup.loc[("base_slip", "y_com_L"), "setup_effect"] == pytest.approx(base.loc["y_com_L", "effect"], rel=1e-4)
+    # one slip measure: the verdict's on the case's own run is the study's on its own base (the study
+    # over the times all its runs cover, the verdict over the whole run: at least as large)
+    assert excess >= float(rough["slip_excess"].iloc[0]) - 1e-5
 
 
 def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
@@ -380,8 +380,12 @@ def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
                     {"t_end": 150, "dem": {"restart_model_at": None, "base_roughness": {"d": 2.0, "layers": 2.0}}})
     assert lnb.t_end == 150 and lnb.dem["restart_model_at"] is None
     text = snakemake("-n", "-F", "--cores", "1").stdout
-    assert "results/tern-2-lnb.small-base1x1/dem/seed1/in.chute" in text      # the paper's base
-    assert "results/tern-2-lnb.small-base2x1/dem/seed1/in.chute" in text
+    # the base study: every core scene on its own base (two layers of its largest spheres), on the
+    # single layer of d_s spheres and on two layers of them
+    for case in ("tern-1.5", "tern-2-snb", "tern-2-comp-a", "tern-2-lnb"):
+        largest = "1.5" if case == "tern-1.5" else "2"
+        for base in (f"{largest}x2", "1x1", "1x2"):
+            assert f"results/{case}.small-base{base}/dem/seed1/in.chute" in text, (case, base)
     assert "results/tern-1.5.small-depth28-noshear/dem/seed1/in.chute" in text
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"accuracy": {"base_roughness": {"bases": [{"d": 3.0, "layers": 1}]}}}))
@@ -389,7 +393,7 @@ def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
     refusals = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
     assert refusals == [
-        "error: config accuracy (tern-2-lnb.small-base3x1): dem.base_roughness.d: base sphere diameter 3 is wider "
+        "error: config accuracy (tern-1.5.small-base3x1): dem.base_roughness.d: base sphere diameter 3 is wider "
         "than a quarter of the dem.base 8 d_s (the base needs several spheres across)"]
 
 

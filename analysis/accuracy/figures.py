@@ -14,7 +14,6 @@ from matplotlib.ticker import NullFormatter
 
 from analysis.figures import LABEL_T, LABEL_V, LINESTYLES, MARKERS, plt, species_colours
 
-from .study import slip_of_run
 
 LABEL_WALL = "wall time / s"
 LABEL_ERR_YCOM = r"max$_{t,i}\,|y_{com,i} - y_{com,i}^{ref}|\,/\,d_s$"
@@ -118,24 +117,29 @@ def small_scale_figure(species: Sequence[str], diameters: Sequence[float],
     return fig
 
 
-def base_roughness_figure(runs: Mapping[str, tuple], t_max: float):
-    """Slip at the base (left: DEM first-bin velocity over its surface velocity, symbols; the
-    no-slip model's at that bin over its own, line) and v_avg(t) (right: DEM symbols, model line), one colour per base.
-
-    ``runs`` maps a label to ``((dem_ts, dem_prof), (model_ts, model_prof))``; times up to ``t_max``.
-    """
-    fig, (ax_s, ax_v) = plt.subplots(1, 2, figsize=(11, 4.2))
+def base_study_figure(table: pd.DataFrame, slip_limit: float):
+    """The base study (:func:`analysis.accuracy.study.base_study`) against base kind: the slip the
+    no-slip model leaves out (left, with the limit), the DEM's flow speed against its own base's
+    (middle) and the model-vs-DEM v_avg difference (right); one colour per scene, the scene's own
+    base filled, the other bases open."""
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
+    kinds = sorted({(r.base_d, r.base_layers) for r in table.itertuples()})
+    x_of = {k: i for i, k in enumerate(kinds)}
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k, (label, (dem, model)) in enumerate(runs.items()):
+    for k, (scene, rows) in enumerate(table.groupby("scene", sort=False)):
         c = colours[k % len(colours)]
-        dem_ts, at, slip = slip_of_run(dem, model, t_max)
-        ax_s.plot(slip["t"], slip["slip_fraction"], "o", color=c, ms=4, label=f"DEM, {label}")
-        ax_s.plot(slip["t"], slip["model_fraction"], "-", color=c, label=f"model (no slip), {label}")
-        ax_v.plot(dem_ts["t"], dem_ts["v_avg"], "o", color=c, ms=3, label=f"DEM, {label}")
-        ax_v.plot(at["t"], at["v_avg"], "-", color=c, label=f"model, {label}")
-    ax_s.set(xlabel=LABEL_T, ylabel=r"$v(y_1)/v_{surface}$ (first bin above the base)")
-    ax_v.set(xlabel=LABEL_T, ylabel=LABEL_V)
-    ax_s.legend(fontsize=6)
-    ax_v.legend(fontsize=6)
+        x = np.array([x_of[(r.base_d, r.base_layers)] for r in rows.itertuples()]) + 0.08 * (k - 1.5)
+        for ax, col in zip(axes, ("slip_excess", "v_avg_dem_change", "v_avg_rel")):
+            own = rows["own_base"].to_numpy(dtype=bool)
+            ax.plot(x[own], rows[col].to_numpy()[own], MARKERS[k % len(MARKERS)], color=c, label=scene)
+            ax.plot(x[~own], rows[col].to_numpy()[~own], MARKERS[k % len(MARKERS)], color=c, mfc="none")
+    axes[0].axhline(slip_limit, color="k", ls="--", lw=0.8, label=f"limit {slip_limit:g}")
+    labels = [f"d = {d:g} d_s\n{n:g} layer(s)" for d, n in kinds]
+    for ax, ylabel in zip(axes, (r"slip excess $(v(y_1)/v_{surface})_{DEM} - (\ldots)_{model}$",
+                                 r"$\bar v_{avg}^{DEM}/\bar v_{avg}^{DEM,\,own\ base} - 1$",
+                                 r"RMS$(v_{avg}^{model} - v_{avg}^{DEM})/$RMS$(v_{avg}^{DEM})$")):
+        ax.set_xticks(range(len(kinds)), labels, fontsize=7)
+        ax.set(xlabel="base: sphere diameter, thickness", ylabel=ylabel)
+    axes[0].legend(fontsize=7)
     fig.tight_layout()
     return fig

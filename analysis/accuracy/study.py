@@ -15,9 +15,9 @@ physics (a deeper layer segregates more slowly); what is left is what the small 
 the comparison. y_com terms in d_s, ``v_avg``, ``phi_avg``, ``h`` as the change of the relative
 difference (a verdict multiplies them by its own case's level).
 
-:func:`base_roughness_effects` measures what a rougher base (larger base spheres, a thicker base
-layer) does to the DEM's slip at the base, which the no-slip model leaves out, and to the
-model-vs-DEM difference.
+:func:`base_study` measures what each base (its spheres' size, its thickness) does to the DEM's
+slip at the base, which the no-slip model leaves out, to the DEM's flow speed and to the
+model-vs-DEM difference, for each core scene, with each run's cost.
 
 :func:`dem_suite_row` summarises one finished (or failed) DEM run of the stiff suite:
 outcome, time step, steps, wall time, conservation of the flowing spheres, bounds of every
@@ -35,7 +35,7 @@ import pandas as pd
 
 from analysis.compare import compare, model_at_dem, model_at_dem_times, read_tables, rms, species_of
 
-from .terms import BASE_TERMS, SMALL_SCALE_TERMS, base_slip, slip_excess
+from .terms import SMALL_SCALE_TERMS, base_slip, slip_excess
 
 
 def _run_cost(complete_jsons: Sequence[str | Path]) -> dict:
@@ -159,17 +159,15 @@ def small_scale_terms(runs: Mapping[str, tuple[str | Path, str | Path]],
 
 
 def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[tuple[str, str, str]],
-                         t_min: float = 0.0, flowing_v_avg: float = 0.1,
-                         known: Mapping[str, str] = SMALL_SCALE_TERMS) -> pd.DataFrame:
+                         t_min: float = 0.0, flowing_v_avg: float = 0.1) -> pd.DataFrame:
     """:func:`small_scale_terms` from each run's :func:`model_minus_dem` table (already read,
-    e.g. for a figure of the same differences); ``known`` the term names allowed
-    (:data:`BASE_TERMS` for the base's)."""
+    e.g. for a figure of the same differences)."""
     rows = []
     # the seed spread of one-seed pairs: from the first run with several seeds (the reference)
     fallback = next((t for t in tables.values() if any(c.startswith("sd_") for c in t.columns)), None)
     for term, label, baseline in variants:
-        if term not in known:
-            raise ValueError(f"unknown systematic term {term!r}; known: {sorted(known)}")
+        if term not in SMALL_SCALE_TERMS:
+            raise ValueError(f"unknown systematic term {term!r}; known: {sorted(SMALL_SCALE_TERMS)}")
         var, base = tables[label], tables[baseline]
         times = var.index.intersection(base.index)
         times = times[times >= t_min - 1e-9]
@@ -202,12 +200,12 @@ def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[
 
 def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
                            bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
-    """What a rougher DEM base does to the slip there and to the comparison, one row per run.
+    """What each DEM base does to the slip there and to the comparison, one row per run of a scene.
 
     Parameters
     ----------
     runs : mapping label -> (dem_tables_dir, model_tables_dir)
-        The scene's run on its own base first, then the same scene on rougher bases, each
+        The scene's run on its own base first, then the same scene on other bases, each
         with the model matched to it (the model has no slip at y = 0 whatever the base).
     bases : mapping label -> {"d": ..., "layers": ...}
         Each run's ``dem.base_roughness``.
@@ -222,7 +220,7 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
         the DEM's fraction over the model's, :func:`analysis.accuracy.terms.slip_excess`, as the
         verdicts take it);
         the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
-        RMS DEM level) and ``ycom_rms_<sp>`` (d_s).
+        RMS DEM level), ``v_avg_dem`` (the DEM's mean v_avg, sqrt(g d_s)) and ``ycom_rms_<sp>`` (d_s).
     """
     return base_roughness_effects_of(
         {label: (read_tables(dem), read_tables(model)) for label, (dem, model) in runs.items()}, bases)
@@ -243,10 +241,51 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
                "model_fraction_mean": float(slip["model_fraction"].mean()) if len(slip) else np.nan,
                "slip_excess": slip_excess(slip)}
         row["v_avg_rel"] = rms(at["v_avg"].to_numpy() - dem["v_avg"].to_numpy()) / rms(dem["v_avg"].to_numpy())
+        row["v_avg_dem"] = float(dem["v_avg"].mean())
         for c in [c for c in at.columns if c.startswith("y_com_")]:
             row[f"ycom_rms_{c[6:]}"] = rms(at[c].to_numpy() - dem[c].to_numpy())
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def base_study(scenes: Mapping[str, Mapping[str, tuple]], bases: Mapping[str, Mapping[str, Mapping[str, float]]],
+               costs: Mapping[str, Mapping[str, Sequence[str | Path]]], slip_limit: float) -> pd.DataFrame:
+    """The base study: every scene on its own base and on the study's other bases (one row each).
+
+    Parameters
+    ----------
+    scenes : mapping scene -> {label: ((dem_ts, dem_prof), (model_ts, model_prof))}
+        Per scene its runs, its own base's first (:func:`base_roughness_effects_of`; compared over
+        the times all of the scene's runs cover).
+    bases : mapping scene -> {label: {"d", "layers"}}
+        Each run's ``dem.base_roughness``.
+    costs : mapping scene -> {label: complete.json paths}
+        Each run's seeds.
+    slip_limit : float
+        ``verdicts.slip_limit`` (fraction of the surface velocity).
+
+    Returns
+    -------
+    DataFrame
+        :func:`base_roughness_effects_of`'s columns and ``scene``, ``own_base`` (the scene's own
+        run), ``within_limit`` (``slip_excess <= slip_limit``), ``v_avg_dem_change`` (the DEM's
+        mean v_avg over the own base's, minus 1), ``seeds``, ``base_spheres`` and
+        ``dem_s_per_time`` (DEM wall seconds per unit time per seed, settling included).
+    """
+    parts = []
+    for scene, tables in scenes.items():
+        table = base_roughness_effects_of(tables, bases[scene])
+        table.insert(0, "scene", scene)
+        table.insert(2, "own_base", [k == 0 for k in range(len(table))])
+        table["within_limit"] = table["slip_excess"] <= slip_limit
+        table["v_avg_dem_change"] = table["v_avg_dem"] / table["v_avg_dem"].iloc[0] - 1.0
+        runs = [[json.loads(Path(p).read_text()) for p in costs[scene][label]] for label in table["label"]]
+        table["seeds"] = [len(r) for r in runs]
+        table["base_spheres"] = [int(r[0]["n_atoms"]["base"]) for r in runs]
+        table["dem_s_per_time"] = [float(np.mean([x["wall_time_s_this_attempt"] / x["t_end"] for x in r]))
+                                   for r in runs]
+        parts.append(table)
+    return pd.concat(parts, ignore_index=True)
 
 
 def slip_of_run(dem: tuple[pd.DataFrame, pd.DataFrame], model: tuple[pd.DataFrame, pd.DataFrame],
@@ -258,42 +297,6 @@ def slip_of_run(dem: tuple[pd.DataFrame, pd.DataFrame], model: tuple[pd.DataFram
     dem_prof = dem_prof[dem_prof["t"] <= t_max + 1e-9]
     at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
     return dem_ts, at, base_slip(dem_prof, dem_ts, prof_at)
-
-
-def base_roughness_term_of(tables: Mapping[str, tuple], effects: pd.DataFrame, t_min: float = 0.0) -> pd.DataFrame:
-    """The base's systematic term of the verdicts: the change of the model-minus-DEM difference
-    from the base that slips most to the one that slips least (``slip_excess`` of
-    ``effects``), every run with the model matched to it.
-
-    Parameters
-    ----------
-    tables : mapping label -> ((dem_ts, dem_prof), (model_ts, model_prof))
-        As for :func:`base_roughness_effects_of`.
-    effects : DataFrame
-        :func:`base_roughness_effects_of`'s table of the same runs.
-
-    Returns
-    -------
-    DataFrame
-        :func:`small_scale_terms_of`'s columns, term ``slip`` (:data:`BASE_TERMS`), variant the
-        least-slipping base, baseline the most-slipping one; ``slip_excess`` the baseline's slip
-        excess (a verdict scales the term by its own case's slip excess over it) and ``note``
-        both runs' slip.
-    """
-    if len(effects) < 2:
-        raise ValueError("the base term needs runs on at least two bases")
-    most = effects.loc[effects["slip_excess"].idxmax()]
-    least = effects.loc[effects["slip_excess"].idxmin()]
-    differences = {}
-    for label in (most["label"], least["label"]):
-        (dem_ts, _), (model_ts, _) = tables[label]
-        differences[label] = _minus(model_at_dem_times(model_ts, dem_ts), dem_ts)
-    out = small_scale_terms_of(differences, [("slip", least["label"], most["label"])], t_min, known=BASE_TERMS)
-    out["slip_excess"] = float(most["slip_excess"])
-    out["note"] = ["; ".join(filter(None, [n, f"slip excess {most['slip_excess']:.3f} -> "
-                                              f"{least['slip_excess']:.3f} of the surface velocity"])) for n in out["note"]]
-    return out
-
 
 
 def dem_suite_row(case: str, run_json: str | Path | None, tables_dir: str | Path | None, expected: Mapping | None = None) -> dict:

@@ -13,9 +13,6 @@ import pandas as pd
 
 #: the systematic terms of the small DEM variant and what each one changes (analysis.verdicts.rules)
 SMALL_SCALE_TERMS = {"box": "larger base", "depth": "the paper's depth", "start_shear": "no start-up shear"}
-#: the systematic term of the DEM's base: what the least-slipping rougher base changes
-#: (:func:`analysis.accuracy.study.base_roughness_term_of`, the no-slip check)
-BASE_TERMS = {"slip": "rougher base"}
 
 
 def surface_velocity(block: pd.DataFrame, h: float) -> float:

@@ -53,7 +53,6 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
                dem_seed_prof: Sequence[pd.DataFrame] | None = None,
                numerical: pd.DataFrame | None = None, numerical_prof: pd.DataFrame | None = None,
                scale_terms: pd.DataFrame | None = None, scale_case: str | None = None,
-               base_terms: pd.DataFrame | None = None, base_case: str | None = None,
                alpha: float | None = None, power_: float | None = None,
                slip_limit: float | None = None, figure: bool = True, model: str = COUPLED) -> CaseVerdicts:
     """Verdicts of one DEM case per observable and on its last profiles, and its set-up rows.
@@ -79,9 +78,6 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     scale_terms, scale_case
         The DEM scale study's table (:func:`analysis.accuracy.study.small_scale_terms`) and the
         case it was measured on; None: not measured.
-    base_terms, base_case
-        The no-slip check's base table (:func:`analysis.accuracy.study.base_roughness_term_of`)
-        and its case.
     alpha, power_, slip_limit : float, optional
         Config ``verdicts.significance``, ``verdicts.power`` and ``verdicts.slip_limit``
         (default: the config schema's).
@@ -119,7 +115,7 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
                         if len(per_seed) > 1 and np.all(np.isfinite(per_seed)) else float("nan"))
         level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
         effects = setup_effects(case, observables, level, scale_terms=scale_terms, scale_case=scale_case,
-                                base_terms=base_terms, base_case=base_case, alpha=alpha)
+                                alpha=alpha)
         effects += slip_limit_effects(observables, excess, excess_noise, len(dem_seed_ts), slip_limit)
     series = rules.case_verdicts(case, at_dem, dem_seed_ts, _at_times(band, at_dem["t"]),
                                  _at_times(numerical, at_dem["t"]), effects, observables, alpha=alpha, power_=power_)

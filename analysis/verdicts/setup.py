@@ -1,9 +1,9 @@
 """Set-up differences between the DEM and the model: findings beside the verdicts, not sigma.
 
-The DEM scale study (a larger base, the paper's depth, no start-up shear) and the no-slip check
-(a rougher base) measure how the model-minus-DEM difference changes when the DEM's set-up moves
-towards the model's (every run with its matched model): each such change is a *set-up effect*
-(``small_scale_box``, ``small_scale_depth``, ``small_scale_start_shear``, ``base_slip``), a row of
+The DEM scale study (a larger base, the paper's depth, no start-up shear) measures how the
+model-minus-DEM difference changes when the DEM's set-up moves towards the model's (every run
+with its matched model): each such change is a *set-up effect*
+(``small_scale_box``, ``small_scale_depth``, ``small_scale_start_shear``), a row of
 kind ``set-up`` in the verdict table with its signed effect (observable units: the study's
 relative values times the case's RMS DEM level), its own seed noise and whether it is resolved:
 ``|effect| > z_{1 - alpha/2} noise`` with at least :data:`MIN_SEEDS` DEM seeds on each side.
@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from analysis.accuracy.terms import BASE_TERMS, SMALL_SCALE_TERMS
+from analysis.accuracy.terms import SMALL_SCALE_TERMS
 
 #: DEM seeds on each side of a set-up change before its effect may be called resolved
 MIN_SEEDS = 3
@@ -131,7 +131,6 @@ def _study_rows(table: pd.DataFrame, term: str, obs: str, level: float) -> tuple
 
 def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str, float], *,
                   scale_terms: pd.DataFrame | None = None, scale_case: str | None = None,
-                  base_terms: pd.DataFrame | None = None, base_case: str | None = None,
                   alpha: float = 0.05) -> list[SetupEffect]:
     """The set-up effects of one case, every term and observable (module doc).
 
@@ -144,24 +143,19 @@ def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str,
     scale_terms, scale_case
         The DEM scale study's table (:func:`analysis.accuracy.study.small_scale_terms`) and the
         case it was measured on; None: not measured.
-    base_terms, base_case
-        The no-slip check's base table (:func:`analysis.accuracy.study.base_roughness_term_of`)
-        and the case it was measured on.
     alpha
         The level (resolution and agreement between scenes at ``z_{1 - alpha/2}``).
     """
     out = []
-    families = [("small_scale", SMALL_SCALE_TERMS, scale_terms, scale_case), ("base", BASE_TERMS, base_terms, base_case)]
-    for family, known, table, measured_on in families:
-        if table is None:       # the study did not run: no rows (the page says which ran)
-            continue
-        for term in known:
-            name = f"{family}_{term}"
-            for obs in observables:
-                effect, noise, seeds, note = _study_rows(table, term, obs, dem_level.get(obs, float("nan")))
-                effect, noise, how = carry({measured_on: (effect, noise)} if measured_on else {}, case, alpha)
-                out.append(SetupEffect(name, obs, effect, noise, seeds, is_resolved(effect, noise, seeds, alpha),
-                                       how, note))
+    if scale_terms is None:       # the study did not run: no rows (the page says which ran)
+        return out
+    for term in SMALL_SCALE_TERMS:
+        name = f"small_scale_{term}"
+        for obs in observables:
+            effect, noise, seeds, note = _study_rows(scale_terms, term, obs, dem_level.get(obs, float("nan")))
+            effect, noise, how = carry({scale_case: (effect, noise)} if scale_case else {}, case, alpha)
+            out.append(SetupEffect(name, obs, effect, noise, seeds, is_resolved(effect, noise, seeds, alpha),
+                                   how, note))
     return out
 
 

@@ -23,8 +23,7 @@ t_end: 5000
 # start on faces (304-352 cells, which cut a cell, leave 5-7e-4 on tern-3-lnb)
 model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-4, atol: 5.0e-7}}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
-# the base: two layers of spheres as large as the largest species, not the paper's single layer
-# of d_s spheres, on which this layer (large spheres on the base) slid at 32 % of v_avg against
-# the no-slip model's 2 % (the no-slip check, docs/verdicts.md); 3 small seeds: the verdicts' DEM uncertainty
-dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000, base_roughness: {d: 2.0, layers: 2.0},
+# 3 small seeds: the verdicts' DEM uncertainty (the base is the default: two layers of spheres as
+# large as the largest species, on which the large spheres do not slide, docs/dem.md)
+dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000,
       small: {restart_model_at: 200, seeds: [1, 2, 3]}}

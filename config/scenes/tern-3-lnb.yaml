@@ -26,9 +26,7 @@ model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-
 output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
 # small variant: 12 x 12 base (4 large diameters), 30 d_s deep (at 15-22 d_s the settled 3:2:1
 # layer does not flow at 25 deg), to t = 300
-# the base: two layers of spheres as large as the largest species (as tern-2-lnb, where that removed
-# the slip of the large spheres on the paper's d_s base; here not measured: the verdicts report it)
-dem: {base: [100, 100], seeds: [1], mpi_ranks: 64, base_roughness: {d: 3.0, layers: 2.0},
+dem: {base: [100, 100], seeds: [1], mpi_ranks: 64,
       small: {base: [12, 12], depth: 30, t_end: 300}}
 # beyond the paper: the DEM also against the model with the composition-dependent phi_max
 compare: {phi_composition: true}

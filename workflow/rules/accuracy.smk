@@ -186,17 +186,14 @@ rule accuracy_dem_scale:
 
 
 rule accuracy_base_roughness:
-    """One DEM scene on rougher bases: the slip at the base the no-slip model leaves out, and the comparison."""
+    """The base study: each core scene on its own base and on the study's other bases, short runs
+    each with its matched model: the slip at the base, the DEM's flow speed, the comparison and the cost."""
     input:
-        ref_dem=lambda wc: f"results/{ACCURACY['base_roughness']['scene']}.{VARIANT}/dem/timeseries.csv",
-        ref_model=lambda wc: f"results/{ACCURACY['base_roughness']['scene']}.{VARIANT}/model/timeseries.csv",
-        ref_scene=lambda wc: f"results/{ACCURACY['base_roughness']['scene']}.{VARIANT}/scene.yaml",
+        scenes=expand("results/{case}/scene.yaml", case=ROUGHNESS_CASES),
         dem=expand("results/{case}/dem/timeseries.csv", case=ROUGHNESS_CASES),
         models=expand("results/{case}/model/timeseries.csv", case=ROUGHNESS_CASES),
     output:
         table="results/accuracy/base_roughness/roughness.csv",
-        # the verdicts' base term (analysis.accuracy.study.base_roughness_term_of)
-        term="results/accuracy/base_roughness/base_term.csv",
         figure=report(
             "results/accuracy/base_roughness/roughness.png",
             caption="../report/accuracy_base_roughness.rst",
@@ -213,9 +210,10 @@ rule accuracy_base_roughness:
     resources:
         runtime=5,
     params:
+        # per run (its own base first per scene): its scene case and label
+        references=[CASES[c]["reference"] for c in ROUGHNESS_CASES],
         labels=[CASES[c]["label"] for c in ROUGHNESS_CASES],
-        bases=[CASES[c]["base"] for c in ROUGHNESS_CASES],
-        reference=f"{ACCURACY['base_roughness']['scene']}.{VARIANT}",
+        slip_limit=config["verdicts"]["slip_limit"],
         rows=lambda wc, output: read_csv_records(output.table),
     script:
         "../scripts/accuracy_base_roughness.py"

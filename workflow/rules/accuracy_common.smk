@@ -135,17 +135,23 @@ def _accuracy_cases():
                     },
                 )
     rough = ACCURACY["base_roughness"]
-    reference = f"{rough['scene']}.{VARIANT}"
-    if rough["enabled"] and VARIANT == "small" and reference in DEM_CASES:
+    for scene_case in rough["scenes"] if rough["enabled"] and VARIANT == "small" else []:
+        reference = f"{scene_case}.{VARIANT}"
+        if reference not in DEM_CASES:
+            continue
         facts = CASES[reference]
         sc = scenes.load_scene(facts["file"], case=facts["name"])
-        for base_spec in rough["bases"]:
-            d = (
-                max(sc.diameters)
-                if base_spec["d"] == "largest"
-                else float(base_spec["d"])
+        own = sc.at_variant(VARIANT).dem["base_roughness"]
+        own = (float(own["d"]), float(own["layers"]))
+        kinds = [own] + [
+            (
+                max(sc.diameters) if spec["d"] == "largest" else float(spec["d"]),
+                float(spec["layers"]),
             )
-            layers = float(base_spec["layers"])
+            for spec in rough["bases"]
+        ]
+        # every base a short run of the study's seeds, the scene's own first: like for like
+        for d, layers in dict.fromkeys(kinds):
             table[f"{reference}-base{d:g}x{layers:g}"] = {
                 "file": facts["file"],
                 "name": facts["name"],
@@ -159,7 +165,9 @@ def _accuracy_cases():
                 "reference": reference,
                 "matched_model": True,
                 "seeds": _study_seeds(facts["seeds"], rough["seeds"]),
-                "label": f"base d = {d:g} d_s, {layers:g} layer(s)",
+                "label": ("own base" if (d, layers) == own else "base")
+                + f" (d = {d:g} d_s, {layers:g} layer(s))",
+                "own_base": (d, layers) == own,
                 "base": {"d": d, "layers": layers},
                 "changes": {
                     "t_end": rough["t_end"],
@@ -181,6 +189,11 @@ DEM_SCALE_CASES = sorted(
     c for c, f in ACCURACY_CASES.items() if not f["suite"] and not f.get("roughness")
 )
 ROUGHNESS_CASES = sorted(c for c, f in ACCURACY_CASES.items() if f.get("roughness"))
+#: the base study's runs in its table's order: per scene case, its own base first
+ROUGHNESS_CASES = sorted(
+    ROUGHNESS_CASES,
+    key=lambda c: (ACCURACY_CASES[c]["reference"], not ACCURACY_CASES[c]["own_base"]),
+)
 DEM_SCALE_TERM_CASES = sorted(
     c for c in DEM_SCALE_CASES if ACCURACY_CASES[c].get("matched_model")
 )

@@ -622,12 +622,10 @@ def parameter_set_of_model(wildcards):
 
 def systematic_inputs(wildcards):
     """The measured systematic terms of a case's budget: the DEM scale study's small-scale
-    terms, when it ran and covers this case (config verdicts), and the no-slip check's base
-    term, when it ran (the verdict applies it where the DEM slips at its base)."""
+    terms, when it ran and covers this case (config verdicts). The base is judged by each
+    case's own slip (verdicts.slip_limit), the base study compares bases (accuracy.base_roughness)."""
     inputs = {}
     covers = config["verdicts"]["small_scale_covers"]
     if DEM_SCALE_CASES and (not covers or CASES[wildcards.case]["figure"] in covers):
         inputs["scale"] = "results/accuracy/dem_scale/small_scale.csv"
-    if ROUGHNESS_CASES:
-        inputs["base"] = "results/accuracy/base_roughness/base_term.csv"
     return inputs

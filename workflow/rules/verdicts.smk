@@ -12,20 +12,15 @@
 
 #: the cases the mutation table reruns: those with a verdict (a seed spread)
 MUTATION_CASES = VERDICT_CASES
-#: the cases the set-up effects were measured on (they apply there; elsewhere once a second scene agrees)
-SETUP_CASES = {
-    "scale_case": (
-        f"{ACCURACY['dem_scale']['scene']}.{VARIANT}" if DEM_SCALE_CASES else None
-    ),
-    "base_case": (
-        f"{ACCURACY['base_roughness']['scene']}.{VARIANT}" if ROUGHNESS_CASES else None
-    ),
-}
 VERDICT_PARAMS = {
     "significance": config["verdicts"]["significance"],
     "power": config["verdicts"]["power"],
     "slip_limit": config["verdicts"]["slip_limit"],
-    **SETUP_CASES,
+    # the case the scale study's effects were measured on (they apply there; elsewhere once a
+    # second scene agrees)
+    "scale_case": (
+        f"{ACCURACY['dem_scale']['scene']}.{VARIANT}" if DEM_SCALE_CASES else None
+    ),
 }
 
 

@@ -115,17 +115,21 @@ properties:
         type: object
         default: {}
         additionalProperties: false
-        description: "the no-slip check: one DEM scene on rougher bases (small variant only), each run with its matched model: slip at the base and the comparison (results/accuracy/base_roughness/)"
+        description: "the base study: the core DEM scenes on other bases (small variant only), each run with its matched model: slip at the base, the DEM's flow speed, the comparison and the cost against base kind (results/accuracy/base_roughness/)"
         properties:
-          enabled: {type: boolean, default: true, description: "false: no no-slip check (the verdicts then carry no base-slip term)"}
-          scene: {type: string, default: tern-2-lnb, description: "DEM scene (case name) whose large spheres lie on the base (the largest slip); it runs on its own base (tern-2-lnb: two layers of its largest spheres)"}
-          seeds: {type: integer, minimum: 1, default: 1, description: "DEM seeds of each other-base run (the reference's first ones): an effect is resolved only with 3 a side (config/verify.yaml)"}
-          t_end: {type: number, default: 150, description: "duration of the other-base runs (compared with the scene's own run over the times both cover)"}
+          enabled: {type: boolean, default: true, description: "false: no base study (each case's own slip is still checked against verdicts.slip_limit)"}
+          scenes:
+            type: array
+            items: {type: string}
+            default: [tern-1.5, tern-2-snb, tern-2-comp-a, tern-2-lnb]
+            description: "DEM scenes (case names) of the study (those of the run set; others are left out); each runs on its own base and on every base of 'bases', short runs of the study's seeds"
+          seeds: {type: integer, minimum: 1, default: 1, description: "DEM seeds of each of the study's runs (the scene's first ones; config/verify.yaml: 3)"}
+          t_end: {type: number, default: 150, description: "duration of the study's runs"}
           bases:
             type: array
             minItems: 1
-            default: [{d: 1.0, layers: 1.0}, {d: largest, layers: 1.0}]
-            description: "the other bases the scene runs on, each a dem.base_roughness: d in d_s or 'largest' (the largest species' diameter), layers in base diameters; default the paper's single layer of d_s spheres and one layer of the largest"
+            default: [{d: 1.0, layers: 1.0}, {d: 1.0, layers: 2.0}]
+            description: "the other bases each scene runs on besides its own, each a dem.base_roughness: d in d_s or 'largest' (the largest species' diameter), layers in base diameters; default a single layer of d_s spheres (the base before 2026-12-24) and two layers of them"
             items:
               type: object
               additionalProperties: false

@@ -35,7 +35,6 @@ result = judge_case(
     model_at_dem_ts=tables["model_at_dem_timeseries"], model_at_dem_prof=tables["model_at_dem_profiles"],
     numerical=tables["numerical"], numerical_prof=tables["numerical_profiles"],
     scale_terms=pd.read_csv(inp.scale) if "scale" in inp.keys() else None, scale_case=params.scale_case,
-    base_terms=pd.read_csv(inp.base) if "base" in inp.keys() else None, base_case=params.base_case,
     model=COUPLED, **dem)
 # the other judged models, where they ran: restarted from the DEM's state, driven by the DEM's flow
 tables_of, series_of = {}, {}

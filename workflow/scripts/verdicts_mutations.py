@@ -34,7 +34,6 @@ common = dict(band=tables["band"], band_prof=tables["band_profiles"], band_note=
               dem_seed_ts=seed_ts, dem_seed_prof=seed_prof, numerical=tables["numerical"],
               numerical_prof=tables["numerical_profiles"],
               scale_terms=pd.read_csv(inp.scale) if "scale" in inp.keys() else None, scale_case=params.scale_case,
-              base_terms=pd.read_csv(inp.base) if "base" in inp.keys() else None, base_case=params.base_case,
               alpha=params.significance, power_=params.power, slip_limit=params.slip_limit, figure=False)
 
 
