@@ -187,7 +187,8 @@ rule accuracy_dem_scale:
 
 rule accuracy_base_roughness:
     """The base study: each core scene on its own base and on the study's other bases, short runs
-    each with its matched model: the slip at the base, the DEM's flow speed, the comparison and the cost."""
+    each with its matched model: the slip at the base, the DEM's flow speed, the comparison and the cost.
+    """
     input:
         scenes=expand("results/{case}/scene.yaml", case=ROUGHNESS_CASES),
         dem=expand("results/{case}/dem/timeseries.csv", case=ROUGHNESS_CASES),

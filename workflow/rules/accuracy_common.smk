@@ -135,7 +135,9 @@ def _accuracy_cases():
                     },
                 )
     rough = ACCURACY["base_roughness"]
-    for scene_case in rough["scenes"] if rough["enabled"] and VARIANT == "small" else []:
+    for scene_case in (
+        rough["scenes"] if rough["enabled"] and VARIANT == "small" else []
+    ):
         reference = f"{scene_case}.{VARIANT}"
         if reference not in DEM_CASES:
             continue

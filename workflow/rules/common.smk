@@ -623,7 +623,8 @@ def parameter_set_of_model(wildcards):
 def systematic_inputs(wildcards):
     """The measured systematic terms of a case's budget: the DEM scale study's small-scale
     terms, when it ran and covers this case (config verdicts). The base is judged by each
-    case's own slip (verdicts.slip_limit), the base study compares bases (accuracy.base_roughness)."""
+    case's own slip (verdicts.slip_limit), the base study compares bases (accuracy.base_roughness).
+    """
     inputs = {}
     covers = config["verdicts"]["small_scale_covers"]
     if DEM_SCALE_CASES and (not covers or CASES[wildcards.case]["figure"] in covers):
