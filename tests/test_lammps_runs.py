@@ -95,12 +95,15 @@ def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
     vx = np.array(vx)
     print("mean downhill velocity per frame:", np.round(vx, 4))
     assert abs(vx[0]) < 0.02 and vx[-1] > 0.1 and np.all(np.diff(vx) > 0)
-    # frozen base: base atoms at rest, surface where a monolayer of unit spheres puts it
+    # frozen base (the default: two layers of spheres of the largest species, d = 1.5): base atoms
+    # at rest, the surface near the top of the second layer, each layer at least 60 % of a dense one
     fr = read_frame(frames[-1][1])
     base = fr["type"] == meta["base_type"]
     assert np.all(fr["vx"][base] == 0)
-    assert 0.8 < meta["base_surface_y"] < 1.6
-    assert meta["n_atoms"]["base"] > 0.6 * 1.1547 * 36   # at least 60 % of a dense monolayer
+    d_b, layers = meta["base_d"], sc.dem["base_roughness"]["layers"]
+    assert (d_b, layers) == (1.5, 2.0)
+    assert (layers - 0.2) * d_b < meta["base_surface_y"] < (layers + 0.6) * d_b
+    assert meta["n_atoms"]["base"] > 0.6 * 1.1547 * 36 / d_b ** 2 * layers
 
 
 def test_tiny_chute_fractions_match_scene_within_one_particle(tiny_run):
