@@ -1,7 +1,10 @@
 # The set-up studies with three DEM seeds a side, so that a box, depth, start-up shear or base
-# effect can be resolved (docs/verdicts.md, "Set-up effects"): on top of the default config,
+# effect can be resolved (docs/verdicts.md, "Set-up effects"), and the base study on tern-3-lnb
+# too (its short runs take 15 min each, too long for the default run): on top of the default config,
 #   snakemake --configfile config/config.yaml config/verify.yaml
 # The scene runs keep their seeds (tern-1.5: six); each changed run gets two more.
 accuracy:
   dem_scale: {seeds: 3}
-  base_roughness: {seeds: 3}
+  base_roughness:
+    seeds: 3
+    scenes: [tern-1.5, tern-2-snb, tern-2-comp-a, tern-2-lnb, tern-3-lnb]

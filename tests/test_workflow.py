@@ -60,15 +60,18 @@ def test_default_run_leaves_one_seed_cases_to_their_target():
 
 
 def test_verify_config_gives_the_set_up_studies_three_seeds_a_side():
-    """config/verify.yaml: each changed run of the scale study and the no-slip check with the
-    reference's first three seeds, so that an effect can be resolved; the default: one."""
+    """config/verify.yaml: each changed run of the scale study and each run of the base study with
+    the reference's first three seeds, so that an effect can be resolved, and the base study on
+    tern-3-lnb too; the default: one seed, no tern-3-lnb."""
     verify = snakemake("-n", "--configfile", "config/config.yaml", "config/verify.yaml").stdout
     default = snakemake("-n").stdout
     for case in ("tern-1.5.small-box16x16", "tern-1.5.small-depth28", "tern-1.5.small-depth28-noshear",
-                 "tern-2-lnb.small-base1x1"):
+                 "tern-2-lnb.small-base1x1", "tern-2-lnb.small-base2x2"):
         for seed in (1, 2, 3):
             assert f"results/{case}/dem/seed{seed}/complete.json" in verify, (case, seed)
             assert (f"results/{case}/dem/seed{seed}/complete.json" in default) == (seed == 1), (case, seed)
+    assert "results/tern-3-lnb.small-base3x2/dem/seed3/complete.json" in verify
+    assert "tern-3-lnb.small-base" not in default
 
 
 def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():
