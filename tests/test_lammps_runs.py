@@ -88,10 +88,11 @@ def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
         flow = fr["type"] != meta["base_type"]
         assert flow.sum() == meta["n_atoms"]["flowing"]
         vx.append(fr["vx"][flow].mean())
-        # nobody sinks into the base (a sphere may nestle in a hole of the monolayer, not
-        # wedge in: docs/dem.md: overlaps of 0.05-0.07 d with a badly built base)
+        # nobody sinks into the base (a sphere may nestle in a hole of the base, not wedge in:
+        # docs/dem.md: overlaps of 0.04-0.07 d with a floor that base spheres reach over; one
+        # pinched between two frozen base spheres stays at about 0.01)
         assert fr["y"][flow].min() > meta["base_surface_y"] - 0.5 * meta["base_d"]
-        assert max_overlap(fr, meta["box"]) < 0.01
+        assert max_overlap(fr, meta["box"]) < 0.02
     vx = np.array(vx)
     print("mean downhill velocity per frame:", np.round(vx, 4))
     assert abs(vx[0]) < 0.02 and vx[-1] > 0.1 and np.all(np.diff(vx) > 0)
