@@ -11,7 +11,8 @@ the slip limit's findings; where the segregation was also judged on the DEM's ow
 rows beside the coupled model's and what each pair says (analysis.verdicts.kinematic).
 ``--cases``: one row per case with its counts per verdict and the largest |t|.
 ``--mutations``: the mutation table (which verdicts each injected model error flipped, and why
-the others did not). Reads the tables the workflow writes (``rule verdicts``, ``rule
+the others did not). ``--bases``: the base study (slip, the DEM's flow speed, the comparison
+and the cost per scene and base, analysis.accuracy.study.base_study). Reads the tables the workflow writes (``rule verdicts``, ``rule
 mutation_table``); a missing file or a table without the expected columns exits with code 2 and
 one line.
 """
@@ -31,6 +32,8 @@ from analysis.verdicts.setup import OVER_LIMIT, WITHIN_LIMIT  # noqa: E402
 
 REQUIRED = ("case", "kind", "observable", "E", "u_val", "detectable", "verdict")
 MUTATION_REQUIRED = ("case", "perturbation", "observable", "flipped", "why")
+BASE_REQUIRED = ("scene", "label", "own_base", "slip_excess", "within_limit", "v_avg_dem_change", "v_avg_rel",
+                 "base_spheres", "dem_s_per_time", "seeds")
 VERDICTS = ("agrees", "deviates", "set-up limited", "inconclusive")
 
 
@@ -128,13 +131,31 @@ def mutation_rows(table) -> list[str]:
     return lines
 
 
+def base_rows(table) -> list[str]:
+    """Markdown rows of the base study, one per scene and base (its own base first)."""
+    head = ["scene", "base", "slip excess", "within the slip limit", "DEM v_avg vs own base", "model-vs-DEM v_avg",
+            "base spheres", "DEM s per unit time", "seeds"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in table.itertuples():
+        lines.append("| " + " | ".join([
+            str(r.scene), str(r.label), f"{r.slip_excess:+.3f}", "yes" if bool(r.within_limit) else "no",
+            f"{r.v_avg_dem_change:+.0%}", f"{r.v_avg_rel:.2f}", str(int(r.base_spheres)), f"{r.dem_s_per_time:.2f}",
+            str(int(r.seeds))]) + " |")
+    return lines
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("table", nargs="?", default="results/verdicts.csv", type=Path)
     p.add_argument("--cases", action="store_true", help="one row per case: counts per verdict")
     p.add_argument("--mutations", nargs="?", const=Path("results/mutations.csv"), type=Path,
                    help="the mutation table (default results/mutations.csv)")
+    p.add_argument("--bases", nargs="?", const=Path("results/accuracy/base_roughness/roughness.csv"), type=Path,
+                   help="the base study (default results/accuracy/base_roughness/roughness.csv)")
     args = p.parse_args(argv)
+    if args.bases is not None:
+        print("\n".join(base_rows(read_table(args.bases, BASE_REQUIRED, "a base study table"))))
+        return 0
     if args.mutations is not None:
         print("\n".join(mutation_rows(read_table(args.mutations, MUTATION_REQUIRED, "a mutation table"))))
         return 0

@@ -486,6 +486,28 @@ def test_verdict_table_prints_every_row_with_its_interval_and_power_and_counts_p
         "| c1 | mu_s + 3 sd | v_avg | h: does not respond |"
 
 
+def test_slip_limit_base_study_printed_per_scene_and_base(tmp_path):
+    """``verdict_table.py --bases``: one row per scene and base, the slip excess signed, whether it
+    is within the limit, the DEM's speed change in per cent; a verdicts table is refused as one."""
+    path = tmp_path / "roughness.csv"
+    pd.DataFrame([{"scene": "s.small", "label": "own base (d = 2 d_s, 2 layer(s))", "own_base": True, "slip_excess": 0.001,
+                   "within_limit": True, "v_avg_dem_change": 0.0, "v_avg_rel": 0.26, "base_spheres": 33,
+                   "dem_s_per_time": 1.2, "seeds": 1},
+                  {"scene": "s.small", "label": "base (d = 1 d_s, 1 layer(s))", "own_base": False, "slip_excess": 0.047,
+                   "within_limit": False, "v_avg_dem_change": 0.456, "v_avg_rel": 0.15, "base_spheres": 63,
+                   "dem_s_per_time": 1.13, "seeds": 1}]).to_csv(path, index=False)
+    done = _verdict_table("--bases", path)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert len(lines) == 4 and lines[0].startswith("| scene | base | slip excess | within the slip limit |")
+    assert lines[2] == "| s.small | own base (d = 2 d_s, 2 layer(s)) | +0.001 | yes | +0% | 0.26 | 33 | 1.20 | 1 |"
+    assert lines[3] == "| s.small | base (d = 1 d_s, 1 layer(s)) | +0.047 | no | +46% | 0.15 | 63 | 1.13 | 1 |"
+    verdicts = tmp_path / "verdicts.csv"
+    pd.DataFrame({"case": ["a"], "kind": ["verdict"]}).to_csv(verdicts, index=False)
+    refused = _verdict_table("--bases", verdicts)
+    assert refused.returncode == 2 and ": scene: column missing: not a base study table" in refused.stderr
+
+
 def test_verdict_table_refuses_a_missing_or_foreign_table_in_one_line(tmp_path):
     missing = _verdict_table(tmp_path / "nope.csv")
     other = tmp_path / "other.csv"
