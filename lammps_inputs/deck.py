@@ -333,10 +333,9 @@ fix             freeze base freeze
 neigh_modify    exclude none
 neigh_modify    exclude type {base} {base}
 
-# the flowing spheres' floor (floor_y, from the settling: the base's top-layer mean centre
-# height, or higher where a base sphere would reach over it): a sphere over a gap of the
-# base rests about level with the base surface instead of sinking into the base (or
-# leaving the box: "Lost atoms")
+# the flowing spheres' floor at the base's top-layer mean centre height (floor_y, from the
+# settling): a sphere over a gap of the base rests about level with the base surface
+# instead of sinking into the base (or leaving the box: "Lost atoms")
 fix             floor flow wall/gran granular {plan.law.pair_args(plan.wall)} yplane ${{floor_y}} NULL
 
 # the tilt: gravity g = 1 turned by theta (x downhill, y into the base), applied to the flow
@@ -471,13 +470,8 @@ group           base_top_region delete
 variable        base_surface_y equal $(xcm(base_top,y)+{0.5 * plan.base_d:.10g})
 {comment("the flowing spheres' floor: a flat wall at the top layer's mean centre height, so a "
          "sphere over a gap of the base rests about level with the base surface instead of "
-         "sinking inside the base; no lower than the highest base centre less the smallest "
-         "radius, so that no base sphere reaches over a sphere on the floor (a thick base's top "
-         "layer spreads over a base diameter: a wall through its higher spheres below their "
-         "centres leaves wedges that jam small spheres at overlaps of 0.04-0.07 d_s)", "")}\
-variable        floor_mean equal $(xcm(base_top,y))
-variable        floor_reach equal $(bound(base,ymax)-{0.5 * min(sc.diameters):.10g})
-variable        floor_y equal $(0.5*(v_floor_mean+v_floor_reach+abs(v_floor_mean-v_floor_reach)))
+         "sinking inside the base", "")}\
+variable        floor_y equal $(xcm(base_top,y))
 print           "base: $(count(base)) frozen particles, surface at y = ${{base_surface_y}}"
 
 {comment(f"-- 2. settle the flowing spheres at theta = 0. The lattice is lowered onto the frozen base "

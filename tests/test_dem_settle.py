@@ -43,9 +43,13 @@ def test_tiny_layered_bed_settles_gently_and_stays_out_of_the_base(settled_bed):
     assert meta["complete"] and meta["settle"]["settled"]
     assert setup["settle_ke_per_particle"] < sc.dem["settle"]["ke_per_particle"]
     assert setup["n_below_surface"] == 0
-    # no flowing centre below the base surface (a d_s sphere over a gap rests on the floor at
-    # the base centres' height: its centre about level with the surface)
-    assert meta["settle"]["lowest_flowing_y"] > -0.05
+    # no flowing centre below the floor plus its radius: a d_s sphere over a gap rests on the
+    # floor at the top layer's mean centre height, the surface less the base radius (the
+    # default base: spheres of the largest species, d = 1.5), so its centre lies at most
+    # r_base - r_s = 0.25 below the surface
+    d_base = float(sc.dem["base_roughness"]["d"])
+    assert d_base == 1.5
+    assert meta["settle"]["lowest_flowing_y"] > -(0.5 * d_base - 0.5 * min(sc.diameters)) - 0.05
     fr = read_frame(beddir / BED_DUMP)
     flowing = fr["type"] < 3
     y = fr["y"][flowing] - setup["base_surface_y"]

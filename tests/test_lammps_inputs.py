@@ -274,11 +274,5 @@ def test_base_surface_is_the_top_layers_mean_top(tmp_path, d, layers, top_from):
     assert f"region          base_top_layer block INF INF {top_from:g} INF INF INF" in settle
     assert f"region          above_base block INF INF {layers * d:g} INF INF INF" in settle
     assert f"variable        base_surface_y equal $(xcm(base_top,y)+{0.5 * d:g})" in settle
-    # the floor: the top layer's mean centre, raised where a base sphere would reach over a
-    # sphere on it (highest base centre less the smallest radius, 0.5 here): max(a, b) spelled
-    # 0.5 (a + b + |a - b|), LAMMPS's equal-style max() being for vectors
-    assert "variable        floor_mean equal $(xcm(base_top,y))" in settle
-    assert "variable        floor_reach equal $(bound(base,ymax)-0.5)" in settle
-    assert ("variable        floor_y equal $(0.5*(v_floor_mean+v_floor_reach+abs(v_floor_mean-v_floor_reach)))"
-            in settle)
+    assert "variable        floor_y equal $(xcm(base_top,y))" in settle
     assert "xcm(base,y)" not in settle

@@ -38,15 +38,20 @@ def tiny_chute(t_end, restart_interval, **extra):
     return scene.load_scene(data).at_variant("small")
 
 
-def max_overlap(fr, box):
-    """Largest overlap r_i + r_j - |x_i - x_j| of any pair in a frame (periodic in x and z)."""
+def _gaps(fr, box):
+    """Gap |x_i - x_j| - r_i - r_j of every pair in a frame (periodic in x and z; inf on the diagonal)."""
     pos = np.column_stack([fr["x"], fr["y"], fr["z"]])
     delta = pos[:, None, :] - pos[None, :, :]
     for k, length in ((0, box[0]), (2, box[2])):
         delta[..., k] -= length * np.round(delta[..., k] / length)
     gap = np.sqrt((delta ** 2).sum(-1)) - (fr["radius"][:, None] + fr["radius"][None, :])
     np.fill_diagonal(gap, np.inf)
-    return float(-gap.min())
+    return gap
+
+
+def max_overlap(fr, box):
+    """Largest overlap r_i + r_j - |x_i - x_j| of any pair in a frame (periodic in x and z)."""
+    return float(-_gaps(fr, box).min())
 
 
 def test_head_on_restitution_every_pair_of_a_321_mixture(tmp_path):
@@ -88,11 +93,13 @@ def test_tiny_chute_tilts_flows_and_keeps_its_atoms(tiny_run):
         flow = fr["type"] != meta["base_type"]
         assert flow.sum() == meta["n_atoms"]["flowing"]
         vx.append(fr["vx"][flow].mean())
-        # nobody sinks into the base (a sphere may nestle in a hole of the base, not wedge in:
-        # docs/dem.md: overlaps of 0.04-0.07 d with a floor that base spheres reach over; one
-        # pinched between two frozen base spheres stays at about 0.01)
+        # nobody sinks into the base; a sphere may nestle in a hole of the base, and on a base
+        # thicker than one layer a few are pinched between two frozen base spheres at the floor
+        # (docs/dem.md: 0.01-0.07 d_s, 2-4 contacts per run): overlaps above 0.01 d_s only
+        # against the base, none beyond 0.1; between flowing spheres the contacts stay soft
         assert fr["y"][flow].min() > meta["base_surface_y"] - 0.5 * meta["base_d"]
-        assert max_overlap(fr, meta["box"]) < 0.02
+        assert max_overlap(fr, meta["box"]) < 0.1
+        assert max_overlap({k: fr[k][flow] for k in ("x", "y", "z", "radius")}, meta["box"]) < 0.01
     vx = np.array(vx)
     print("mean downhill velocity per frame:", np.round(vx, 4))
     assert abs(vx[0]) < 0.02 and vx[-1] > 0.1 and np.all(np.diff(vx) > 0)

@@ -1,9 +1,9 @@
 """The systematic terms of the error budget that the accuracy study measures and the verdicts
-carry: their names, and the no-slip check (the DEM's velocity next to the base against the
+carry: their names, and the slip at the base (the DEM's velocity next to the base against the
 model's, which has no slip at ``y = 0``, each as a fraction of its surface velocity).
 
 One definition of the slip excess (:func:`slip_excess`) serves the verdicts (the slip limit:
-whether a case's flow gets a verdict) and the accuracy study (which base slips most).
+whether a case's flow gets a verdict) and the base study (how much each base slips).
 """
 
 from __future__ import annotations

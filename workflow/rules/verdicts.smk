@@ -4,8 +4,8 @@
 # Per DEM case: the model's one-sigma calibration band (linear sensitivities to the fitted
 # parameters, continuum.uncertainty; one extra solve per parameter) and its numerical error at
 # its grid (one solve at twice the cells), then the verdict per observable from each DEM seed's
-# summary against the model, and the set-up effects the DEM scale study and the no-slip check
-# measured as rows of their own; the mutation table reruns the matched model with injected
+# summary against the model, the set-up effects the DEM scale study measured and the case's own
+# base slip against the slip limit as rows of their own; the mutation table reruns the matched model with injected
 # errors (analysis.verdicts.mutations: model solves only, seconds). Over all cases:
 # results/verdicts.csv, results/mutations.csv and their page in the report (category
 # "1. Verdicts", first). `snakemake mutations` builds the mutation table alone.
