@@ -313,18 +313,21 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         "scenes": ["tiny-scale"], "calibration": {"enabled": False},
         "accuracy": {"enabled": True, "scenes": [],
                      "dem_scale": {"scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8], "second_seed": 3},
-                     "base_roughness": {"scenes": ["tiny-scale"], "t_end": 2, "bases": [{"d": "largest", "layers": 1}]}}}))
+                     "base_roughness": {"scenes": ["tiny-scale"], "t_end": 2, "bases": [{"d": 1.0, "layers": 1}]}}}))
     snakemake("--configfile", str(ROOT / "config/config.yaml"), str(config), "--config", f"scenes_dir={scenes_dir}",
               "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/small_scale.csv",
               "results/accuracy/base_roughness/roughness.png", cwd=tmp_path)
     res = tmp_path / "results"
-    # the base study: the scene's own base and the other (spheres as large as the largest species)
+    # the base study: the scene's own base (the default: two layers of the largest species'
+    # spheres) first, then the other (one layer of d_s spheres), short runs of one seed each
     rough = pd.read_csv(res / "accuracy/base_roughness/roughness.csv")
-    assert rough["base_d"].tolist() == [1.0, 1.5] and np.allclose(rough["t_compared"], 2.0)
+    assert rough["base_d"].tolist() == [1.5, 1.0] and rough["base_layers"].tolist() == [2.0, 1.0]
+    assert np.allclose(rough["t_compared"], 2.0)
     assert rough["scene"].tolist() == ["tiny-scale.small"] * 2 and rough["own_base"].tolist() == [True, False]
     assert rough["within_limit"].tolist() == (rough["slip_excess"] <= 0.03).tolist()
     assert rough["v_avg_dem_change"].iloc[0] == 0.0 and (rough["dem_s_per_time"] > 0).all()
-    assert rough["seeds"].tolist() == [2, 1]
+    assert rough["seeds"].tolist() == [1, 1]
+    assert (rough["base_spheres"] > 0).all()
     # the table is written at 6 significant digits
     # the slip excess is the verdicts' (the largest over the profile times): at least the mean one
     assert (rough["slip_excess"] >= rough["slip_fraction_mean"] - rough["model_fraction_mean"] - 2e-6).all()
@@ -366,9 +369,6 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
         assert setup.loc[("base_slip_limit", obs), "verdict"] == ("over the limit" if excess > 0.03 else "within the limit")
         assert (verdicts.loc[obs, "verdict"] == "set-up limited") == (excess > 0.03)
     assert (verdicts.drop(index=["v_avg", "h"])["verdict"] != "set-up limited").all()
-    # one slip measure: the verdict's on the case's own run is the study's on its own base (the study
-    # over the times all its runs cover, the verdict over the whole run: at least as large)
-    assert excess >= float(rough["slip_excess"].iloc[0]) - 1e-5
 
 
 def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
