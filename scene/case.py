@@ -15,7 +15,7 @@ import copy
 import dataclasses
 import math
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 from .checks import check_dem_geometry, check_dem_run, check_parameters, check_physics
 from .errors import SceneError
@@ -208,6 +208,16 @@ class Scene:
 
 
 
+#: ``dem.base_roughness.d``'s keyword for the largest species' diameter (the default)
+LARGEST = "largest"
+
+
+def base_diameter(d: float | str, diameters: Sequence[float]) -> float:
+    """A base sphere diameter (d_s): ``d`` itself, or the largest of ``diameters`` for
+    :data:`LARGEST` (a scene's ``dem.base_roughness.d``, a study's base)."""
+    return float(max(diameters)) if d == LARGEST else float(d)
+
+
 def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant: str | None = None,
                     base_dir: Path | None = None) -> Scene:
     """Validate one case mapping and return the resolved :class:`Scene`.
@@ -234,8 +244,8 @@ def resolve_mapping(mapping: Mapping[str, Any], origin: str = "<scene>", variant
     recorded = data.pop("parameters", None)
     validate_with_defaults(data, origin)
     base = (data.get("dem") or {}).get("base_roughness") or {}
-    if base.get("d") == "largest":     # the default: the largest species' diameter
-        base["d"] = float(max(s["d"] for s in data["species"]))
+    if base.get("d") == LARGEST:     # the default
+        base["d"] = base_diameter(LARGEST, [s["d"] for s in data["species"]])
     check_physics(data, origin)
     if recorded is not None:
         if not isinstance(recorded, dict) or not isinstance(recorded.get("values"), dict):

@@ -33,7 +33,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from analysis.compare import compare, model_at_dem, model_at_dem_times, read_tables, rms, species_of
+from analysis.compare import compare, model_at_dem, read_tables, rms, species_of
 
 from .terms import SMALL_SCALE_TERMS, base_slip, slip_excess
 
@@ -198,13 +198,12 @@ def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[
     return pd.DataFrame(rows)
 
 
-def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
-                           bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
+def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
     """What each DEM base does to the slip there and to the comparison, one row per run of a scene.
 
     Parameters
     ----------
-    runs : mapping label -> (dem_tables_dir, model_tables_dir)
+    tables : mapping label -> ((dem_ts, dem_prof), (model_ts, model_prof))
         The scene's run on its own base first, then the same scene on other bases, each
         with the model matched to it (the model has no slip at y = 0 whatever the base).
     bases : mapping label -> {"d": ..., "layers": ...}
@@ -222,13 +221,6 @@ def base_roughness_effects(runs: Mapping[str, tuple[str | Path, str | Path]],
         the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
         RMS DEM level), ``v_avg_dem`` (the DEM's mean v_avg, sqrt(g d_s)) and ``ycom_rms_<sp>`` (d_s).
     """
-    return base_roughness_effects_of(
-        {label: (read_tables(dem), read_tables(model)) for label, (dem, model) in runs.items()}, bases)
-
-
-def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
-    """:func:`base_roughness_effects` from tables already read: label ->
-    ``((dem_ts, dem_prof), (model_ts, model_prof))``."""
     t_common = min(min(d[0]["t"].max(), m[0]["t"].max()) for d, m in tables.values())
     rows = []
     for label, (dem_tables, model_tables) in tables.items():

@@ -146,10 +146,7 @@ def _accuracy_cases():
         own = sc.at_variant(VARIANT).dem["base_roughness"]
         own = (float(own["d"]), float(own["layers"]))
         kinds = [own] + [
-            (
-                max(sc.diameters) if spec["d"] == "largest" else float(spec["d"]),
-                float(spec["layers"]),
-            )
+            (scenes.base_diameter(spec["d"], sc.diameters), float(spec["layers"]))
             for spec in rough["bases"]
         ]
         # every base a short run of the study's seeds, the scene's own first: like for like
