@@ -21,3 +21,7 @@ calibration:
 accuracy:
   enabled: true
   scenes: [tern-1.5, binary-r2-fL0.50-solveL, tern-2-lnb]
+  # the DEM set-up studies (box, depth, start-up shear, base) run with config/verify.yaml, three
+  # seeds a side: with the default one they resolve no effect and cost an hour of DEM
+  dem_scale: {enabled: false}
+  base_roughness: {enabled: false}

@@ -4,7 +4,8 @@
 #   snakemake --configfile config/config.yaml config/verify.yaml
 # The scene runs keep their seeds (tern-1.5: six); each changed run gets two more.
 accuracy:
-  dem_scale: {seeds: 3}
+  dem_scale: {enabled: true, seeds: 3}
   base_roughness:
+    enabled: true
     seeds: 3
     scenes: [tern-1.5, tern-2-snb, tern-2-comp-a, tern-2-lnb, tern-3-lnb]

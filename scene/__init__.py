@@ -5,7 +5,7 @@ scenes through this package and nothing else; it imports none of them.
 """
 
 from .case import LARGEST, VARIANTS, Scene, Species, base_diameter, resolve_mapping
-from .checks import check_dem_run
+from .checks import WELL_MIXED, check_dem_run
 from .errors import SceneError
 from .files import (
     Overlay,
@@ -41,7 +41,7 @@ __all__ = [
     "ALL_PARAMETERS", "BAND_DIAMETERS", "FILE_FIELDS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "check_dem_run", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
     "check_overrides_applied", "overrides_named", "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
     "Overlay", "SceneFile", "read_scene_document",
-    "LARGEST", "base_diameter", "resolve_mapping", "write_scene",
+    "LARGEST", "WELL_MIXED", "base_diameter", "resolve_mapping", "write_scene",
     "check_model_run", "flow_window_refusal", "steady_flow_window", "stress_ratio",
     "GivenFlowTable", "read_given_flow", "InitTable", "read_init_table", "atomic_output_dir", "atomic_output_file", "check_output_dir",
     "COMMAND_LINE", "MANIFEST", "OUTPUT_KINDS", "output_kind", "read_manifest", "write_manifest",

@@ -133,7 +133,8 @@ class Scene:
         """Times at which profiles are written (always 0 and t_end, and a DEM restart time)."""
         times = list(self.output["profile_times"]) or [self.t_end * k / 5 for k in range(6)]
         restart = self.data["dem"]["restart_model_at"] if self.has_dem else None
-        times = sorted({0.0, *map(float, times), self.t_end, *([float(restart)] if restart is not None else [])})
+        restart = [float(restart)] if isinstance(restart, (int, float)) else []   # well_mixed: the DEM's
+        times = sorted({0.0, *map(float, times), self.t_end, *restart})
         return [t for t in times if t <= self.t_end]
 
     def timeseries_dt(self) -> float:

@@ -9,6 +9,10 @@ from typing import Any, Mapping
 from .errors import SceneError
 from .shear import check_shear
 
+#: ``dem.restart_model_at``'s keyword for the DEM's own well-mixed point: the restart time is the
+#: DEM seed mean's (analysis.dem.tables.well_mixed_time), known only once the DEM has run
+WELL_MIXED = "well_mixed"
+
 #: a chute layer is at least this many largest diameters deep (a continuum needs several grains)
 MIN_DEPTH_DIAMETERS = 2.0
 #: finite volumes a model run may ask for
@@ -189,7 +193,7 @@ def _check_dem_settings(data: dict, origin: str) -> None:
             raise SceneError(origin, field, f"seeds must differ (repeated: {sorted({x for x in seeds if seeds.count(x) > 1})})")
     for field, at, t_end in (("dem.restart_model_at", dem["restart_model_at"], data["t_end"]),
                              ("dem.small.restart_model_at", small["restart_model_at"], small["t_end"])):
-        if at is not None and not 0 < at < t_end:
+        if at is not None and at != WELL_MIXED and not 0 < at < t_end:
             raise SceneError(origin, field, f"must lie in (0, t_end = {t_end:g}), got {at:g}")
     rough = dem["base_roughness"]
     for key in ("d", "layers"):

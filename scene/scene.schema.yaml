@@ -286,9 +286,12 @@ properties:
             minItems: 1
             default: [1]
           restart_model_at:
-            type: [number, "null"]
+            oneOf: [{type: number}, {const: well_mixed}, {type: "null"}]
             default: null
-            description: "also run the model restarted from the binned DEM state at this time (paper fig. 10)"
+            description: >
+              also run the model restarted from the binned DEM state at this time (paper fig. 10), or
+              'well_mixed': at the DEM's own well-mixed point, where the species' centres of mass are
+              closest (the paper's t = 1000 for its large-near-base start at 28 d_s)
           start_shear:
             type: number
             minimum: 0
@@ -306,7 +309,7 @@ properties:
               depth: {type: number, default: 15}
               t_end: {type: number, default: 400}
               seeds: {type: array, items: {type: integer}, minItems: 1, default: [1]}
-              restart_model_at: {type: [number, "null"], default: null}
+              restart_model_at: {oneOf: [{type: number}, {const: well_mixed}, {type: "null"}], default: null}
               mpi_ranks: {type: integer, default: 1, description: "small boxes run one rank each, several at once"}
               skip:
                 type: [string, "null"]

@@ -97,8 +97,9 @@ def _innermost(error: jsonschema.ValidationError) -> jsonschema.ValidationError:
                 # every branch wants another kind: say which would do (a branch's values, else its type)
                 allowed = []
                 for errs in branches.values():
-                    enum = next((e for e in errs if e.validator == "enum"), None)
-                    allowed += [repr(v) for v in enum.validator_value] if enum else \
+                    enum = next((e for e in errs if e.validator in ("enum", "const")), None)
+                    values = (enum.validator_value if enum.validator == "enum" else [enum.validator_value]) if enum else []
+                    allowed += [repr(v) for v in values] if enum else \
                         [str(e.validator_value) for e in errs if e.validator == "type"][:1]
                 error.message = f"{error.instance!r} is none of: {', '.join(allowed)}"
             return error

@@ -178,3 +178,38 @@ def test_cli_dem_with_scene(tmp_path, capsys):
     assert main(["dem", str(tmp_path / "run"), "-o", str(tmp_path / "out2")]) == 2
     err = capsys.readouterr().err
     assert str(dump) in err and "frame 0" in err
+
+
+def test_dem_state_profiles_at_the_seed_mean_s_well_mixed_point(tmp_path):
+    """``dem.restart_model_at: well_mixed``: the binning profiles the DEM at its own well-mixed
+    point too, so that the restart (rule restart_scene) takes the state there. The L layer (below
+    y = 4 at first) moves up through the periodic lattice at ``rate`` d per time unit, so L and S
+    have one y_com (4) when it has moved by 1.5-2.5 lattice planes: at t = 20 at rate 0.1 (the
+    first such frame), at the last frame only at rate 0.016. That run ends before it is mixed: it
+    is binned as asked, and the restart is left to refuse it."""
+    def mixing_run(path, rate):
+        def atoms(t):
+            a = lattice_atoms(t)
+            flowing = a["type"] != 3
+            key = np.mod(a["y"][flowing] - BASE_Y - rate * t, DEPTH)
+            a["type"][flowing] = np.where(key < 4.0, 1, 2)
+            return a
+        steps = [0] + [TILT + 1000 * k for k in range(11)]
+        frames = [(s, atoms(max(0, (s - TILT) * DT))) for s in steps]
+        return write_run(path, SPECIES, frames, np.array([[0, LX], [0, 20.0], [0, LZ]]), base_type=3,
+                         base_surface_y=BASE_Y, dt=DT, tilt_step=TILT, seed=1)
+
+    settings = dem.Settings(bin_width=0.5, window=5.0, profile_times=(0.0, 100.0), well_mixed_profile=True)
+    meta = dem.analyse_runs([mixing_run(tmp_path / "mixes", 0.1)], settings, tmp_path / "out")
+    ts = pd.read_csv(tmp_path / "out" / "timeseries.csv").set_index("t")
+    assert ts.loc[20.0, "y_com_L"] == pytest.approx(4.0) == ts.loc[20.0, "y_com_S"]
+    assert ts.loc[10.0, "y_com_S"] - ts.loc[10.0, "y_com_L"] == pytest.approx(2.0)
+    assert meta["well_mixed_time"] == 20.0
+    prof = pd.read_csv(tmp_path / "out" / "profiles.csv")
+    assert sorted(prof["t"].unique()) == [0.0, 20.0, 100.0]
+    # the state there (window 5: that frame alone): L in 2 <= y < 6 above the base
+    p20 = prof[prof["t"] == 20.0]
+    np.testing.assert_allclose(p20["f_L"], np.where((p20["y"] > 2) & (p20["y"] < 6), 1.0, 0.0), atol=1e-14)
+    meta = dem.analyse_runs([mixing_run(tmp_path / "slow", 0.016)], settings, tmp_path / "out_slow")
+    assert meta["well_mixed_time"] is None          # closest at the last frame, t = 100
+    assert sorted(pd.read_csv(tmp_path / "out_slow" / "profiles.csv")["t"].unique()) == [0.0, 100.0]

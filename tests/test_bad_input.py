@@ -237,6 +237,8 @@ SCENE_CASES = [
      "must lie in (0, t_end"),
     ("dem-small-restart-beyond-end", MODEL, {"dem": {"small": {"restart_model_at": 500}}}, [],
      "dem.small.restart_model_at", "must lie in (0, t_end = 400)"),
+    ("dem-restart-unknown-keyword", MODEL, {"dem": {"small": {"restart_model_at": "mixed"}}}, [],
+     "dem.small.restart_model_at", "well_mixed"),
     ("dem-dump-interval-zero", MODEL, {"dem": {"sampling": {"dump_interval": 0}}}, [], "dem.sampling.dump_interval",
      "must be positive"),
     ("dem-bin-width-wide", MODEL, {"dem": {"sampling": {"bin_width": 100}}}, [], "dem.sampling.bin_width",

@@ -129,3 +129,26 @@ def test_dem_state_restart_keeps_the_inventory_and_starts_from_the_binned_dem_st
     y_cells = result.xi * result.h[0]
     f_L0 = result.f[0, 0]
     assert f_L0[y_cells < 1.5].min() > 0.75 and f_L0[y_cells > 3.0].max() < 0.45
+
+
+def test_dem_state_well_mixed_time_is_where_the_species_centres_of_mass_are_closest():
+    """``dem.restart_model_at: well_mixed`` restarts at the DEM's own well-mixed point (the paper's
+    t = 1000): layers started large-near-base interdiffuse, L rising and S sinking linearly, so
+    their y_com spread |y_L - y_S| is smallest where the lines cross, and grows after as L rises
+    on; a run that ends before they cross is refused."""
+    import pandas as pd
+
+    from analysis.dem.tables import well_mixed_time
+    from scene import SceneError
+
+    t = np.arange(0.0, 801.0, 10.0)
+    y_L = 2.0 + 0.012 * t                            # crosses y_S at t = 10 / 0.02 = 500
+    y_S = 12.0 - 0.008 * t
+    ts = pd.DataFrame({"t": t, "h": 15.0, "y_com_L": y_L, "y_com_M": 7.0 + 0.002 * (t - 500.0),
+                       "y_com_S": y_S, "y_com_L_sd": 0.5, "y_com_S_sd": 0.5})
+    assert well_mixed_time(ts) == 500.0              # all three cross there: spread 0
+    ts["y_com_M"] = 9.0                              # M above the crossing: spread 1 there, more elsewhere
+    spread = np.maximum.reduce([y_L, np.full_like(t, 9.0), y_S]) - np.minimum.reduce([y_L, np.full_like(t, 9.0), y_S])
+    assert well_mixed_time(ts) == t[np.argmin(spread)] == 500.0
+    with pytest.raises(SceneError, match="dem.restart_model_at.*longer t_end"):
+        well_mixed_time(ts[ts["t"] <= 400.0])         # still mixing at the run's end

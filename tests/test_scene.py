@@ -61,8 +61,10 @@ def test_small_variant_keeps_mixture_and_angle():
     small = paper.at_variant("small")
     assert (small.fractions, small.diameters, small.theta_deg, small.init) == \
         (paper.fractions, paper.diameters, paper.theta_deg, paper.init)
-    assert small.dem["base"] == [8, 8] and small.depth == 15 and small.t_end == 400
-    assert 200.0 in small.profile_times()            # the restart time is profiled
+    assert small.dem["base"] == [8, 8] and small.depth == 15 and small.t_end == 700
+    # a restart time is profiled; the well-mixed point is the DEM's, known once it has run
+    assert small.dem["restart_model_at"] == "well_mixed" and small.profile_times() == [0, 100, 500, 700]
+    assert 1000.0 in paper.profile_times() and paper.dem["restart_model_at"] == 1000
     with pytest.raises(SceneError, match="model-only"):
         load_scene(BASE).at_variant("small")
 

@@ -62,16 +62,16 @@ def test_default_run_leaves_one_seed_cases_to_their_target():
 def test_verify_config_gives_the_set_up_studies_three_seeds_a_side():
     """config/verify.yaml: each changed run of the scale study and each run of the base study with
     the reference's first three seeds, so that an effect can be resolved, and the base study on
-    tern-3-lnb too; the default: one seed, no tern-3-lnb."""
+    tern-3-lnb too; the default run has none of them (with one seed a side they resolve nothing)."""
     verify = snakemake("-n", "--configfile", "config/config.yaml", "config/verify.yaml").stdout
     default = snakemake("-n").stdout
     for case in ("tern-1.5.small-box16x16", "tern-1.5.small-depth28", "tern-1.5.small-depth28-noshear",
                  "tern-2-lnb.small-base1x1", "tern-2-lnb.small-base2x2"):
         for seed in (1, 2, 3):
             assert f"results/{case}/dem/seed{seed}/complete.json" in verify, (case, seed)
-            assert (f"results/{case}/dem/seed{seed}/complete.json" in default) == (seed == 1), (case, seed)
     assert "results/tern-3-lnb.small-base3x2/dem/seed3/complete.json" in verify
-    assert "tern-3-lnb.small-base" not in default
+    assert ".small-base" not in default and ".small-box" not in default and ".small-depth" not in default
+    assert "results/accuracy/suites/" in default        # the solver's accuracy stays in the default run
 
 
 def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():
@@ -312,8 +312,10 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     config.write_text(yaml.safe_dump({
         "scenes": ["tiny-scale"], "calibration": {"enabled": False},
         "accuracy": {"enabled": True, "scenes": [],
-                     "dem_scale": {"scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8], "second_seed": 3},
-                     "base_roughness": {"scenes": ["tiny-scale"], "t_end": 2, "bases": [{"d": 1.0, "layers": 1}]}}}))
+                     "dem_scale": {"enabled": True, "scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8],
+                                   "second_seed": 3},
+                     "base_roughness": {"enabled": True, "scenes": ["tiny-scale"], "t_end": 2,
+                                        "bases": [{"d": 1.0, "layers": 1}]}}}))
     snakemake("--configfile", str(ROOT / "config/config.yaml"), str(config), "--config", f"scenes_dir={scenes_dir}",
               "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/small_scale.csv",
               "results/accuracy/base_roughness/roughness.png", cwd=tmp_path)
@@ -372,9 +374,9 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
 
 
 def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
-    """The scale and no-slip studies' short runs of the default config resolve (no model restart
-    past their end: tern-2-lnb restarts its own run's model at t = 200), and a study that could
-    not run (a rougher base too wide for the small box) stops the DAG with one line, exit 2."""
+    """The scale and base studies' short runs of config/verify.yaml resolve (no model restart past
+    their end: tern-2-lnb restarts its own run's model at its well-mixed point), and a study that
+    could not run (a rougher base too wide for the small box) stops the DAG with one line, exit 2."""
     import yaml
 
     from scene import load_case
@@ -382,7 +384,7 @@ def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
     lnb = load_case(ROOT / "config/scenes/tern-2-lnb.yaml", "tern-2-lnb", "small",
                     {"t_end": 150, "dem": {"restart_model_at": None, "base_roughness": {"d": 2.0, "layers": 2.0}}})
     assert lnb.t_end == 150 and lnb.dem["restart_model_at"] is None
-    text = snakemake("-n", "-F", "--cores", "1").stdout
+    text = snakemake("-n", "-F", "--cores", "1", "--configfile", "config/config.yaml", "config/verify.yaml").stdout
     # the base study: every core scene on its own base (two layers of its largest spheres), on the
     # single layer of d_s spheres and on two layers of them
     for case in ("tern-1.5", "tern-2-snb", "tern-2-comp-a", "tern-2-lnb"):
@@ -391,7 +393,7 @@ def test_derived_accuracy_runs_are_checked_at_dag_time(tmp_path):
             assert f"results/{case}.small-base{base}/dem/seed1/in.chute" in text, (case, base)
     assert "results/tern-1.5.small-depth28-noshear/dem/seed1/in.chute" in text
     bad = tmp_path / "bad.yaml"
-    bad.write_text(yaml.safe_dump({"accuracy": {"base_roughness": {"bases": [{"d": 3.0, "layers": 1}]}}}))
+    bad.write_text(yaml.safe_dump({"accuracy": {"base_roughness": {"enabled": True, "bases": [{"d": 3.0, "layers": 1}]}}}))
     proc = snakemake("-n", "--cores", "1", "--configfile", str(ROOT / "config/config.yaml"), str(bad), check=False)
     refusals = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]

@@ -40,6 +40,7 @@ from typing import Sequence
 import numpy as np
 import pandas as pd
 
+from scene import WELL_MIXED, SceneError
 from scene.defaults import schema_default
 from scene.dump import dump_step, iter_run_frames
 from scene.solids import solid_depth, sphere_volume
@@ -258,7 +259,9 @@ class Settings:
     ``bin_width`` and ``window`` default to the schema's ``dem.sampling.bin_width`` and
     ``average_window``. ``expected``: the deck the scene implies (runs of another deck are
     refused); ``skip_damaged``: leave damaged runs out (named in ``dem_analysis.json``)
-    instead of refusing the case.
+    instead of refusing the case. ``well_mixed_profile``: profiles at the seed mean's well-mixed
+    point too (:func:`well_mixed_time`), where a model restart (``dem.restart_model_at:
+    well_mixed``) takes its state.
     """
 
     bin_width: float = _sampling_default("bin_width")
@@ -269,6 +272,7 @@ class Settings:
     label: str = ""
     expected: ExpectedDeck | None = None
     skip_damaged: bool = False
+    well_mixed_profile: bool = False
 
     @classmethod
     def from_scene(cls, scene, spanwise=None, skip_damaged: bool = False) -> "Settings":
@@ -279,7 +283,8 @@ class Settings:
         return cls(bin_width=float(sampling["bin_width"]), window=float(sampling["average_window"]),
                    profile_times=tuple(scene.profile_times()), species=tuple(scene.species_names),
                    spanwise=spanwise, label=f"{scene.name} ({scene.variant or 'scene'} variant)",
-                   expected=ExpectedDeck.from_scene(scene), skip_damaged=skip_damaged)
+                   expected=ExpectedDeck.from_scene(scene), skip_damaged=skip_damaged,
+                   well_mixed_profile=scene.dem["restart_model_at"] == WELL_MIXED)
 
 
 def analyse_run(run_dir: str | Path, settings: Settings) -> tuple[RunBins, pd.DataFrame, pd.DataFrame]:
@@ -346,6 +351,15 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
                        "no usable run: " + "; ".join(s["reason"] for s in skipped))
     for s in skipped:
         print(f"warning: skipped damaged run {s['reason']}", file=sys.stderr)
+    well_mixed = None
+    if settings.well_mixed_profile:
+        try:
+            well_mixed = well_mixed_time(combine_seeds([ts for _, ts, _ in analysed], ["t"]))
+        except SceneError as exc:     # the restart refuses it with this reason; the tables stand
+            print(f"warning: {exc}", file=sys.stderr)
+        if well_mixed is not None:
+            times = sorted({*(settings.profile_times or analysed[0][2]["t"].unique()), well_mixed})
+            analysed = [(run, ts, profiles_table(run, times, settings.window)) for run, ts, _ in analysed]
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     several = len(analysed) > 1
@@ -380,6 +394,7 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
         "bin_width": settings.bin_width,
         "average_window": settings.window,
         "profile_times": list(settings.profile_times),
+        "well_mixed_time": well_mixed,
         "box": list(run.info.box),
         "base_area": run.area,
         "free_surface": f"phi falls to {obs.SURFACE_FRACTION} of its bulk value (analysis.dem.observables.layer_height)",
@@ -390,6 +405,32 @@ def analyse_runs(run_dirs: Sequence[str | Path], settings: Settings, out_dir: st
     with open(out_dir / "dem_analysis.json", "w") as fh:
         json.dump(meta, fh, indent=2)
     return meta
+
+
+def well_mixed_time(dem_ts) -> float:
+    """The DEM's well-mixed point: the frame where the species' centres of mass are closest,
+    the smallest spread ``max_i y_com_i - min_i y_com_i`` of the seed mean.
+
+    The paper restarts its large-near-base model at t = 1000, where "the segregated layers ...
+    reach a relatively well-mixed configuration (evident by nearly the same value of y_com for each
+    species)"; this is that point of the run at any depth (``dem.restart_model_at: well_mixed``).
+
+    ``dem_ts``: a DEM timeseries table (``t``, ``y_com_<species>``).
+
+    Raises
+    ------
+    SceneError
+        (field ``dem.restart_model_at``) when the spread is smallest at the run's last frame: the run
+        ends before the layers have mixed, so a longer ``t_end`` is needed.
+    """
+    ycom = dem_ts[[c for c in dem_ts.columns if c.startswith("y_com_") and not c.endswith("_sd")]].to_numpy()
+    at = int(np.argmin(ycom.max(axis=1) - ycom.min(axis=1)))
+    if at == len(dem_ts) - 1:
+        raise SceneError("DEM timeseries", "dem.restart_model_at",
+                         f"well_mixed: the species' centres of mass are closest at the run's last frame "
+                         f"(t = {float(dem_ts['t'].iloc[at]):g}), so the run ends before they mix; give it a longer t_end")
+    return float(dem_ts["t"].iloc[at])
+
 
 
 def frames_near(run_dir: str | Path, times: Sequence[float],

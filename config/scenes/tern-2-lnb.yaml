@@ -24,6 +24,9 @@ t_end: 5000
 model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-4, atol: 5.0e-7}}
 output: {profile_times: [0, 100, 500, 1000, 2000, 5000]}
 # 3 small seeds: the verdicts' DEM uncertainty (the base is the default: two layers of spheres as
-# large as the largest species, on which the large spheres do not slide, docs/dem.md)
+# large as the largest species, on which the large spheres do not slide, docs/dem.md). The paper
+# restarts at t = 1000, where its layers have interdiffused to nearly one y_com; the small variant
+# restarts at its own such point (well_mixed: the species' y_com closest), which its 15 d_s layer
+# reaches near t = 500 (spread 3.3 d_s at t = 390 and falling, run of 2026-12-23), hence t_end 700
 dem: {base: [20, 20], seeds: [1], mpi_ranks: 4, restart_model_at: 1000,
-      small: {restart_model_at: 200, seeds: [1, 2, 3]}}
+      small: {restart_model_at: well_mixed, t_end: 700, seeds: [1, 2, 3]}}

@@ -1,5 +1,6 @@
 """The matched model's scene restarted from the DEM's binned seed-mean state nearest
-dem.restart_model_at (analysis.compare.restart_state); the state table is named by its absolute
+dem.restart_model_at (a time, or the DEM's well-mixed point: analysis.dem.tables.well_mixed_time;
+analysis.compare.restart_state); the state table is named by its absolute
 path, so that the scene reads it from wherever it is loaded."""
 
 import sys
@@ -8,14 +9,19 @@ from pathlib import Path
 import pandas as pd
 
 from analysis.compare import restart_state
-from scene import load_scene, write_scene
+from analysis.dem.tables import well_mixed_time
+from scene import WELL_MIXED, load_scene, write_scene
 
 sys.stderr = open(snakemake.log[0], "w")
 
 inp, out = snakemake.input, snakemake.output
 sc = load_scene(inp.scene)
-state, t_near = restart_state(pd.read_csv(inp.dem_timeseries), pd.read_csv(inp.dem_profiles),
-                              float(snakemake.params.restart_time))
+dem_ts = pd.read_csv(inp.dem_timeseries)
+at = snakemake.params.restart_time
+if at == WELL_MIXED:
+    at = well_mixed_time(dem_ts)
+    print(f"{sc.name}: the DEM's well-mixed point (species' y_com closest) is t = {at:g}", file=sys.stderr)
+state, t_near = restart_state(dem_ts, pd.read_csv(inp.dem_profiles), float(at))
 state.to_csv(out.init, index=False)
 # the binned DEM state holds the scene's material, not exactly its fractions in the model's measure
 # (int f dxi): rescaled to them, and the log says so (scene.read_init_table)
