@@ -2,6 +2,7 @@
 tiny end-to-end run (a tiny DEM scene and a model scene through comparison and report)."""
 
 import shutil
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -72,6 +73,25 @@ def test_verify_config_gives_the_set_up_studies_three_seeds_a_side():
     assert "results/tern-3-lnb.small-base3x2/dem/seed3/complete.json" in verify
     assert ".small-base" not in default and ".small-box" not in default and ".small-depth" not in default
     assert "results/accuracy/suites/" in default        # the solver's accuracy stays in the default run
+
+
+def test_verify_paper_config_runs_the_core_set_at_the_paper_size_with_three_seeds(tmp_path):
+    """config/verify-paper.yaml: the core set's paper variants (no small-variant set-up
+    differences), seeds 1-3 each (config dem_seeds), verdicts; the other cases of the same files
+    stay model cases, tern-3-lnb is left out; a DEM case name that is not there is refused."""
+    text = snakemake("-n", "--configfile", "config/config.yaml", "config/verify-paper.yaml").stdout
+    runs = set(re.findall(r"results/([^/ ]+)/dem/seed(\d+)/complete\.json", text))
+    cases = {case for case, _ in runs if not case.startswith("calib-")}
+    assert cases == {"tern-1.5.paper", "tern-2-snb.paper", "tern-2-comp-a.paper", "tern-2-lnb.paper"}
+    assert {(case, seed) for case, seed in runs if case in cases} == {(c, s) for c in cases for s in "123"}
+    assert "rule verdicts:" in text and "rule restart_scene:" in text
+    assert "results/tern-2-comp-b/model/timeseries.csv" in text     # a model case only
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("dem_cases: [tern-2-comp-z]\n")
+    proc = snakemake("-n", "--configfile", "config/config.yaml", "config/verify-paper.yaml", str(bad), check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert [line for line in proc.stderr.splitlines() if line.startswith("error: ")] == [
+        "error: config: dem_cases: no case ['tern-2-comp-z'] in the selected scene files"]
 
 
 def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():

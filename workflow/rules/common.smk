@@ -186,16 +186,32 @@ def _case_table():
             if sc.name in table:
                 raise WorkflowError(f"{path}: case name {sc.name} is used twice")
             table[sc.name] = dict(base, variant=None, dem=False)
-            if scv is not None:
+            if scv is not None and (
+                not config["dem_cases"] or sc.name in config["dem_cases"]
+            ):
                 restart = scv.dem["restart_model_at"]
+                seeds = list(scv.dem["seeds"])
+                facts = {}
+                if config["dem_seeds"]:
+                    # seeds by the power rule for another size (config/verify-paper.yaml)
+                    seeds = list(range(1, config["dem_seeds"] + 1))
+                    facts["changes"] = {"dem": {"seeds": seeds}}
                 table[f"{sc.name}.{VARIANT}"] = dict(
                     base,
                     variant=VARIANT,
                     dem=True,
-                    seeds=list(scv.dem["seeds"]),
+                    seeds=seeds,
                     restart=restart,
                     phi_composition=document.compare["phi_composition"],
+                    **facts,
                 )
+    unknown = sorted(set(config["dem_cases"]) - set(table))
+    if unknown:
+        refuse_scene(
+            scenes.SceneError(
+                "config", "dem_cases", f"no case {unknown} in the selected scene files"
+            )
+        )
     return table, overlays
 
 

@@ -12,6 +12,16 @@ properties:
     items: {type: string}
     default: []
     description: scene file stems to run; empty means every file in scenes_dir
+  dem_cases:
+    type: array
+    items: {type: string}
+    default: []
+    description: "case names (of the selected files) whose DEM runs; empty: every DEM case. The others are model cases only"
+  dem_seeds:
+    type: [integer, "null"]
+    minimum: 1
+    default: null
+    description: "seeds 1..N for every DEM case at this variant instead of each scene's own (config/verify-paper.yaml: the power rule's count at the paper's size)"
   variant:
     type: string
     enum: [small, paper]
