@@ -1,10 +1,15 @@
 # The set-up studies with three DEM seeds a side, so that a box, depth, start-up shear or base
-# effect can be resolved (docs/verdicts.md, "Set-up effects"), and the base study on tern-3-lnb
-# too (its short runs take 15 min each, too long for the default run): on top of the default config,
+# effect can be resolved (docs/verdicts.md, "Set-up effects"): the scale study (16 x 16 box,
+# paper depth, no start-up shear) on each scene of the core set, so that each case's verdicts
+# carry the effects measured on itself, and the base study on tern-3-lnb too (its short runs
+# take 15 min each, too long for the default run): on top of the default config,
 #   snakemake --configfile config/config.yaml config/verify.yaml
-# The scene runs keep their seeds (tern-1.5: six); each changed run gets two more.
+# The scene runs keep their seeds (tern-1.5: six); each changed run has seeds 1-3.
 accuracy:
-  dem_scale: {enabled: true, seeds: 3}
+  dem_scale:
+    enabled: true
+    seeds: 3
+    scenes: [tern-1.5, tern-2-snb, tern-2-comp-a, tern-2-lnb]
   base_roughness:
     enabled: true
     seeds: 3

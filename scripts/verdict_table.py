@@ -31,7 +31,7 @@ from analysis.verdicts.rules import COUPLED, KINEMATIC  # noqa: E402
 from analysis.verdicts.setup import OVER_LIMIT, WITHIN_LIMIT  # noqa: E402
 
 REQUIRED = ("case", "kind", "observable", "E", "u_val", "detectable", "verdict")
-MUTATION_REQUIRED = ("case", "perturbation", "observable", "flipped", "why")
+MUTATION_REQUIRED = ("case", "model", "perturbation", "observable", "flipped", "why")
 BASE_REQUIRED = ("scene", "label", "own_base", "slip_excess", "within_limit", "v_avg_dem_change", "v_avg_rel",
                  "base_spheres", "dem_s_per_time", "seeds")
 VERDICTS = ("agrees", "deviates", "set-up limited", "inconclusive")
@@ -123,11 +123,11 @@ def case_rows(table) -> list[str]:
 
 def mutation_rows(table) -> list[str]:
     """Markdown rows, one per case and injected error: what flipped to deviates, and why the rest did not."""
-    lines = ["| case | perturbation | flipped to deviates | not flipped (why) |", "|---|---|---|---|"]
-    for (case, name), block in table.groupby(["case", "perturbation"], sort=False):
+    lines = ["| case | model | perturbation | flipped to deviates | not flipped (why) |", "|---|---|---|---|---|"]
+    for (case, model, name), block in table.groupby(["case", "model", "perturbation"], sort=False):
         flipped = ", ".join(block.loc[block["flipped"].astype(bool), "observable"]) or "none"
         kept = "; ".join(f"{r.observable}: {r.why}" for r in block.itertuples() if not bool(r.flipped)) or "-"
-        lines.append(f"| {case} | {name} | {flipped} | {kept} |")
+        lines.append(f"| {case} | {model} | {name} | {flipped} | {kept} |")
     return lines
 
 

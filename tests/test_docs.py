@@ -89,7 +89,7 @@ def test_config_readme_is_what_the_schema_says():
 def test_config_readme_lists_every_key_with_its_default_and_description():
     text = (ROOT / "config" / "README.md").read_text()
     rows = config_readme.keys(config_readme.load(config_readme.SCHEMA), config_readme.SCHEMA)
-    assert {"scenes", "variant", "calibration.shear.enabled", "accuracy.dem_scale.scene",
+    assert {"scenes", "variant", "calibration.shear.enabled", "accuracy.dem_scale.scenes",
             "verdicts.significance", "verdicts.power"} <= {r["key"] for r in rows}
     for r in rows:
         line = next((ln for ln in text.splitlines() if ln.startswith(f"| `{r['key']}` |")), None)

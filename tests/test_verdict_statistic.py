@@ -186,8 +186,7 @@ def test_only_statistical_terms_enter_u_val_and_a_resolved_setup_effect_limits_t
                            "noise": 0.1, "seeds_variant": 3, "seeds_baseline": 3, "note": ""},
                           {"term": "depth", "observable": "v_avg", "unit": "relative", "value": 0.5, "effect": 0.5,
                            "noise": 0.01, "seeds_variant": 1, "seeds_baseline": 3, "note": ""}])
-    effects = setup.setup_effects("here", ["y_com_L", "v_avg"], {"y_com_L": 6.0, "v_avg": 2.0}, scale_terms=terms,
-                                  scale_case="here")
+    effects = setup.setup_effects("here", ["y_com_L", "v_avg"], {"y_com_L": 6.0, "v_avg": 2.0}, scale_terms={"here": terms})
     plain = rules.case_verdicts("here", model, seeds, band, numerical).set_index("observable")
     limited = rules.case_verdicts("here", model, seeds, band, numerical, effects).set_index("observable")
     for obs in ("y_com_L", "v_avg"):
@@ -204,7 +203,7 @@ def test_only_statistical_terms_enter_u_val_and_a_resolved_setup_effect_limits_t
     assert depth.effect == pytest.approx(1.0) and not depth.resolved
     assert limited.loc["v_avg", "verdict"] == plain.loc["v_avg", "verdict"] != rules.SETUP_LIMITED
     # the same table for another case: measured on "here" only, so not carried
-    elsewhere = setup.setup_effects("there", ["y_com_L"], {"y_com_L": 6.0}, scale_terms=terms, scale_case="here")
+    elsewhere = setup.setup_effects("there", ["y_com_L"], {"y_com_L": 6.0}, scale_terms={"here": terms})
     box = next(e for e in elsewhere if e.term == "small_scale_box")
     assert not box.limits and box.applies.startswith("not carried: measured on here only")
     assert set(rules.STATISTICAL_TERMS) == {c for c in rules.VERDICT_COLUMNS if c.startswith("u_") and c != "u_val"}

@@ -271,7 +271,7 @@ def test_setup_effects_carry_each_term_in_the_case_units_with_its_sign():
     ])
     level = {"y_com_L": 7.5, "v_avg": np.sqrt(12.5)}
     effects = {(e.term, e.observable): e for e in setup_effects("c.small", ["y_com_L", "v_avg"], level,
-                                                                scale_terms=terms, scale_case="c.small")}
+                                                                scale_terms={"c.small": terms})}
     box = effects[("small_scale_box", "y_com_L")]
     assert box.effect == pytest.approx(-0.4) and box.noise == pytest.approx(0.1) and box.resolved and box.limits
     depth = effects[("small_scale_depth", "v_avg")]
@@ -279,6 +279,48 @@ def test_setup_effects_carry_each_term_in_the_case_units_with_its_sign():
     shear = effects[("small_scale_start_shear", "v_avg")]
     assert np.isnan(shear.effect) and not shear.limits and shear.as_row("c.small")["verdict"] == "not measured"
     assert np.isnan(effects[("small_scale_box", "v_avg")].effect)       # not in the study's table
+
+
+def test_each_reference_carries_its_own_scale_effect_and_not_another_s(tmp_path):
+    """One scale study per reference scene: a reference's verdicts take the effect measured on
+    itself whatever the other reference measured; a case that is no reference takes none while
+    the references disagree, their mean once they agree (analysis.verdicts.setup.carry)."""
+    from analysis.verdicts.setup import CARRIED, MEASURED, NOT_CARRIED, read_scale_terms, setup_effects
+
+    def table(effect, noise=0.05, note=""):
+        return pd.DataFrame([{"term": "box", "observable": "y_com_L", "value": abs(effect), "effect": effect,
+                              "noise": noise, "unit": "d_s", "seeds_variant": 3, "seeds_baseline": 3,
+                              "note": note}])
+
+    files = [tmp_path / "a.csv", tmp_path / "b.csv"]
+    table(-0.4).to_csv(files[0], index=False)
+    table(0.6, note="b's note").to_csv(files[1], index=False)
+    measured = read_scale_terms([str(f) for f in files], ["a.small", "b.small"])
+    assert list(measured) == ["a.small", "b.small"]
+    level = {"y_com_L": 7.5}
+
+    def box(case, terms):
+        return next(e for e in setup_effects(case, ["y_com_L"], level, scale_terms=terms)
+                    if e.term == "small_scale_box")
+
+    for case, effect, own_file in (("a.small", -0.4, files[0]), ("b.small", 0.6, files[1])):
+        own = box(case, measured)
+        assert own.effect == pytest.approx(effect) and own.applies == MEASURED and own.resolved and own.limits
+        # its own study alone (what the workflow gives a reference) says the same
+        alone = box(case, read_scale_terms(str(own_file), case))
+        assert (alone.effect, alone.noise, alone.applies) == (own.effect, own.noise, own.applies)
+    assert box("a.small", measured).note == "" and box("b.small", measured).note == "b's note"
+    other = box("c.small", measured)
+    assert np.isnan(other.effect) and not other.limits and other.applies.startswith(NOT_CARRIED)
+    assert "disagree" in other.applies and other.as_row("c.small")["verdict"] == NOT_CARRIED
+    # agreeing references: carried to the other case, their mean with their seeds
+    agreeing = {"a.small": table(0.40), "b.small": table(0.44)}
+    carried = box("c.small", agreeing)
+    assert carried.effect == pytest.approx(0.42) and carried.applies.startswith(CARRIED)
+    assert carried.seeds == 3 and carried.resolved and carried.limits
+    assert box("a.small", agreeing).effect == pytest.approx(0.40)
+    with pytest.raises(ValueError):
+        read_scale_terms([str(f) for f in files], "a.small")
 
 
 def _bagnold_run(folder, slide, surface, v_model_surface, t_end=100.0, wall_s=50.0, base_spheres=40):
@@ -436,7 +478,7 @@ def test_verdict_page_states_the_rule_it_was_judged_by_and_colours_by_the_worst_
                           {"case": "a", "kind": "set-up", "observable": "v_avg", "verdict": "resolved",
                            "setup_term": "base_slip", "setup_effect": -0.5, "setup_noise": 0.1, "setup_seeds": 3,
                            "setup_applies": "measured on this case", "note": ""}])
-    mutations = pd.DataFrame([{"case": "a", "perturbation": "segregation drag x 1.3", "observable": "y_com_L",
+    mutations = pd.DataFrame([{"case": "a", "model": "coupled", "perturbation": "segregation drag x 1.3", "observable": "y_com_L",
                                "flipped": True, "why": "flipped", "null_agreement": 0.96}])
     page = verdict_html(table, {"a": []}, mutations=mutations, alpha=0.01, power_=0.9)
     assert "level 0.01" in page and "power 0.9" in page and "u_val</b> = sqrt(u_D" in page
@@ -479,11 +521,15 @@ def test_verdict_table_prints_every_row_with_its_interval_and_power_and_counts_p
     assert cases[0] == "| case | seeds | agrees | deviates | set-up limited | inconclusive | largest abs(t) (observable) |"
     assert cases[2].startswith("| c1 | 3 | 1 | 1 | 0 | 0 |") and cases[3] == "| c2 | 1 | 0 | 0 | 0 | 1 | - |"
     mutations = tmp_path / "mutations.csv"
-    pd.DataFrame([{"case": "c1", "perturbation": "mu_s + 3 sd", "observable": "v_avg", "flipped": True, "why": "flipped"},
-                  {"case": "c1", "perturbation": "mu_s + 3 sd", "observable": "h", "flipped": False,
-                   "why": "does not respond"}]).to_csv(mutations, index=False)
-    assert _verdict_table("--mutations", mutations).stdout.splitlines()[2] == \
-        "| c1 | mu_s + 3 sd | v_avg | h: does not respond |"
+    pd.DataFrame([{"case": "c1", "model": "coupled", "perturbation": "mu_s + 3 sd", "observable": "v_avg",
+                   "flipped": True, "why": "flipped"},
+                  {"case": "c1", "model": "coupled", "perturbation": "mu_s + 3 sd", "observable": "h", "flipped": False,
+                   "why": "does not respond"},
+                  {"case": "c1", "model": "restarted from the DEM state", "perturbation": "mu_s + 3 sd",
+                   "observable": "v_avg", "flipped": False, "why": "already deviates"}]).to_csv(mutations, index=False)
+    printed = _verdict_table("--mutations", mutations).stdout.splitlines()
+    assert printed[2:] == ["| c1 | coupled | mu_s + 3 sd | v_avg | h: does not respond |",
+                           "| c1 | restarted from the DEM state | mu_s + 3 sd | none | v_avg: already deviates |"]
 
 
 def test_slip_limit_base_study_printed_per_scene_and_base(tmp_path):

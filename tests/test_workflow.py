@@ -61,18 +61,53 @@ def test_default_run_leaves_one_seed_cases_to_their_target():
 
 
 def test_verify_config_gives_the_set_up_studies_three_seeds_a_side():
-    """config/verify.yaml: each changed run of the scale study and each run of the base study with
-    the reference's first three seeds, so that an effect can be resolved, and the base study on
-    tern-3-lnb too; the default run has none of them (with one seed a side they resolve nothing)."""
+    """config/verify.yaml: each changed run of the scale study (on every core scene, each its own
+    study that its own verdicts read) and each run of the base study with the reference's first
+    three seeds, so that an effect can be resolved, and the base study on tern-3-lnb too; the
+    default run has none of them (with one seed a side they resolve nothing)."""
     verify = snakemake("-n", "--configfile", "config/config.yaml", "config/verify.yaml").stdout
     default = snakemake("-n").stdout
-    for case in ("tern-1.5.small-box16x16", "tern-1.5.small-depth28", "tern-1.5.small-depth28-noshear",
-                 "tern-2-lnb.small-base1x1", "tern-2-lnb.small-base2x2"):
+    core = ("tern-1.5", "tern-2-snb", "tern-2-comp-a", "tern-2-lnb")
+    for scene in core:
+        for change in ("box16x16", "depth28", "depth28-noshear"):
+            for seed in (1, 2, 3):
+                run = f"results/{scene}.small-{change}/dem/seed{seed}/complete.json"
+                assert run in verify, run
+            assert f"results/{scene}.small-{change}/dem/seed4/complete.json" not in verify
+        assert f"results/accuracy/dem_scale/{scene}.small/small_scale.png" in verify
+    for case in ("tern-2-lnb.small-base1x1", "tern-2-lnb.small-base2x2"):
         for seed in (1, 2, 3):
             assert f"results/{case}/dem/seed{seed}/complete.json" in verify, (case, seed)
     assert "results/tern-3-lnb.small-base3x2/dem/seed3/complete.json" in verify
+    # each case's verdicts read the study measured on itself, no other's
+    jobs = re.findall(r"^rule verdicts_case:\n    input: (.*)\n(?:    .*\n)*?    wildcards: case=(\S+)", verify,
+                      re.MULTILINE)
+    assert sorted(case for _, case in jobs) == [f"{scene}.small" for scene in sorted(core)]
+    for inputs, case in jobs:
+        assert re.findall(r"results/accuracy/dem_scale/([^/]+)/small_scale\.csv", inputs) == [case], inputs
     assert ".small-base" not in default and ".small-box" not in default and ".small-depth" not in default
     assert "results/accuracy/suites/" in default        # the solver's accuracy stays in the default run
+
+
+def test_a_case_that_is_no_scale_reference_reads_every_reference_s_study(tmp_path):
+    """accuracy.dem_scale.scenes: one study per reference in the run (a name not in it is left
+    out); a reference's verdicts read its own study only, another case's every reference's (an
+    effect is carried to it only where they agree)."""
+    config = tmp_path / "scale.yaml"
+    config.write_text("accuracy:\n  dem_scale: {enabled: true, scenes: [tern-2-snb, tern-1.5, no-such-scene]}\n")
+    text = snakemake("-n", "--configfile", "config/config.yaml", str(config)).stdout
+    studies = set(re.findall(r"wildcards: reference=(\S+)", text))
+    assert studies == {"tern-1.5.small", "tern-2-snb.small"}
+    jobs = re.findall(r"^rule (verdicts_case|verdicts_mutations):\n    input: (.*)\n(?:    .*\n)*?    wildcards: "
+                      r"case=(\S+)", text, re.MULTILINE)
+    read = {(rule, case): re.findall(r"results/accuracy/dem_scale/([^/]+)/small_scale\.csv", inputs)
+            for rule, inputs, case in jobs}
+    assert {case for _, case in read} == {"tern-1.5.small", "tern-2-snb.small", "tern-2-comp-a.small",
+                                          "tern-2-lnb.small"}
+    for (rule, case), studies_read in read.items():
+        expected = [case] if case in studies else ["tern-1.5.small", "tern-2-snb.small"]
+        assert studies_read == expected, (rule, case)
+    assert "tern-2-lnb.small-box16x16" not in text
 
 
 def test_verify_paper_config_runs_the_core_set_at_the_paper_size_with_three_seeds(tmp_path):
@@ -332,12 +367,12 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     config.write_text(yaml.safe_dump({
         "scenes": ["tiny-scale"], "calibration": {"enabled": False},
         "accuracy": {"enabled": True, "scenes": [],
-                     "dem_scale": {"enabled": True, "scene": "tiny-scale", "t_end": 2, "larger_base": [8, 8],
+                     "dem_scale": {"enabled": True, "scenes": ["tiny-scale"], "t_end": 2, "larger_base": [8, 8],
                                    "second_seed": 3},
                      "base_roughness": {"enabled": True, "scenes": ["tiny-scale"], "t_end": 2,
                                         "bases": [{"d": 1.0, "layers": 1}]}}}))
     snakemake("--configfile", str(ROOT / "config/config.yaml"), str(config), "--config", f"scenes_dir={scenes_dir}",
-              "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/small_scale.csv",
+              "--cores", "2", "results/verdicts.csv", "results/accuracy/dem_scale/tiny-scale.small/small_scale.csv",
               "results/accuracy/base_roughness/roughness.png", cwd=tmp_path)
     res = tmp_path / "results"
     # the base study: the scene's own base (the default: two layers of the largest species'
@@ -355,7 +390,7 @@ def test_tiny_scale_and_roughness_studies_give_the_verdicts_their_terms(tmp_path
     assert (rough["slip_excess"] >= rough["slip_fraction_mean"] - rough["model_fraction_mean"] - 2e-6).all()
     assert ((rough["slip_fraction_mean"] > 0) & (rough["slip_fraction_mean"] < 1.5)).all()
     assert ((rough["model_fraction_mean"] >= 0) & (rough["model_fraction_mean"] < rough["slip_fraction_max"] + 1)).all()
-    terms = pd.read_csv(res / "accuracy/dem_scale/small_scale.csv")
+    terms = pd.read_csv(res / "accuracy/dem_scale/tiny-scale.small/small_scale.csv")
     assert set(terms["term"]) == {"box", "depth", "start_shear"}
     assert set(terms["observable"]) == {"y_com_L", "y_com_S", "v_avg", "phi_avg", "h"}
     assert np.allclose(terms["t_compared"], 2.0)

@@ -4,7 +4,7 @@ base slip and the band figure out (the workflow's ``verdicts_case`` rule writes 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -52,7 +52,7 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
                dem_seed_ts: Sequence[pd.DataFrame] | None = None,
                dem_seed_prof: Sequence[pd.DataFrame] | None = None,
                numerical: pd.DataFrame | None = None, numerical_prof: pd.DataFrame | None = None,
-               scale_terms: pd.DataFrame | None = None, scale_case: str | None = None,
+               scale_terms: Mapping[str, pd.DataFrame] | None = None,
                alpha: float | None = None, power_: float | None = None,
                slip_limit: float | None = None, figure: bool = True, model: str = COUPLED) -> CaseVerdicts:
     """Verdicts of one DEM case per observable and on its last profiles, and its set-up rows.
@@ -75,9 +75,10 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     numerical, numerical_prof : DataFrame, optional
         The model's numerical error at its grid (time series; profiles at the DEM's bins);
         None: not measured.
-    scale_terms, scale_case
-        The DEM scale study's table (:func:`analysis.accuracy.study.small_scale_terms`) and the
-        case it was measured on; None: not measured.
+    scale_terms
+        The DEM scale studies' tables by the case each was measured on
+        (:func:`analysis.verdicts.setup.read_scale_terms`, :func:`~analysis.verdicts.setup.setup_effects`);
+        None: not measured.
     alpha, power_, slip_limit : float, optional
         Config ``verdicts.significance``, ``verdicts.power`` and ``verdicts.slip_limit``
         (default: the config schema's).
@@ -114,8 +115,7 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
         excess_noise = (float(np.std(per_seed, ddof=1) / np.sqrt(len(per_seed)))
                         if len(per_seed) > 1 and np.all(np.isfinite(per_seed)) else float("nan"))
         level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
-        effects = setup_effects(case, observables, level, scale_terms=scale_terms, scale_case=scale_case,
-                                alpha=alpha)
+        effects = setup_effects(case, observables, level, scale_terms=scale_terms, alpha=alpha)
         effects += slip_limit_effects(observables, excess, excess_noise, len(dem_seed_ts), slip_limit)
     series = rules.case_verdicts(case, at_dem, dem_seed_ts, _at_times(band, at_dem["t"]),
                                  _at_times(numerical, at_dem["t"]), effects, observables, alpha=alpha, power_=power_)

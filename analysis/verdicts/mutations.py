@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from . import statistic
-from .rules import DEVIATES, VERDICT_ROW
+from .rules import COUPLED, DEVIATES, VERDICT_ROW
 
 #: name -> (parameter, how, amount): ``scale`` multiplies the value, ``sd`` adds amount x its fit's sd
 MUTATIONS = {
@@ -48,9 +48,10 @@ def fit_sds(fit: Mapping) -> dict[str, float]:
 def flip_table(unperturbed: pd.DataFrame, perturbed: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     """Which verdicts each mutation flipped, one row per mutation and observable.
 
-    ``unperturbed`` and each of ``perturbed`` are verdict tables of the same case and DEM
-    (:func:`analysis.verdicts.case.judge_case`); only verdict rows are compared. Columns:
-    ``case, perturbation, observable, verdict_before, verdict_after, flipped`` (to deviates),
+    ``unperturbed`` and each of ``perturbed`` are verdict tables of the same case, judged model and
+    DEM (:func:`analysis.verdicts.case.judge_case`); only verdict rows are compared. Columns:
+    ``case, model`` (the judged model: coupled from t = 0, or restarted from the DEM state),
+    ``perturbation, observable, verdict_before, verdict_after, flipped`` (to deviates),
     ``E_before, E_after, change`` (of E), ``u_val, detectable`` (of the perturbed comparison) and
     ``why`` (``flipped``; ``already deviates``; ``does not respond`` where the change is below
     u_val; ``power too low`` where it is below the detectable error; the verdict otherwise).
@@ -75,7 +76,7 @@ def flip_table(unperturbed: pd.DataFrame, perturbed: Mapping[str, pd.DataFrame])
                 why = f"power too low (change {abs(change):.3g} < detectable {a['detectable']:.3g})"
             else:
                 why = f"{a['verdict']} (change {abs(change):.3g})"
-            rows.append({"case": b["case"], "perturbation": name, "observable": obs,
+            rows.append({"case": b["case"], "model": b.get("model", COUPLED), "perturbation": name, "observable": obs,
                          "verdict_before": b["verdict"], "verdict_after": a["verdict"], "flipped": bool(flipped),
                          "E_before": float(b["E"]), "E_after": float(a["E"]), "change": change,
                          "u_val": float(a["u_val"]), "detectable": float(a["detectable"]), "why": why})

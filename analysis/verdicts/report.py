@@ -152,16 +152,17 @@ def _attribution_section(table: pd.DataFrame) -> str:
 def _mutation_section(mutations: pd.DataFrame | None) -> str:
     if mutations is None or not len(mutations):
         return "<h2>Injected model errors</h2><p>No case with several seeds: no mutation table.</p>"
-    head = ["case", "perturbation", "flipped to deviates", "not flipped (why)", "unperturbed agrees on synthetic DEM"]
+    head = ["case", "model", "perturbation", "flipped to deviates", "not flipped (why)",
+            "unperturbed agrees on synthetic DEM"]
     rows = []
-    for (case, name), block in mutations.groupby(["case", "perturbation"], sort=False):
+    for (case, model, name), block in mutations.groupby(["case", "model", "perturbation"], sort=False):
         flipped = ", ".join(block.loc[block["flipped"].astype(bool), "observable"]) or "none"
         kept = "; ".join(f"{r.observable}: {r.why}" for r in block.itertuples() if not bool(r.flipped))
         null = ""
         if "null_agreement" in block and block["null_agreement"].notna().any():
             null = ", ".join(f"{r.observable} {100 * r.null_agreement:.1f} %" for r in block.itertuples()
                              if np.isfinite(r.null_agreement))
-        rows.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in (case, name, flipped, kept, null))
+        rows.append("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in (case, model, name, flipped, kept, null))
                     + "</tr>")
     return ("<h2>Injected model errors</h2><p>The matched model rerun with a known error, judged against the "
             "same DEM (results/mutations.csv): a verdict that can fail flips where the observable responds "

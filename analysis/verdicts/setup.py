@@ -8,10 +8,11 @@ kind ``set-up`` in the verdict table with its signed effect (observable units: t
 relative values times the case's RMS DEM level), its own seed noise and whether it is resolved:
 ``|effect| > z_{1 - alpha/2} noise`` with at least :data:`MIN_SEEDS` DEM seeds on each side.
 
-An effect measured on one case applies to that case (its DEM, the small variant, cannot be
-freed of it); it is carried to another only once a second scene agrees with it within noise
-(:func:`carry`). A resolved effect that applies makes its observable's verdict ``set-up
-limited`` (:mod:`analysis.verdicts.rules`).
+The study runs on each reference scene of ``accuracy.dem_scale.scenes``. An effect measured on
+one case applies to that case (its DEM, the small variant, cannot be freed of it), whatever the
+other references measured; it is carried to a case that is no reference only once at least two
+references agree with each other within noise (:func:`carry`). A resolved effect that applies
+makes its observable's verdict ``set-up limited`` (:mod:`analysis.verdicts.rules`).
 
 The slip limit (:func:`slip_limit_effects`): every case's own DEM is checked for slip at its
 base (:func:`analysis.accuracy.terms.slip_excess`: the first bin's velocity over the surface
@@ -25,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import os
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -88,6 +90,11 @@ def is_resolved(effect: float, noise: float, seeds: int, alpha: float) -> bool:
                 and abs(effect) > stats.norm.ppf(1 - alpha / 2) * noise)
 
 
+def _finite(measured: Mapping[str, tuple]) -> dict[str, tuple]:
+    """The measured scenes whose effect and noise (the first two values) are both finite."""
+    return {c: v for c, v in measured.items() if math.isfinite(v[0]) and math.isfinite(v[1])}
+
+
 def carry(measured: Mapping[str, tuple[float, float]], case: str, alpha: float) -> tuple[float, float, str]:
     """The effect a case takes from scenes measured: ``(effect, noise, how)``.
 
@@ -98,7 +105,7 @@ def carry(measured: Mapping[str, tuple[float, float]], case: str, alpha: float) 
     if case in measured:
         effect, noise = measured[case]
         return effect, noise, MEASURED
-    finite = {c: v for c, v in measured.items() if math.isfinite(v[0]) and math.isfinite(v[1])}
+    finite = _finite(measured)
     if len(finite) < 2:
         names = ", ".join(sorted(measured)) or "no scene"
         return float("nan"), float("nan"), f"{NOT_CARRIED}: measured on {names} only (a second scene must agree)"
@@ -129,8 +136,23 @@ def _study_rows(table: pd.DataFrame, term: str, obs: str, level: float) -> tuple
     return effect * scale, float(row["noise"]) * scale, seeds, note
 
 
+def read_scale_terms(files: str | os.PathLike | Sequence[str | os.PathLike],
+                     cases: str | Sequence[str]) -> dict[str, pd.DataFrame]:
+    """The scale studies' tables a case's verdicts read: ``{case measured on: table}``.
+
+    ``files`` and ``cases`` in the same order (the workflow's ``scale`` input and ``scale_case``
+    parameter); a single study may be given as one file and one case.
+    """
+    if isinstance(files, (str, os.PathLike)):
+        files = [files]
+    cases = [cases] if isinstance(cases, str) else list(cases)
+    if len(files) != len(cases):
+        raise ValueError(f"{len(files)} scale study table(s) for {len(cases)} case(s) measured on: {cases}")
+    return {c: pd.read_csv(f) for c, f in zip(cases, files)}
+
+
 def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str, float], *,
-                  scale_terms: pd.DataFrame | None = None, scale_case: str | None = None,
+                  scale_terms: Mapping[str, pd.DataFrame] | None = None,
                   alpha: float = 0.05) -> list[SetupEffect]:
     """The set-up effects of one case, every term and observable (module doc).
 
@@ -140,9 +162,11 @@ def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str,
         The case and its time-series observables.
     dem_level : mapping observable -> float
         The case's RMS DEM level (relative study values are multiplied by it).
-    scale_terms, scale_case
-        The DEM scale study's table (:func:`analysis.accuracy.study.small_scale_terms`) and the
-        case it was measured on; None: not measured.
+    scale_terms : mapping case -> DataFrame
+        The DEM scale studies' tables (:func:`analysis.accuracy.study.small_scale_terms`) by the
+        reference case each was measured on (:func:`read_scale_terms`): the case's own where it
+        is one of them (its effects, whatever the others measured), else every reference's
+        (:func:`carry`). None: not measured.
     alpha
         The level (resolution and agreement between scenes at ``z_{1 - alpha/2}``).
     """
@@ -152,8 +176,15 @@ def setup_effects(case: str, observables: Sequence[str], dem_level: Mapping[str,
     for term in SMALL_SCALE_TERMS:
         name = f"small_scale_{term}"
         for obs in observables:
-            effect, noise, seeds, note = _study_rows(scale_terms, term, obs, dem_level.get(obs, float("nan")))
-            effect, noise, how = carry({scale_case: (effect, noise)} if scale_case else {}, case, alpha)
+            level = dem_level.get(obs, float("nan"))
+            rows = {ref: _study_rows(table, term, obs, level) for ref, table in scale_terms.items()}
+            effect, noise, how = carry({ref: row[:2] for ref, row in rows.items()}, case, alpha)
+            if case in rows:
+                _, _, seeds, note = rows[case]
+            else:       # the seeds and notes of the references carried from (else of every one)
+                used = _finite(rows) if how.startswith(CARRIED) else rows
+                seeds = min((row[2] for row in used.values()), default=0)
+                note = "; ".join(f"{ref}: {row[3]}" for ref, row in used.items() if row[3])
             out.append(SetupEffect(name, obs, effect, noise, seeds, is_resolved(effect, noise, seeds, alpha),
                                    how, note))
     return out

@@ -4,10 +4,11 @@
 #   x tolerances against a 4x finer reference, error of y_com(t) and of the f_i profiles
 #   against wall time, observed orders, the default settings marked
 #   (results/accuracy/continuum/).
-# - DEM scale (``accuracy.dem_scale``, small variant only): the small run of one scene against
-#   the same scene in a larger box, at the paper's depth (with and without start-up shear) and
-#   with a second seed, to a short t_end, with their DEM cost; from the runs with a matched
-#   model the verdicts' small-scale terms (results/accuracy/dem_scale/small_scale.csv).
+# - DEM scale (``accuracy.dem_scale``, small variant only): the small run of each reference scene
+#   (``accuracy.dem_scale.scenes``) against the same scene in a larger box, at the paper's depth
+#   (with and without start-up shear) and with a second seed, to a short t_end, with their DEM
+#   cost; from the runs with a matched model the verdicts' small-scale terms of that scene
+#   (results/accuracy/dem_scale/<reference>/small_scale.csv).
 # - Stiff/extreme suites (config/suites/): the model cases (also asserted by
 #   tests/test_continuum_stiff.py) and the DEM cases, one table row per case
 #   (results/accuracy/suites/).
@@ -135,50 +136,62 @@ rule accuracy_dem_suite:
 
 
 rule accuracy_dem_scale:
-    """The small DEM run of a scene against a larger box and a second seed (analysis.accuracy.study)."""
+    """The small DEM run of one reference scene against a larger box, the paper's depth (with and
+    without start-up shear) and a second seed (analysis.accuracy.dem_scale)."""
     input:
-        scene=lambda wc: f"results/{ACCURACY['dem_scale']['scene']}.{VARIANT}/scene.yaml",
-        ref_timeseries=lambda wc: f"results/{ACCURACY['dem_scale']['scene']}.{VARIANT}/dem/timeseries.csv",
-        ref_runs=lambda wc: _case_runs(f"{ACCURACY['dem_scale']['scene']}.{VARIANT}"),
-        timeseries=expand("results/{case}/dem/timeseries.csv", case=DEM_SCALE_CASES),
-        runs=[_case_runs(c)[0] for c in DEM_SCALE_CASES],
+        scene="results/{reference}/scene.yaml",
+        ref_timeseries="results/{reference}/dem/timeseries.csv",
+        ref_runs=lambda wc: _case_runs(wc.reference),
+        timeseries=lambda wc: expand(
+            "results/{case}/dem/timeseries.csv", case=dem_scale_runs(wc.reference)
+        ),
+        runs=lambda wc: [_case_runs(c)[0] for c in dem_scale_runs(wc.reference)],
         # the matched models of the reference and of every term run (small_scale_terms)
-        ref_model=lambda wc: f"results/{ACCURACY['dem_scale']['scene']}.{VARIANT}/model/timeseries.csv",
-        models=expand("results/{case}/model/timeseries.csv", case=DEM_SCALE_TERM_CASES),
+        ref_model="results/{reference}/model/timeseries.csv",
+        models=lambda wc: expand(
+            "results/{case}/model/timeseries.csv",
+            case=dem_scale_runs(wc.reference, terms_only=True),
+        ),
     output:
         figure=report(
-            "results/accuracy/dem_scale/dem_scale.png",
+            "results/accuracy/dem_scale/{reference}/dem_scale.png",
             caption="../report/accuracy_dem_scale.rst",
             category="Accuracy",
             subcategory="DEM: small scale against larger box and second seed",
+            labels={"reference": "{reference}", "figure": "DEM against DEM"},
         ),
-        table="results/accuracy/dem_scale/dem_scale.csv",
-        facts="results/accuracy/dem_scale/dem_scale.json",
-        terms="results/accuracy/dem_scale/small_scale.csv",
+        table="results/accuracy/dem_scale/{reference}/dem_scale.csv",
+        facts="results/accuracy/dem_scale/{reference}/dem_scale.json",
+        terms="results/accuracy/dem_scale/{reference}/small_scale.csv",
         terms_figure=report(
-            "results/accuracy/dem_scale/small_scale.png",
+            "results/accuracy/dem_scale/{reference}/small_scale.png",
             caption="../report/accuracy_small_scale.rst",
             category="Accuracy",
             subcategory="DEM: small scale against larger box and second seed",
+            labels={"reference": "{reference}", "figure": "set-up effects"},
         ),
     log:
-        "logs/accuracy/dem_scale.log",
+        "logs/accuracy/dem_scale/{reference}.log",
     benchmark:
-        "results/benchmarks/accuracy/dem_scale.tsv"
+        "results/benchmarks/accuracy/dem_scale/{reference}.tsv"
+    wildcard_constraints:
+        reference=case_pattern(DEM_SCALE_REFERENCES),
     conda:
         "../envs/segbench.yaml"
     threads: 1
     resources:
         runtime=5,
     params:
-        labels=[CASES[c]["label"] for c in DEM_SCALE_CASES],
-        terms=[
+        labels=lambda wc: [CASES[c]["label"] for c in dem_scale_runs(wc.reference)],
+        terms=lambda wc: [
             (CASES[c]["term"][0], CASES[c]["label"], CASES[c]["term"][1])
-            for c in DEM_SCALE_TERM_CASES
+            for c in dem_scale_runs(wc.reference, terms_only=True)
         ],
-        term_labels=[CASES[c]["label"] for c in DEM_SCALE_TERM_CASES],
+        term_labels=lambda wc: [
+            CASES[c]["label"] for c in dem_scale_runs(wc.reference, terms_only=True)
+        ],
         t_min=ACCURACY["dem_scale"]["t_min"],
-        reference=f"{ACCURACY['dem_scale']['scene']}.{VARIANT}",
+        reference=lambda wc: wc.reference,
         facts=lambda wc, output: read_json(output.facts),
         term_rows=lambda wc, output: read_csv_records(output.terms),
     script:

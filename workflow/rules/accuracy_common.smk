@@ -75,8 +75,13 @@ def _accuracy_cases():
     except scenes.SceneError as exc:
         raise WorkflowError(f"invalid DEM suite scene: {exc}")
     scale = ACCURACY["dem_scale"]
-    reference = f"{scale['scene']}.{VARIANT}"
-    if scale["enabled"] and VARIANT == "small" and reference in DEM_CASES:
+    # one study per reference scene (those of the run's DEM cases), each its own derived runs
+    for scene_case in dict.fromkeys(
+        scale["scenes"] if scale["enabled"] and VARIANT == "small" else []
+    ):
+        reference = f"{scene_case}.{VARIANT}"
+        if reference not in DEM_CASES:
+            continue
         facts = CASES[reference]
         base = {
             "file": facts["file"],
@@ -193,6 +198,8 @@ ROUGHNESS_CASES = sorted(
     ROUGHNESS_CASES,
     key=lambda c: (ACCURACY_CASES[c]["reference"], not ACCURACY_CASES[c]["own_base"]),
 )
+#: the scale study's references (accuracy.dem_scale.scenes of the run's DEM cases): one study each
+DEM_SCALE_REFERENCES = sorted({ACCURACY_CASES[c]["reference"] for c in DEM_SCALE_CASES})
 DEM_SCALE_TERM_CASES = sorted(
     c for c in DEM_SCALE_CASES if ACCURACY_CASES[c].get("matched_model")
 )
@@ -217,7 +224,10 @@ def accuracy_targets():
         if DEM_SUITE_CASES
         else []
     )
-    targets += ["results/accuracy/dem_scale/dem_scale.png"] if DEM_SCALE_CASES else []
+    targets += expand(
+        "results/accuracy/dem_scale/{reference}/dem_scale.png",
+        reference=DEM_SCALE_REFERENCES,
+    )
     targets += (
         ["results/accuracy/base_roughness/roughness.png"] if ROUGHNESS_CASES else []
     )
@@ -226,3 +236,21 @@ def accuracy_targets():
 
 def _case_runs(case):
     return [f"results/{case}/dem/seed{s}/complete.json" for s in CASES[case]["seeds"]]
+
+
+def dem_scale_runs(reference, terms_only=False):
+    """The derived runs of one reference's scale study (its term runs only: ``terms_only``)."""
+    cases = DEM_SCALE_TERM_CASES if terms_only else DEM_SCALE_CASES
+    return [c for c in cases if CASES[c]["reference"] == reference]
+
+
+def dem_scale_measured(case):
+    """The scale studies a case's verdicts read, as ``(files, references)`` in the same order:
+    its own where it is a reference (its effects are measured on it), else every reference's
+    (an effect is carried only where they agree: analysis.verdicts.setup.carry). A single one
+    is given as a string, the form the verdict scripts read one table in."""
+    references = [case] if case in DEM_SCALE_REFERENCES else DEM_SCALE_REFERENCES
+    files = [f"results/accuracy/dem_scale/{r}/small_scale.csv" for r in references]
+    if len(references) == 1:
+        return files[0], references[0]
+    return files, references

@@ -638,11 +638,13 @@ def parameter_set_of_model(wildcards):
 
 def systematic_inputs(wildcards):
     """The measured systematic terms of a case's budget: the DEM scale study's small-scale
-    terms, when it ran and covers this case (config verdicts). The base is judged by each
-    case's own slip (verdicts.slip_limit), the base study compares bases (accuracy.base_roughness).
+    terms, when it ran and covers this case (config verdicts): the case's own study where it is
+    a reference, else every reference's (dem_scale_measured, accuracy_common.smk). The base is
+    judged by each case's own slip (verdicts.slip_limit), the base study compares bases
+    (accuracy.base_roughness).
     """
     inputs = {}
     covers = config["verdicts"]["small_scale_covers"]
     if DEM_SCALE_CASES and (not covers or CASES[wildcards.case]["figure"] in covers):
-        inputs["scale"] = "results/accuracy/dem_scale/small_scale.csv"
+        inputs["scale"] = dem_scale_measured(wildcards.case)[0]
     return inputs

@@ -16,11 +16,10 @@ VERDICT_PARAMS = {
     "significance": config["verdicts"]["significance"],
     "power": config["verdicts"]["power"],
     "slip_limit": config["verdicts"]["slip_limit"],
-    # the case the scale study's effects were measured on (they apply there; elsewhere once a
-    # second scene agrees)
-    "scale_case": (
-        f"{ACCURACY['dem_scale']['scene']}.{VARIANT}" if DEM_SCALE_CASES else None
-    ),
+    # the cases the scale studies a case reads were measured on, in the order of its scale
+    # inputs: itself where it is a reference (the effects apply there), else every reference
+    # (carried where a second scene agrees)
+    "scale_case": lambda wc: dem_scale_measured(wc.case)[1],
 }
 
 
@@ -151,13 +150,43 @@ rule verdicts_mutations:
         runtime=30,
     params:
         **VERDICT_PARAMS,
+        judged="coupled",
     script:
         "../scripts/verdicts_mutations.py"
+
+
+use rule verdicts_mutations as restart_mutations with:
+    input:
+        unpack(systematic_inputs),
+        scene="results/{case}/model_restart/scene.yaml",
+        parameter_set=parameter_set_of_model,
+        band="results/{case}/model_restart/band.csv",
+        band_profiles="results/{case}/model_restart/band_profiles.csv",
+        numerical="results/{case}/model_restart/numerical.csv",
+        numerical_profiles="results/{case}/model_restart/numerical_profiles.csv",
+        dem_timeseries="results/{case}/dem/timeseries.csv",
+        dem_profiles="results/{case}/dem/profiles.csv",
+    output:
+        table="results/{case}/compare/mutations_restart.csv",
+    log:
+        "logs/{case}/mutations_restart.log",
+    benchmark:
+        "results/benchmarks/{case}/mutations_restart.tsv"
+    wildcard_constraints:
+        case=case_pattern(RESTART_CASES),
+    params:
+        **VERDICT_PARAMS,
+        judged="restart",
 
 
 rule mutation_table:
     input:
         expand("results/{case}/compare/mutations.csv", case=MUTATION_CASES),
+        # the restarted model's reruns: its verdicts can fail too
+        expand(
+            "results/{case}/compare/mutations_restart.csv",
+            case=[c for c in MUTATION_CASES if c in RESTART_CASES],
+        ),
     output:
         report(
             "results/mutations.csv",

@@ -110,10 +110,14 @@ properties:
         type: object
         default: {}
         additionalProperties: false
-        description: "the small variant of one DEM scene against a larger box and a second seed (small variant only)"
+        description: "the small variant of DEM scenes against a larger box, the paper's depth (with and without start-up shear) and a second seed, one study per scene (small variant only; results/accuracy/dem_scale/<case>/)"
         properties:
           enabled: {type: boolean, default: true, description: "false: no DEM scale study (the verdicts then carry no small-scale terms)"}
-          scene: {type: string, default: tern-1.5, description: "DEM scene (case name) whose small run is the reference"}
+          scenes:
+            type: array
+            items: {type: string}
+            default: [tern-1.5]
+            description: "DEM scenes (case names) whose small runs are the references, each a study of its own (those of the run set; others are left out); each case's verdicts carry the effects measured on itself (config/verify.yaml: the core set)"
           t_end: {type: number, default: 150, description: "duration of the extra runs (compared over the times both cover)"}
           t_min: {type: number, default: 0, minimum: 0, description: "the small-scale terms compare the model-minus-DEM differences from this time on"}
           larger_base: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [16, 16], description: "[Lx, Lz] (d_s) of the larger-box run: the box term of the verdicts"}
@@ -159,7 +163,7 @@ properties:
         type: array
         items: {type: string}
         default: []
-        description: "scenes (figure ids) whose verdicts show the DEM scale study's set-up rows (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/small_scale.csv); empty: every DEM case. An effect applies (set-up limited) only to the case it was measured on until a second scene agrees with it"
+        description: "scenes (figure ids) whose verdicts show the DEM scale study's set-up rows (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/<case>/small_scale.csv); empty: every DEM case. Each study's case carries its own effect; another case an effect only where two studies agree on it"
       kinematic:
         type: boolean
         default: true

@@ -1,6 +1,6 @@
-"""The small-scale DEM run of a scene against a larger box, the paper's depth (with and without
-start-up shear) and a second seed, with DEM costs; and the verdicts' small-scale terms
-(analysis.accuracy.dem_scale)."""
+"""The small-scale DEM run of one reference scene (a scene of accuracy.dem_scale.scenes) against a
+larger box, the paper's depth (with and without start-up shear) and a second seed, with DEM costs;
+and the small-scale terms of that scene's verdicts (analysis.accuracy.dem_scale)."""
 
 import json
 import sys

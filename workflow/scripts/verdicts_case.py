@@ -14,6 +14,7 @@ from analysis.compare import model_at_dem
 from analysis.verdicts.case import judge_case
 from analysis.verdicts.rules import COUPLED, KINEMATIC, RESTARTED
 from analysis.verdicts.seeds import read_seed_tables
+from analysis.verdicts.setup import read_scale_terms
 from scene import load_scene
 
 sys.stderr = open(snakemake.log[0], "w")
@@ -34,7 +35,7 @@ result = judge_case(
     band_note=json.loads(open(inp.band_facts).read())["note"],
     model_at_dem_ts=tables["model_at_dem_timeseries"], model_at_dem_prof=tables["model_at_dem_profiles"],
     numerical=tables["numerical"], numerical_prof=tables["numerical_profiles"],
-    scale_terms=pd.read_csv(inp.scale) if "scale" in inp.keys() else None, scale_case=params.scale_case,
+    scale_terms=read_scale_terms(inp.scale, params.scale_case) if "scale" in inp.keys() else None,
     model=COUPLED, **dem)
 # the other judged models, where they ran: restarted from the DEM's state, driven by the DEM's flow
 tables_of, series_of = {}, {}

@@ -1,7 +1,7 @@
-"""The mutation table of one DEM case: the matched model rerun with injected errors
-(analysis.verdicts.mutations.MUTATIONS) judged against the same DEM as the unperturbed rerun,
-and how often the unperturbed model agrees with synthetic DEM made from itself plus the
-measured seed noise."""
+"""The mutation table of one DEM case: the matched model (or the model restarted from the DEM's
+state: params.judged "restart") rerun with injected errors (analysis.verdicts.mutations.MUTATIONS)
+judged against the same DEM as the unperturbed rerun, and how often the unperturbed model agrees
+with synthetic DEM made from itself plus the measured seed noise."""
 
 import json
 import sys
@@ -13,8 +13,9 @@ import pandas as pd
 from analysis.compare import matched_h_min, model_at_dem
 from analysis.verdicts import mutations as mut
 from analysis.verdicts.case import judge_case
-from analysis.verdicts.rules import compared_observables, seed_matrix
+from analysis.verdicts.rules import COUPLED, RESTARTED, compared_observables, seed_matrix
 from analysis.verdicts.seeds import read_seed_tables
+from analysis.verdicts.setup import read_scale_terms
 from continuum.solver import output_times, run
 from scene import load_scene
 from scene.parameter_sets import read_parameter_set_file
@@ -24,6 +25,7 @@ sys.stderr = open(snakemake.log[0], "w")
 inp, out, params = snakemake.input, snakemake.output, snakemake.params
 case = snakemake.wildcards.case
 sc = load_scene(inp.scene)
+JUDGED = {"coupled": COUPLED, "restart": RESTARTED}[params.judged]
 fit = read_parameter_set_file(inp.parameter_set).get("fit", {})
 tables = {name: pd.read_csv(getattr(inp, name)) for name in (
     "band", "band_profiles", "dem_timeseries", "dem_profiles", "numerical", "numerical_profiles")}
@@ -33,7 +35,7 @@ h_min = matched_h_min(dem_ts, sc.params["phi_max"])      # the same material as 
 common = dict(band=tables["band"], band_prof=tables["band_profiles"], band_note="", dem_ts=dem_ts, dem_prof=dem_prof,
               dem_seed_ts=seed_ts, dem_seed_prof=seed_prof, numerical=tables["numerical"],
               numerical_prof=tables["numerical_profiles"],
-              scale_terms=pd.read_csv(inp.scale) if "scale" in inp.keys() else None, scale_case=params.scale_case,
+              scale_terms=read_scale_terms(inp.scale, params.scale_case) if "scale" in inp.keys() else None,
               alpha=params.significance, power_=params.power, slip_limit=params.slip_limit, figure=False)
 
 
@@ -44,7 +46,7 @@ def verdicts_of(values):
     ts = result.timeseries()
     at, prof_at = model_at_dem(ts, result.profiles(scene.profile_times()), dem_ts, dem_prof)
     return judge_case(case, sc.species_names, sc.diameters, model_ts=ts, model_at_dem_ts=at,
-                      model_at_dem_prof=prof_at, **common).table, at
+                      model_at_dem_prof=prof_at, model=JUDGED, **common).table, at
 
 
 unperturbed, at = verdicts_of({})
