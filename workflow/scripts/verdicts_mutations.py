@@ -16,7 +16,7 @@ from analysis.verdicts.case import judge_case
 from analysis.verdicts.rules import COUPLED, RESTARTED, compared_observables, seed_matrix
 from analysis.verdicts.seeds import read_seed_tables
 from analysis.verdicts.setup import read_scale_terms
-from continuum.solver import output_times, run
+from continuum.solver import run
 from scene import load_scene
 from scene.parameter_sets import read_parameter_set_file
 
@@ -42,7 +42,7 @@ common = dict(band=tables["band"], band_prof=tables["band_profiles"], band_note=
 def verdicts_of(values):
     """The verdict table of the matched model rerun with ``values`` changed (the band's way)."""
     scene = sc.with_changes(model={**sc.model, **values}) if values else sc
-    result = run(scene, t_eval=output_times(scene), h_min=h_min)
+    result = run(scene, h_min=h_min)          # from the scene's start: t = 0, or its restart
     ts = result.timeseries()
     at, prof_at = model_at_dem(ts, result.profiles(scene.profile_times()), dem_ts, dem_prof)
     return judge_case(case, sc.species_names, sc.diameters, model_ts=ts, model_at_dem_ts=at,
