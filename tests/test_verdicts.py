@@ -307,7 +307,7 @@ def test_each_reference_carries_its_own_scale_effect_and_not_another_s(tmp_path)
         own = box(case, measured)
         assert own.effect == pytest.approx(effect) and own.applies == MEASURED and own.resolved and own.limits
         # its own study alone (what the workflow gives a reference) says the same
-        alone = box(case, read_scale_terms(str(own_file), case))
+        alone = box(case, read_scale_terms([str(own_file)], [case]))
         assert (alone.effect, alone.noise, alone.applies) == (own.effect, own.noise, own.applies)
     assert box("a.small", measured).note == "" and box("b.small", measured).note == "b's note"
     other = box("c.small", measured)
@@ -320,7 +320,7 @@ def test_each_reference_carries_its_own_scale_effect_and_not_another_s(tmp_path)
     assert carried.seeds == 3 and carried.resolved and carried.limits
     assert box("a.small", agreeing).effect == pytest.approx(0.40)
     with pytest.raises(ValueError):
-        read_scale_terms([str(f) for f in files], "a.small")
+        read_scale_terms([str(f) for f in files], ["a.small"])
 
 
 def _bagnold_run(folder, slide, surface, v_model_surface, t_end=100.0, wall_s=50.0, base_spheres=40):

@@ -432,7 +432,6 @@ def well_mixed_time(dem_ts) -> float:
     return float(dem_ts["t"].iloc[at])
 
 
-
 def frames_near(run_dir: str | Path, times: Sequence[float],
                 columns: Sequence[str] = ("type", "radius", "x", "y", "z")) -> list:
     """The frame nearest each of ``times`` (for snapshots) of a run that passes the checks of

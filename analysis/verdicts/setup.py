@@ -136,16 +136,13 @@ def _study_rows(table: pd.DataFrame, term: str, obs: str, level: float) -> tuple
     return effect * scale, float(row["noise"]) * scale, seeds, note
 
 
-def read_scale_terms(files: str | os.PathLike | Sequence[str | os.PathLike],
-                     cases: str | Sequence[str]) -> dict[str, pd.DataFrame]:
+def read_scale_terms(files: Sequence[str | os.PathLike], cases: Sequence[str]) -> dict[str, pd.DataFrame]:
     """The scale studies' tables a case's verdicts read: ``{case measured on: table}``.
 
     ``files`` and ``cases`` in the same order (the workflow's ``scale`` input and ``scale_case``
-    parameter); a single study may be given as one file and one case.
+    parameter).
     """
-    if isinstance(files, (str, os.PathLike)):
-        files = [files]
-    cases = [cases] if isinstance(cases, str) else list(cases)
+    files, cases = list(files), list(cases)
     if len(files) != len(cases):
         raise ValueError(f"{len(files)} scale study table(s) for {len(cases)} case(s) measured on: {cases}")
     return {c: pd.read_csv(f) for c, f in zip(cases, files)}

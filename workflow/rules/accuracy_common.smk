@@ -247,10 +247,6 @@ def dem_scale_runs(reference, terms_only=False):
 def dem_scale_measured(case):
     """The scale studies a case's verdicts read, as ``(files, references)`` in the same order:
     its own where it is a reference (its effects are measured on it), else every reference's
-    (an effect is carried only where they agree: analysis.verdicts.setup.carry). A single one
-    is given as a string, the form the verdict scripts read one table in."""
+    (an effect is carried only where they agree: analysis.verdicts.setup.carry)."""
     references = [case] if case in DEM_SCALE_REFERENCES else DEM_SCALE_REFERENCES
-    files = [f"results/accuracy/dem_scale/{r}/small_scale.csv" for r in references]
-    if len(references) == 1:
-        return files[0], references[0]
-    return files, references
+    return [f"results/accuracy/dem_scale/{r}/small_scale.csv" for r in references], references
