@@ -249,4 +249,6 @@ def dem_scale_measured(case):
     its own where it is a reference (its effects are measured on it), else every reference's
     (an effect is carried only where they agree: analysis.verdicts.setup.carry)."""
     references = [case] if case in DEM_SCALE_REFERENCES else DEM_SCALE_REFERENCES
-    return [f"results/accuracy/dem_scale/{r}/small_scale.csv" for r in references], references
+    return [
+        f"results/accuracy/dem_scale/{r}/small_scale.csv" for r in references
+    ], references
