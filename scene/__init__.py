@@ -4,7 +4,7 @@ Every other package (``continuum``, ``lammps_inputs``, ``analysis``, the workflo
 scenes through this package and nothing else; it imports none of them.
 """
 
-from .case import LARGEST, VARIANTS, Scene, Species, base_diameter, resolve_mapping
+from .case import LARGEST, VARIANTS, Scene, Species, base_diameter, resolve_mapping, setup_digest_of
 from .checks import WELL_MIXED, check_dem_run
 from .errors import SceneError
 from .files import (
@@ -38,7 +38,7 @@ from .outputs import (COMMAND_LINE, MANIFEST, OUTPUT_KINDS, atomic_output_dir, a
 from .yamlio import YamlError, parse_yaml, read_yaml
 
 __all__ = [
-    "ALL_PARAMETERS", "BAND_DIAMETERS", "FILE_FIELDS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "check_dem_run", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
+    "ALL_PARAMETERS", "BAND_DIAMETERS", "FILE_FIELDS", "OPTIONAL_PARAMETERS", "PARAMETER_NAMES", "bulk_band", "check_dem_run", "setup_digest_of", "VARIANTS", "ParameterSet", "Scene", "SceneError", "Species",
     "check_overrides_applied", "overrides_named", "deep_merge", "default_parameter_set", "load_case", "load_parameter_set", "parameter_set_file", "load_scene", "parse_overrides", "read_scene_file",
     "Overlay", "SceneFile", "read_scene_document",
     "LARGEST", "WELL_MIXED", "base_diameter", "resolve_mapping", "write_scene",

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import hashlib
+import json
 import math
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -194,6 +196,12 @@ class Scene:
             return self
         return self.with_parameter_set(path)
 
+    def setup_digest(self) -> str:
+        """Fingerprint of this DEM run's set-up (:func:`setup_digest_of` of its data)."""
+        if not self.has_dem:
+            raise SceneError(self.origin, "dem", "a model-only scene has no DEM set-up")
+        return setup_digest_of(self.data)
+
     def to_dict(self) -> dict[str, Any]:
         """The resolved scene, every default filled in, with the parameter values used."""
         out = copy.deepcopy(dict(self.data))
@@ -207,6 +215,22 @@ class Scene:
         }
         return out
 
+
+
+def setup_digest_of(data: Mapping[str, Any]) -> str:
+    """Fingerprint of a resolved DEM scene's set-up (its data, or its written ``scene.yaml``):
+    what a set-up effect measured on it depends on.
+
+    The mixture, angle, arrangement, depth and the ``dem`` section at its variant (box, base,
+    contact law, start-up shear, sampling), not what only lengthens or repeats the run
+    (``t_end``, seeds, ranks, the model restart) nor the model: a recorded DEM scale study
+    (``verdicts.recorded_scale_studies``) applies to a scene with the same digest.
+    """
+    dem = {k: v for k, v in data["dem"].items()
+           if k not in (*VARIANTS, "seeds", "mpi_ranks", "restart_model_at", "skip")}
+    setup = {"species": data["species"], "theta": data["theta"], "init": data["init"],
+             "depth": data["depth"], "kind": data["kind"], "dem": dem}
+    return hashlib.sha256(json.dumps(setup, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
 #: ``dem.base_roughness.d``'s keyword for the largest species' diameter (the default)

@@ -44,6 +44,7 @@ OUTPUT_KINDS = {
     "summary": "a summary (python -m analysis summary)",
     "figures": "figures (python -m analysis figures)",
     "alpha-map": "an alpha map (python -m analysis alpha-map)",
+    "scale-record": "a recorded DEM scale study (scripts/record_scale_study.py)",
 }
 
 #: files that say what a folder without a manifest holds (written by the workflow's scripts

@@ -110,6 +110,43 @@ def test_a_case_that_is_no_scale_reference_reads_every_reference_s_study(tmp_pat
     assert "tern-2-lnb.small-box16x16" not in text
 
 
+def test_a_recorded_scale_study_gives_its_case_s_verdicts_the_measured_set_up_rows(tmp_path):
+    """verdicts.recorded_scale_studies, the study not running: a case whose DEM set-up is the one
+    its record was measured on reads the record, the others read it as every reference's (carried
+    only where two agree); a record of another set-up is named and not read; a damaged record
+    stops the run before any job (exit 2, one line)."""
+    import scene
+    from analysis.verdicts.recorded import STUDY_FACTS, write_record
+
+    table = tmp_path / "small_scale.csv"
+    table.write_text("term,variant,baseline,observable,unit,t_compared,note,value,effect,noise,seeds_variant,"
+                     "seeds_baseline,resolved\nbox,larger box,small,v_avg,relative,150,,0.1,-0.1,0.02,3,3,True\n")
+    snb = scene.load_case(ROOT / "config/scenes/tern-2-snb.yaml", "tern-2-snb").at_variant("small")
+    records = tmp_path / "records"
+    for case, digest in (("tern-2-snb.small", snb.setup_digest()), ("tern-1.5.small", "0" * 16)):
+        write_record(table, case, digest, records, measured="2026-12-24", commit="-", command="-", cpu_minutes=1.0)
+    config = tmp_path / "records.yaml"
+    config.write_text(f"verdicts:\n  recorded_scale_studies: {records}\n")
+    proc = snakemake("-n", "--configfile", "config/config.yaml", str(config))
+    jobs = re.findall(r"^rule verdicts_case:\n    input: (.*)\n(?:    .*\n)*?    wildcards: case=(\S+)", proc.stdout,
+                      re.MULTILINE)
+    read = {case: re.findall(r"\S*records/([^/]+)/small_scale\.csv", inputs) for inputs, case in jobs}
+    assert read == {case: ["tern-2-snb.small"] for case in
+                    ("tern-1.5.small", "tern-2-snb.small", "tern-2-comp-a.small", "tern-2-lnb.small")}
+    assert "rule accuracy_dem_scale:" not in proc.stdout
+    assert re.search(r"recorded_scale_studies: \S*tern-1.5.small/study.json: measured on another DEM set-up",
+                     proc.stdout + proc.stderr)
+    default = snakemake("-n").stdout          # the repository's own records, if any, are the default's
+    assert "records/" not in default
+
+    (records / "tern-1.5.small" / STUDY_FACTS).write_text("{")
+    proc = snakemake("-n", "--configfile", "config/config.yaml", str(config), check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert [line for line in proc.stderr.splitlines() if line.startswith("error: ")] == [
+        f"error: {records / 'tern-1.5.small' / STUDY_FACTS}: file: not JSON (Expecting property name enclosed "
+        "in double quotes: line 1 column 2 (char 1))"]
+
+
 def test_verify_paper_config_runs_the_core_set_at_the_paper_size_with_three_seeds(tmp_path):
     """config/verify-paper.yaml: the core set's paper variants (no small-variant set-up
     differences), seeds 1-3 each (config dem_seeds), verdicts; the other cases of the same files

@@ -244,11 +244,44 @@ def dem_scale_runs(reference, terms_only=False):
     return [c for c in cases if CASES[c]["reference"] == reference]
 
 
+def _recorded_scale_studies():
+    """The recorded scale studies (verdicts.recorded_scale_studies) of the run's DEM cases
+    whose study does not run here, ``{case: table}``, each only where the case's DEM set-up is
+    the one it was measured on (analysis.verdicts.recorded); a record of another set-up is named
+    and left out, a damaged one stops the workflow before any job."""
+    from analysis.verdicts.recorded import recorded_studies
+
+    folder = config["verdicts"]["recorded_scale_studies"]
+    if not folder:
+        return {}
+    root = Path(folder)
+    if not root.is_absolute() and not root.is_dir():
+        root = Path(workflow.basedir) / root
+    digests = {
+        c: CASES[c]["setup_digest"] for c in DEM_CASES if c not in DEM_SCALE_REFERENCES
+    }
+    try:
+        applies, skipped = recorded_studies(root, digests)
+    except scenes.SceneError as exc:
+        refuse_scene(exc)
+    for reason in skipped.values():
+        logger.warning(f"verdicts.recorded_scale_studies: {reason}")
+    return applies
+
+
+#: recorded studies of cases whose study does not run here: their verdicts read the record
+RECORDED_SCALE = _recorded_scale_studies()
+
+
 def dem_scale_measured(case):
     """The scale studies a case's verdicts read, as ``(files, references)`` in the same order:
     its own where it is a reference (its effects are measured on it), else every reference's
-    (an effect is carried only where they agree: analysis.verdicts.setup.carry)."""
-    references = [case] if case in DEM_SCALE_REFERENCES else DEM_SCALE_REFERENCES
-    return [
-        f"results/accuracy/dem_scale/{r}/small_scale.csv" for r in references
-    ], references
+    (an effect is carried only where they agree: analysis.verdicts.setup.carry). A reference is
+    a study of this run or a record that applies (RECORDED_SCALE)."""
+    files = {
+        r: f"results/accuracy/dem_scale/{r}/small_scale.csv"
+        for r in DEM_SCALE_REFERENCES
+    }
+    files.update(RECORDED_SCALE)
+    references = [case] if case in files else sorted(files)
+    return [files[r] for r in references], references

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
+from snakemake.logging import logger
 from snakemake.utils import validate
 
 import scene as scenes
@@ -202,6 +203,7 @@ def _case_table():
                     dem=True,
                     seeds=seeds,
                     restart=restart,
+                    setup_digest=scv.setup_digest(),
                     phi_composition=document.compare["phi_composition"],
                     **facts,
                 )
@@ -645,6 +647,8 @@ def systematic_inputs(wildcards):
     """
     inputs = {}
     covers = config["verdicts"]["small_scale_covers"]
-    if DEM_SCALE_CASES and (not covers or CASES[wildcards.case]["figure"] in covers):
+    if dem_scale_measured(wildcards.case)[0] and (
+        not covers or CASES[wildcards.case]["figure"] in covers
+    ):
         inputs["scale"] = dem_scale_measured(wildcards.case)[0]
     return inputs

@@ -164,6 +164,7 @@ properties:
         items: {type: string}
         default: []
         description: "scenes (figure ids) whose verdicts show the DEM scale study's set-up rows (larger base, paper depth, no start-up shear: results/accuracy/dem_scale/<case>/small_scale.csv); empty: every DEM case. Each study's case carries its own effect; another case an effect only where two studies agree on it"
+      recorded_scale_studies: {type: string, default: config/setup_effects/dem_scale, description: "folder of recorded DEM scale studies (scripts/record_scale_study.py after config/verify.yaml; relative to the working directory, else to the workflow): a case whose DEM set-up digest equals its record's carries the recorded effects as its set-up rows where the study does not run for it; empty string: none"}
       kinematic:
         type: boolean
         default: true
