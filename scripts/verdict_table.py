@@ -11,7 +11,8 @@ the slip limit's findings; where the segregation was also judged on the DEM's ow
 rows beside the coupled model's and what each pair says (analysis.verdicts.kinematic).
 ``--cases``: one row per case with its counts per verdict and the largest |t|.
 ``--mutations``: the mutation table (which verdicts each injected model error flipped, and why
-the others did not). ``--bases``: the base study (slip, the DEM's flow speed, the comparison
+the others did not). ``--scale FILE...``: each scale study's effects (a change per row, an
+observable per column, effect +- noise, bold where resolved). ``--bases``: the base study (slip, the DEM's flow speed, the comparison
 and the cost per scene and base, analysis.accuracy.study.base_study). Reads the tables the workflow writes (``rule verdicts``, ``rule
 mutation_table``); a missing file or a table without the expected columns exits with code 2 and
 one line.
@@ -34,6 +35,7 @@ REQUIRED = ("case", "kind", "observable", "E", "u_val", "detectable", "verdict")
 MUTATION_REQUIRED = ("case", "model", "perturbation", "observable", "flipped", "why")
 BASE_REQUIRED = ("scene", "label", "own_base", "slip_excess", "within_limit", "v_avg_dem_change", "v_avg_rel",
                  "base_spheres", "dem_s_per_time", "seeds")
+SCALE_REQUIRED = ("term", "variant", "observable", "unit", "effect", "noise", "seeds_variant", "seeds_baseline")
 VERDICTS = ("agrees", "deviates", "set-up limited", "inconclusive")
 
 
@@ -144,6 +146,26 @@ def base_rows(table) -> list[str]:
     return lines
 
 
+def scale_rows(table, title: str) -> list[str]:
+    """Markdown rows of one scale study: per change, the signed effect on model minus DEM of every
+    observable with its one-sigma seed noise (y_com in d_s, the others relative to the DEM level),
+    in bold where resolved (analysis.verdicts.setup.is_resolved at the 5 % level)."""
+    from analysis.verdicts.setup import is_resolved
+
+    observables = list(dict.fromkeys(table["observable"]))
+    units = {obs: "d_s" if unit == "d_s" else "rel." for obs, unit in zip(table["observable"], table["unit"])}
+    lines = [f"{title}:", "", "| change | seeds a side | " + " | ".join(f"{o} ({units[o]})" for o in observables)
+             + " |", "|" + "---|" * (len(observables) + 2)]
+    for variant, block in table.groupby("variant", sort=False):
+        cells = {}
+        for r in block.itertuples():
+            seeds = int(min(r.seeds_variant, r.seeds_baseline))
+            text = "-" if not math.isfinite(r.effect) else f"{r.effect:+.3f} ± {r.noise:.3f}"
+            cells[r.observable] = f"**{text}**" if is_resolved(r.effect, r.noise, seeds, 0.05) else text
+        lines.append(f"| {variant} | {seeds} | " + " | ".join(cells.get(o, "-") for o in observables) + " |")
+    return lines
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("table", nargs="?", default="results/verdicts.csv", type=Path)
@@ -152,7 +174,15 @@ def main(argv=None) -> int:
                    help="the mutation table (default results/mutations.csv)")
     p.add_argument("--bases", nargs="?", const=Path("results/accuracy/base_roughness/roughness.csv"), type=Path,
                    help="the base study (default results/accuracy/base_roughness/roughness.csv)")
+    p.add_argument("--scale", nargs="+", type=Path, metavar="SMALL_SCALE_CSV",
+                   help="scale studies (results/accuracy/dem_scale/<case>/small_scale.csv or a record's): "
+                        "the effect of each change with its noise, one table each")
     args = p.parse_args(argv)
+    if args.scale:
+        for path in args.scale:
+            print("\n".join(scale_rows(read_table(path, SCALE_REQUIRED, "a scale study table"), path.parent.name)))
+            print()
+        return 0
     if args.bases is not None:
         print("\n".join(base_rows(read_table(args.bases, BASE_REQUIRED, "a base study table"))))
         return 0

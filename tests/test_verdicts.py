@@ -554,6 +554,29 @@ def test_slip_limit_base_study_printed_per_scene_and_base(tmp_path):
     assert refused.returncode == 2 and ": scene: column missing: not a base study table" in refused.stderr
 
 
+def test_scale_study_printed_as_effect_and_noise_per_change_and_observable(tmp_path):
+    """``verdict_table.py --scale``: one row per change, effect +- noise per observable (units in
+    the header), bold where |effect| > 1.96 noise with 3 seeds a side; a verdicts table is refused."""
+    path = tmp_path / "tern-x.small" / "small_scale.csv"
+    path.parent.mkdir()
+    rows = [("box", "larger box (16 x 16 d_s)", "y_com_L", "d_s", -0.30, 0.10, 3),
+            ("box", "larger box (16 x 16 d_s)", "v_avg", "relative", -0.05, 0.04, 3),
+            ("depth", "paper depth (28 d_s)", "y_com_L", "d_s", 0.30, 0.10, 2),
+            ("depth", "paper depth (28 d_s)", "v_avg", "relative", float("nan"), float("nan"), 2)]
+    pd.DataFrame([{"term": t, "variant": v, "observable": o, "unit": u, "effect": e, "noise": n, "seeds_variant": k,
+                   "seeds_baseline": 6} for t, v, o, u, e, n, k in rows]).to_csv(path, index=False)
+    done = _verdict_table("--scale", path)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[:6] == [
+        "tern-x.small:", "", "| change | seeds a side | y_com_L (d_s) | v_avg (rel.) |", "|---|---|---|---|",
+        "| larger box (16 x 16 d_s) | 3 | **-0.300 ± 0.100** | -0.050 ± 0.040 |",
+        "| paper depth (28 d_s) | 2 | +0.300 ± 0.100 | - |"]       # 3 sigma, but two seeds: not resolved
+    verdicts = tmp_path / "verdicts.csv"
+    pd.DataFrame({"case": ["a"], "kind": ["verdict"]}).to_csv(verdicts, index=False)
+    refused = _verdict_table("--scale", verdicts)
+    assert refused.returncode == 2 and ": term: column missing: not a scale study table" in refused.stderr
+
+
 def test_verdict_table_refuses_a_missing_or_foreign_table_in_one_line(tmp_path):
     missing = _verdict_table(tmp_path / "nope.csv")
     other = tmp_path / "other.csv"

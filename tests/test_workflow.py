@@ -94,7 +94,8 @@ def test_a_case_that_is_no_scale_reference_reads_every_reference_s_study(tmp_pat
     out); a reference's verdicts read its own study only, another case's every reference's (an
     effect is carried to it only where they agree)."""
     config = tmp_path / "scale.yaml"
-    config.write_text("accuracy:\n  dem_scale: {enabled: true, scenes: [tern-2-snb, tern-1.5, no-such-scene]}\n")
+    config.write_text("accuracy:\n  dem_scale: {enabled: true, scenes: [tern-2-snb, tern-1.5, no-such-scene]}\n"
+                      "verdicts: {recorded_scale_studies: ''}\n")     # no records: the run's studies alone
     text = snakemake("-n", "--configfile", "config/config.yaml", str(config)).stdout
     studies = set(re.findall(r"wildcards: reference=(\S+)", text))
     assert studies == {"tern-1.5.small", "tern-2-snb.small"}
