@@ -32,7 +32,26 @@ RECORD_KIND = "scale-record"
 #: what a record's facts must say
 FACT_FIELDS = ("case", "setup_digest", "measured", "commit", "command", "seeds", "t_end", "cpu_minutes")
 #: the study table's columns the verdicts read (analysis.verdicts.setup)
-TABLE_COLUMNS = ("term", "observable", "unit", "effect", "noise", "seeds_variant", "seeds_baseline", "note")
+TABLE_COLUMNS = ("term", "observable", "unit", "effect", "noise", "seeds_variant", "seeds_baseline", "note",
+                 "t_compared")
+
+
+def read_study_table(path: str | Path) -> pd.DataFrame:
+    """A scale study's table (:data:`TABLE_COLUMNS`, effect and noise numbers or empty), else
+    :class:`scene.SceneError` naming the file and the column."""
+    try:
+        table = pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise SceneError(str(path), "file", f"not a CSV table ({type(exc).__name__})") from None
+    missing = [c for c in TABLE_COLUMNS if c not in table.columns]
+    if missing:
+        raise SceneError(str(path), missing[0], "missing column (not a scale study's table)")
+    for column in ("effect", "noise"):
+        bad = pd.to_numeric(table[column], errors="coerce").isna() & table[column].notna()
+        if bad.any():
+            row = int(bad.idxmax())
+            raise SceneError(str(path), column, f"line {row + 2}: {table[column][row]!r} is not a number")
+    return table
 
 
 def read_record(folder: str | Path) -> tuple[pd.DataFrame, dict]:
@@ -60,18 +79,7 @@ def read_record(folder: str | Path) -> tuple[pd.DataFrame, dict]:
         raise SceneError(str(facts_path), missing[0], "missing")
     if facts["case"] != folder.name:
         raise SceneError(str(facts_path), "case", f"{facts['case']!r} in the folder of {folder.name!r}")
-    try:
-        table = pd.read_csv(table_path, keep_default_na=True)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise SceneError(str(table_path), "file", f"not a CSV table ({type(exc).__name__})") from None
-    missing = [c for c in TABLE_COLUMNS if c not in table.columns]
-    if missing:
-        raise SceneError(str(table_path), missing[0], "missing column")
-    for column in ("effect", "noise"):
-        values = pd.to_numeric(table[column], errors="coerce")
-        bad = values.isna() & table[column].notna()
-        if bad.any():
-            raise SceneError(str(table_path), column, f"row {int(bad.idxmax()) + 2}: {table[column][bad.idxmax()]!r} is not a number")
+    table = read_study_table(table_path)
     return table, facts
 
 
@@ -113,13 +121,7 @@ def check_record(table_path: str | Path, case: str, out_root: str | Path) -> tup
     """The record folder of ``case`` and the study table it will hold, both checked before
     anything is written: the table has the study's columns, and a folder already there is a
     previous record (:func:`scene.check_output_dir`), never a user's other files."""
-    try:
-        table = pd.read_csv(table_path)
-    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise SceneError(str(table_path), "file", f"not a CSV table ({type(exc).__name__})") from None
-    missing = [c for c in (*TABLE_COLUMNS, "t_compared") if c not in table.columns]
-    if missing:
-        raise SceneError(str(table_path), missing[0], "missing column (not a scale study's table)")
+    table = read_study_table(table_path)
     folder = Path(out_root) / case
     check_output_dir(folder, (STUDY_TABLE, STUDY_FACTS), field="--out", kind=RECORD_KIND, inputs=[table_path])
     return folder, table
