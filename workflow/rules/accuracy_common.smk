@@ -257,8 +257,16 @@ def _recorded_scale_studies():
     root = Path(folder)
     if not root.is_absolute() and not root.is_dir():
         root = Path(workflow.basedir) / root
+    # the digests are not case facts: those are rule params, and a new one would rerun every job
     digests = {
-        c: CASES[c]["setup_digest"] for c in DEM_CASES if c not in DEM_SCALE_REFERENCES
+        c: scenes.load_case(
+            CASES[c]["file"],
+            CASES[c]["name"],
+            CASES[c]["variant"],
+            CASES[c].get("changes"),
+        ).setup_digest()
+        for c in DEM_CASES
+        if c not in DEM_SCALE_REFERENCES
     }
     try:
         applies, skipped = recorded_studies(root, digests)

@@ -203,7 +203,6 @@ def _case_table():
                     dem=True,
                     seeds=seeds,
                     restart=restart,
-                    setup_digest=scv.setup_digest(),
                     phi_composition=document.compare["phi_composition"],
                     **facts,
                 )
