@@ -156,3 +156,19 @@ def test_the_record_script_keeps_each_study_of_a_run_and_refuses_a_run_without_o
 
     proc = run_script(tmp_path / "empty", "--command", "x")
     assert proc.returncode == 2 and proc.stderr.startswith("error: ") and "no scale study here" in proc.stderr
+
+
+def test_the_repository_s_records_apply_to_its_own_scenes():
+    """Every record in config/setup_effects/dem_scale/ is whole and was measured on the DEM set-up
+    its scene has now: a change of a core scene's set-up must come with a new study (or the
+    record's removal), else the default run would silently lose its set-up rows."""
+    records = sorted(p for p in (ROOT / "config" / "setup_effects" / "dem_scale").iterdir() if p.is_dir())
+    assert records, "no records"
+    by_name = {sc.name: (path, sc) for path in sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+               for sc in scene.read_scene_file(path)}
+    for folder in records:
+        table, facts = read_record(folder)
+        name, variant = folder.name.rsplit(".", 1)
+        path, _ = by_name[name]
+        assert facts["setup_digest"] == scene.load_case(path, name, variant).setup_digest(), folder.name
+        assert facts["seeds"] >= 3 and set(table["term"]) >= {"box", "depth"}, folder.name
