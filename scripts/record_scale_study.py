@@ -24,34 +24,53 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+sys.path[:0] = [str(ROOT), str(ROOT / "benchmarks")]
 
 from analysis.verdicts.recorded import STUDY_TABLE, check_record, write_record  # noqa: E402
+from run_cost import read_costs  # noqa: E402  (the one reader of Snakemake's benchmark files)
 from scene import SceneError, YamlError, read_yaml, setup_digest_of  # noqa: E402
+from scene.cli import guarded  # noqa: E402
 
 
-def _refuse(where: str, field: str, reason: str) -> None:
-    print(f"error: {where}: {field}: {reason}", file=sys.stderr)
-    raise SystemExit(2)
-
-
-def study_cpu_minutes(results: Path, case: str) -> float:
+def study_cpu_minutes(costs, case: str) -> float:
     """CPU minutes of the study's own jobs: those of its derived cases ``<case>-*`` (the
-    reference's runs are the scene's own and are not counted)."""
-    seconds = 0.0
-    for tsv in (results / "benchmarks").glob(f"{case}-*/*.tsv"):
-        lines = tsv.read_text().splitlines()
-        if len(lines) >= 2:
-            header, last = lines[0].split("\t"), lines[-1].split("\t")
-            if "cpu_time" in header:
-                seconds += float(last[header.index("cpu_time")])
-    return seconds / 60.0
+    reference's runs are the scene's own and are not counted); ``costs``: :func:`run_cost.read_costs`."""
+    return float(costs.loc[costs["job"].str.startswith(f"{case}-"), "cpu_s"].sum()) / 60.0
 
 
 def commit_of(folder: Path) -> str:
     """The commit the results were made at: that of the repository holding them, '-' if none."""
     proc = subprocess.run(["git", "-C", str(folder), "rev-parse", "HEAD"], capture_output=True, text=True)
     return proc.stdout.strip() if proc.returncode == 0 else "-"
+
+
+def record_studies(args) -> int:
+    studies = args.results / "accuracy" / "dem_scale"
+    cases = args.cases or sorted(table.parent.name for table in studies.glob(f"*/{STUDY_TABLE}"))
+    if not cases:
+        raise SceneError(str(studies), "file", f"no scale study here (no */{STUDY_TABLE})")
+    planned = []
+    for case in cases:       # everything checked before the first record is written
+        table, scene_file = studies / case / STUDY_TABLE, args.results / case / "scene.yaml"
+        for path in (table, scene_file):
+            if not path.is_file():
+                raise SceneError(str(path), "file", f"missing (did the scale study of {case} run?)")
+        try:
+            digest = setup_digest_of(read_yaml(scene_file))
+        except YamlError as exc:
+            raise SceneError(str(scene_file), "file", str(exc)) from None
+        except (KeyError, TypeError, AttributeError) as exc:
+            raise SceneError(str(scene_file), str(exc), "not a resolved DEM scene (no such field)") from None
+        check_record(table, case, args.out)
+        planned.append((case, table, digest))
+    costs = read_costs(args.results / "benchmarks")
+    commit = commit_of(args.results.resolve())
+    for case, table, digest in planned:
+        cpu = study_cpu_minutes(costs, case)
+        folder = write_record(table, case, digest, args.out, measured=args.measured, commit=commit,
+                              command=args.command, cpu_minutes=cpu)
+        print(f"{folder}: {case}, set-up {digest}, {cpu:.1f} CPU min of DEM")
+    return 0
 
 
 def main(argv=None) -> int:
@@ -63,34 +82,7 @@ def main(argv=None) -> int:
     parser.add_argument("--command", required=True, help="the command that ran the study (kept in the record)")
     parser.add_argument("--measured", default=datetime.date.today().isoformat(), help="the date it ran")
     args = parser.parse_args(argv)
-
-    studies = args.results / "accuracy" / "dem_scale"
-    cases = args.cases or sorted(table.parent.name for table in studies.glob(f"*/{STUDY_TABLE}"))
-    if not cases:
-        _refuse(str(studies), "file", f"no scale study here (no */{STUDY_TABLE})")
-    planned = []
-    for case in cases:       # everything checked before the first record is written
-        table, scene_file = studies / case / STUDY_TABLE, args.results / case / "scene.yaml"
-        for path in (table, scene_file):
-            if not path.is_file():
-                _refuse(str(path), "file", f"missing (did the scale study of {case} run?)")
-        try:
-            digest = setup_digest_of(read_yaml(scene_file))
-        except YamlError as exc:
-            _refuse(str(scene_file), "file", str(exc))
-        except (KeyError, TypeError, AttributeError) as exc:
-            _refuse(str(scene_file), str(exc), "not a resolved DEM scene (no such field)")
-        try:
-            check_record(table, case, args.out)
-        except SceneError as exc:
-            _refuse(exc.origin, exc.field, exc.reason)
-        planned.append((case, table, digest, study_cpu_minutes(args.results, case)))
-    commit = commit_of(args.results.resolve())
-    for case, table, digest, cpu in planned:
-        folder = write_record(table, case, digest, args.out, measured=args.measured, commit=commit,
-                              command=args.command, cpu_minutes=cpu)
-        print(f"{folder}: {case}, set-up {digest}, {cpu:.1f} CPU min of DEM")
-    return 0
+    return guarded(lambda: record_studies(args))
 
 
 if __name__ == "__main__":

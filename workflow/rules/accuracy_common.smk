@@ -4,10 +4,19 @@
 ACCURACY = config["accuracy"]
 #: the suites belong to the whole run: a selection of scenes (config ``scenes``) leaves them out
 SUITES = ACCURACY["enabled"] and not config["scenes"]
-#: suite scenes: relative to the working directory, else to the workflow (a run in another folder)
-SUITES_DIR = Path(ACCURACY["suites_dir"])
-if not SUITES_DIR.is_absolute() and not SUITES_DIR.is_dir():
-    SUITES_DIR = Path(workflow.basedir) / SUITES_DIR
+
+
+def folder_of_workflow(value):
+    """A configured folder: relative to the working directory, else to the workflow (a run in
+    another folder finds the repository's own)."""
+    folder = Path(value)
+    if not folder.is_absolute() and not folder.is_dir():
+        folder = Path(workflow.basedir) / folder
+    return folder
+
+
+#: suite scenes (config/suites)
+SUITES_DIR = folder_of_workflow(ACCURACY["suites_dir"])
 
 
 #: the derived runs are short (accuracy t_end): a model restart from the scene's own run (at,
@@ -254,9 +263,7 @@ def _recorded_scale_studies():
     folder = config["verdicts"]["recorded_scale_studies"]
     if not folder:
         return {}
-    root = Path(folder)
-    if not root.is_absolute() and not root.is_dir():
-        root = Path(workflow.basedir) / root
+    root = folder_of_workflow(folder)
     # the digests are not case facts: those are rule params, and a new one would rerun every job
     digests = {
         c: scenes.load_case(

@@ -646,8 +646,7 @@ def systematic_inputs(wildcards):
     """
     inputs = {}
     covers = config["verdicts"]["small_scale_covers"]
-    if dem_scale_measured(wildcards.case)[0] and (
-        not covers or CASES[wildcards.case]["figure"] in covers
-    ):
-        inputs["scale"] = dem_scale_measured(wildcards.case)[0]
+    studies = dem_scale_measured(wildcards.case)[0]
+    if studies and (not covers or CASES[wildcards.case]["figure"] in covers):
+        inputs["scale"] = studies
     return inputs
