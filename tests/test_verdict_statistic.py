@@ -158,6 +158,11 @@ def test_detectable_seeds_for_a_stated_error():
     assert st.detectable_error(0.258 / math.sqrt(n), n - 1, ALPHA, POWER) <= 0.45 < st.detectable_error(
         0.258 / math.sqrt(n - 1), n - 2, ALPHA, POWER)
     assert st.seeds_for_detectable(0.45, 0.258, alpha=ALPHA, power=POWER, u_model=0.0817) == 6
+    # on the present base (the default run of 2026-12-24): seed sd 0.154 d_s, band 0.104, and the
+    # 0.44 d_s the drag x 1.3 moves y_com_L: 4 seeds, as config/scenes/tern-1.5.yaml runs
+    assert st.seeds_for_detectable(0.44, 0.154, alpha=ALPHA, power=POWER, u_model=0.104) == 4
+    assert st.detectable_error(math.hypot(0.154 / 2, 0.104), st.welch_satterthwaite(0.154 / 2, 4, 0.104),
+                               ALPHA, POWER) == pytest.approx(0.407, abs=2e-3)
     assert st.seeds_for_detectable(0.19, 0.26, alpha=ALPHA, power=POWER, u_model=0.045) == 28
     assert st.seeds_for_detectable(0.19, 0.26, alpha=ALPHA, power=POWER, u_model=0.1) is None
     # a row says how many seeds would make it conclusive: X to half the signal. Seed sd 0.01,

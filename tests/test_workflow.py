@@ -55,8 +55,9 @@ def test_default_run_leaves_one_seed_cases_to_their_target():
     for case in ("tern-3-lnb.small", "quat-2.small", "tern-2-comp-b.small"):
         assert f"results/{case}/dem/seed1/complete.json" not in default, case
         assert f"results/{case}/dem/seed1/complete.json" in one_seed, case
-    for seed in range(1, 7):
+    for seed in range(1, 5):
         assert f"results/tern-1.5.small/dem/seed{seed}/complete.json" in default
+    assert "results/tern-1.5.small/dem/seed5/complete.json" not in default   # four by the power rule
     assert "rule verdicts_case:" not in one_seed and "rule verdicts:" in default
 
 
