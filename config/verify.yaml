@@ -4,7 +4,7 @@
 # carry the effects measured on itself, and the base study on tern-3-lnb too (its short runs
 # take 15 min each, too long for the default run): on top of the default config,
 #   snakemake --configfile config/config.yaml config/verify.yaml
-# The scene runs keep their seeds (tern-1.5: six); each changed run has seeds 1-3. Afterwards
+# The scene runs keep their seeds (tern-1.5: four); each changed run has seeds 1-3. Afterwards
 #   python scripts/record_scale_study.py results --command "the command above"
 # keeps each scene's study in config/setup_effects/dem_scale/, whose effects the default run's
 # verdicts then carry as set-up rows while the scene's DEM set-up stays the same.
