@@ -266,12 +266,7 @@ def _recorded_scale_studies():
     root = folder_of_workflow(folder)
     # the digests are not case facts: those are rule params, and a new one would rerun every job
     digests = {
-        c: scenes.load_case(
-            CASES[c]["file"],
-            CASES[c]["name"],
-            CASES[c]["variant"],
-            CASES[c].get("changes"),
-        ).setup_digest()
+        c: case_scene(c).setup_digest()
         for c in DEM_CASES
         if c not in DEM_SCALE_REFERENCES
     }

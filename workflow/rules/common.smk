@@ -5,6 +5,7 @@
 # - ``results/<name>.<variant>/``: a DEM case at the configured variant (DEM scenes only), with
 #   its DEM runs, the model matched to them, and their comparison.
 
+import functools
 import json
 import re
 import sys
@@ -368,6 +369,17 @@ wildcard_constraints:
 
 def case_scene_file(wildcards):
     return CASES[wildcards.case]["file"]
+
+
+@functools.cache
+def case_scene(case):
+    """A case's scene as resolve_scene makes it (a derived case's changes, box, depth, t_end,
+    included), loaded once per case for the DAG-time asks (a run's cost, a record's set-up digest).
+    """
+    facts = CASES[case]
+    return scenes.load_case(
+        facts["file"], facts["name"], facts["variant"], facts.get("changes")
+    )
 
 
 def model_scene(wildcards):

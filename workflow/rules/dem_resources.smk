@@ -25,11 +25,8 @@ def _dem_cost_of_case(case):
     from lammps_inputs import contact
     from lammps_inputs.layout import flowing_counts
 
-    facts = CASES[case]
     # the case as resolve_scene makes it: a derived case's changes (box, depth, t_end) count
-    sc = scenes.load_case(
-        facts["file"], facts["name"], facts["variant"], facts.get("changes")
-    )
+    sc = case_scene(case)
     dem = sc.dem
     pairs = contact.pair_table(
         sc.diameters, float(dem["base_roughness"]["d"]), dem["contact"]
