@@ -25,8 +25,14 @@ t_end: 1000
 model: {numerics: {cells: 288, surface_refinement: 1, face_order: 4, rtol: 5.0e-4, atol: 5.0e-7}}
 output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
 # small variant: 12 x 12 base (4 large diameters), 30 d_s deep (at 15-22 d_s the settled 3:2:1
-# layer does not flow at 25 deg), to t = 300
+# layer does not flow at 25 deg), to t = 600. The small variant's model is also restarted from the
+# DEM's state (#33, as the paper does for tern-2-lnb; the paper's run of this scene ends at
+# t = 1000, just after its spanwise bands have gone at t = 800, so it has no restart). The small
+# box is too narrow for bands and its layers stay far from mixed for long (y_com_L rises 1 d_s by
+# t = 150, a run of 2026-12-24), so it restarts at t = 300, well after its start-up (v_avg steady
+# from t = 100), and is judged over the 300 after. One seed here (the one_seed target's figure);
+# config/verify.yaml runs three for its verdicts
 dem: {base: [100, 100], seeds: [1], mpi_ranks: 64,
-      small: {base: [12, 12], depth: 30, t_end: 300}}
+      small: {base: [12, 12], depth: 30, t_end: 600, restart_model_at: 300}}
 # beyond the paper: the DEM also against the model with the composition-dependent phi_max
 compare: {phi_composition: true}

@@ -78,8 +78,14 @@ def typed_config(value, node, base=CONFIG_SCHEMA):
             return value
     if isinstance(value, dict):
         properties = node.get("properties", {})
+        others = node.get("additionalProperties")
+        others = others if isinstance(others, dict) else None
         return {
-            k: typed_config(v, properties[k], base) if k in properties else v
+            k: (
+                typed_config(v, properties.get(k, others), base)
+                if k in properties or others
+                else v
+            )
             for k, v in value.items()
         }
     if isinstance(value, list) and isinstance(node.get("items"), dict):
@@ -194,9 +200,10 @@ def _case_table():
                 restart = scv.dem["restart_model_at"]
                 seeds = list(scv.dem["seeds"])
                 facts = {}
-                if config["dem_seeds"]:
+                count = _seed_count_of(sc.name)
+                if count:
                     # seeds by the power rule for another size (config/verify-paper.yaml)
-                    seeds = list(range(1, config["dem_seeds"] + 1))
+                    seeds = list(range(1, count + 1))
                     facts["changes"] = {"dem": {"seeds": seeds}}
                 table[f"{sc.name}.{VARIANT}"] = dict(
                     base,
@@ -214,7 +221,24 @@ def _case_table():
                 "config", "dem_cases", f"no case {unknown} in the selected scene files"
             )
         )
+    named = config["dem_seeds"] if isinstance(config["dem_seeds"], dict) else {}
+    unknown = sorted(set(named) - {f["name"] for f in table.values() if f["dem"]})
+    if unknown:
+        refuse_scene(
+            scenes.SceneError(
+                "config",
+                "dem_seeds",
+                f"no DEM case {unknown} in the selected scene files",
+            )
+        )
     return table, overlays
+
+
+def _seed_count_of(name):
+    """config dem_seeds for the case ``name``: one count for every case, or a count per scene
+    name; None keeps the scene's own seeds."""
+    count = config["dem_seeds"]
+    return count.get(name) if isinstance(count, dict) else count
 
 
 def _calibration_table():

@@ -18,10 +18,11 @@ properties:
     default: []
     description: "case names (of the selected files) whose DEM runs; empty: every DEM case. The others are model cases only"
   dem_seeds:
-    type: [integer, "null"]
+    type: [integer, object, "null"]
     minimum: 1
+    additionalProperties: {type: integer, minimum: 1}
     default: null
-    description: "seeds 1..N for every DEM case at this variant instead of each scene's own (config/verify-paper.yaml: the power rule's count at the paper's size)"
+    description: "seeds 1..N instead of each scene's own: N for every DEM case at this variant (config/verify-paper.yaml: the power rule's count at the paper's size), or {scene name: N} for those named (config/verify.yaml: tern-3-lnb's restart)"
   variant:
     type: string
     enum: [small, paper]
