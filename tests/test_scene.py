@@ -65,6 +65,11 @@ def test_small_variant_keeps_mixture_and_angle():
     # a restart time is profiled; the well-mixed point is the DEM's, known once it has run
     assert small.dem["restart_model_at"] == "well_mixed" and small.profile_times() == [0, 100, 500, 700]
     assert 1000.0 in paper.profile_times() and paper.dem["restart_model_at"] == 1000
+    # tern-3-lnb: restarted at a time of the small run only (the paper's run ends at t = 1000)
+    paper = load_scene(ROOT / "config/scenes/tern-3-lnb.yaml")
+    small = paper.at_variant("small")
+    assert (small.dem["base"], small.depth, small.t_end, small.dem["restart_model_at"]) == ([12, 12], 30, 600, 300)
+    assert small.profile_times() == [0, 200, 300, 400, 500, 600] and paper.dem["restart_model_at"] is None
     with pytest.raises(SceneError, match="model-only"):
         load_scene(BASE).at_variant("small")
 

@@ -80,12 +80,21 @@ def test_verify_config_gives_the_set_up_studies_three_seeds_a_side():
         for seed in (1, 2, 3):
             assert f"results/{case}/dem/seed{seed}/complete.json" in verify, (case, seed)
     assert "results/tern-3-lnb.small-base3x2/dem/seed3/complete.json" in verify
-    # each case's verdicts read the study measured on itself, no other's
+    # tern-3-lnb (one seed by default) runs three, for the verdicts on its restarted model
+    for seed in (1, 2, 3):
+        assert f"results/tern-3-lnb.small/dem/seed{seed}/complete.json" in verify
+    assert "results/tern-3-lnb.small/dem/seed4/complete.json" not in verify
+    assert "results/tern-3-lnb.small/dem/seed2/complete.json" not in default
+    assert re.search(r"rule model_restart:\n(?:    .*\n)*?    wildcards: case=tern-3-lnb\.small\n", verify)
+    # each case's verdicts read the study measured on itself, no other's; tern-3-lnb, no
+    # reference, reads each reference's
     jobs = re.findall(r"^rule verdicts_case:\n    input: (.*)\n(?:    .*\n)*?    wildcards: case=(\S+)", verify,
                       re.MULTILINE)
-    assert sorted(case for _, case in jobs) == [f"{scene}.small" for scene in sorted(core)]
+    assert sorted(case for _, case in jobs) == sorted([f"{scene}.small" for scene in core] + ["tern-3-lnb.small"])
     for inputs, case in jobs:
-        assert re.findall(r"results/accuracy/dem_scale/([^/]+)/small_scale\.csv", inputs) == [case], inputs
+        read = re.findall(r"results/accuracy/dem_scale/([^/]+)/small_scale\.csv", inputs)
+        assert read == ([case] if case != "tern-3-lnb.small" else [f"{scene}.small" for scene in sorted(core)]), inputs
+        assert ("results/tern-3-lnb.small/model_restart/timeseries.csv" in inputs) == (case == "tern-3-lnb.small")
     assert ".small-base" not in default and ".small-box" not in default and ".small-depth" not in default
     assert "results/accuracy/suites/" in default        # the solver's accuracy stays in the default run
 
@@ -166,6 +175,16 @@ def test_verify_paper_config_runs_the_core_set_at_the_paper_size_with_three_seed
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
     assert [line for line in proc.stderr.splitlines() if line.startswith("error: ")] == [
         "error: config: dem_cases: no case ['tern-2-comp-z'] in the selected scene files"]
+    # seeds for the named scenes only: the one named runs seeds 1-2, a name not there is refused
+    named = snakemake("-n", "--configfile", "config/config.yaml", "--config", "dem_seeds={tern-2-snb: 2, quat-2: 2}").stdout
+    runs = set(re.findall(r"results/([^/ ]+)/dem/seed(\d+)/complete\.json", named))
+    assert {("tern-2-snb.small", "2"), ("quat-2.small", "2")} <= runs and ("tern-2-snb.small", "3") not in runs
+    assert ("tern-1.5.small", "4") in runs and ("tern-2-comp-a.small", "3") in runs     # their own seeds
+    assert re.search(r"rule verdicts_case:\n(?:    .*\n)*?    wildcards: case=quat-2\.small\n", named)
+    proc = snakemake("-n", "--configfile", "config/config.yaml", "--config", "dem_seeds={tern-9: 3}", check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert [line for line in proc.stderr.splitlines() if line.startswith("error: ")] == [
+        "error: config: dem_seeds: no DEM case ['tern-9'] in the selected scene files"]
 
 
 def test_every_job_of_a_dem_chain_before_its_run_has_the_run_s_priority():
