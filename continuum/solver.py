@@ -114,10 +114,16 @@ def check_flow_window(scene) -> str:
 
 
 def output_times(scene, t0: float = 0.0) -> np.ndarray:
+    """The run's output times from ``t0``: every ``timeseries_dt``, the profile times and t_end.
+
+    A grid time within round-off of a profile time or t_end is that time: from a restart at
+    t0 = 300 the grid's 300 + 250 x 1.2 came out as 599.9999999999, a second row at t = 600.
+    """
     dt = scene.timeseries_dt()
-    grid = np.arange(t0, scene.t_end + 0.5 * dt, dt)
-    times = np.union1d(np.clip(grid, t0, scene.t_end), [t for t in scene.profile_times() if t >= t0])
-    return np.union1d(times, [scene.t_end])
+    exact = np.array([t for t in scene.profile_times() if t >= t0] + [scene.t_end], dtype=float)
+    grid = t0 + dt * np.arange(int(np.floor((scene.t_end - t0) / dt + 1e-9)) + 1)
+    near = np.isclose(grid[:, None], exact[None, :], rtol=0.0, atol=1e-9 * max(1.0, scene.t_end)).any(axis=1)
+    return np.union1d(grid[~near & (grid <= scene.t_end)], exact)
 
 
 @dataclasses.dataclass(frozen=True)

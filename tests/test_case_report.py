@@ -131,6 +131,22 @@ def test_dem_state_restart_keeps_the_inventory_and_starts_from_the_binned_dem_st
     assert f_L0[y_cells < 1.5].min() > 0.75 and f_L0[y_cells > 3.0].max() < 0.45
 
 
+def test_dem_state_restart_output_times_have_one_row_per_time():
+    """A model restarted from a DEM state outputs from the restart time: every timeseries_dt,
+    the profile times and t_end, each once. tern-3-lnb's small restart (t = 300 to 600, dt 1.2)
+    had a grid point at 599.9999999999 beside t_end: two rows at t = 600, which broke the
+    numerical-error table's row matching (2026-12-24)."""
+    from continuum.solver import output_times
+
+    sc = load_scene(Path(__file__).parents[1] / "config" / "scenes" / "tern-3-lnb.yaml").at_variant("small")
+    for t0 in (0.0, 300.0, 460.0, 123.4):
+        times = output_times(sc, t0)
+        assert times[0] == t0 and times[-1] == sc.t_end == 600.0
+        assert np.diff(times).min() > 0.1 and np.unique(times.round(9)).size == times.size
+        assert {t for t in (0.0, 200.0, 300.0, 400.0, 500.0) if t >= t0} <= set(times)
+    assert output_times(sc, 300.0).size == 251 + 2          # 300 + k 1.2 to 600, and 400 and 500 between
+
+
 def test_dem_state_well_mixed_time_is_where_the_species_centres_of_mass_are_closest():
     """``dem.restart_model_at: well_mixed`` restarts at the DEM's own well-mixed point (the paper's
     t = 1000): layers started large-near-base interdiffuse, L rising and S sinking linearly, so
