@@ -28,10 +28,11 @@ output: {profile_times: [0, 200, 400, 500, 600, 800, 1000]}
 # layer does not flow at 25 deg), to t = 600. The small variant's model is also restarted from the
 # DEM's state (#33, as the paper does for tern-2-lnb; the paper's run of this scene ends at
 # t = 1000, just after its spanwise bands have gone at t = 800, so it has no restart). The small
-# box is too narrow for bands and its layers stay far from mixed for long (y_com_L rises 1 d_s by
-# t = 150, a run of 2026-12-24), so it restarts at t = 300, well after its start-up (v_avg steady
-# from t = 100), and is judged over the 300 after. One seed here (the one_seed target's figure);
-# config/verify.yaml runs three for its verdicts
+# box is too narrow for bands, and its species' y_com come closest only near t = 550 (three seeds,
+# 2026-12-24), too late to leave a window after it, so it restarts at t = 300, well after its
+# start-up (v_avg steady from t = 100), and is judged over the 300 after, while the layers
+# interdiffuse. One seed here (the one_seed target's figure); config/verify.yaml runs three for
+# its verdicts
 dem: {base: [100, 100], seeds: [1], mpi_ranks: 64,
       small: {base: [12, 12], depth: 30, t_end: 600, restart_model_at: 300}}
 # beyond the paper: the DEM also against the model with the composition-dependent phi_max
