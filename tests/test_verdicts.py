@@ -623,9 +623,10 @@ def test_numerical_error_is_the_richardson_estimate_of_the_coarse_run(cheap_case
     assert error["t"].tolist() == [0.0, 1.0, 2.0]
 
 
-def _judge_inputs(rng, shift_ycom_L=0.0, n_seeds=4):
+def _judge_inputs(rng, shift_ycom_L=0.0, n_seeds=4, dem_slip=0.0):
     """Tables of one synthetic DEM case (a rising L layer, 4 seeds) and a model that matches it
-    (``shift_ycom_L``: the model's y_com_L off by that much), for ``judge_case``."""
+    (``shift_ycom_L``: the model's y_com_L off by that much; ``dem_slip``: the DEM's velocity
+    profile shifted by that much, a base that slips), for ``judge_case``."""
     t = np.arange(0.0, 301.0, 5.0)
     y = np.arange(0.25, 10.0, 0.5)
     h = 10.0
@@ -644,7 +645,7 @@ def _judge_inputs(rng, shift_ycom_L=0.0, n_seeds=4):
         return pd.concat(rows, ignore_index=True)
 
     seed_ts = [series(rng.normal(0, 0.03)) for _ in range(n_seeds)]
-    seed_prof = [profiles(rng.normal(0, 0.005), 2.4 * shape) for _ in range(n_seeds)]
+    seed_prof = [profiles(rng.normal(0, 0.005), 2.4 * shape + dem_slip) for _ in range(n_seeds)]
     dem_ts = pd.concat(seed_ts).groupby("t", as_index=False).mean()
     dem_prof = pd.concat(seed_prof).groupby(["t", "y"], as_index=False).mean()
     model_ts = series(0.0).assign(y_com_L=ycom_L + shift_ycom_L)
@@ -654,6 +655,33 @@ def _judge_inputs(rng, shift_ycom_L=0.0, n_seeds=4):
     return dict(model_ts=model_ts, band=band, band_prof=band_prof, band_note="", dem_ts=dem_ts, dem_prof=dem_prof,
                 model_at_dem_ts=model_ts, model_at_dem_prof=model_prof, dem_seed_ts=seed_ts, dem_seed_prof=seed_prof,
                 figure=False)
+
+
+def test_slip_limit_holds_for_the_restarted_model_s_flow_too():
+    """A DEM whose base slips limits the flow verdicts of every no-slip model judged against it:
+    the coupled model's and the model restarted from the DEM's state (tern-3-lnb's base slips 3.3 %);
+    the scale studies' rows stay the coupled model's, and the transport given the DEM's flow has
+    no flow rows to limit."""
+    from analysis.verdicts.case import judge_case
+    from analysis.verdicts.rules import COUPLED, KINEMATIC, RESTARTED
+    from analysis.verdicts.setup import SLIP_TERM
+
+    tables = {}
+    for slip in (0.0, 0.2):          # 0.2 over a surface speed of 2.6: 8 % of it
+        for model in (COUPLED, RESTARTED, KINEMATIC):
+            inputs = _judge_inputs(np.random.default_rng(5), dem_slip=slip)
+            tables[slip, model] = judge_case("c.small", ["L", "S"], [1.5, 1.0], **inputs, model=model).table
+    for model in (COUPLED, RESTARTED):
+        verdict = tables[0.2, model].query("kind == 'verdict'").set_index("observable")["verdict"]
+        assert verdict["v_avg"] == verdict["h"] == vd.SETUP_LIMITED, model
+        assert verdict["y_com_L"] == vd.AGREES, model                 # the segregation keeps its verdict
+        assert SLIP_TERM in set(tables[0.2, model]["setup_term"].dropna()), model
+        free = tables[0.0, model].query("kind == 'verdict'").set_index("observable")["verdict"]
+        assert free["v_avg"] == vd.AGREES, model
+    assert tables[0.2, RESTARTED]["base_slip_excess"].iloc[0] == pytest.approx(
+        tables[0.2, COUPLED]["base_slip_excess"].iloc[0])
+    assert set(tables[0.2, KINEMATIC]["kind"]) == {"verdict"}
+    assert not {"v_avg", "h"} & set(tables[0.2, KINEMATIC]["observable"])
 
 
 def test_kinematic_rows_judge_the_segregation_alone_and_attribution_names_the_part_at_fault():

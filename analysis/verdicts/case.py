@@ -87,7 +87,8 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     model : str
         The ``model`` column (:data:`analysis.verdicts.rules.COUPLED`: every observable and the
         set-up rows); :data:`~analysis.verdicts.rules.RESTARTED`, the coupled model restarted from
-        the DEM's state: every observable, no set-up rows (the coupled model's stand for it);
+        the DEM's state: every observable and the slip limit's rows (the scale studies' are the
+        coupled model's, measured from t = 0);
         :data:`~analysis.verdicts.rules.KINEMATIC`, the transport driven by the DEM's own flow: its
         segregation observables only (its flow is the DEM's), no set-up rows.
     """
@@ -110,12 +111,13 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
     slip = base_slip(dem_prof, dem_ts, prof_at)
     excess = slip_excess(slip)
     effects = []
-    if model == COUPLED:        # the set-up rows are the coupled model's; the other models' stand beside
+    if model == COUPLED:        # the scale studies compare runs from t = 0 with the model's own flow
+        level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
+        effects = setup_effects(case, observables, level, scale_terms=scale_terms, alpha=alpha)
+    if not kinematic:           # a slipping base limits the flow verdicts of every no-slip model
         per_seed = [slip_excess(base_slip(p, t, prof_at)) for p, t in zip(dem_seed_prof, dem_seed_ts)]
         excess_noise = (float(np.std(per_seed, ddof=1) / np.sqrt(len(per_seed)))
                         if len(per_seed) > 1 and np.all(np.isfinite(per_seed)) else float("nan"))
-        level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
-        effects = setup_effects(case, observables, level, scale_terms=scale_terms, alpha=alpha)
         effects += slip_limit_effects(observables, excess, excess_noise, len(dem_seed_ts), slip_limit)
     series = rules.case_verdicts(case, at_dem, dem_seed_ts, _at_times(band, at_dem["t"]),
                                  _at_times(numerical, at_dem["t"]), effects, observables, alpha=alpha, power_=power_)
