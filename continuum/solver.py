@@ -123,7 +123,7 @@ def output_times(scene, t0: float = 0.0) -> np.ndarray:
     exact = np.array([t for t in scene.profile_times() if t >= t0] + [scene.t_end], dtype=float)
     grid = t0 + dt * np.arange(int(np.floor((scene.t_end - t0) / dt + 1e-9)) + 1)
     near = np.isclose(grid[:, None], exact[None, :], rtol=0.0, atol=1e-9 * max(1.0, scene.t_end)).any(axis=1)
-    return np.union1d(grid[~near & (grid <= scene.t_end)], exact)
+    return np.union1d(grid[~near], exact)
 
 
 @dataclasses.dataclass(frozen=True)

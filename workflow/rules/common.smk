@@ -202,7 +202,9 @@ def _case_table():
                 facts = {}
                 count = _seed_count_of(sc.name)
                 if count:
-                    # seeds by the power rule for another size (config/verify-paper.yaml)
+                    # config dem_seeds: the power rule's count at another size
+                    # (config/verify-paper.yaml), or a one-seed scene's for its verdicts
+                    # (config/verify.yaml: tern-3-lnb)
                     seeds = list(range(1, count + 1))
                     facts["changes"] = {"dem": {"seeds": seeds}}
                 table[f"{sc.name}.{VARIANT}"] = dict(
@@ -214,24 +216,22 @@ def _case_table():
                     phi_composition=document.compare["phi_composition"],
                     **facts,
                 )
-    unknown = sorted(set(config["dem_cases"]) - set(table))
-    if unknown:
-        refuse_scene(
-            scenes.SceneError(
-                "config", "dem_cases", f"no case {unknown} in the selected scene files"
-            )
-        )
+    _refuse_unknown("dem_cases", config["dem_cases"], set(table), "case")
     named = config["dem_seeds"] if isinstance(config["dem_seeds"], dict) else {}
-    unknown = sorted(set(named) - {f["name"] for f in table.values() if f["dem"]})
+    dem_names = {f["name"] for f in table.values() if f["dem"]}
+    _refuse_unknown("dem_seeds", named, dem_names, "DEM case")
+    return table, overlays
+
+
+def _refuse_unknown(key, names, known, what):
+    """Refuse a config key that names scenes the selected files do not have."""
+    unknown = sorted(set(names) - set(known))
     if unknown:
         refuse_scene(
             scenes.SceneError(
-                "config",
-                "dem_seeds",
-                f"no DEM case {unknown} in the selected scene files",
+                "config", key, f"no {what} {unknown} in the selected scene files"
             )
         )
-    return table, overlays
 
 
 def _seed_count_of(name):
