@@ -91,7 +91,8 @@ class DeckInfo:
     dump_steps: int
     restart_steps: int
     dump_format: str                # "custom/gz" or "custom"
-    meta: dict[str, Any]            # the content of dem.json as written
+    meta: dict[str, Any]            # the content of dem.json as written (or kept)
+    kept_run: bool = False          # the directory held this very deck: its run was kept
 
 
 @functools.lru_cache(maxsize=None)
@@ -664,33 +665,78 @@ def write_bed(plan: DeckPlan, beddir: str | Path) -> dict[str, Any]:
     return meta
 
 
+#: the files :func:`write_deck` writes, whose content (with ``dem.json``'s) is the deck's digest
+DECK_FILES = ("data.init", "in.contact", "in.settle", "in.flow", "in.resume", "in.chute")
+
+
 def write_deck(plan: DeckPlan, workdir: str | Path, bed: str | Path | None = None) -> DeckInfo:
     """Write a planned deck into ``workdir`` (created if missing; old outputs removed).
+
+    A run directory that already holds this very deck (the same files and metadata: ``dem.json``'s
+    ``deck_digest``) keeps its run, finished or killed: a workflow that rewrites the deck after an
+    edit that leaves it unchanged (a comment in the scene file, the model's settings) does not
+    throw hours of DEM away. Any other deck clears the directory's old outputs first.
 
     ``bed``: directory of a shared settled bed (:func:`write_bed` of a plan with the same
     :func:`settle_key`); the deck then starts from it instead of settling itself.
     """
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
-    for name in (DUMP_DIR, RESTART_DIR):
-        shutil.rmtree(workdir / name, ignore_errors=True)
-        (workdir / name).mkdir()
-    for name in ("log.lammps", SETUP_FILE, FINISHED_FILE, BED_RESTART, BED_VARS, BED_DUMP):
-        (workdir / name).unlink(missing_ok=True)
-    sc, layout = plan.scene, plan.layout
-    write_settle_files(plan, workdir)
     bed_rel = os.path.relpath(Path(bed).resolve(), workdir.resolve()) if bed is not None else None
-    (workdir / "in.flow").write_text(flow_text(plan))
-    (workdir / "in.resume").write_text(resume_text(bed_rel))
-    (workdir / "in.chute").write_text(chute_text(plan, bed_rel))
     meta = deck_meta(plan)
     meta["bed"] = {"dir": bed_rel, "settle_key": meta["settle_key"]} if bed_rel else None
-    write_meta(workdir, meta)
+    staging = workdir / ".deck"
+    shutil.rmtree(staging, ignore_errors=True)
+    staging.mkdir()
+    write_settle_files(plan, staging)
+    (staging / "in.flow").write_text(flow_text(plan))
+    (staging / "in.resume").write_text(resume_text(bed_rel))
+    (staging / "in.chute").write_text(chute_text(plan, bed_rel))
+    meta["deck_digest"] = deck_digest(staging, meta)
+    kept = _holds_deck(workdir, meta["deck_digest"])
+    if not kept:
+        for name in (DUMP_DIR, RESTART_DIR):
+            shutil.rmtree(workdir / name, ignore_errors=True)
+            (workdir / name).mkdir()
+        for name in ("log.lammps", SETUP_FILE, FINISHED_FILE, BED_RESTART, BED_VARS, BED_DUMP):
+            (workdir / name).unlink(missing_ok=True)
+    for name in DECK_FILES:   # the same bytes when kept (Snakemake removed the rule's output)
+        (staging / name).replace(workdir / name)
+    staging.rmdir()
+    if kept:
+        meta = read_meta(workdir)
+        # the run's attempts are this deck's (dem_run counts those newer than in.chute)
+        attempts = workdir / "attempts.json"
+        if attempts.is_file():
+            attempts.touch()
+    else:
+        write_meta(workdir, meta)
+    sc, layout = plan.scene, plan.layout
     return DeckInfo(workdir=workdir, dt=plan.dt, collision_time=plan.collision_time, pairs=plan.pairs,
                     counts={s.name: int(n) for s, n in zip(sc.species, layout.counts)},
                     n_flowing=int(sum(layout.counts)), n_base_dropped=layout.n_base_dropped,
                     end_step=plan.steps.end, dump_steps=plan.steps.dump, restart_steps=plan.steps.restart,
-                    dump_format=plan.outputs.dump_style, meta=meta)
+                    dump_format=plan.outputs.dump_style, meta=meta, kept_run=kept)
+
+
+def deck_digest(folder: Path, meta: dict[str, Any]) -> str:
+    """Fingerprint of a written deck: its files' bytes and its ``dem.json`` as written (without
+    the scene's ``deck_key``, which also covers what does not reach the deck, e.g. the seed
+    list): two decks with the same digest run the same simulation."""
+    blob = hashlib.sha256()
+    for name in DECK_FILES:
+        blob.update(name.encode() + b"\0" + (Path(folder) / name).read_bytes() + b"\0")
+    fields = {k: v for k, v in meta.items() if k not in ("deck_key", "deck_digest")}
+    blob.update(json.dumps(fields, sort_keys=True, default=str).encode())
+    return blob.hexdigest()[:16]
+
+
+def _holds_deck(workdir: Path, digest: str) -> bool:
+    """Whether ``workdir``'s ``dem.json`` was written for the deck of this digest."""
+    try:
+        return read_meta(workdir).get("deck_digest") == digest
+    except (OSError, ValueError):
+        return False           # no or an unreadable dem.json: a new run directory
 
 
 def build_deck(scene: Scene, seed: int, workdir: str | Path, lmp: str = "lmp") -> DeckInfo:

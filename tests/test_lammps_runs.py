@@ -188,3 +188,36 @@ def test_lammps_failure_raises_its_own_message_and_is_not_complete(tmp_path):
     meta = li.read_meta(tmp_path)
     assert meta["complete"] is False and "Lost atoms" in meta["error"]
     assert not (tmp_path / "finished.txt").exists()
+
+
+def test_a_rewritten_deck_keeps_the_finished_run_of_the_same_deck(tiny_lammps_run, tmp_path):
+    """The workflow rewrites a deck whenever its scene file is touched (a comment edited, the
+    model's settings changed). The same deck keeps its finished run, and the run is reused
+    without LAMMPS. A changed deck clears the old run."""
+    import shutil
+
+    from lammps_inputs.deck import plan_deck, write_deck
+
+    run = tmp_path / "run"
+    shutil.copytree(tiny_lammps_run.run, run)
+    frames = [s for s, _ in dump_files(run)]
+    deck = (run / "in.chute").read_bytes()
+    (run / "in.chute").unlink()                   # Snakemake removes the rule's output first
+    sc = tiny_lammps_run.scene
+    info = write_deck(plan_deck(sc, 1), run)
+    assert info.kept_run
+    assert (run / "in.chute").read_bytes() == deck
+    assert [s for s, _ in dump_files(run)] == frames and len(frames) > 2
+    meta = li.read_meta(run)
+    assert meta["complete"] is True and meta["base_surface_y"] > 0
+    reused = li.run_deck(run, lmp="/nonexistent/lmp")   # no LAMMPS is started for it
+    assert reused.complete and reused.wall_seconds == 0.0 and reused.loops == ()
+
+    longer = yaml.safe_load(tiny_lammps_run.scene_file.read_text())
+    longer["dem"]["small"]["t_end"] = 3.0
+    changed = scene.load_scene(longer).at_variant("small")
+    info = write_deck(plan_deck(changed, 1), run)
+    assert not info.kept_run
+    assert dump_files(run) == [] and not (run / "finished.txt").exists()
+    assert li.read_meta(run)["complete"] is False
+    assert not (run / ".deck").exists()

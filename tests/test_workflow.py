@@ -686,3 +686,45 @@ def test_continuum_grid_applies_overrides_to_reference_and_points_and_refuses_ba
         refused = grid(*args)
         assert refused.returncode == 2 and len(refused.stderr.strip().splitlines()) == 1, refused.stderr
         assert field in refused.stderr and "Traceback" not in refused.stderr
+
+
+@pytest.mark.lammps
+def test_a_scene_file_edit_that_leaves_the_deck_unchanged_keeps_the_finished_dem_run(tmp_path):
+    """A comment edited in a scene file reruns the scene's jobs (Snakemake goes by file times),
+    and the deck rule writes the same deck again: the finished LAMMPS run is kept and reused, its
+    dumps untouched and its cost the first run's. A changed deck runs afresh."""
+    import json
+
+    import yaml
+
+    scenes_dir = tmp_path / "scenes"
+    scenes_dir.mkdir()
+    scene_file = scenes_dir / "tiny-dem.yaml"
+    scene_file.write_text((TINY / "tiny-dem.yaml").read_text())
+    config = tmp_path / "config.yaml"
+    config.write_text("scenes: [tiny-dem]\naccuracy: {enabled: false}\ncalibration: {enabled: false}\n")
+    target = "results/tiny-dem.small/dem/seed1/complete.json"
+    common = ("--configfile", str(ROOT / "config/config.yaml"), str(config), "--config", f"scenes_dir={scenes_dir}",
+              "--cores", "1", target)
+    snakemake(*common, cwd=tmp_path)
+    run = tmp_path / "results/tiny-dem.small/dem/seed1"
+    dumps = {p.name: p.stat().st_mtime_ns for p in (run / "dump").iterdir()}
+    first = json.loads((tmp_path / target).read_text())
+    assert len(dumps) == 9 and first["wall_time_s_this_attempt"] > 0
+
+    scene_file.write_text(scene_file.read_text() + "# a comment added later\n")
+    again = snakemake(*common, cwd=tmp_path)
+    assert "rule dem_deck" in again.stderr and "rule dem_run" in again.stderr   # the jobs did rerun
+    assert {p.name: p.stat().st_mtime_ns for p in (run / "dump").iterdir()} == dumps
+    assert "reused" in (tmp_path / "logs/tiny-dem.small/dem_run_seed1.log").read_text()
+    reused = json.loads((tmp_path / target).read_text())
+    assert reused["complete"] and reused["attempts"] == first["attempts"]
+    assert reused["wall_time_s_this_attempt"] == first["wall_time_s_this_attempt"]
+
+    data = yaml.safe_load(scene_file.read_text())
+    data["dem"]["small"]["t_end"] = 3
+    scene_file.write_text(yaml.safe_dump(data))
+    snakemake(*common, cwd=tmp_path)
+    rerun = json.loads((tmp_path / target).read_text())
+    assert len(list((run / "dump").iterdir())) == 7 and rerun["t_end"] == 3
+    assert len(rerun["attempts"]) == 1 and rerun["attempts"][0]["started"] >= first["attempts"][0]["started"]

@@ -50,9 +50,30 @@ class AttemptRecord:
     def flush(self):
         self.stream.flush()
 
+def write_complete(workdir: Path, attempts: list, ranks: int, mpi: str | None) -> None:
+    """``complete.json``: dem.json with the cost of the attempts that made the run (the last
+    finished it)."""
+    meta = read_meta(workdir)
+    if attempts:
+        meta["wall_time_s_this_attempt"] = attempts[-1]["wall_time_s"]
+    meta["wall_time_s_all_attempts"] = round(sum(a["wall_time_s"] for a in attempts), 3)
+    meta["attempts"] = attempts
+    meta["ranks"] = ranks
+    meta["mpi"] = mpi or ""
+    Path(snakemake.output.complete).write_text(json.dumps(meta, indent=1))
+
+
 workdir = Path(snakemake.input.deck).parent
 ranks = int(snakemake.resources.tasks)
 mpi = getattr(snakemake.resources, "mpi", "") or None
+if read_meta(workdir).get("complete"):
+    # the deck rule kept this very run (lammps_inputs.deck.write_deck): nothing to run, and its
+    # cost stays that of the attempts that made it
+    kept = workdir / ATTEMPTS_FILE
+    attempts = json.loads(kept.read_text()) if kept.is_file() else []
+    print(f"{workdir}: finished before with the same deck: reused", file=log)
+    write_complete(workdir, attempts, ranks, mpi)
+    raise SystemExit(0)
 restarts = list(restart_files(workdir))
 record = AttemptRecord(workdir, log, {
     "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
@@ -79,10 +100,4 @@ except LammpsError as exc:
 record.entry["finished"] = True
 record.entry["resumed_from"] = result.resumed_from
 record.save()
-meta = read_meta(workdir)
-meta["wall_time_s_this_attempt"] = record.entry["wall_time_s"]
-meta["wall_time_s_all_attempts"] = round(sum(a["wall_time_s"] for a in record.attempts), 3)
-meta["attempts"] = record.attempts
-meta["ranks"] = ranks
-meta["mpi"] = mpi or ""
-Path(snakemake.output.complete).write_text(json.dumps(meta, indent=1))
+write_complete(workdir, record.attempts, ranks, mpi)
