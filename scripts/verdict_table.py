@@ -33,7 +33,7 @@ from analysis.verdicts.setup import OVER_LIMIT, WITHIN_LIMIT  # noqa: E402
 
 REQUIRED = ("case", "kind", "observable", "E", "u_val", "detectable", "verdict")
 MUTATION_REQUIRED = ("case", "model", "perturbation", "observable", "flipped", "why")
-BASE_REQUIRED = ("scene", "label", "own_base", "slip_excess", "within_limit", "v_avg_dem_change", "v_avg_rel",
+BASE_REQUIRED = ("scene", "label", "own_base", "slip_excess", "within_limit", "v_avg_dem", "v_avg_dem_change", "v_avg_rel",
                  "base_spheres", "dem_s_per_time", "seeds")
 SCALE_REQUIRED = ("term", "variant", "observable", "unit", "effect", "noise", "seeds_variant", "seeds_baseline")
 VERDICTS = ("agrees", "deviates", "set-up limited", "inconclusive")
@@ -134,13 +134,20 @@ def mutation_rows(table) -> list[str]:
 
 
 def base_rows(table) -> list[str]:
-    """Markdown rows of the base study, one per scene and base (its own base first)."""
-    head = ["scene", "base", "slip excess", "within the slip limit", "DEM v_avg vs own base", "model-vs-DEM v_avg",
-            "base spheres", "DEM s per unit time", "seeds"]
+    """Markdown rows of the base study, one per scene and base (its own base first); the slip
+    excess and the DEM's v_avg with their seed noise where the study ran several seeds."""
+    head = ["scene", "base", "slip excess", "within the slip limit", "DEM v_avg", "DEM v_avg vs own base",
+            "model-vs-DEM v_avg", "base spheres", "DEM s per unit time", "seeds"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+
+    def with_noise(value, noise, form):
+        return f"{value:{form}} ± {noise:.3f}" if math.isfinite(noise) else f"{value:{form}}"
+
     for r in table.itertuples():
         lines.append("| " + " | ".join([
-            str(r.scene), str(r.label), f"{r.slip_excess:+.3f}", "yes" if bool(r.within_limit) else "no",
+            str(r.scene), str(r.label), with_noise(r.slip_excess, getattr(r, "slip_excess_noise", math.nan), "+.3f"),
+            "yes" if bool(r.within_limit) else "no",
+            with_noise(r.v_avg_dem, getattr(r, "v_avg_dem_noise", math.nan), ".3f"),
             f"{r.v_avg_dem_change:+.0%}", f"{r.v_avg_rel:.2f}", str(int(r.base_spheres)), f"{r.dem_s_per_time:.2f}",
             str(int(r.seeds))]) + " |")
     return lines

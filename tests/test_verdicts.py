@@ -534,20 +534,23 @@ def test_verdict_table_prints_every_row_with_its_interval_and_power_and_counts_p
 
 def test_slip_limit_base_study_printed_per_scene_and_base(tmp_path):
     """``verdict_table.py --bases``: one row per scene and base, the slip excess signed, whether it
-    is within the limit, the DEM's speed change in per cent; a verdicts table is refused as one."""
+    is within the limit, the DEM's speed and its change in per cent, each with its seed noise where
+    there is one; a verdicts table is refused as one."""
     path = tmp_path / "roughness.csv"
     pd.DataFrame([{"scene": "s.small", "label": "own base (d = 2 d_s, 2 layer(s))", "own_base": True, "slip_excess": 0.001,
-                   "within_limit": True, "v_avg_dem_change": 0.0, "v_avg_rel": 0.26, "base_spheres": 33,
-                   "dem_s_per_time": 1.2, "seeds": 1},
+                   "slip_excess_noise": 0.0042, "within_limit": True, "v_avg_dem": 1.5, "v_avg_dem_noise": 0.021,
+                   "v_avg_dem_change": 0.0, "v_avg_rel": 0.26, "base_spheres": 33, "dem_s_per_time": 1.2, "seeds": 3},
                   {"scene": "s.small", "label": "base (d = 1 d_s, 1 layer(s))", "own_base": False, "slip_excess": 0.047,
-                   "within_limit": False, "v_avg_dem_change": 0.456, "v_avg_rel": 0.15, "base_spheres": 63,
-                   "dem_s_per_time": 1.13, "seeds": 1}]).to_csv(path, index=False)
+                   "slip_excess_noise": np.nan, "within_limit": False, "v_avg_dem": 2.184, "v_avg_dem_noise": np.nan,
+                   "v_avg_dem_change": 0.456, "v_avg_rel": 0.15, "base_spheres": 63, "dem_s_per_time": 1.13,
+                   "seeds": 1}]).to_csv(path, index=False)
     done = _verdict_table("--bases", path)
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert len(lines) == 4 and lines[0].startswith("| scene | base | slip excess | within the slip limit |")
-    assert lines[2] == "| s.small | own base (d = 2 d_s, 2 layer(s)) | +0.001 | yes | +0% | 0.26 | 33 | 1.20 | 1 |"
-    assert lines[3] == "| s.small | base (d = 1 d_s, 1 layer(s)) | +0.047 | no | +46% | 0.15 | 63 | 1.13 | 1 |"
+    assert lines[2] == ("| s.small | own base (d = 2 d_s, 2 layer(s)) | +0.001 ± 0.004 | yes | 1.500 ± 0.021 | +0% "
+                        "| 0.26 | 33 | 1.20 | 3 |")
+    assert lines[3] == "| s.small | base (d = 1 d_s, 1 layer(s)) | +0.047 | no | 2.184 | +46% | 0.15 | 63 | 1.13 | 1 |"
     verdicts = tmp_path / "verdicts.csv"
     pd.DataFrame({"case": ["a"], "kind": ["verdict"]}).to_csv(verdicts, index=False)
     refused = _verdict_table("--bases", verdicts)
@@ -710,3 +713,31 @@ def test_kinematic_rows_judge_the_segregation_alone_and_attribution_names_the_pa
     swapped = pd.concat([coupled.assign(model=KINEMATIC), kinematic.assign(model=COUPLED)], ignore_index=True)
     assert attribution(swapped).set_index("observable").loc["y_com_L", "finding"].startswith("the rheology or the coupling")
     assert attribution(coupled).empty
+
+
+def test_slip_limit_base_study_seed_noise_is_the_standard_error_of_the_seeds_own(tmp_path):
+    """Three seeds sliding at 0.2, 0.3 and 0.4 (surface velocity 2) under their mean run: the
+    base study's noise columns are the standard errors of each seed's own slip excess and mean
+    speed, the Bagnold answers; one seed gives none."""
+    from analysis.accuracy.study import base_study
+    from analysis.compare import read_tables
+
+    slides = (0.2, 0.3, 0.4)
+    mean_dem, model = _bagnold_run(tmp_path / "mean", 0.3, 2.0, 2.0)
+    seeds = [read_tables(_bagnold_run(tmp_path / f"seed{k}", s, 2.0, 2.0)[0]) for k, s in enumerate(slides)]
+    tables = {"A": {"own": (read_tables(mean_dem), read_tables(model))}}
+    costs = {"A": {"own": [mean_dem / "seed1/complete.json"]}}
+    bases = {"A": {"own": {"d": 2.0, "layers": 2.0}}}
+    first, top = 1 - (1 - 0.025) ** 1.5, 1 - (1 - 0.975) ** 1.5
+    excess = [(s + 2.0 * first) / (s + 2.0 * top) - first / top for s in slides]
+    row = base_study(tables, bases, costs, 0.03, seeds={"A": {"own": seeds}}).iloc[0]
+    assert row["slip_excess_noise"] == pytest.approx(np.std(excess, ddof=1) / np.sqrt(3), rel=1e-9)
+    assert row["v_avg_dem_noise"] == pytest.approx(0.1 / np.sqrt(3), rel=1e-9)
+    single = base_study(tables, bases, costs, 0.03, seeds={"A": {"own": seeds[:1]}}).iloc[0]
+    assert np.isnan(single["slip_excess_noise"]) and np.isnan(single["v_avg_dem_noise"])
+    # the figure draws that noise as the error bars of the slip panel (one sigma each side)
+    from analysis.accuracy.figures import base_study_figure
+
+    fig = base_study_figure(base_study(tables, bases, costs, 0.03, seeds={"A": {"own": seeds}}), 0.03)
+    (segment,) = [seg for bar in fig.axes[0].containers for seg in bar.lines[2][0].get_segments()]
+    assert (segment[1, 1] - segment[0, 1]) / 2 == pytest.approx(row["slip_excess_noise"], rel=1e-9)

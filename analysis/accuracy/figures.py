@@ -121,7 +121,7 @@ def base_study_figure(table: pd.DataFrame, slip_limit: float):
     """The base study (:func:`analysis.accuracy.study.base_study`) against base kind: the slip the
     no-slip model leaves out (left, with the limit), the DEM's flow speed against its own base's
     (middle) and the model-vs-DEM v_avg difference (right); one colour per scene, the scene's own
-    base filled, the other bases open."""
+    base filled, the other bases open; error bars: the seed noise, where there are seeds."""
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
     kinds = sorted({(r.base_d, r.base_layers) for r in table.itertuples()})
     x_of = {k: i for i, k in enumerate(kinds)}
@@ -129,10 +129,15 @@ def base_study_figure(table: pd.DataFrame, slip_limit: float):
     for k, (scene, rows) in enumerate(table.groupby("scene", sort=False)):
         c = colours[k % len(colours)]
         x = np.array([x_of[(r.base_d, r.base_layers)] for r in rows.itertuples()]) + 0.08 * (k - 1.5)
+        own = rows["own_base"].to_numpy(dtype=bool)
+        # one-sigma seed noise (NaN, no bar, with one seed); the speed's relative to the own base's
+        noise = {"slip_excess": rows["slip_excess_noise"].to_numpy(dtype=float),
+                 "v_avg_dem_change": (rows["v_avg_dem_noise"] / rows.loc[own, "v_avg_dem"].iloc[0]).to_numpy(dtype=float)}
         for ax, col in zip(axes, ("slip_excess", "v_avg_dem_change", "v_avg_rel")):
-            own = rows["own_base"].to_numpy(dtype=bool)
-            ax.plot(x[own], rows[col].to_numpy()[own], MARKERS[k % len(MARKERS)], color=c, label=scene)
-            ax.plot(x[~own], rows[col].to_numpy()[~own], MARKERS[k % len(MARKERS)], color=c, mfc="none")
+            err = noise.get(col)
+            for mask, extra in ((own, {"label": scene}), (~own, {"mfc": "none"})):
+                ax.errorbar(x[mask], rows[col].to_numpy()[mask], yerr=None if err is None else err[mask],
+                            fmt=MARKERS[k % len(MARKERS)], color=c, capsize=2, **extra)
     axes[0].axhline(slip_limit, color="k", ls="--", lw=0.8, label=f"limit {slip_limit:g}")
     labels = [f"d = {d:g} d_s\n{n:g} layer(s)" for d, n in kinds]
     for ax, ylabel in zip(axes, (r"slip excess $(v(y_1)/v_{surface})_{DEM} - (\ldots)_{model}$",

@@ -35,7 +35,7 @@ import pandas as pd
 
 from analysis.compare import compare, model_at_dem, read_tables, rms, species_of
 
-from .terms import SMALL_SCALE_TERMS, base_slip, slip_excess
+from .terms import SMALL_SCALE_TERMS, base_slip, seed_standard_error, slip_excess, slip_excess_noise
 
 
 def _run_cost(complete_jsons: Sequence[str | Path]) -> dict:
@@ -198,7 +198,8 @@ def small_scale_terms_of(tables: Mapping[str, pd.DataFrame], variants: Sequence[
     return pd.DataFrame(rows)
 
 
-def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, Mapping[str, float]]) -> pd.DataFrame:
+def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, Mapping[str, float]],
+                              seeds: Mapping[str, Sequence[tuple]] | None = None) -> pd.DataFrame:
     """What each DEM base does to the slip there and to the comparison, one row per run of a scene.
 
     Parameters
@@ -208,6 +209,8 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
         with the model matched to it (the model has no slip at y = 0 whatever the base).
     bases : mapping label -> {"d": ..., "layers": ...}
         Each run's ``dem.base_roughness``.
+    seeds : mapping label -> [(dem_ts, dem_prof), ...], optional
+        Each run's seeds' own tables (``dem/seeds/<k>/``), for the seed noise.
 
     Returns
     -------
@@ -219,19 +222,26 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
         the DEM's fraction over the model's, :func:`analysis.accuracy.terms.slip_excess`, as the
         verdicts take it);
         the comparison over the common times: ``v_avg_rel`` (RMS of model minus DEM over the
-        RMS DEM level), ``v_avg_dem`` (the DEM's mean v_avg, sqrt(g d_s)) and ``ycom_rms_<sp>`` (d_s).
+        RMS DEM level), ``v_avg_dem`` (the DEM's mean v_avg, sqrt(g d_s)) and ``ycom_rms_<sp>`` (d_s);
+        ``slip_excess_noise`` and ``v_avg_dem_noise``: their one-sigma seed noise (the standard
+        error over the run's seeds; NaN with one seed).
     """
     t_common = min(min(d[0]["t"].max(), m[0]["t"].max()) for d, m in tables.values())
     rows = []
     for label, (dem_tables, model_tables) in tables.items():
-        dem_ts, at, slip = slip_of_run(dem_tables, model_tables, t_common)
+        dem_ts, at, slip, prof_at = slip_of_run(dem_tables, model_tables, t_common)
         dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[at["t"].round(9)]
+        seed_ts = [_up_to(ts, t_common) for ts, _ in (seeds or {}).get(label, ())]
+        seed_prof = [_up_to(prof, t_common) for _, prof in (seeds or {}).get(label, ())]
+        seed_v = [float(ts.set_index(ts["t"].round(9)).loc[at["t"].round(9), "v_avg"].mean()) for ts in seed_ts]
         row = {"label": label, "base_d": float(bases[label]["d"]), "base_layers": float(bases[label]["layers"]),
                "t_compared": float(t_common),
                "slip_fraction_mean": float(slip["slip_fraction"].mean()) if len(slip) else np.nan,
                "slip_fraction_max": float(slip["slip_fraction"].max()) if len(slip) else np.nan,
                "model_fraction_mean": float(slip["model_fraction"].mean()) if len(slip) else np.nan,
-               "slip_excess": slip_excess(slip)}
+               "slip_excess": slip_excess(slip),
+               "slip_excess_noise": slip_excess_noise(seed_prof, seed_ts, prof_at),
+               "v_avg_dem_noise": seed_standard_error(seed_v)}
         row["v_avg_rel"] = rms(at["v_avg"].to_numpy() - dem["v_avg"].to_numpy()) / rms(dem["v_avg"].to_numpy())
         row["v_avg_dem"] = float(dem["v_avg"].mean())
         for c in [c for c in at.columns if c.startswith("y_com_")]:
@@ -241,7 +251,8 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
 
 
 def base_study(scenes: Mapping[str, Mapping[str, tuple]], bases: Mapping[str, Mapping[str, Mapping[str, float]]],
-               costs: Mapping[str, Mapping[str, Sequence[str | Path]]], slip_limit: float) -> pd.DataFrame:
+               costs: Mapping[str, Mapping[str, Sequence[str | Path]]], slip_limit: float,
+               seeds: Mapping[str, Mapping[str, Sequence[tuple]]] | None = None) -> pd.DataFrame:
     """The base study: every scene on its own base and on the study's other bases (one row each).
 
     Parameters
@@ -255,6 +266,8 @@ def base_study(scenes: Mapping[str, Mapping[str, tuple]], bases: Mapping[str, Ma
         Each run's seeds.
     slip_limit : float
         ``verdicts.slip_limit`` (fraction of the surface velocity).
+    seeds : mapping scene -> {label: [(dem_ts, dem_prof), ...]}, optional
+        Each run's seeds' own tables (their noise columns: :func:`base_roughness_effects_of`).
 
     Returns
     -------
@@ -266,7 +279,7 @@ def base_study(scenes: Mapping[str, Mapping[str, tuple]], bases: Mapping[str, Ma
     """
     parts = []
     for scene, tables in scenes.items():
-        table = base_roughness_effects_of(tables, bases[scene])
+        table = base_roughness_effects_of(tables, bases[scene], (seeds or {}).get(scene))
         table.insert(0, "scene", scene)
         table.insert(2, "own_base", [k == 0 for k in range(len(table))])
         table["within_limit"] = table["slip_excess"] <= slip_limit
@@ -281,14 +294,19 @@ def base_study(scenes: Mapping[str, Mapping[str, tuple]], bases: Mapping[str, Ma
 
 
 def slip_of_run(dem: tuple[pd.DataFrame, pd.DataFrame], model: tuple[pd.DataFrame, pd.DataFrame],
-                t_max: float) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
-    """A run up to ``t_max``: the DEM's timeseries, the model at its times and the slip at its
-    base (:func:`analysis.accuracy.terms.base_slip`), from ``(timeseries, profiles)`` of both."""
+                t_max: float) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """A run up to ``t_max``: the DEM's timeseries, the model at its times, the slip at its
+    base (:func:`analysis.accuracy.terms.base_slip`) and the model's profiles at the DEM's
+    profile times, from ``(timeseries, profiles)`` of both."""
     (dem_ts, dem_prof), (model_ts, model_prof) = dem, model
-    dem_ts = dem_ts[dem_ts["t"] <= t_max + 1e-9]
-    dem_prof = dem_prof[dem_prof["t"] <= t_max + 1e-9]
+    dem_ts, dem_prof = _up_to(dem_ts, t_max), _up_to(dem_prof, t_max)
     at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
-    return dem_ts, at, base_slip(dem_prof, dem_ts, prof_at)
+    return dem_ts, at, base_slip(dem_prof, dem_ts, prof_at), prof_at
+
+
+def _up_to(table: pd.DataFrame, t_max: float) -> pd.DataFrame:
+    """The rows of a table at times up to ``t_max`` (within round-off)."""
+    return table[table["t"] <= t_max + 1e-9]
 
 
 def dem_suite_row(case: str, run_json: str | Path | None, tables_dir: str | Path | None, expected: Mapping | None = None) -> dict:

@@ -67,3 +67,19 @@ def slip_excess(slip: pd.DataFrame) -> float:
         return float("nan")
     excess = (slip["slip_fraction"] - slip["model_fraction"]).to_numpy(dtype=float)
     return float(np.nanmax(excess)) if np.any(np.isfinite(excess)) else float("nan")
+
+
+def slip_excess_noise(seed_profiles, seed_timeseries, model_prof_at: pd.DataFrame) -> float:
+    """One-sigma seed noise of the seed mean's :func:`slip_excess`: the standard error of each
+    seed's own slip excess against the same model profiles; NaN with fewer than two seeds."""
+    return seed_standard_error([slip_excess(base_slip(prof, ts, model_prof_at))
+                                for prof, ts in zip(seed_profiles, seed_timeseries)])
+
+
+def seed_standard_error(per_seed) -> float:
+    """The standard error of a seed mean from each seed's own value; NaN with fewer than two
+    seeds or a value missing."""
+    values = np.asarray(per_seed, dtype=float)
+    if values.size < 2 or not np.all(np.isfinite(values)):
+        return float("nan")
+    return float(values.std(ddof=1) / np.sqrt(values.size))

@@ -9,7 +9,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from analysis.accuracy.terms import base_slip, slip_excess
+from analysis.accuracy.terms import base_slip, slip_excess, slip_excess_noise
 from analysis.compare import rms
 
 from . import rules
@@ -115,9 +115,7 @@ def judge_case(case: str, species: Sequence[str], diameters: Sequence[float], *,
         level = {obs: rms(dem_mean[obs].to_numpy(dtype=float)) for obs in observables}
         effects = setup_effects(case, observables, level, scale_terms=scale_terms, alpha=alpha)
     if not kinematic:           # a slipping base limits the flow verdicts of every no-slip model
-        per_seed = [slip_excess(base_slip(p, t, prof_at)) for p, t in zip(dem_seed_prof, dem_seed_ts)]
-        excess_noise = (float(np.std(per_seed, ddof=1) / np.sqrt(len(per_seed)))
-                        if len(per_seed) > 1 and np.all(np.isfinite(per_seed)) else float("nan"))
+        excess_noise = slip_excess_noise(dem_seed_prof, dem_seed_ts, prof_at)
         effects += slip_limit_effects(observables, excess, excess_noise, len(dem_seed_ts), slip_limit)
     series = rules.case_verdicts(case, at_dem, dem_seed_ts, _at_times(band, at_dem["t"]),
                                  _at_times(numerical, at_dem["t"]), effects, observables, alpha=alpha, power_=power_)
