@@ -50,6 +50,8 @@ from .layout import Layout, auto_ranks, build_layout, check_scene
 
 RESTART_DIR = "restart"
 SETUP_FILE = "setup.txt"
+#: the run directory's record of its LAMMPS attempts and their wall times (written by the workflow's dem_run)
+ATTEMPTS_FILE = "attempts.json"
 #: time (sqrt(d_s/g)) the base drop may take at most; it needs about 3
 BASE_SETTLE_TIME = 20.0
 #: the base counts as settled below this mean kinetic energy (m_s g d_s); spheres rolling on
@@ -698,17 +700,13 @@ def write_deck(plan: DeckPlan, workdir: str | Path, bed: str | Path | None = Non
         for name in (DUMP_DIR, RESTART_DIR):
             shutil.rmtree(workdir / name, ignore_errors=True)
             (workdir / name).mkdir()
-        for name in ("log.lammps", SETUP_FILE, FINISHED_FILE, BED_RESTART, BED_VARS, BED_DUMP):
+        for name in ("log.lammps", SETUP_FILE, FINISHED_FILE, BED_RESTART, BED_VARS, BED_DUMP, ATTEMPTS_FILE):
             (workdir / name).unlink(missing_ok=True)
     for name in DECK_FILES:   # the same bytes when kept (Snakemake removed the rule's output)
         (staging / name).replace(workdir / name)
     staging.rmdir()
     if kept:
-        meta = read_meta(workdir)
-        # the run's attempts are this deck's (dem_run counts those newer than in.chute)
-        attempts = workdir / "attempts.json"
-        if attempts.is_file():
-            attempts.touch()
+        meta = read_meta(workdir)          # the run's state and its attempts stay this deck's
     else:
         write_meta(workdir, meta)
     sc, layout = plan.scene, plan.layout

@@ -23,7 +23,7 @@ from typing import TextIO
 
 from scene.dump import DUMP_DIR, FINISHED_FILE
 
-from .deck import BED_RESTART, RESTART_DIR, SETUP_FILE, read_meta, write_meta
+from .deck import ATTEMPTS_FILE, BED_RESTART, RESTART_DIR, SETUP_FILE, read_meta, write_meta
 
 RESTART_RE = re.compile(r"chute\.(\d+)\.restart$")
 LOOP_RE = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
@@ -82,7 +82,7 @@ def prune_restarts(workdir: str | Path, keep: int = KEEP_RESTARTS) -> None:
 
 
 #: what a run leaves in its directory beside the deck (its start, its frames, its end)
-RUN_TRACES = ("log.lammps", SETUP_FILE, FINISHED_FILE, DUMP_DIR, RESTART_DIR, "attempts.json", "complete.json")
+RUN_TRACES = ("log.lammps", SETUP_FILE, FINISHED_FILE, DUMP_DIR, RESTART_DIR, ATTEMPTS_FILE, "complete.json")
 
 
 def run_state(workdir: str | Path) -> str | None:

@@ -718,8 +718,10 @@ def test_a_scene_file_edit_that_leaves_the_deck_unchanged_keeps_the_finished_dem
     assert {p.name: p.stat().st_mtime_ns for p in (run / "dump").iterdir()} == dumps
     assert "reused" in (tmp_path / "logs/tiny-dem.small/dem_run_seed1.log").read_text()
     reused = json.loads((tmp_path / target).read_text())
-    assert reused["complete"] and reused["attempts"] == first["attempts"]
-    assert reused["wall_time_s_this_attempt"] == first["wall_time_s_this_attempt"]
+    # the rerun job is one more attempt that ran nothing: the run's cost stays the first run's
+    assert reused["complete"] and reused["attempts"][:-1] == first["attempts"]
+    assert reused["attempts"][-1]["finished"] and reused["attempts"][-1]["resumed_from"] is None
+    assert 0 <= reused["wall_time_s_all_attempts"] - first["wall_time_s_all_attempts"] < 5.0
 
     data = yaml.safe_load(scene_file.read_text())
     data["dem"]["small"]["t_end"] = 3

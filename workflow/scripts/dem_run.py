@@ -15,11 +15,11 @@ import time
 from pathlib import Path
 
 from lammps_inputs import LammpsError, read_meta, restart_files, run_deck
+from lammps_inputs.deck import ATTEMPTS_FILE
 
 log = open(snakemake.log[0], "a", buffering=1)
 sys.stderr = log
 
-ATTEMPTS_FILE = "attempts.json"
 #: seconds between updates of the running attempt's record
 HEARTBEAT_S = 10.0
 
@@ -28,9 +28,8 @@ class AttemptRecord:
 
     def __init__(self, workdir: Path, stream, entry: dict):
         self.path, self.stream, self.entry = workdir / ATTEMPTS_FILE, stream, entry
-        # attempts older than the deck belong to a run directory the deck rule has since rebuilt
-        fresh = self.path.is_file() and self.path.stat().st_mtime >= (workdir / "in.chute").stat().st_mtime
-        previous = json.loads(self.path.read_text()) if fresh else []
+        # the deck rule removes the attempts of a run directory it rebuilds for another deck
+        previous = json.loads(self.path.read_text()) if self.path.is_file() else []
         self.attempts = previous + [entry]
         self.start = self.last_save = time.time()
         self.save()
@@ -67,13 +66,9 @@ workdir = Path(snakemake.input.deck).parent
 ranks = int(snakemake.resources.tasks)
 mpi = getattr(snakemake.resources, "mpi", "") or None
 if read_meta(workdir).get("complete"):
-    # the deck rule kept this very run (lammps_inputs.deck.write_deck): nothing to run, and its
-    # cost stays that of the attempts that made it
-    kept = workdir / ATTEMPTS_FILE
-    attempts = json.loads(kept.read_text()) if kept.is_file() else []
-    print(f"{workdir}: finished before with the same deck: reused", file=log)
-    write_complete(workdir, attempts, ranks, mpi)
-    raise SystemExit(0)
+    # LAMMPS finished this very deck before (the deck rule kept the run, or an earlier attempt
+    # ended after LAMMPS did): run_deck runs nothing and this attempt only completes the record
+    print(f"{workdir}: LAMMPS finished this deck before: its run is reused", file=log)
 restarts = list(restart_files(workdir))
 record = AttemptRecord(workdir, log, {
     "started": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
