@@ -11,7 +11,7 @@ from typing import Any, Mapping, Sequence
 import pandas as pd
 
 from . import figures
-from .study import dem_scale_differences, model_minus_dem, small_scale_terms_of
+from .study import dem_scale_differences, model_minus_dem, small_scale_terms_of, up_to_time
 
 #: the label of the reference run (the scene's small variant)
 REFERENCE = "small (reference)"
@@ -67,7 +67,7 @@ def dem_scale_study(species: Sequence[str], diameters: Sequence[float], case: st
     dem_runs = {REFERENCE: pd.read_csv(Path(ref_dir) / "timeseries.csv"),
                 **{lab: pd.read_csv(Path(d) / "timeseries.csv") for lab, (d, _) in same_depth.items()}}
     t_max = min(ts["t"].max() for ts in dem_runs.values())
-    dem_runs = {k: v[v["t"] <= t_max + 1e-9] for k, v in dem_runs.items()}
+    dem_runs = {k: up_to_time(v, t_max) for k, v in dem_runs.items()}
     figure = figures.dem_scale_figure(species, diameters, dem_runs)
     t_max = min(d.index.max() for d in differences.values())
     differences = {k: d[d.index <= t_max + 1e-9] for k, d in differences.items()}

@@ -231,8 +231,9 @@ def base_roughness_effects_of(tables: Mapping[str, tuple], bases: Mapping[str, M
     for label, (dem_tables, model_tables) in tables.items():
         dem_ts, at, slip, prof_at = slip_of_run(dem_tables, model_tables, t_common)
         dem = dem_ts.set_index(dem_ts["t"].round(9)).loc[at["t"].round(9)]
-        seed_ts = [_up_to(ts, t_common) for ts, _ in (seeds or {}).get(label, ())]
-        seed_prof = [_up_to(prof, t_common) for _, prof in (seeds or {}).get(label, ())]
+        seed_pairs = (seeds or {}).get(label, ())
+        seed_ts = [up_to_time(ts, t_common) for ts, _ in seed_pairs]
+        seed_prof = [up_to_time(prof, t_common) for _, prof in seed_pairs]
         seed_v = [float(ts.set_index(ts["t"].round(9)).loc[at["t"].round(9), "v_avg"].mean()) for ts in seed_ts]
         row = {"label": label, "base_d": float(bases[label]["d"]), "base_layers": float(bases[label]["layers"]),
                "t_compared": float(t_common),
@@ -299,12 +300,12 @@ def slip_of_run(dem: tuple[pd.DataFrame, pd.DataFrame], model: tuple[pd.DataFram
     base (:func:`analysis.accuracy.terms.base_slip`) and the model's profiles at the DEM's
     profile times, from ``(timeseries, profiles)`` of both."""
     (dem_ts, dem_prof), (model_ts, model_prof) = dem, model
-    dem_ts, dem_prof = _up_to(dem_ts, t_max), _up_to(dem_prof, t_max)
+    dem_ts, dem_prof = up_to_time(dem_ts, t_max), up_to_time(dem_prof, t_max)
     at, prof_at = model_at_dem(model_ts, model_prof, dem_ts, dem_prof)
     return dem_ts, at, base_slip(dem_prof, dem_ts, prof_at), prof_at
 
 
-def _up_to(table: pd.DataFrame, t_max: float) -> pd.DataFrame:
+def up_to_time(table: pd.DataFrame, t_max: float) -> pd.DataFrame:
     """The rows of a table at times up to ``t_max`` (within round-off)."""
     return table[table["t"] <= t_max + 1e-9]
 

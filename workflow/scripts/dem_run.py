@@ -49,12 +49,12 @@ class AttemptRecord:
     def flush(self):
         self.stream.flush()
 
+
 def write_complete(workdir: Path, attempts: list, ranks: int, mpi: str | None) -> None:
     """``complete.json``: dem.json with the cost of the attempts that made the run (the last
     finished it)."""
     meta = read_meta(workdir)
-    if attempts:
-        meta["wall_time_s_this_attempt"] = attempts[-1]["wall_time_s"]
+    meta["wall_time_s_this_attempt"] = attempts[-1]["wall_time_s"]
     meta["wall_time_s_all_attempts"] = round(sum(a["wall_time_s"] for a in attempts), 3)
     meta["attempts"] = attempts
     meta["ranks"] = ranks
